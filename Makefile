@@ -1,0 +1,150 @@
+# sgi - shape compression with spherical geometry images.
+# `make help` lists the targets.
+
+PREFIX ?= /usr/local
+BUILD  := build
+OBJ    := $(BUILD)/obj
+LIB    := $(BUILD)/lib
+BIN    := $(BUILD)/bin
+
+CC      ?= cc
+CLANG   ?= clang
+OPT     ?= -O2
+WARN    := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wno-unused-parameter
+SAN     ?=
+CFLAGS_DEC := -std=c99 $(OPT) $(WARN) -Wpedantic -Iinclude -Idecoder $(SAN)
+CFLAGS_HOST := -std=c11 -D_POSIX_C_SOURCE=200809L $(OPT) $(WARN) -Iinclude -Idecoder \
+               -Iencoder -Itools/gim $(SAN)
+LDLIBS_HOST := -lm
+
+# ---- Debian packages the build and the tests need ------------------------
+DEB_BUILD := build-essential pkg-config
+DEB_TEST  := libcmocka-dev clang libclang-rt-14-dev gcc-arm-none-eabi libnewlib-arm-none-eabi
+DEB_ALL   := $(DEB_BUILD) $(DEB_TEST)
+
+DEC_SRC := $(wildcard decoder/*.c)
+ENC_SRC := $(wildcard encoder/*.c)
+GIM_SRC := $(wildcard tools/gim/*.c)
+DEC_OBJ := $(DEC_SRC:%.c=$(OBJ)/%.o)
+ENC_OBJ := $(ENC_SRC:%.c=$(OBJ)/%.o)
+GIM_OBJ := $(GIM_SRC:%.c=$(OBJ)/%.o)
+
+TOOLS := sgi-encode sgi-decode sgi-info sgi-shape sgi-compare
+TESTS := test_rc test_wavelet test_decoder test_codec test_mesh
+
+.PHONY: all deps demo test check sanitize fuzz fuzz-replay arm bench install clean help meshes
+all: $(addprefix $(BIN)/,$(TOOLS)) $(LIB)/libsgidec.a
+
+help:
+	@echo "make deps      install the Debian packages the build and tests need (as root)"
+	@echo "make           build libraries and tools into build/"
+	@echo "make demo      the main job: encode a default shape, decode it, report size and quality"
+	@echo "make test      every test: unit, codec, sanitizers, Cortex-M build, fuzz replay"
+	@echo "make bench     benchmarks (results in BENCHMARKS.md)"
+	@echo "make fuzz      fuzz the decoder (FUZZ_SECONDS=60)"
+	@echo "make install   PREFIX=/usr/local: tools, headers, libsgidec.a, sgidec.pc"
+	@echo "make meshes    fetch the test meshes (Debian libcgal-demo) into build/meshes"
+
+# Installs only what is missing; quiet when everything is there.
+deps:
+	@missing=$$(for p in $(DEB_ALL); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | \
+	  grep -q 'ok installed' || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "installing:$$(echo $$missing)"; \
+	  if [ "$$(id -u)" != 0 ]; then echo "make deps: run as root to install packages" >&2; exit 1; fi; \
+	  export DEBIAN_FRONTEND=noninteractive; \
+	  apt-get update -qq && apt-get install -y -qq --no-install-recommends $$missing >/dev/null; \
+	fi
+
+$(OBJ)/decoder/%.o: decoder/%.c $(wildcard include/*.h decoder/*.h) | deps
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_DEC) -c $< -o $@
+
+$(OBJ)/%.o: %.c $(wildcard include/*.h decoder/*.h encoder/*.h tools/gim/*.h) | deps
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_HOST) -c $< -o $@
+
+$(LIB)/libsgidec.a: $(DEC_OBJ)
+	@mkdir -p $(LIB)
+	$(AR) rcs $@ $^
+$(LIB)/libsgienc.a: $(ENC_OBJ)
+	@mkdir -p $(LIB)
+	$(AR) rcs $@ $^
+$(LIB)/libsgigim.a: $(GIM_OBJ)
+	@mkdir -p $(LIB)
+	$(AR) rcs $@ $^
+
+HOST_LIBS := $(LIB)/libsgienc.a $(LIB)/libsgigim.a $(LIB)/libsgidec.a
+
+$(BIN)/sgi-%: $(OBJ)/tools/sgi_%.o $(HOST_LIBS)
+	@mkdir -p $(BIN)
+	$(CC) $(SAN) $< $(HOST_LIBS) $(LDLIBS_HOST) -o $@
+
+# ---- tests ----------------------------------------------------------------
+$(BIN)/tests/%: $(OBJ)/tests/%.o $(HOST_LIBS)
+	@mkdir -p $(dir $@)
+	$(CC) $(SAN) $< $(HOST_LIBS) -lcmocka $(LDLIBS_HOST) -o $@
+
+check: $(addprefix $(BIN)/tests/,$(TESTS)) $(addprefix $(BIN)/,$(TOOLS))
+	@BIN=$(BIN) sh tests/run_tests.sh $(TESTS)
+
+# The whole suite again under AddressSanitizer and UBSan, in its own tree.
+sanitize: | deps
+	@$(MAKE) --no-print-directory BUILD=build/asan OPT="-O1 -g" \
+	  SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" check
+
+# The decoder must build for a Cortex-M4 without allocator, floats or libm.
+arm: | deps
+	@sh tests/check_arm.sh
+
+FUZZ_SECONDS ?= 60
+FUZZ_BIN := $(BUILD)/fuzz/fuzz_decoder
+$(FUZZ_BIN): tests/fuzz/fuzz_decoder.c $(DEC_SRC) | deps
+	@mkdir -p $(dir $@)
+	$(CLANG) -g -O1 -std=c99 -Iinclude -Idecoder -fsanitize=fuzzer,address,undefined \
+	  -fno-sanitize-recover=undefined $< $(DEC_SRC) -o $@
+fuzz: $(FUZZ_BIN)
+	@mkdir -p $(BUILD)/fuzz/corpus
+	$(FUZZ_BIN) -max_total_time=$(FUZZ_SECONDS) -max_len=4096 $(BUILD)/fuzz/corpus tests/fuzz/corpus
+# Replay the checked-in corpus, then fuzz briefly (bounded).
+fuzz-replay: $(FUZZ_BIN)
+	$(FUZZ_BIN) -runs=0 tests/fuzz/corpus
+	@mkdir -p $(BUILD)/fuzz/corpus
+	$(FUZZ_BIN) -max_total_time=20 -max_len=4096 -timeout=10 $(BUILD)/fuzz/corpus tests/fuzz/corpus
+
+test: check sanitize arm fuzz-replay
+	@echo "make test: all suites passed"
+
+# ---- the main job -----------------------------------------------------------
+DEMO_SHAPE ?= blob
+DEMO_BYTES ?= 3000
+demo: all
+	@mkdir -p $(BUILD)/demo
+	$(BIN)/sgi-shape $(DEMO_SHAPE) -n 513 -o $(BUILD)/demo/$(DEMO_SHAPE).pfm
+	$(BIN)/sgi-encode $(BUILD)/demo/$(DEMO_SHAPE).pfm -o $(BUILD)/demo/$(DEMO_SHAPE).sgi --bytes $(DEMO_BYTES)
+	$(BIN)/sgi-decode $(BUILD)/demo/$(DEMO_SHAPE).sgi -o $(BUILD)/demo/$(DEMO_SHAPE).ply
+	$(BIN)/sgi-decode $(BUILD)/demo/$(DEMO_SHAPE).sgi -o $(BUILD)/demo/$(DEMO_SHAPE)-decoded.pfm
+	$(BIN)/sgi-compare $(BUILD)/demo/$(DEMO_SHAPE).pfm $(BUILD)/demo/$(DEMO_SHAPE)-decoded.pfm --sgi $(BUILD)/demo/$(DEMO_SHAPE).sgi
+
+# ---- benchmarks -------------------------------------------------------------
+bench: all $(BIN)/bench_decode
+	@sh tools/bench.sh $(BIN)
+
+$(BIN)/bench_decode: $(OBJ)/tools/bench_decode.o $(HOST_LIBS)
+	$(CC) $< $(HOST_LIBS) $(LDLIBS_HOST) -o $@
+
+# ---- test meshes (Debian package libcgal-demo) ------------------------------
+meshes: | deps
+	@sh tools/fetch_meshes.sh $(BUILD)/meshes
+
+# ---- install ----------------------------------------------------------------
+install: all
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/include/sgi $(DESTDIR)$(PREFIX)/lib/pkgconfig
+	install -m 755 $(addprefix $(BIN)/,sgi-encode sgi-decode sgi-info) $(DESTDIR)$(PREFIX)/bin
+	install -m 644 include/sgi_decoder.h include/sgi_format.h include/sgi_grid.h \
+	  include/sgi_step_table.inc $(DESTDIR)$(PREFIX)/include/sgi
+	install -m 644 $(LIB)/libsgidec.a $(DESTDIR)$(PREFIX)/lib
+	sed -e 's|@PREFIX@|$(PREFIX)|' tools/sgidec.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/sgidec.pc
+
+clean:
+	rm -rf $(BUILD)

@@ -1,0 +1,19 @@
+/*
+ * lift97.h - inverse CDF 9/7 lifting in fixed point, in place.
+ *
+ * The same lines-and-partners structure as the encoder's forward transform
+ * (encoder/wavelet97.c): a row continues, past either end, into the row it
+ * is paired with by the boundary rules, so one lifting pass over a row pair
+ * is exact on the sphere.  Products are 64-bit and every result saturates,
+ * so no input overflows.
+ */
+#ifndef SGI_LIFT97_H
+#define SGI_LIFT97_H
+
+#include <stdint.h>
+
+/* Undo one 2D level on the m x m level grid at `stride` in an n x n image
+ * of xyz int32 triples: columns first, then rows. */
+void sgi_lift97_inverse_level(int32_t *img, uint32_t n, uint32_t stride, uint32_t m);
+
+#endif

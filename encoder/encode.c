@@ -1,0 +1,200 @@
+/* encode.c - the coding pipeline from a geometry image to a stream. */
+#include "sgi_encoder.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "bitstream.h"
+#include "frames.h"
+#include "packet_coder.h"
+#include "rate.h"
+#include "sgi_grid.h"
+#include "wavelet97.h"
+
+void sgi_encode_defaults(sgi_encode_params *p)
+{
+    p->max_bytes = 12000;
+    p->levels = 5;
+    p->normal_weight = 3.0;
+    p->verbose = 0;
+}
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+static int fail(char *err, size_t len, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    if (err && len)
+        vsnprintf(err, len, fmt, ap);
+    va_end(ap);
+    return -1;
+}
+
+static int grid_log2_of(int n)
+{
+    for (int k = SGI_MIN_GRID_LOG2; k <= SGI_MAX_GRID_LOG2; k++)
+        if (n == (1 << k) + 1)
+            return k;
+    return -1;
+}
+
+static int check_finite(const float *xyz, int n, char *err, size_t errlen)
+{
+    for (long i = 0; i < (long)n * n * 3; i++)
+        if (!isfinite(xyz[i]))
+            return fail(err, errlen, "sample (%ld, %ld) is not finite", (i / 3) % n, (i / 3) / n);
+    return 0;
+}
+
+/* Every boundary twin equal to its canonical sample. */
+static int check_twins(const float *xyz, int n, double diag, char *err, size_t errlen)
+{
+    for (int y = 0; y < n; y++)
+        for (int x = 0; x < n; x++) {
+            if (!sgi_grid_is_copy(n, x, y))
+                continue;
+            int cx = x, cy = y;
+            sgi_grid_canonical(n, &cx, &cy);
+            const float *a = xyz + ((long)y * n + x) * 3, *b = xyz + ((long)cy * n + cx) * 3;
+            for (int k = 0; k < 3; k++)
+                if (fabs((double)a[k] - b[k]) > 1e-5 * diag)
+                    return fail(err, errlen,
+                                "not a spherical geometry image: boundary sample (%d, %d) differs "
+                                "from its twin (%d, %d)",
+                                x, y, cx, cy);
+        }
+    return 0;
+}
+
+/* bounding box -> float32 offset (centre) and scale (half extent / 2^20) */
+static double frame_coords(const float *xyz, int n, float offset[3], float *scale)
+{
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (long i = 0; i < (long)n * n; i++)
+        for (int k = 0; k < 3; k++) {
+            if (xyz[i * 3 + k] < lo[k])
+                lo[k] = xyz[i * 3 + k];
+            if (xyz[i * 3 + k] > hi[k])
+                hi[k] = xyz[i * 3 + k];
+        }
+    double half = 0, d2 = 0;
+    for (int k = 0; k < 3; k++) {
+        offset[k] = (float)(0.5 * (lo[k] + hi[k]));
+        if (0.5 * (hi[k] - lo[k]) > half)
+            half = 0.5 * (hi[k] - lo[k]);
+        d2 += (hi[k] - lo[k]) * (hi[k] - lo[k]);
+    }
+    /* a little headroom: float rounding of the offset must not push a
+     * sample past 2^20 units */
+    *scale = half > 0 ? (float)(half * 1.001 / (1 << SGI_COORD_BITS)) : 1.0f;
+    return sqrt(d2);
+}
+
+/* forward transform, coarse levels in place, details in local frames */
+static void analyse(double *img, int n, int levels)
+{
+    for (int l = levels; l >= 1; l--) {
+        int stride = 1 << (levels - l), m = (n - 1) / stride + 1;
+        sgi97_forward_level(img, n, stride, m);
+        sgi_frames_from_xyz(img, n, stride, m);
+    }
+}
+
+int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint8_t **out,
+                     size_t *out_len, sgi_encode_stats *stats, char *err, size_t errlen)
+{
+    sgi_encode_stats dummy;
+    if (!stats)
+        stats = &dummy;
+    memset(stats, 0, sizeof *stats);
+    int k = grid_log2_of(n);
+    if (k < 0)
+        return fail(err, errlen, "grid size %d is not 2^k+1 with k in %d..%d", n, SGI_MIN_GRID_LOG2,
+                    SGI_MAX_GRID_LOG2);
+    if (prm->levels < 1 || prm->levels > SGI_MAX_LEVELS || prm->levels >= k)
+        return fail(err, errlen, "%d levels: a %dx%d image takes 1 to %d", prm->levels, n, n,
+                    k - 1 < SGI_MAX_LEVELS ? k - 1 : SGI_MAX_LEVELS);
+    unsigned wq8 = (unsigned)lround(prm->normal_weight * 256);
+    if (!(prm->normal_weight > 0) || wq8 < SGI_MIN_NORMAL_WEIGHT || wq8 > SGI_MAX_NORMAL_WEIGHT)
+        return fail(err, errlen, "normal weight %g outside %.2f..%.0f", prm->normal_weight,
+                    SGI_MIN_NORMAL_WEIGHT / 256.0, SGI_MAX_NORMAL_WEIGHT / 256.0);
+    sgi_stream_params sp = {k, prm->levels, wq8, 0, {0, 0, 0}, 1};
+    size_t min_bytes = SGI_HDR_FIXED_SIZE + 2 * (size_t)(prm->levels + 1);
+    if (prm->max_bytes < min_bytes)
+        return fail(err, errlen, "a budget of %zu bytes is below the %zu-byte header",
+                    prm->max_bytes, min_bytes);
+    if (check_finite(xyz, n, err, errlen) < 0)
+        return -1;
+    double diag = frame_coords(xyz, n, sp.offset, &sp.scale);
+    if (check_twins(xyz, n, diag, err, errlen) < 0)
+        return -1;
+
+    double t0 = now();
+    size_t cells = (size_t)n * n * 3;
+    double *img = malloc(cells * sizeof *img);
+    if (!img)
+        return fail(err, errlen, "out of memory");
+    for (size_t i = 0; i < cells; i++)
+        img[i] = ((double)xyz[i] - sp.offset[i % 3]) / sp.scale;
+    analyse(img, n, prm->levels);
+
+    sgi_coef_image ci = {img, n, k, prm->levels, wq8, 0};
+    double mq = sgi_max_quantized(&ci);
+    while (mq >= (double)(1u << 28) && ci.quant_shift < SGI_MAX_QUANT_SHIFT) {
+        ci.quant_shift++;
+        mq *= 0.5;
+    }
+    sp.quant_shift = ci.quant_shift;
+    double t1 = now();
+
+    sgi_packet pk[SGI_MAX_LEVELS + 1];
+    memset(pk, 0, sizeof pk);
+    int np = prm->levels + 1, rc = -1;
+    for (int l = 0; l < np; l++) {
+        if (sgi_code_packet(&ci, l, prm->max_bytes, &pk[l]) < 0) {
+            fail(err, errlen, "out of memory coding level %d", l);
+            goto done;
+        }
+        if (prm->verbose)
+            fprintf(stderr, "sgi-encode: level %d: %d planes, %zu bytes coded\n", l,
+                    pk[l].nplanes, pk[l].len);
+    }
+    double t2 = now();
+    size_t keep[SGI_MAX_LEVELS + 1];
+    if (!sgi_rate_allocate(pk, np, prm->max_bytes, keep)) {
+        fail(err, errlen, "a budget of %zu bytes is too small", prm->max_bytes);
+        goto done;
+    }
+    *out = sgi_write_stream(&sp, pk, keep, out_len);
+    if (!*out) {
+        fail(err, errlen, "out of memory");
+        goto done;
+    }
+    double t3 = now();
+    stats->seconds_transform = t1 - t0;
+    stats->seconds_coding = t2 - t1;
+    stats->seconds_rate = t3 - t2;
+    stats->bytes = *out_len;
+    stats->header_bytes = sgi_header_bytes(np, keep);
+    for (int l = 0; l < np; l++) {
+        stats->packet_bytes[l] = keep[l];
+        stats->packet_coded[l] = pk[l].len;
+        stats->nplanes[l] = pk[l].nplanes;
+    }
+    rc = 0;
+done:
+    for (int l = 0; l < np; l++)
+        sgi_packet_free(&pk[l]);
+    free(img);
+    return rc;
+}

@@ -1,0 +1,221 @@
+/* packet_coder.c - quantisation, bit-plane coding and R-D tracking. */
+#include "packet_coder.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rc_encode.h"
+#include "scan.h"
+#include "sgi_format.h"
+#include "sgi_grid.h"
+
+static uint32_t level_grid(const sgi_coef_image *ci, int level)
+{
+    return (1u << (ci->grid_log2 - ci->levels + level)) + 1u;
+}
+
+double sgi_tree_step(const sgi_coef_image *ci, int level, int band, int normal)
+{
+    int depth = level == 0 ? ci->levels : ci->levels - level + 1;
+    uint32_t s = sgi_step_q16(depth, band);
+    if (normal)
+        s = sgi_step_normal_q16(s, ci->normal_weight_q8);
+    return ldexp((double)s, ci->quant_shift - 16);
+}
+
+/* the scan of one level over the full-resolution layout */
+static void level_scan(const sgi_coef_image *ci, int level, int32_t *buf, int nplanes,
+                       sgi_scan *sc)
+{
+    sgi_scan_init(sc, buf, (uint32_t)ci->n, 1u << (ci->levels - level), level_grid(ci, level),
+                  level, nplanes);
+}
+
+static int is_copy(const sgi_scan *sc, const sgi_tree *tr, uint32_t u, uint32_t v)
+{
+    return sgi_grid_is_copy((int)sc->m, (int)(tr->ox + tr->f * u), (int)(tr->oy + tr->f * v));
+}
+
+double sgi_max_quantized(const sgi_coef_image *ci)
+{
+    double mx = 0;
+    sgi_scan sc;
+    for (int l = 0; l <= ci->levels; l++) {
+        level_scan(ci, l, NULL, 1, &sc);
+        for (unsigned t = 0; t < sc.ntrees; t++) {
+            const sgi_tree *tr = &sc.tree[t];
+            double step = sgi_tree_step(ci, l, tr->band, tr->cls);
+            for (uint32_t v = 0; v < tr->h; v++)
+                for (uint32_t u = 0; u < tr->w; u++) {
+                    double a = fabs(ci->coef[sgi_scan_index(&sc, tr, u, v)]) / step;
+                    if (a > mx)
+                        mx = a;
+                }
+        }
+    }
+    return mx;
+}
+
+typedef struct {
+    sgi_rc_enc rc;
+    const uint32_t *truth; /* sign-magnitude quantised values */
+    const double *real;    /* |value| / step */
+    const int32_t *partial;
+    uint32_t *pyr[SGI_MAX_TREES][12]; /* per tree, per node level: max magnitude */
+    double cum;
+    double *gain_at; /* indexed by bytes needed */
+    uint64_t cap;
+    uint64_t symbols;
+} enc_io;
+
+static double recon(uint32_t mag, int lowest)
+{
+    return mag ? mag + ldexp(1.0, lowest) * 0.5 : 0.0;
+}
+
+static int encode_symbol(void *iop, sgi_ctx *ctx, const sgi_question *q)
+{
+    enc_io *io = iop;
+    uint64_t need = sgi_rc_enc_bytes_needed(&io->rc);
+    if (need > io->cap)
+        return -1;
+    int b = q->plane, bit;
+    double gain = 0;
+    if (q->kind == SGI_Q_NODE) {
+        bit = (io->pyr[q->tree][q->s][q->morton >> (2 * q->s)] >> b) != 0;
+    } else {
+        uint32_t tv = io->truth[q->index];
+        uint32_t tmag = tv & SGI_SM_MAG;
+        double x = io->real[q->index];
+        uint32_t pm = (uint32_t)io->partial[q->index] & SGI_SM_MAG;
+        if (q->kind == SGI_Q_SIGN) {
+            bit = (tv & SGI_SM_SIGN) != 0;
+            double r = recon(1u << b, b);
+            gain = x * x - (x - r) * (x - r);
+        } else {
+            bit = (tmag >> b) & 1;
+            if (q->kind == SGI_Q_REFINE) {
+                double r0 = recon(pm, b + 1), r1 = recon(pm | ((uint32_t)bit << b), b);
+                gain = (x - r0) * (x - r0) - (x - r1) * (x - r1);
+            }
+        }
+    }
+    sgi_rc_enc_bit(&io->rc, ctx, bit);
+    io->cum += gain;
+    io->gain_at[need] = io->cum;
+    io->symbols++;
+    return bit;
+}
+
+/* Fill truth/real for the level and build each tree's max pyramid. */
+static int prepare(const sgi_coef_image *ci, int level, sgi_scan *sc, uint32_t *truth,
+                   double *real, enc_io *io, double *total, uint32_t *maxmag)
+{
+    *total = 0;
+    *maxmag = 0;
+    for (unsigned t = 0; t < sc->ntrees; t++) {
+        const sgi_tree *tr = &sc->tree[t];
+        double step = sgi_tree_step(ci, level, tr->band, tr->cls);
+        unsigned R = tr->root;
+        for (unsigned s = 0; s <= R; s++) {
+            io->pyr[t][s] = calloc((size_t)1 << (2 * (R - s)), sizeof(uint32_t));
+            if (!io->pyr[t][s])
+                return -1;
+        }
+        for (uint32_t v = 0; v < tr->h; v++)
+            for (uint32_t u = 0; u < tr->w; u++) {
+                if (is_copy(sc, tr, u, v))
+                    continue;
+                uint32_t idx = sgi_scan_index(sc, tr, u, v);
+                double x = ci->coef[idx] / step, a = fabs(x);
+                uint32_t mag = a >= SGI_SM_MAG ? SGI_SM_MAG : (uint32_t)a;
+                truth[idx] = mag | (x < 0 && mag ? SGI_SM_SIGN : 0);
+                real[idx] = a;
+                *total += a * a;
+                if (mag > *maxmag)
+                    *maxmag = mag;
+                io->pyr[t][0][sgi_morton_part(u) | sgi_morton_part(v) << 1] = mag;
+            }
+        for (unsigned s = 1; s <= R; s++)
+            for (size_t i = 0; i < (size_t)1 << (2 * (R - s)); i++) {
+                uint32_t *c = io->pyr[t][s - 1] + 4 * i, m = c[0];
+                for (int j = 1; j < 4; j++)
+                    if (c[j] > m)
+                        m = c[j];
+                io->pyr[t][s][i] = m;
+            }
+    }
+    return 0;
+}
+
+int sgi_code_packet(const sgi_coef_image *ci, int level, size_t cap, sgi_packet *out)
+{
+    size_t cells = (size_t)ci->n * ci->n * 3;
+    int32_t *partial = calloc(cells, sizeof *partial);
+    uint32_t *truth = calloc(cells, sizeof *truth);
+    double *real = calloc(cells, sizeof *real);
+    enc_io io;
+    memset(&io, 0, sizeof io);
+    memset(out, 0, sizeof *out);
+    int rc = -1;
+    sgi_scan sc;
+    uint32_t maxmag = 0;
+    if (!partial || !truth || !real)
+        goto done;
+    level_scan(ci, level, partial, 0, &sc);
+    if (prepare(ci, level, &sc, truth, real, &io, &out->total, &maxmag) < 0)
+        goto done;
+    int nplanes = 0;
+    while (nplanes < SGI_MAX_PLANES && (maxmag >> nplanes))
+        nplanes++;
+    out->nplanes = nplanes;
+    level_scan(ci, level, partial, nplanes, &sc);
+    io.truth = truth;
+    io.real = real;
+    io.partial = partial;
+    io.cap = cap;
+    io.gain_at = calloc(cap + 1, sizeof(double));
+    for (size_t i = 0; io.gain_at && i <= cap; i++)
+        io.gain_at[i] = -1;
+    if (!io.gain_at)
+        goto done;
+    sgi_rc_enc_init(&io.rc);
+    if (nplanes > 0) {
+        sgi_scan_run(&sc, encode_symbol, &io);
+        sgi_rc_enc_finish(&io.rc);
+    }
+    if (io.rc.oom)
+        goto done;
+    out->len = io.rc.len < cap ? io.rc.len : cap;
+    out->bytes = io.rc.buf;
+    io.rc.buf = NULL;
+    out->symbols = io.symbols;
+    out->gain = malloc((out->len + 1) * sizeof(double));
+    if (!out->gain)
+        goto done;
+    double g = 0;
+    for (size_t t = 0; t <= out->len; t++) {
+        if (io.gain_at[t] >= 0)
+            g = io.gain_at[t];
+        out->gain[t] = g;
+    }
+    rc = 0;
+done:
+    for (unsigned t = 0; t < SGI_MAX_TREES; t++)
+        for (unsigned s = 0; s < 12; s++)
+            free(io.pyr[t][s]);
+    free(io.gain_at);
+    sgi_rc_enc_free(&io.rc);
+    free(partial);
+    free(truth);
+    free(real);
+    return rc;
+}
+
+void sgi_packet_free(sgi_packet *p)
+{
+    free(p->bytes);
+    free(p->gain);
+    memset(p, 0, sizeof *p);
+}

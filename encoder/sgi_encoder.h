@@ -1,0 +1,41 @@
+/*
+ * sgi_encoder.h - the host encoder's coding stage: geometry image -> .sgi.
+ *
+ * Forward 9/7 wavelets with the spherical boundary rules, details in local
+ * frames with the normal weighted over the tangential components,
+ * embedded bit-plane coding of each level, and rate allocation to a byte
+ * budget by truncation.
+ */
+#ifndef SGI_ENCODER_H
+#define SGI_ENCODER_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "sgi_format.h"
+
+typedef struct {
+    size_t max_bytes;     /* budget for the whole file (default 12000) */
+    int levels;           /* wavelet levels (default 5; at most grid_log2-1) */
+    double normal_weight; /* weight of the normal component (default 3) */
+    int verbose;          /* per-stage timing on stderr */
+} sgi_encode_params;
+
+typedef struct {
+    double seconds_transform, seconds_coding, seconds_rate;
+    size_t bytes;
+    size_t header_bytes;
+    size_t packet_bytes[SGI_MAX_LEVELS + 1];   /* kept */
+    size_t packet_coded[SGI_MAX_LEVELS + 1];   /* coded before truncation */
+    int nplanes[SGI_MAX_LEVELS + 1];
+} sgi_encode_stats;
+
+void sgi_encode_defaults(sgi_encode_params *p);
+
+/* Encode an n x n geometry image (xyz float triples, row-major, n = 2^k+1,
+ * boundary twins equal).  On success returns 0 and a malloc'd stream in
+ * *out / *out_len; on failure returns -1 with a message in err. */
+int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *params, uint8_t **out,
+                     size_t *out_len, sgi_encode_stats *stats, char *err, size_t errlen);
+
+#endif

@@ -1,0 +1,79 @@
+/*
+ * sgi_format.h - constants of the .sgi bitstream (see docs/FORMAT.md).
+ *
+ * Everything a second implementer needs that is a number lives here: the
+ * header layout, the limits a decoder enforces, the fixed-point scales and
+ * the quantiser step table.  Shared by the encoder and the decoder.
+ */
+#ifndef SGI_FORMAT_H
+#define SGI_FORMAT_H
+
+#include <stdint.h>
+
+/* ---- file header ------------------------------------------------------ */
+#define SGI_MAGIC0 'S'
+#define SGI_MAGIC1 'G'
+#define SGI_MAGIC2 'I'
+#define SGI_VERSION 1 /* format version this code writes and reads */
+
+#define SGI_WAVELET_CDF97_FLAT 1 /* 9/7 image wavelet on the flat octahedron */
+/* 2 is reserved for lifted Butterfly spherical wavelets on the octahedron */
+
+/* byte offsets of the fixed part of the header (little-endian fields) */
+#define SGI_HDR_MAGIC 0         /* 3 bytes "SGI" */
+#define SGI_HDR_VERSION 3       /* u8 */
+#define SGI_HDR_WAVELET 4       /* u8  SGI_WAVELET_* */
+#define SGI_HDR_GRID_LOG2 5     /* u8  k: the image is (2^k+1)^2 */
+#define SGI_HDR_LEVELS 6        /* u8  L: wavelet levels, 1 .. k-1 */
+#define SGI_HDR_FLAGS 7         /* u8  must be 0 in version 1 */
+#define SGI_HDR_NORMAL_WEIGHT 8 /* u16 normal weight, Q8 (768 = 3.0) */
+#define SGI_HDR_QUANT_SHIFT 10  /* i8  base step = 2^q coordinate units */
+#define SGI_HDR_RESERVED 11     /* u8  must be 0 */
+#define SGI_HDR_OFFSET 12       /* 3 x IEEE-754 binary32: world offset */
+#define SGI_HDR_SCALE 24        /* IEEE-754 binary32: world units per unit */
+#define SGI_HDR_CRC 28          /* u32 CRC-32 of the file, this field zeroed */
+#define SGI_HDR_FIXED_SIZE 32   /* then L+1 packet entries */
+/* packet entry: u8 bit planes, then length as LEB128 (at most 4 bytes) */
+#define SGI_HDR_MAX_SIZE (SGI_HDR_FIXED_SIZE + (SGI_MAX_LEVELS + 1) * 5)
+
+/* ---- limits ------------------------------------------------------------ */
+#define SGI_MIN_GRID_LOG2 2   /* 5 x 5 */
+#define SGI_MAX_GRID_LOG2 10  /* 1025 x 1025 */
+#define SGI_MAX_LEVELS 9      /* at most k-1 levels, down to 3 x 3 */
+#define SGI_MAX_PLANES 30     /* coefficient magnitudes stay below 2^30 */
+#define SGI_MAX_PACKET_BYTES (1u << 28)
+#define SGI_MIN_QUANT_SHIFT (-8)
+#define SGI_MAX_QUANT_SHIFT 8
+#define SGI_MIN_NORMAL_WEIGHT 64    /* 0.25 */
+#define SGI_MAX_NORMAL_WEIGHT 4096  /* 16.0 */
+
+/* ---- fixed-point scales ------------------------------------------------ */
+/* Decoded samples are int32 "coordinate units": world = offset + v * scale.
+ * The encoder maps the bounding box into |v| <= 2^SGI_COORD_BITS. */
+#define SGI_COORD_BITS 20
+
+/* Quantiser: a coefficient of subband b is coded as an integer q with
+ * value = q * step, step = 2^quant_shift * sgi_step_q16(depth, band) / 2^16
+ * (divided by the normal weight for the normal component).  The table is the
+ * reciprocal synthesis L2 norm of each subband's basis function (computed by
+ * tools/gen_step_table.c), so that one bit plane costs the same squared
+ * error in every subband. depth 1 is the finest detail level. */
+enum { SGI_BAND_LL = 0, SGI_BAND_HL = 1, SGI_BAND_LH = 2, SGI_BAND_HH = 3 };
+
+static inline uint32_t sgi_step_q16(int depth, int band)
+{
+    /* [depth-1][band]; HL and LH share a norm (separable filters) */
+    static const uint32_t table[SGI_MAX_LEVELS + 1][4] = {
+#include "sgi_step_table.inc"
+    };
+    return table[depth - 1][band];
+}
+
+/* Step of the normal component: the normal is weighted over the tangential
+ * components, so its step is finer by the weight (Q8). */
+static inline uint32_t sgi_step_normal_q16(uint32_t step_q16, unsigned weight_q8)
+{
+    return (step_q16 * 256u + weight_q8 / 2u) / weight_q8; /* < 2^32: steps < 2^16 */
+}
+
+#endif

@@ -1,0 +1,63 @@
+/*
+ * sgi_grid.h - the spherical boundary rules of a flat-octahedron geometry image.
+ *
+ * An m x m image (m = 2^k + 1) unfolds the sphere: one octahedron pole at the
+ * centre, the other at the four corners.  Outside the square the image repeats
+ * by 180-degree rotations about the boundary midpoints (Hoppe & Praun 2003,
+ * section 4.1), with x the column and y the row:
+ *
+ *   I(-x, y)      = I(x, m-1-y)          I(x, -y)      = I(m-1-x, y)
+ *   I(m-1+x, y)   = I(m-1-x, m-1-y)      I(x, m-1+y)   = I(m-1-x, m-1-y)
+ *
+ * On the boundary itself the rules are constraints: every boundary sample has
+ * a twin it must equal.  Only one sample of each twin set is coded (the
+ * "canonical" one: left half of the top and bottom rows, upper half of the
+ * left and right columns); the others are copies.
+ *
+ * Shared by encoder and decoder; integer only, no state.
+ */
+#ifndef SGI_GRID_H
+#define SGI_GRID_H
+
+/* Map a lattice point that lies at most m-1 outside the square back inside. */
+static inline void sgi_grid_extend(int m, int *x, int *y)
+{
+    int e = m - 1;
+    if (*x < 0) {
+        *x = -*x;
+        *y = e - *y;
+    } else if (*x > e) {
+        *x = 2 * e - *x;
+        *y = e - *y;
+    }
+    if (*y < 0) {
+        *y = -*y;
+        *x = e - *x;
+    } else if (*y > e) {
+        *y = 2 * e - *y;
+        *x = e - *x;
+    }
+}
+
+/* Non-zero when (x, y) is a boundary copy of another sample (not coded). */
+static inline int sgi_grid_is_copy(int m, int x, int y)
+{
+    int e = m - 1, h = e / 2;
+    if ((y == 0 || y == e) && x > h)
+        return 1;
+    if ((x == 0 || x == e) && y > h)
+        return 1;
+    return 0;
+}
+
+/* The canonical twin of a boundary sample (identity for other samples). */
+static inline void sgi_grid_canonical(int m, int *x, int *y)
+{
+    int e = m - 1, h = e / 2;
+    if ((*y == 0 || *y == e) && *x > h)
+        *x = e - *x;
+    if ((*x == 0 || *x == e) && *y > h)
+        *y = e - *y;
+}
+
+#endif

@@ -1,0 +1,26 @@
+/* cli.h - small helpers shared by the command-line tools. */
+#ifndef SGI_CLI_H
+#define SGI_CLI_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+/* exit codes every tool uses */
+enum { CLI_OK = 0, CLI_FAIL = 1, CLI_USAGE = 2 };
+
+/* Non-zero when both paths name one existing file. */
+int cli_same_file(const char *a, const char *b);
+
+/* Read a whole file (malloc'd); NULL with a message in err. */
+uint8_t *cli_read_file(const char *path, size_t *len, size_t max, char *err, size_t errlen);
+
+/* Write a whole file; -1 with a message in err. */
+int cli_write_file(const char *path, const uint8_t *data, size_t len, char *err, size_t errlen);
+
+/* Parse a non-negative integer option value; -1 when it is not one. */
+long cli_parse_count(const char *s, long max);
+
+/* The extension of a path, without the dot ("" if none). */
+const char *cli_ext(const char *path);
+
+#endif

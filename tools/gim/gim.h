@@ -1,0 +1,52 @@
+/*
+ * gim.h - host-side geometry images: PFM files, analytic test shapes,
+ * watertight mesh export, and error measures on the samples.
+ */
+#ifndef SGI_GIM_H
+#define SGI_GIM_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+typedef struct {
+    int n;      /* samples per side */
+    float *xyz; /* n * n xyz triples, row-major, row 0 at the top */
+} gim;
+
+/* Read / write a 3-channel PFM (x, y, z in R, G, B).  Return 0, or -1 with
+ * a message in err. */
+int gim_read_pfm(const char *path, gim *g, char *err, size_t errlen);
+int gim_write_pfm(const char *path, const gim *g, char *err, size_t errlen);
+void gim_free(gim *g);
+
+/* Analytic shapes sampled through the octahedral map. */
+typedef enum { GIM_SPHERE, GIM_ELLIPSOID, GIM_BLOB, GIM_SUPERQUADRIC, GIM_NSHAPES } gim_shape;
+const char *gim_shape_name(gim_shape s);
+int gim_shape_from_name(const char *name); /* -1 if unknown */
+int gim_make_shape(gim_shape s, int n, gim *g);
+
+/* Unit-sphere point of grid sample (x, y) of an n x n flat-octahedron image. */
+void gim_octahedral_dir(int n, int x, int y, double d[3]);
+
+/* Decoded samples (int32 coordinate units) to world floats. */
+int gim_from_decoded(const int32_t *v, int n, const uint32_t offset_bits[3], uint32_t scale_bits,
+                     gim *g);
+
+/* Watertight triangle mesh: boundary twins welded, octahedron diagonals. */
+typedef struct {
+    int nv, nf;
+    float *v; /* nv xyz */
+    int *f;   /* nf vertex triples, outward oriented */
+} gim_mesh;
+int gim_to_mesh(const gim *g, gim_mesh *m);
+void gim_mesh_free(gim_mesh *m);
+/* Write by extension: .ply (binary), .obj, .off.  -1 with err on failure. */
+int gim_mesh_write(const char *path, const gim_mesh *m, char *err, size_t errlen);
+
+/* Errors on the samples: RMS distance, and PSNR against the bbox diagonal
+ * of the reference. b is compared at every `stride`-th sample of a. */
+double gim_bbox_diagonal(const gim *g);
+double gim_rms_error(const gim *a, const gim *b, int stride);
+double gim_psnr(const gim *ref, const gim *b, int stride);
+
+#endif

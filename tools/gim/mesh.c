@@ -1,0 +1,140 @@
+/* mesh.c - geometry image to a closed, consistently oriented mesh. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gim.h"
+#include "sgi_grid.h"
+
+static void add_tri(gim_mesh *m, const int *id, int n, int a, int b, int c)
+{
+    int *f = m->f + 3 * m->nf++;
+    f[0] = id[a];
+    f[1] = id[b];
+    f[2] = id[c];
+    (void)n;
+}
+
+static double signed_volume(const gim_mesh *m)
+{
+    double v = 0;
+    for (int i = 0; i < m->nf; i++) {
+        const float *a = m->v + 3 * m->f[3 * i], *b = m->v + 3 * m->f[3 * i + 1],
+                    *c = m->v + 3 * m->f[3 * i + 2];
+        v += a[0] * ((double)b[1] * c[2] - (double)b[2] * c[1]) -
+             a[1] * ((double)b[0] * c[2] - (double)b[2] * c[0]) +
+             a[2] * ((double)b[0] * c[1] - (double)b[1] * c[0]);
+    }
+    return v / 6;
+}
+
+int gim_to_mesh(const gim *g, gim_mesh *m)
+{
+    int n = g->n, h = (n - 1) / 2;
+    memset(m, 0, sizeof *m);
+    int *id = malloc((size_t)n * n * sizeof *id);
+    m->v = malloc((size_t)n * n * 3 * sizeof(float));
+    m->f = malloc((size_t)(n - 1) * (n - 1) * 6 * sizeof(int));
+    if (!id || !m->v || !m->f) {
+        free(id);
+        gim_mesh_free(m);
+        return -1;
+    }
+    /* one vertex per canonical sample; copies share their twin's vertex */
+    for (int y = 0; y < n; y++)
+        for (int x = 0; x < n; x++)
+            if (!sgi_grid_is_copy(n, x, y)) {
+                memcpy(m->v + 3 * m->nv, g->xyz + ((size_t)y * n + x) * 3, 3 * sizeof(float));
+                id[y * n + x] = m->nv++;
+            }
+    for (int y = 0; y < n; y++)
+        for (int x = 0; x < n; x++)
+            if (sgi_grid_is_copy(n, x, y)) {
+                int cx = x, cy = y;
+                sgi_grid_canonical(n, &cx, &cy);
+                id[y * n + x] = id[cy * n + cx];
+            }
+    for (int y = 0; y < n - 1; y++)
+        for (int x = 0; x < n - 1; x++) {
+            int a = y * n + x, b = a + 1, c = a + n, d = c + 1;
+            /* diagonals follow the octahedron's edges: "/" in the upper-left
+             * and lower-right quadrants, "\" in the other two */
+            if ((x < h) == (y < h)) {
+                add_tri(m, id, n, a, c, b);
+                add_tri(m, id, n, b, c, d);
+            } else {
+                add_tri(m, id, n, a, c, d);
+                add_tri(m, id, n, a, d, b);
+            }
+        }
+    free(id);
+    if (signed_volume(m) < 0)
+        for (int i = 0; i < m->nf; i++) {
+            int t = m->f[3 * i + 1];
+            m->f[3 * i + 1] = m->f[3 * i + 2];
+            m->f[3 * i + 2] = t;
+        }
+    return 0;
+}
+
+void gim_mesh_free(gim_mesh *m)
+{
+    free(m->v);
+    free(m->f);
+    memset(m, 0, sizeof *m);
+}
+
+static const char *ext_of(const char *path)
+{
+    const char *d = strrchr(path, '.');
+    return d ? d + 1 : "";
+}
+
+int gim_mesh_write(const char *path, const gim_mesh *m, char *err, size_t errlen)
+{
+    const char *e = ext_of(path);
+    int kind = !strcmp(e, "ply") ? 0 : !strcmp(e, "obj") ? 1 : !strcmp(e, "off") ? 2 : -1;
+    if (kind < 0) {
+        snprintf(err, errlen, "%s: unknown mesh format '.%s' (use .ply, .obj or .off)", path, e);
+        return -1;
+    }
+    FILE *f = fopen(path, "wb");
+    if (!f) {
+        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+        return -1;
+    }
+    int ok = 1;
+    if (kind == 0) {
+        uint16_t one = 1;
+        ok = fprintf(f,
+                     "ply\nformat binary_%s_endian 1.0\ncomment sgi decoded geometry image\n"
+                     "element vertex %d\nproperty float x\nproperty float y\nproperty float z\n"
+                     "element face %d\nproperty list uchar int vertex_indices\nend_header\n",
+                     *(uint8_t *)&one ? "little" : "big", m->nv, m->nf) > 0;
+        ok = ok && fwrite(m->v, sizeof(float), (size_t)m->nv * 3, f) == (size_t)m->nv * 3;
+        for (int i = 0; ok && i < m->nf; i++) {
+            uint8_t three = 3;
+            ok = fwrite(&three, 1, 1, f) == 1 && fwrite(m->f + 3 * i, sizeof(int), 3, f) == 3;
+        }
+    } else {
+        if (kind == 2)
+            ok = fprintf(f, "OFF\n%d %d 0\n", m->nv, m->nf) > 0;
+        for (int i = 0; ok && i < m->nv; i++)
+            ok = fprintf(f, "%s%.9g %.9g %.9g\n", kind == 1 ? "v " : "", m->v[3 * i],
+                         m->v[3 * i + 1], m->v[3 * i + 2]) > 0;
+        for (int i = 0; ok && i < m->nf; i++) {
+            const int *t = m->f + 3 * i, b = kind == 1;
+            ok = (kind == 1 ? fprintf(f, "f %d %d %d\n", t[0] + b, t[1] + b, t[2] + b)
+                            : fprintf(f, "3 %d %d %d\n", t[0], t[1], t[2])) > 0;
+        }
+    }
+    if (fclose(f) != 0)
+        ok = 0;
+    if (!ok) {
+        snprintf(err, errlen, "%s: write failed: %s", path, strerror(errno));
+        return -1;
+    }
+    return 0;
+}

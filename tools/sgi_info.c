@@ -1,0 +1,81 @@
+/* sgi-info - prints the header of an .sgi stream and checks its integrity. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "crc32.h"
+#include "sgi_decoder.h"
+
+static float f32(uint32_t u)
+{
+    float f;
+    memcpy(&f, &u, sizeof f);
+    return f;
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: sgi-info IN.sgi\n"
+               "Prints the header and packet table of a stream and checks its size and CRC.\n"
+               "exit status: 0 intact, 1 corrupt, truncated or unreadable, 2 usage error\n");
+}
+
+int main(int argc, char **argv)
+{
+    if (argc == 2 && (!strcmp(argv[1], "-h") || !strcmp(argv[1], "--help"))) {
+        usage(stdout);
+        return CLI_OK;
+    }
+    if (argc != 2 || argv[1][0] == '-') {
+        usage(stderr);
+        return CLI_USAGE;
+    }
+    char err[512];
+    size_t len;
+    uint8_t *s = cli_read_file(argv[1], &len, (size_t)1 << 30, err, sizeof err);
+    if (!s) {
+        fprintf(stderr, "sgi-info: %s\n", err);
+        return CLI_FAIL;
+    }
+    sgi_info in;
+    sgi_status st = sgi_read_header(s, len, &in);
+    if (st != SGI_OK) {
+        fprintf(stderr, "sgi-info: %s: %s\n", argv[1],
+                sgi_status_str(st == SGI_NEED_MORE ? SGI_ERR_TRUNCATED : st));
+        free(s);
+        return CLI_FAIL;
+    }
+    uint32_t n = sgi_level_grid(&in, in.levels);
+    printf("file          %s (%zu bytes)\n", argv[1], len);
+    printf("format        version %u, wavelet %s\n", in.version,
+           in.wavelet == SGI_WAVELET_CDF97_FLAT ? "cdf97-flat-octahedron" : "?");
+    printf("grid          %ux%u, %u levels (coarsest %ux%u)\n", n, n, in.levels,
+           sgi_level_grid(&in, 0), sgi_level_grid(&in, 0));
+    printf("normal weight %.3f\n", in.normal_weight_q8 / 256.0);
+    printf("quant shift   %d\n", in.quant_shift);
+    printf("offset        %.9g %.9g %.9g\n", f32(in.offset_bits[0]), f32(in.offset_bits[1]),
+           f32(in.offset_bits[2]));
+    printf("scale         %.9g per unit\n", f32(in.scale_bits));
+    printf("header        %u bytes, payload %u bytes\n", in.header_bytes, in.payload_bytes);
+    for (unsigned l = 0; l <= in.levels; l++) {
+        uint32_t g = sgi_level_grid(&in, l);
+        printf("packet %u      level %u (%ux%u): %u bytes, %u bit planes\n", l, l, g, g,
+               in.packet_bytes[l], in.nplanes[l]);
+    }
+    int rc = CLI_OK;
+    size_t want = (size_t)in.header_bytes + in.payload_bytes;
+    if (len != want) {
+        printf("integrity     %s: the header declares %zu bytes, the file has %zu\n",
+               len < want ? "TRUNCATED" : "TRAILING BYTES", want, len);
+        rc = CLI_FAIL;
+    } else {
+        memset(s + SGI_HDR_CRC, 0, 4);
+        uint32_t crc = sgi_crc32(0, s, len);
+        printf("crc32         %08x %s\n", in.crc, crc == in.crc ? "ok" : "MISMATCH");
+        if (crc != in.crc)
+            rc = CLI_FAIL;
+    }
+    free(s);
+    return rc;
+}
