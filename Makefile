@@ -15,7 +15,7 @@ SAN     ?=
 CFLAGS_DEC := -std=c99 $(OPT) $(WARN) -Wpedantic -Iinclude -Idecoder $(SAN)
 CFLAGS_HOST := -std=c11 -D_POSIX_C_SOURCE=200809L $(OPT) $(WARN) -Iinclude -Idecoder \
                -Iencoder -Itools/gim $(SAN)
-LDLIBS_HOST := -lm
+LDLIBS_HOST := -lm -lpthread
 
 # ---- Debian packages the build and the tests need ------------------------
 DEB_BUILD := build-essential pkg-config
@@ -81,9 +81,9 @@ $(BIN)/sgi-%: $(OBJ)/tools/sgi_%.o $(HOST_LIBS)
 	$(CC) $(SAN) $< $(HOST_LIBS) $(LDLIBS_HOST) -o $@
 
 # ---- tests ----------------------------------------------------------------
-$(BIN)/tests/%: $(OBJ)/tests/%.o $(HOST_LIBS)
+$(BIN)/tests/%: $(OBJ)/tests/%.o $(OBJ)/tests/helpers.o $(HOST_LIBS)
 	@mkdir -p $(dir $@)
-	$(CC) $(SAN) $< $(HOST_LIBS) -lcmocka $(LDLIBS_HOST) -o $@
+	$(CC) $(SAN) $< $(OBJ)/tests/helpers.o $(HOST_LIBS) -lcmocka $(LDLIBS_HOST) -o $@
 
 check: $(addprefix $(BIN)/tests/,$(TESTS)) $(addprefix $(BIN)/,$(TOOLS))
 	@BIN=$(BIN) sh tests/run_tests.sh $(TESTS)

@@ -1,6 +1,8 @@
 /* header.c - the header parser: every field checked before it is used. */
 #include "header.h"
 
+#include "crc32.h"
+
 static sgi_status parse_fixed(const uint8_t *p, sgi_info *info)
 {
     if (p[0] != SGI_MAGIC0 || p[1] != SGI_MAGIC1 || p[2] != SGI_MAGIC2)
@@ -70,7 +72,16 @@ sgi_status sgi_read_header(const uint8_t *p, size_t len, sgi_info *info)
         info->packet_bytes[l] = v;
         total += v; /* at most 10 * 2^28: no overflow */
     }
-    info->header_bytes = (uint32_t)pos;
+    if (len < pos + SGI_HDR_CHECK_SIZE)
+        return SGI_NEED_MORE;
+    /* the check covers the header with the file CRC field read as zero */
+    static const uint8_t zero[4] = {0, 0, 0, 0};
+    uint32_t c = sgi_crc32(0, p, SGI_HDR_CRC);
+    c = sgi_crc32(c, zero, 4);
+    c = sgi_crc32(c, p + SGI_HDR_FIXED_SIZE, pos - SGI_HDR_FIXED_SIZE);
+    if ((c & 0xFFFFu) != (uint32_t)(p[pos] | p[pos + 1] << 8))
+        return SGI_ERR_CRC;
+    info->header_bytes = (uint32_t)(pos + SGI_HDR_CHECK_SIZE);
     info->payload_bytes = total;
     return SGI_OK;
 }

@@ -54,6 +54,10 @@ uint8_t *sgi_write_stream(const sgi_stream_params *sp, const sgi_packet *pk, con
             out[pos++] = (uint8_t)(b | (v ? 0x80 : 0));
         } while (v);
     }
+    /* header check: low half of the CRC of the header so far (CRC field 0) */
+    uint32_t hc = sgi_crc32(0, out, pos) & 0xFFFFu;
+    out[pos++] = (uint8_t)hc;
+    out[pos++] = (uint8_t)(hc >> 8);
     for (int p = 0; p < np; p++) {
         memcpy(out + pos, pk[p].bytes, keep[p]);
         pos += keep[p];

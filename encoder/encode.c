@@ -9,7 +9,7 @@
 #include <time.h>
 
 #include "bitstream.h"
-#include "frames.h"
+#include "local_frames.h"
 #include "packet_coder.h"
 #include "rate.h"
 #include "sgi_grid.h"
@@ -129,7 +129,7 @@ int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint
         return fail(err, errlen, "normal weight %g outside %.2f..%.0f", prm->normal_weight,
                     SGI_MIN_NORMAL_WEIGHT / 256.0, SGI_MAX_NORMAL_WEIGHT / 256.0);
     sgi_stream_params sp = {k, prm->levels, wq8, 0, {0, 0, 0}, 1};
-    size_t min_bytes = SGI_HDR_FIXED_SIZE + 2 * (size_t)(prm->levels + 1);
+    size_t min_bytes = SGI_HDR_FIXED_SIZE + SGI_HDR_CHECK_SIZE + 2 * (size_t)(prm->levels + 1);
     if (prm->max_bytes < min_bytes)
         return fail(err, errlen, "a budget of %zu bytes is below the %zu-byte header",
                     prm->max_bytes, min_bytes);

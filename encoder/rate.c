@@ -17,7 +17,7 @@ static size_t leb_bytes(size_t v)
 
 size_t sgi_header_bytes(int npackets, const size_t *len)
 {
-    size_t h = SGI_HDR_FIXED_SIZE;
+    size_t h = SGI_HDR_FIXED_SIZE + SGI_HDR_CHECK_SIZE;
     for (int p = 0; p < npackets; p++)
         h += 1 + leb_bytes(len[p]);
     return h;

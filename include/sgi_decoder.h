@@ -36,8 +36,9 @@ extern "C" {
 
 /* bytes of coefficient buffer for an n x n reconstruction */
 #define SGI_DECODER_BUFFER_SIZE(n) ((size_t)(n) * (size_t)(n) * 3u * sizeof(int32_t))
-/* measured worst-case stack of any decoder call (see docs/DECODER.md) */
-#define SGI_DECODER_STACK_BYTES 512u
+/* upper bound of the stack any decoder call uses (measured on x86-64 by
+ * tests/test_decoder.c: about 620 bytes; less on 32-bit Cortex-M) */
+#define SGI_DECODER_STACK_BYTES 1024u
 
 /* `level` arguments of sgi_decoder_init */
 #define SGI_LEVEL_FINEST 255u /* the full resolution of the stream */

@@ -32,9 +32,12 @@
 #define SGI_HDR_OFFSET 12       /* 3 x IEEE-754 binary32: world offset */
 #define SGI_HDR_SCALE 24        /* IEEE-754 binary32: world units per unit */
 #define SGI_HDR_CRC 28          /* u32 CRC-32 of the file, this field zeroed */
-#define SGI_HDR_FIXED_SIZE 32   /* then L+1 packet entries */
+#define SGI_HDR_FIXED_SIZE 32   /* then L+1 packet entries, then the check */
 /* packet entry: u8 bit planes, then length as LEB128 (at most 4 bytes) */
-#define SGI_HDR_MAX_SIZE (SGI_HDR_FIXED_SIZE + (SGI_MAX_LEVELS + 1) * 5)
+/* header check: u16, the low half of the CRC-32 of the header before it
+ * (CRC field zeroed), so that a damaged header is caught even in a prefix */
+#define SGI_HDR_CHECK_SIZE 2
+#define SGI_HDR_MAX_SIZE (SGI_HDR_FIXED_SIZE + (SGI_MAX_LEVELS + 1) * 5 + SGI_HDR_CHECK_SIZE)
 
 /* ---- limits ------------------------------------------------------------ */
 #define SGI_MIN_GRID_LOG2 2   /* 5 x 5 */

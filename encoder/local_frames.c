@@ -1,5 +1,5 @@
 /* frames.c - double-precision local frames for the forward transform. */
-#include "frames.h"
+#include "local_frames.h"
 
 #include <math.h>
 

@@ -1,0 +1,78 @@
+#!/bin/sh
+# cli_tests.sh - the command-line tools: help, exit codes, clear errors,
+# never overwriting an input.  BIN is the tools folder.
+set -u
+BIN=${BIN:-build/bin}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+pass=0
+fail=0
+
+# expect CODE DESCRIPTION CMD... : run, check the exit status
+expect() {
+    want=$1; what=$2; shift 2
+    "$@" >"$T/out" 2>"$T/err"
+    got=$?
+    if [ "$got" -eq "$want" ]; then pass=$((pass + 1)); else
+        fail=$((fail + 1)); echo "FAIL: $what: exit $got, want $want"; cat "$T/err"; fi
+}
+# says PATTERN DESCRIPTION: the last command's stderr+stdout matches
+says() {
+    if grep -qi -- "$1" "$T/err" "$T/out"; then pass=$((pass + 1)); else
+        fail=$((fail + 1)); echo "FAIL: $2: no '$1' in:"; cat "$T/err"; fi
+}
+
+for t in sgi-encode sgi-decode sgi-info sgi-shape sgi-compare; do
+    expect 0 "$t --help" "$BIN/$t" --help
+    says usage "$t --help prints usage"
+    expect 2 "$t without arguments" "$BIN/$t"
+done
+
+expect 0 "make a shape" "$BIN/sgi-shape" blob -n 129 -o "$T/blob.pfm"
+expect 2 "unknown shape" "$BIN/sgi-shape" torus -o "$T/x.pfm"
+says "unknown shape" "unknown shape named"
+expect 0 "encode" "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/blob.sgi" --bytes 2500
+size=$(wc -c <"$T/blob.sgi")
+if [ "$size" -le 2500 ] && [ "$size" -ge 2475 ]; then pass=$((pass + 1)); else
+    fail=$((fail + 1)); echo "FAIL: --bytes 2500 gave $size bytes"; fi
+expect 2 "encode onto its input" "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/blob.pfm"
+says "refusing to overwrite" "input kept"
+expect 0 "input intact after refusal" "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/again.sgi"
+expect 2 "bad --bytes" "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/x.sgi" --bytes lots
+expect 1 "too many levels" "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/x.sgi" --levels 9
+says "levels" "levels message"
+expect 1 "missing input" "$BIN/sgi-encode" "$T/none.pfm" -o "$T/x.sgi"
+says "no such file" "missing input message"
+
+for ext in ply obj off pfm; do
+    expect 0 "decode to .$ext" "$BIN/sgi-decode" "$T/blob.sgi" -o "$T/out.$ext"
+done
+expect 0 "decode a prefix" "$BIN/sgi-decode" "$T/blob.sgi" -o "$T/pre.pfm" --bytes 1200
+says "cut short" "prefix reported"
+expect 0 "decode a coarse level" "$BIN/sgi-decode" "$T/blob.sgi" -o "$T/l2.pfm" --level 2
+says "17x17" "level 2 of 129 with 5 levels is 17x17"
+expect 1 "level beyond the stream" "$BIN/sgi-decode" "$T/blob.sgi" -o "$T/l9.pfm" --level 9
+says "levels 0..5" "level range named"
+expect 2 "unknown output format" "$BIN/sgi-decode" "$T/blob.sgi" -o "$T/out.stl"
+expect 2 "decode onto its input" "$BIN/sgi-decode" "$T/blob.sgi" -o "$T/blob.sgi"
+expect 0 "compare" "$BIN/sgi-compare" "$T/blob.pfm" "$T/out.pfm" --sgi "$T/blob.sgi"
+says "psnr" "psnr printed"
+
+expect 0 "info on a good stream" "$BIN/sgi-info" "$T/blob.sgi"
+says "crc32 .* ok" "crc ok"
+head -c 1000 "$T/blob.sgi" >"$T/cut.sgi"
+expect 1 "info on a truncated stream" "$BIN/sgi-info" "$T/cut.sgi"
+says "truncated" "truncation named"
+# flip one payload byte
+cp "$T/blob.sgi" "$T/bad.sgi"
+printf '\377' | dd of="$T/bad.sgi" bs=1 seek=200 conv=notrunc 2>/dev/null
+expect 1 "decode a corrupt stream" "$BIN/sgi-decode" "$T/bad.sgi" -o "$T/bad.ply"
+says "crc" "corruption named"
+if [ ! -e "$T/bad.ply" ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: wrote output of a corrupt stream"; fi
+expect 1 "info on a corrupt stream" "$BIN/sgi-info" "$T/bad.sgi"
+printf 'hello' >"$T/txt.sgi"
+expect 1 "not a stream" "$BIN/sgi-decode" "$T/txt.sgi" -o "$T/x.ply"
+says "not an sgi stream" "bad magic named"
+
+echo "cli: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]

@@ -1,0 +1,11 @@
+#!/bin/sh
+# run_tests.sh TEST... - runs the test programs in $BIN/tests and the CLI
+# tests, then prints one closing line "N passed, N failed".
+pass=0
+fail=0
+for t in "$@"; do
+    if "$BIN/tests/$t"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAILED: $t"; fi
+done
+if BIN="$BIN" sh tests/cli_tests.sh; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAILED: cli_tests"; fi
+echo "suites: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]

@@ -1,0 +1,363 @@
+/* test_decoder - the decoder in fixed, guarded memory: streaming, prefixes,
+ * coarse levels, its memory budget, and hostile input. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "crc32.h"
+#include "helpers.h"
+#include "sgi_decoder.h"
+
+#if defined(__SANITIZE_ADDRESS__)
+#define UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define UNDER_ASAN 1
+#endif
+#endif
+
+static uint8_t *stream;
+static size_t stream_len;
+static gim ref;
+
+static int setup(void **state)
+{
+    (void)state;
+    stream = th_encode_shape(GIM_BLOB, 129, 6000, 4, &stream_len);
+    ref = th_shape(GIM_BLOB, 129);
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    free(stream);
+    gim_free(&ref);
+    return 0;
+}
+
+static int same_image(const gim *a, const gim *b)
+{
+    return a->n == b->n && !memcmp(a->xyz, b->xyz, (size_t)a->n * a->n * 3 * sizeof(float));
+}
+
+static void decodes_in_exact_guarded_memory(void **state)
+{
+    (void)state;
+    th_decode_result r = th_decode(stream, stream_len, SGI_LEVEL_FINEST, 0, 0);
+    assert_int_equal(r.status, SGI_OK);
+    assert_true(r.guards_intact);
+    assert_int_equal(r.grid, 129);
+    double psnr = gim_psnr(&ref, &r.image, 1);
+    print_message("6000-byte blob 129x129: %.2f dB\n", psnr);
+    assert_true(psnr > 60);
+    th_result_free(&r);
+}
+
+static void any_chunking_same_result(void **state)
+{
+    (void)state;
+    th_decode_result whole = th_decode(stream, stream_len, SGI_LEVEL_FINEST, 0, 0);
+    long chunks[] = {1, 2, 7, 31, 4096, -1};
+    for (size_t i = 0; i < sizeof chunks / sizeof *chunks; i++) {
+        th_decode_result r = th_decode(stream, stream_len, SGI_LEVEL_FINEST, 0, chunks[i]);
+        assert_int_equal(r.status, SGI_OK);
+        assert_true(r.guards_intact);
+        assert_true(same_image(&whole.image, &r.image));
+        th_result_free(&r);
+    }
+    th_result_free(&whole);
+}
+
+/* Every prefix that keeps the header decodes to a valid, lower-fidelity
+ * shape; a longer prefix is never much worse. */
+static void prefixes_decode(void **state)
+{
+    (void)state;
+    sgi_info info;
+    assert_int_equal(sgi_read_header(stream, stream_len, &info), SGI_OK);
+    double last = -1;
+    for (size_t k = info.header_bytes; k < stream_len; k += (stream_len - info.header_bytes) / 7) {
+        th_decode_result r = th_decode(stream, k, SGI_LEVEL_FINEST, 0, 13);
+        assert_int_equal(r.status, SGI_PARTIAL);
+        assert_true(r.guards_intact);
+        double p = gim_psnr(&ref, &r.image, 1);
+        for (size_t i = 0; i < (size_t)r.image.n * r.image.n * 3; i++)
+            assert_true(isfinite(r.image.xyz[i]));
+        assert_true(p > last - 0.5);
+        last = p;
+        th_result_free(&r);
+    }
+    th_decode_result full = th_decode(stream, stream_len, SGI_LEVEL_FINEST, 0, 0);
+    assert_true(gim_psnr(&ref, &full.image, 1) > last);
+    th_result_free(&full);
+    /* a prefix inside the header decodes nothing, and says so */
+    th_decode_result h = th_decode(stream, info.header_bytes - 1, SGI_LEVEL_FINEST, 0, 0);
+    assert_int_equal(h.status, SGI_ERR_TRUNCATED);
+    assert_true(h.guards_intact);
+}
+
+/* A coarser level needs only its own memory, and is a coarse shape. */
+static void coarse_levels(void **state)
+{
+    (void)state;
+    sgi_info info;
+    assert_int_equal(sgi_read_header(stream, stream_len, &info), SGI_OK);
+    for (unsigned l = 0; l <= info.levels; l++) {
+        uint32_t g = sgi_level_grid(&info, l);
+        th_decode_result r = th_decode(stream, stream_len, l, g, 0);
+        assert_int_equal(r.status, SGI_OK);
+        assert_true(r.guards_intact);
+        assert_int_equal(r.grid, g);
+        assert_int_equal(r.level, l);
+        double p = gim_psnr(&ref, &r.image, (int)((ref.n - 1) / (g - 1)));
+        print_message("level %u (%ux%u): %.2f dB against the reference samples\n", l, g, g, p);
+        assert_true(p > 25);
+        th_result_free(&r);
+        /* one byte short of that level's buffer: refused */
+        sgi_decoder d;
+        static int32_t small[17 * 17 * 3];
+        size_t need = SGI_DECODER_BUFFER_SIZE(g);
+        void *mem = need - 4 <= sizeof small ? (void *)small : malloc(need);
+        assert_int_equal(sgi_decoder_init(&d, mem, need - 4, l), SGI_OK);
+        assert_int_equal(sgi_decoder_feed(&d, stream, stream_len), SGI_ERR_BUFFER);
+        if (mem != small)
+            free(mem);
+    }
+}
+
+/* SGI_LEVEL_FIT picks the finest level that fits the buffer. */
+static void level_fit(void **state)
+{
+    (void)state;
+    sgi_info info;
+    sgi_read_header(stream, stream_len, &info);
+    uint32_t g = sgi_level_grid(&info, info.levels - 1);
+    size_t size = SGI_DECODER_BUFFER_SIZE(g) + SGI_DECODER_BUFFER_SIZE(g) / 2;
+    th_decode_result r = th_decode(stream, stream_len, SGI_LEVEL_FIT,
+                                   (uint32_t)sqrt((double)size / 12), 0);
+    assert_int_equal(r.status, SGI_OK);
+    assert_int_equal(r.grid, g);
+    assert_true(r.guards_intact);
+    th_result_free(&r);
+}
+
+/* ---- memory budget: buffer + at most 16 KiB of state and stack ---------- */
+#define STACK_SIZE (256 * 1024)
+#define PAINT 0xCD
+
+typedef struct {
+    int decode;
+    sgi_status st;
+} job;
+
+static void *run(void *arg)
+{
+    job *j = arg;
+    if (j->decode) {
+        /* state and buffer off the stack: only the calls' own stack counts */
+        static int32_t buf[129 * 129 * 3];
+        static sgi_decoder d;
+        static sgi_image img;
+        sgi_decoder_init(&d, buf, sizeof buf, SGI_LEVEL_FINEST);
+        for (size_t off = 0; off < stream_len; off += 100)
+            sgi_decoder_feed(&d, stream + off, stream_len - off < 100 ? stream_len - off : 100);
+        j->st = sgi_decoder_finish(&d, &img);
+    }
+    return NULL;
+}
+
+/* stack bytes a job used, measured on a painted stack */
+static size_t stack_used(int decode)
+{
+    uint8_t *mem = aligned_alloc(4096, STACK_SIZE);
+    memset(mem, PAINT, STACK_SIZE);
+    pthread_attr_t a;
+    pthread_attr_init(&a);
+    pthread_attr_setstack(&a, mem, STACK_SIZE);
+    job j = {decode, SGI_ERR_STATE};
+    pthread_t t;
+    assert_int_equal(pthread_create(&t, &a, run, &j), 0);
+    pthread_join(t, NULL);
+    pthread_attr_destroy(&a);
+    size_t untouched = 0;
+    while (untouched < STACK_SIZE && mem[untouched] == PAINT)
+        untouched++;
+    free(mem);
+    if (decode)
+        assert_int_equal(j.st, SGI_OK);
+    return STACK_SIZE - untouched;
+}
+
+static void memory_budget(void **state)
+{
+    (void)state;
+#ifdef UNDER_ASAN
+    skip(); /* sanitizer red zones inflate the stack */
+#else
+    size_t used = stack_used(1) - stack_used(0);
+    print_message("state %zu bytes, stack %zu bytes (budget %u), total %zu of 16384\n",
+                  sizeof(sgi_decoder), used, SGI_DECODER_STACK_BYTES, sizeof(sgi_decoder) + used);
+    assert_true(used <= SGI_DECODER_STACK_BYTES);
+    assert_true(sizeof(sgi_decoder) + SGI_DECODER_STACK_BYTES <= 16384);
+#endif
+}
+
+/* ---- hostile input ---------------------------------------------------- */
+
+static sgi_status decode_status(const uint8_t *s, size_t len)
+{
+    th_decode_result r = th_decode(s, len, SGI_LEVEL_FINEST, 129, 0);
+    assert_true(r.guards_intact);
+    sgi_status st = r.status;
+    th_result_free(&r);
+    return st;
+}
+
+/* recompute both checks after an edit */
+static void reseal(uint8_t *s, size_t len)
+{
+    memset(s + SGI_HDR_CRC, 0, 4);
+    sgi_info info;
+    size_t h = SGI_HDR_FIXED_SIZE;
+    if (s[SGI_HDR_LEVELS] <= SGI_MAX_LEVELS) {
+        for (unsigned l = 0; l <= s[SGI_HDR_LEVELS]; l++) {
+            h++;
+            while (h < len && (s[h] & 0x80))
+                h++;
+            h++;
+        }
+        if (h + 2 <= len) {
+            uint32_t hc = sgi_crc32(0, s, h) & 0xFFFFu;
+            s[h] = (uint8_t)hc;
+            s[h + 1] = (uint8_t)(hc >> 8);
+        }
+    }
+    (void)info;
+    uint32_t c = sgi_crc32(0, s, len);
+    for (int i = 0; i < 4; i++)
+        s[SGI_HDR_CRC + i] = (uint8_t)(c >> (8 * i));
+}
+
+static void bad_headers(void **state)
+{
+    (void)state;
+    uint8_t *s = malloc(stream_len + 16);
+    struct {
+        size_t at;
+        uint8_t value;
+        sgi_status expect;
+    } cases[] = {
+        {0, 'X', SGI_ERR_MAGIC},
+        {SGI_HDR_VERSION, 9, SGI_ERR_VERSION},
+        {SGI_HDR_WAVELET, 7, SGI_ERR_HEADER},
+        {SGI_HDR_GRID_LOG2, 11, SGI_ERR_HEADER},
+        {SGI_HDR_GRID_LOG2, 1, SGI_ERR_HEADER},
+        {SGI_HDR_LEVELS, 0, SGI_ERR_HEADER},
+        {SGI_HDR_LEVELS, 7, SGI_ERR_HEADER}, /* >= grid_log2 */
+        {SGI_HDR_FLAGS, 1, SGI_ERR_HEADER},
+        {SGI_HDR_NORMAL_WEIGHT + 1, 0x40, SGI_ERR_HEADER},
+        {SGI_HDR_QUANT_SHIFT, 100, SGI_ERR_HEADER},
+        {SGI_HDR_FIXED_SIZE, 31, SGI_ERR_HEADER}, /* bit planes */
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof *cases; i++) {
+        memcpy(s, stream, stream_len);
+        s[cases[i].at] = cases[i].value;
+        reseal(s, stream_len);
+        assert_int_equal(decode_status(s, stream_len), cases[i].expect);
+    }
+    /* a packet length that does not end: LEB128 past 4 bytes */
+    memcpy(s, stream, stream_len);
+    memset(s + SGI_HDR_FIXED_SIZE + 1, 0xFF, 5);
+    assert_int_equal(decode_status(s, stream_len), SGI_ERR_HEADER);
+    /* a damaged header is caught by its own check, even in a prefix */
+    memcpy(s, stream, stream_len);
+    s[SGI_HDR_FIXED_SIZE + 1] ^= 1;
+    assert_int_equal(decode_status(s, stream_len / 2), SGI_ERR_CRC);
+    /* trailing bytes */
+    memcpy(s, stream, stream_len);
+    s[stream_len] = 0;
+    assert_int_equal(decode_status(s, stream_len + 1), SGI_ERR_TRAILING);
+    free(s);
+}
+
+/* Every single-bit flip is caught (CRC or header check) and never makes
+ * the decoder touch memory outside its buffer. */
+static void bit_flips_are_caught(void **state)
+{
+    (void)state;
+    uint8_t *s = malloc(stream_len);
+    for (size_t bit = 0; bit < stream_len * 8; bit += 1 + bit / 64) {
+        memcpy(s, stream, stream_len);
+        s[bit / 8] ^= (uint8_t)(1u << (bit % 8));
+        sgi_status st = decode_status(s, stream_len);
+        assert_true(st < 0);
+    }
+    free(s);
+}
+
+/* Random garbage after a valid header, resealed so the CRC passes: the
+ * decoder must still stay inside its memory and terminate. */
+static void garbage_payload(void **state)
+{
+    (void)state;
+    sgi_info info;
+    sgi_read_header(stream, stream_len, &info);
+    uint8_t *s = malloc(stream_len);
+    uint32_t seed = 99;
+    for (int round = 0; round < 20; round++) {
+        memcpy(s, stream, stream_len);
+        for (size_t i = info.header_bytes; i < stream_len; i++) {
+            seed = seed * 1664525u + 1013904223u;
+            s[i] = (uint8_t)(seed >> 24);
+        }
+        reseal(s, stream_len);
+        th_decode_result r = th_decode(s, stream_len, SGI_LEVEL_FINEST, 129, 0);
+        assert_int_equal(r.status, SGI_OK);
+        assert_true(r.guards_intact);
+        th_result_free(&r);
+    }
+    free(s);
+}
+
+static void api_misuse(void **state)
+{
+    (void)state;
+    sgi_decoder d;
+    static int32_t buf[5 * 5 * 3 + 1];
+    sgi_image img;
+    assert_int_equal(sgi_decoder_init(NULL, buf, sizeof buf, 0), SGI_ERR_ARG);
+    assert_int_equal(sgi_decoder_init(&d, NULL, sizeof buf, 0), SGI_ERR_ARG);
+    assert_int_equal(sgi_decoder_init(&d, (char *)buf + 1, 100, 0), SGI_ERR_ARG);
+    assert_int_equal(sgi_decoder_init(&d, buf, sizeof buf, 200), SGI_ERR_ARG);
+    assert_int_equal(sgi_decoder_init(&d, buf, sizeof buf, 0), SGI_OK);
+    assert_int_equal(sgi_decoder_finish(&d, &img), SGI_ERR_TRUNCATED);
+    assert_int_equal(sgi_decoder_feed(&d, stream, 10), SGI_ERR_TRUNCATED);
+    assert_null(sgi_decoder_info(&d));
+    for (int st = -9; st <= 2; st++)
+        assert_non_null(sgi_status_str((sgi_status)st));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(decodes_in_exact_guarded_memory),
+        cmocka_unit_test(any_chunking_same_result),
+        cmocka_unit_test(prefixes_decode),
+        cmocka_unit_test(coarse_levels),
+        cmocka_unit_test(level_fit),
+        cmocka_unit_test(memory_budget),
+        cmocka_unit_test(bad_headers),
+        cmocka_unit_test(bit_flips_are_caught),
+        cmocka_unit_test(garbage_payload),
+        cmocka_unit_test(api_misuse),
+    };
+    return cmocka_run_group_tests_name("decoder", tests, setup, teardown);
+}

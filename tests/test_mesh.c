@@ -1,0 +1,146 @@
+/* test_mesh - decoded meshes are closed genus-0 2-manifolds. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "helpers.h"
+
+typedef struct {
+    int a, b, count, forward;
+} edge;
+
+static int cmp_edge(const void *x, const void *y)
+{
+    const edge *p = x, *q = y;
+    return p->a != q->a ? (p->a > q->a) - (p->a < q->a) : (p->b > q->b) - (p->b < q->b);
+}
+
+/* Every edge in exactly two faces, used once in each direction; V - E + F
+ * = 2; no degenerate face. */
+static void check_closed_genus0(const gim_mesh *m)
+{
+    size_t ne = (size_t)m->nf * 3;
+    edge *e = malloc(ne * sizeof *e);
+    for (int f = 0; f < m->nf; f++)
+        for (int k = 0; k < 3; k++) {
+            int u = m->f[3 * f + k], v = m->f[3 * f + (k + 1) % 3];
+            assert_true(u != v);
+            edge *x = &e[3 * f + k];
+            x->a = u < v ? u : v;
+            x->b = u < v ? v : u;
+            x->forward = u < v;
+        }
+    qsort(e, ne, sizeof *e, cmp_edge);
+    size_t unique = 0;
+    for (size_t i = 0; i < ne;) {
+        size_t j = i;
+        int fw = 0;
+        while (j < ne && e[j].a == e[i].a && e[j].b == e[i].b)
+            fw += e[j++].forward;
+        assert_int_equal(j - i, 2); /* manifold, closed */
+        assert_int_equal(fw, 1);    /* consistently oriented */
+        unique++;
+        i = j;
+    }
+    assert_int_equal((long)m->nv - (long)unique + m->nf, 2);
+    free(e);
+}
+
+static void decoded_mesh_is_watertight(void **state)
+{
+    (void)state;
+    int sizes[] = {5, 9, 33, 129};
+    for (size_t i = 0; i < sizeof sizes / sizeof *sizes; i++) {
+        size_t len;
+        uint8_t *st = th_encode_shape(GIM_SUPERQUADRIC, sizes[i], 2000, 1, &len);
+        th_decode_result r = th_decode(st, len, SGI_LEVEL_FINEST, 0, 0);
+        assert_int_equal(r.status, SGI_OK);
+        gim_mesh m;
+        assert_int_equal(gim_to_mesh(&r.image, &m), 0);
+        int n = sizes[i];
+        assert_int_equal(m.nf, 2 * (n - 1) * (n - 1));
+        assert_int_equal(m.nv, n * n - (4 * ((n - 1) / 2) - 1));
+        check_closed_genus0(&m);
+        gim_mesh_free(&m);
+        th_result_free(&r);
+        free(st);
+    }
+}
+
+/* Outward orientation: the signed volume of the unit sphere's mesh is
+ * positive and close to 4/3 pi. */
+static void outward_and_written(void **state)
+{
+    (void)state;
+    gim g = th_shape(GIM_SPHERE, 65);
+    gim_mesh m;
+    assert_int_equal(gim_to_mesh(&g, &m), 0);
+    double vol = 0;
+    for (int i = 0; i < m.nf; i++) {
+        const float *a = m.v + 3 * m.f[3 * i], *b = m.v + 3 * m.f[3 * i + 1], *c = m.v + 3 * m.f[3 * i + 2];
+        vol += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+                a[2] * (b[0] * c[1] - b[1] * c[0])) / 6.0;
+    }
+    assert_true(vol > 4.0 && vol < 4.19);
+    char err[256], path[64];
+    const char *ext[] = {"ply", "obj", "off"};
+    for (int i = 0; i < 3; i++) {
+        snprintf(path, sizeof path, "/tmp/sgi_test_mesh.%s", ext[i]);
+        assert_int_equal(gim_mesh_write(path, &m, err, sizeof err), 0);
+        FILE *f = fopen(path, "rb");
+        char head[16] = {0};
+        assert_true(fread(head, 1, 3, f) == 3);
+        fclose(f);
+        remove(path);
+        assert_true(i != 0 || !memcmp(head, "ply", 3));
+        assert_true(i != 1 || head[0] == 'v');
+        assert_true(i != 2 || !memcmp(head, "OFF", 3));
+    }
+    assert_int_equal(gim_mesh_write("/tmp/x.stl", &m, err, sizeof err), -1);
+    assert_non_null(strstr(err, "unknown mesh format"));
+    gim_mesh_free(&m);
+    gim_free(&g);
+}
+
+/* PFM round trip keeps every float, and bad files are refused clearly. */
+static void pfm_files(void **state)
+{
+    (void)state;
+    gim g = th_shape(GIM_BLOB, 17), h;
+    char err[256];
+    assert_int_equal(gim_write_pfm("/tmp/sgi_test.pfm", &g, err, sizeof err), 0);
+    assert_int_equal(gim_read_pfm("/tmp/sgi_test.pfm", &h, err, sizeof err), 0);
+    assert_int_equal(h.n, 17);
+    assert_memory_equal(g.xyz, h.xyz, 17 * 17 * 3 * sizeof(float));
+    gim_free(&h);
+    FILE *f = fopen("/tmp/sgi_test.pfm", "wb");
+    fputs("P6\n17 17\n255\n", f);
+    fclose(f);
+    assert_int_equal(gim_read_pfm("/tmp/sgi_test.pfm", &h, err, sizeof err), -1);
+    assert_non_null(strstr(err, "PFM"));
+    f = fopen("/tmp/sgi_test.pfm", "wb");
+    fputs("PF\n17 17\n-1.0\n", f);
+    fwrite(g.xyz, 4, 100, f);
+    fclose(f);
+    assert_int_equal(gim_read_pfm("/tmp/sgi_test.pfm", &h, err, sizeof err), -1);
+    assert_non_null(strstr(err, "truncated"));
+    assert_int_equal(gim_read_pfm("/nonexistent/x.pfm", &h, err, sizeof err), -1);
+    remove("/tmp/sgi_test.pfm");
+    gim_free(&g);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(decoded_mesh_is_watertight),
+        cmocka_unit_test(outward_and_written),
+        cmocka_unit_test(pfm_files),
+    };
+    return cmocka_run_group_tests_name("mesh", tests, NULL, NULL);
+}
