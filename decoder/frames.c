@@ -120,11 +120,13 @@ void sgi_frames_to_xyz(int32_t *img, uint32_t n, uint32_t stride, uint32_t m)
 {
     for (uint32_t y = 0; y < m; y++) {
         for (uint32_t x = (y & 1) ? 0 : 1; x < m; x += (y & 1) ? 1 : 2) {
+            int32_t *p = img + ((y * stride) * n + x * stride) * 3u;
+            int64_t c0 = p[0], c1 = p[1], c2 = p[2];
+            if (!(c0 | c1 | c2))
+                continue; /* most fine details are zero: no frame needed */
             int band = (x & 1) ? ((y & 1) ? 3 : 1) : 2;
             vec f[3];
             frame(img, n, stride, m, (int)x, (int)y, &sgi_frame_stencils[band - 1], f);
-            int32_t *p = img + ((y * stride) * n + x * stride) * 3u;
-            int64_t c0 = p[0], c1 = p[1], c2 = p[2];
             for (int k = 0; k < 3; k++)
                 p[k] = sat(shift_down(c0 * f[0].v[k] + c1 * f[1].v[k] + c2 * f[2].v[k], Q));
         }

@@ -98,13 +98,6 @@ static int node_flag_index(const sgi_scan *sc, const sgi_tree *tr, uint32_t u0, 
     return 0;
 }
 
-static int significant(const sgi_scan *sc, const sgi_tree *tr, int32_t u, int32_t v)
-{
-    if (u < 0 || v < 0 || u >= (int32_t)tr->w || v >= (int32_t)tr->h)
-        return 0;
-    return ((uint32_t)sc->buf[sgi_scan_index(sc, tr, (uint32_t)u, (uint32_t)v)] & SGI_SM_MAG) != 0;
-}
-
 /* -1, 0 or +1: the sign of a neighbour known so far */
 static int sign_of(const sgi_scan *sc, const sgi_tree *tr, int32_t u, int32_t v)
 {
@@ -116,19 +109,43 @@ static int sign_of(const sgi_scan *sc, const sgi_tree *tr, int32_t u, int32_t v)
     return (c & SGI_SM_SIGN) ? -1 : 1;
 }
 
-static unsigned neighbours(const sgi_scan *sc, const sgi_tree *tr, int32_t u, int32_t v,
-                           unsigned *diag)
+#define SIG(p) (((uint32_t)(p) & SGI_SM_MAG) != 0)
+
+/* significant neighbours in the band: 4-neighbours returned, diagonals in
+ * *diag; idx is the coefficient's own buffer index */
+static unsigned neighbours(const sgi_scan *sc, const sgi_tree *tr, uint32_t u, uint32_t v,
+                           uint32_t idx, unsigned *diag)
 {
-    *diag = (unsigned)(significant(sc, tr, u - 1, v - 1) + significant(sc, tr, u + 1, v - 1) +
-                       significant(sc, tr, u - 1, v + 1) + significant(sc, tr, u + 1, v + 1));
-    return (unsigned)(significant(sc, tr, u - 1, v) + significant(sc, tr, u + 1, v) +
-                      significant(sc, tr, u, v - 1) + significant(sc, tr, u, v + 1));
+    const int32_t *c = sc->buf + idx;
+    int32_t du = (int32_t)(tr->f * sc->stride * 3u), dv = (int32_t)(tr->f * sc->stride * sc->n * 3u);
+    int l = u > 0, r = u + 1 < tr->w, up = v > 0, dn = v + 1 < tr->h;
+    unsigned hv = 0, d = 0;
+    if (l)
+        hv += SIG(c[-du]);
+    if (r)
+        hv += SIG(c[du]);
+    if (up) {
+        hv += SIG(c[-dv]);
+        if (l)
+            d += SIG(c[-dv - du]);
+        if (r)
+            d += SIG(c[-dv + du]);
+    }
+    if (dn) {
+        hv += SIG(c[dv]);
+        if (l)
+            d += SIG(c[dv - du]);
+        if (r)
+            d += SIG(c[dv + du]);
+    }
+    *diag = d;
+    return hv;
 }
 
 static unsigned sig_context(const sgi_scan *sc, const sgi_tree *tr, uint32_t u, uint32_t v,
                             uint32_t idx)
 {
-    unsigned d, hv = neighbours(sc, tr, (int32_t)u, (int32_t)v, &d);
+    unsigned d, hv = neighbours(sc, tr, u, v, idx, &d);
     unsigned nb = (hv > 2 ? 2 : hv) * 3 + (d > 2 ? 2 : d);
     uint32_t base = idx - tr->comp;
     unsigned cross = 0;
@@ -146,9 +163,9 @@ static unsigned sign_context(const sgi_scan *sc, const sgi_tree *tr, uint32_t u,
 }
 
 static unsigned refine_context(const sgi_scan *sc, const sgi_tree *tr, uint32_t u, uint32_t v,
-                               uint32_t mag, int plane)
+                               uint32_t idx, uint32_t mag, int plane)
 {
-    unsigned d, hv = neighbours(sc, tr, (int32_t)u, (int32_t)v, &d);
+    unsigned d, hv = neighbours(sc, tr, u, v, idx, &d);
     unsigned first = (mag >> (plane + 2)) == 0;
     return SGI_CTX_REF + (first * 2 + (hv + d > 0)) * 2 + tr->cls;
 }
@@ -164,7 +181,7 @@ static int leaf(sgi_scan *sc, const sgi_tree *tr, uint32_t u, uint32_t v, sgi_qu
     q->index = idx;
     if (mag) {
         q->kind = SGI_Q_REFINE;
-        bit = fn(io, &sc->ctx[refine_context(sc, tr, u, v, mag, b)], q);
+        bit = fn(io, &sc->ctx[refine_context(sc, tr, u, v, idx, mag, b)], q);
         if (bit < 0)
             return bit;
         if (bit)

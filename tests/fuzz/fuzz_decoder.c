@@ -5,11 +5,15 @@
  * larger streams decode their finest level that fits): once in one piece,
  * once in chunks whose sizes come from the input.  Both runs must agree,
  * and the guard zones must be untouched.  ASan and UBSan catch the rest.
+ * Inputs whose last byte is odd get their checksums recomputed first, so
+ * that mutations reach the payload decoder and the reconstruction instead
+ * of stopping at the CRC.
  */
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "crc32.h"
 #include "sgi_decoder.h"
 
 #define GRID 65
@@ -40,8 +44,37 @@ static sgi_status run(const uint8_t *data, size_t size, int32_t *m, int chunked)
     return st;
 }
 
+static uint8_t sealed[1 << 16];
+
+/* recompute the header check and the file CRC of a stream-like input */
+static const uint8_t *reseal(const uint8_t *data, size_t size)
+{
+    if (size < SGI_HDR_FIXED_SIZE || size > sizeof sealed || !(data[size - 1] & 1))
+        return data;
+    memcpy(sealed, data, size);
+    memset(sealed + SGI_HDR_CRC, 0, 4);
+    size_t h = SGI_HDR_FIXED_SIZE;
+    unsigned levels = sealed[SGI_HDR_LEVELS] <= SGI_MAX_LEVELS ? sealed[SGI_HDR_LEVELS] : 0;
+    for (unsigned l = 0; l <= levels && h < size; l++) {
+        h++;
+        while (h < size && (sealed[h] & 0x80))
+            h++;
+        h++;
+    }
+    if (h + 2 <= size) {
+        uint32_t hc = sgi_crc32(0, sealed, h) & 0xFFFFu;
+        sealed[h] = (uint8_t)hc;
+        sealed[h + 1] = (uint8_t)(hc >> 8);
+    }
+    uint32_t c = sgi_crc32(0, sealed, size);
+    for (int i = 0; i < 4; i++)
+        sealed[SGI_HDR_CRC + i] = (uint8_t)(c >> (8 * i));
+    return sealed;
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
+    data = reseal(data, size);
     sgi_status a = run(data, size, mem[0], 0);
     sgi_status b = run(data, size, mem[1], 1);
     if (a != b)

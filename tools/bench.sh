@@ -1,0 +1,29 @@
+#!/bin/sh
+# bench.sh BIN - the benchmarks behind BENCHMARKS.md (`make bench`).
+set -eu
+BIN=${1:-build/bin}
+echo "## Decoder and encoder speed ($(nproc) cores, $(date -u +%Y-%m-%d))"
+echo
+for b in 3000 12000 48000; do "$BIN/bench_decode" "$b" 30 blob; done
+echo
+echo "## Rate-distortion on analytic 513x513 shapes (PSNR on the samples)"
+echo
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+printf '| shape |'
+for b in 1500 3000 12000 48000; do printf ' %s B |' "$b"; done
+printf '\n|---|---|---|---|---|\n'
+for s in sphere ellipsoid blob superquadric; do
+    "$BIN/sgi-shape" "$s" -n 513 -o "$T/$s.pfm"
+    printf '| %s |' "$s"
+    for b in 1500 3000 12000 48000; do
+        "$BIN/sgi-encode" "$T/$s.pfm" -o "$T/$s.sgi" --bytes "$b" >/dev/null
+        "$BIN/sgi-decode" "$T/$s.sgi" -o "$T/$s-d.pfm" 2>/dev/null
+        printf ' %s |' "$("$BIN/sgi-compare" "$T/$s.pfm" "$T/$s-d.pfm" | awk '{print $6 " dB"}')"
+    done
+    printf '\n'
+done
+echo
+echo "## Decoder footprint on a Cortex-M4"
+echo
+sh tests/check_arm.sh | head -1
