@@ -202,16 +202,14 @@ sgi_status sgi_decoder_feed(sgi_decoder *d, const uint8_t *data, size_t len)
             size_t took = packet_bytes(s, data, len);
             data += took;
             len -= took;
+            /* verify as soon as the stream is complete, whatever follows */
+            if (s->phase == PH_DONE && s->crc != s->info.crc)
+                return fail(s, SGI_ERR_CRC);
         } else {
             return fail(s, SGI_ERR_TRAILING);
         }
     }
-    if (s->phase == PH_DONE) {
-        if (s->crc != s->info.crc)
-            return fail(s, SGI_ERR_CRC);
-        return SGI_OK;
-    }
-    return SGI_NEED_MORE;
+    return s->phase == PH_DONE ? SGI_OK : SGI_NEED_MORE;
 }
 
 /* ---- reconstruction --------------------------------------------------- */
