@@ -32,7 +32,7 @@ static inline void sgi_ctx_update(sgi_ctx *c, int bit)
 {
     /* shift = floor(log2(n + 2)), capped at 5 */
     static const uint8_t rate[31] = {1, 1, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3, 4, 4,
-                                     4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 5};
+                                     4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4};
     unsigned sh = rate[c->n];
     if (c->n < 30)
         c->n++;

@@ -18,7 +18,7 @@
 void sgi_encode_defaults(sgi_encode_params *p)
 {
     p->max_bytes = 12000;
-    p->levels = 5;
+    p->levels = 0;
     p->normal_weight = 3.0;
     p->verbose = 0;
 }
@@ -121,15 +121,16 @@ int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint
     if (k < 0)
         return fail(err, errlen, "grid size %d is not 2^k+1 with k in %d..%d", n, SGI_MIN_GRID_LOG2,
                     SGI_MAX_GRID_LOG2);
-    if (prm->levels < 1 || prm->levels > SGI_MAX_LEVELS || prm->levels >= k)
-        return fail(err, errlen, "%d levels: a %dx%d image takes 1 to %d", prm->levels, n, n,
+    int levels = prm->levels ? prm->levels : (k - 2 > 1 ? k - 2 : 1);
+    if (levels < 1 || levels > SGI_MAX_LEVELS || levels >= k)
+        return fail(err, errlen, "%d levels: a %dx%d image takes 1 to %d", levels, n, n,
                     k - 1 < SGI_MAX_LEVELS ? k - 1 : SGI_MAX_LEVELS);
     unsigned wq8 = (unsigned)lround(prm->normal_weight * 256);
     if (!(prm->normal_weight > 0) || wq8 < SGI_MIN_NORMAL_WEIGHT || wq8 > SGI_MAX_NORMAL_WEIGHT)
         return fail(err, errlen, "normal weight %g outside %.2f..%.0f", prm->normal_weight,
                     SGI_MIN_NORMAL_WEIGHT / 256.0, SGI_MAX_NORMAL_WEIGHT / 256.0);
-    sgi_stream_params sp = {k, prm->levels, wq8, 0, {0, 0, 0}, 1};
-    size_t min_bytes = SGI_HDR_FIXED_SIZE + SGI_HDR_CHECK_SIZE + 2 * (size_t)(prm->levels + 1);
+    sgi_stream_params sp = {k, levels, wq8, 0, {0, 0, 0}, 1};
+    size_t min_bytes = SGI_HDR_FIXED_SIZE + SGI_HDR_CHECK_SIZE + 2 * (size_t)(levels + 1);
     if (prm->max_bytes < min_bytes)
         return fail(err, errlen, "a budget of %zu bytes is below the %zu-byte header",
                     prm->max_bytes, min_bytes);
@@ -146,9 +147,9 @@ int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint
         return fail(err, errlen, "out of memory");
     for (size_t i = 0; i < cells; i++)
         img[i] = ((double)xyz[i] - sp.offset[i % 3]) / sp.scale;
-    analyse(img, n, prm->levels);
+    analyse(img, n, levels);
 
-    sgi_coef_image ci = {img, n, k, prm->levels, wq8, 0};
+    sgi_coef_image ci = {img, n, k, levels, wq8, 0};
     double mq = sgi_max_quantized(&ci);
     while (mq >= (double)(1u << 28) && ci.quant_shift < SGI_MAX_QUANT_SHIFT) {
         ci.quant_shift++;
@@ -159,7 +160,7 @@ int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint
 
     sgi_packet pk[SGI_MAX_LEVELS + 1];
     memset(pk, 0, sizeof pk);
-    int np = prm->levels + 1, rc = -1;
+    int np = levels + 1, rc = -1;
     for (int l = 0; l < np; l++) {
         if (sgi_code_packet(&ci, l, prm->max_bytes, &pk[l]) < 0) {
             fail(err, errlen, "out of memory coding level %d", l);
@@ -184,6 +185,7 @@ int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint
     stats->seconds_transform = t1 - t0;
     stats->seconds_coding = t2 - t1;
     stats->seconds_rate = t3 - t2;
+    stats->levels = levels;
     stats->bytes = *out_len;
     stats->header_bytes = sgi_header_bytes(np, keep);
     for (int l = 0; l < np; l++) {

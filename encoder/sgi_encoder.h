@@ -16,13 +16,15 @@
 
 typedef struct {
     size_t max_bytes;     /* budget for the whole file (default 12000) */
-    int levels;           /* wavelet levels (default 5; at most grid_log2-1) */
+    int levels;           /* wavelet levels, 1..grid_log2-1; 0 (default): down
+                           * to the 5x5 level, i.e. 7 levels for 513x513 */
     double normal_weight; /* weight of the normal component (default 3) */
     int verbose;          /* per-stage timing on stderr */
 } sgi_encode_params;
 
 typedef struct {
     double seconds_transform, seconds_coding, seconds_rate;
+    int levels; /* as used */
     size_t bytes;
     size_t header_bytes;
     size_t packet_bytes[SGI_MAX_LEVELS + 1];   /* kept */

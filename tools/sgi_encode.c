@@ -15,7 +15,7 @@ static void usage(FILE *f)
             "  -o FILE             output stream (never one of the inputs)\n"
             "  --bytes N           file size budget in bytes (default 12000); the file is at\n"
             "                      most N bytes, within 1%% of N unless the shape needs less\n"
-            "  --levels L          wavelet levels (default 5)\n"
+            "  --levels L          wavelet levels (default: down to 5x5, 7 for 513x513)\n"
             "  --normal-weight W   weight of the normal over the tangential components (default 3)\n"
             "  -v                  per-stage timing and packet sizes on stderr\n"
             "exit status: 0 ok, 1 failure, 2 usage error\n");
@@ -97,7 +97,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "sgi-encode: transform %.3f s, coding %.3f s, rate allocation %.3f s\n",
                 st.seconds_transform, st.seconds_coding, st.seconds_rate);
         fprintf(stderr, "sgi-encode: header %zu bytes; packets kept/coded:", st.header_bytes);
-        for (int l = 0; l <= p.levels; l++)
+        for (int l = 0; l <= st.levels; l++)
             fprintf(stderr, " %zu/%zu", st.packet_bytes[l], st.packet_coded[l]);
         fprintf(stderr, "\n");
     }
