@@ -13,24 +13,28 @@ OPT     ?= -O2
 WARN    := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wno-unused-parameter
 SAN     ?=
 CFLAGS_DEC := -std=c99 $(OPT) $(WARN) -Wpedantic -Iinclude -Idecoder $(SAN)
-CFLAGS_HOST := -std=c11 -D_POSIX_C_SOURCE=200809L $(OPT) $(WARN) -Iinclude -Idecoder \
-               -Iencoder -Itools/gim $(SAN)
-LDLIBS_HOST := -lm -lpthread
+HOST_INC    := -Iinclude -Idecoder -Iencoder -Iencoder/mesh -Iencoder/param -Iencoder/remesh \
+               -Itools/gim -Itools/metric
+CFLAGS_HOST := -std=c11 -D_POSIX_C_SOURCE=200809L $(OPT) $(WARN) $(HOST_INC) $(SAN)
+CXX     ?= g++
+CXXFLAGS_MESH := -std=c++17 $(OPT) -Wall -Wextra -Wno-maybe-uninitialized -Iencoder/mesh $(SAN)
+LDLIBS_HOST := -lOpenMeshTools -lOpenMeshCore -lpng -lstdc++ -lm -lpthread
 
 # ---- Debian packages the build and the tests need ------------------------
-DEB_BUILD := build-essential pkg-config
+DEB_BUILD := build-essential pkg-config libopenmesh-dev libpng-dev
 DEB_TEST  := libcmocka-dev clang libclang-rt-14-dev gcc-arm-none-eabi libnewlib-arm-none-eabi
 DEB_ALL   := $(DEB_BUILD) $(DEB_TEST)
 
 DEC_SRC := $(wildcard decoder/*.c)
-ENC_SRC := $(wildcard encoder/*.c)
-GIM_SRC := $(wildcard tools/gim/*.c)
+ENC_SRC := $(wildcard encoder/*.c encoder/param/*.c encoder/remesh/*.c)
+MESH_SRC := $(wildcard encoder/mesh/*.cc)
+GIM_SRC := $(wildcard tools/gim/*.c tools/metric/*.c)
 DEC_OBJ := $(DEC_SRC:%.c=$(OBJ)/%.o)
-ENC_OBJ := $(ENC_SRC:%.c=$(OBJ)/%.o)
+ENC_OBJ := $(ENC_SRC:%.c=$(OBJ)/%.o) $(MESH_SRC:%.cc=$(OBJ)/%.o)
 GIM_OBJ := $(GIM_SRC:%.c=$(OBJ)/%.o)
 
-TOOLS := sgi-encode sgi-decode sgi-info sgi-shape sgi-compare
-TESTS := test_rc test_wavelet test_decoder test_codec test_mesh
+TOOLS := sgi-encode sgi-decode sgi-info sgi-shape sgi-compare sgi-metric
+TESTS := test_rc test_wavelet test_decoder test_codec test_mesh test_mesh_input test_param
 
 .PHONY: all deps demo test check sanitize fuzz fuzz-replay arm bench install clean help meshes
 all: $(addprefix $(BIN)/,$(TOOLS)) $(LIB)/libsgidec.a
@@ -43,7 +47,7 @@ help:
 	@echo "make bench     benchmarks (results in BENCHMARKS.md)"
 	@echo "make fuzz      fuzz the decoder (FUZZ_SECONDS=60)"
 	@echo "make install   PREFIX=/usr/local: tools, headers, libsgidec.a, sgidec.pc"
-	@echo "make meshes    fetch the test meshes (Debian libcgal-demo) into build/meshes"
+	@echo "make meshes    fetch the test meshes (Debian libcgal-demo) into meshes/"
 
 # Installs only what is missing; quiet when everything is there.
 deps:
@@ -60,9 +64,14 @@ $(OBJ)/decoder/%.o: decoder/%.c $(wildcard include/*.h decoder/*.h) | deps
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_DEC) -c $< -o $@
 
-$(OBJ)/%.o: %.c $(wildcard include/*.h decoder/*.h encoder/*.h tools/gim/*.h) | deps
+HOST_H := $(wildcard include/*.h decoder/*.h encoder/*.h encoder/*/*.h tools/*/*.h)
+$(OBJ)/%.o: %.c $(HOST_H) | deps
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_HOST) -c $< -o $@
+
+$(OBJ)/%.o: %.cc encoder/mesh/sgi_mesh.h | deps
+	@mkdir -p $(dir $@)
+	$(CXX) $(CXXFLAGS_MESH) -c $< -o $@
 
 $(LIB)/libsgidec.a: $(DEC_OBJ)
 	@mkdir -p $(LIB)
@@ -85,7 +94,7 @@ $(BIN)/tests/%: $(OBJ)/tests/%.o $(OBJ)/tests/helpers.o $(HOST_LIBS)
 	@mkdir -p $(dir $@)
 	$(CC) $(SAN) $< $(OBJ)/tests/helpers.o $(HOST_LIBS) -lcmocka $(LDLIBS_HOST) -o $@
 
-check: $(addprefix $(BIN)/tests/,$(TESTS)) $(addprefix $(BIN)/,$(TOOLS))
+check: $(addprefix $(BIN)/tests/,$(TESTS)) $(addprefix $(BIN)/,$(TOOLS)) | meshes
 	@BIN=$(BIN) sh tests/run_tests.sh $(TESTS)
 
 # The whole suite again under AddressSanitizer and UBSan, in its own tree.
@@ -135,7 +144,7 @@ $(BIN)/bench_decode: $(OBJ)/tools/bench_decode.o $(HOST_LIBS)
 
 # ---- test meshes (Debian package libcgal-demo) ------------------------------
 meshes: | deps
-	@sh tools/fetch_meshes.sh $(BUILD)/meshes
+	@sh tools/fetch_meshes.sh meshes
 
 # ---- install ----------------------------------------------------------------
 install: all

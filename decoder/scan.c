@@ -4,6 +4,10 @@
 #include "sgi_format.h"
 #include "sgi_grid.h"
 
+#ifndef PRIOR_COUNT
+#define PRIOR_COUNT 4
+#endif
+
 static unsigned ceil_log2(unsigned v)
 {
     unsigned r = 0;
@@ -45,8 +49,15 @@ void sgi_scan_init(sgi_scan *sc, int32_t *buf, uint32_t n, uint32_t stride, uint
         for (unsigned t = 0; t < 9; t++)
             tree_init(&sc->tree[t], SGI_BAND_HL + (int)(t / 3), order[t % 3], m);
     }
-    for (unsigned i = 0; i < SGI_NCTX; i++)
-        sgi_ctx_init(&sc->ctx[i]);
+    /* contexts start from trained estimates (decoder/ctx_init.inc), trusted
+     * like a few symbols' worth of evidence */
+    static const uint16_t prior[2][SGI_NCTX] = {
+#include "ctx_init.inc"
+    };
+    for (unsigned i = 0; i < SGI_NCTX; i++) {
+        sc->ctx[i].p = prior[level > 0][i];
+        sc->ctx[i].n = PRIOR_COUNT;
+    }
     sc->plane = (int8_t)(nplanes - 1);
     sc->t = 0;
     sc->s = sc->tree[0].root;

@@ -74,5 +74,27 @@ printf 'hello' >"$T/txt.sgi"
 expect 1 "not a stream" "$BIN/sgi-decode" "$T/txt.sgi" -o "$T/x.ply"
 says "not an sgi stream" "bad magic named"
 
+# meshes (the CGAL test meshes; MESHES points at them)
+MESHES=${MESHES:-meshes}
+expect 0 "encode a mesh" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow.sgi" --size 65 --bytes 1200 \
+    --write-gim "$T/cow.pfm" --write-sphere "$T/cow-sphere.off" --write-png "$T/cow.png" -v
+says "parametrization" "progress of the long stages"
+says "stretch efficiency" "-v reports the parametrization"
+for f in cow.sgi cow.pfm cow-sphere.off cow.png; do
+    if [ -s "$T/$f" ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $f not written"; fi
+done
+if head -c 8 "$T/cow.png" | od -An -c | grep -q 'P   N   G'; then pass=$((pass + 1)); else
+    fail=$((fail + 1)); echo "FAIL: cow.png is not a PNG"; fi
+expect 0 "metric between a mesh and a decoded stream" "$BIN/sgi-decode" "$T/cow.sgi" -o "$T/cow.ply"
+expect 0 "metric" "$BIN/sgi-metric" "$MESHES/cow.off" "$T/cow.ply" --samples 20000 --json
+says '"psnr"' "metric json"
+expect 1 "genus 3 refused" "$BIN/sgi-encode" "$MESHES/elephant.off" -o "$T/e.sgi"
+says "genus 3" "genus named"
+expect 1 "boundaries refused" "$BIN/sgi-encode" "$MESHES/head.off" -o "$T/h.sgi"
+says "boundary loops" "boundaries named"
+expect 2 "bad domain" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/x.sgi" --domain cube
+expect 1 "bad size" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/x.sgi" --size 100
+says "2^k+1" "size rule named"
+
 echo "cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

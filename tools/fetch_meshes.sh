@@ -3,7 +3,7 @@
 # Debian package libcgal-demo into DIR.  The package is downloaded, not
 # installed; nothing is committed.  Idempotent.
 set -eu
-dir=${1:-build/meshes}
+dir=${1:-meshes}
 [ -f "$dir/.complete" ] && exit 0
 mkdir -p "$dir"
 work=$(mktemp -d)

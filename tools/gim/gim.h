@@ -19,6 +19,10 @@ int gim_read_pfm(const char *path, gim *g, char *err, size_t errlen);
 int gim_write_pfm(const char *path, const gim *g, char *err, size_t errlen);
 void gim_free(gim *g);
 
+/* A shaded picture of the geometry image (normals from neighbour
+ * differences, two antipodal lights), as PNG. */
+int gim_write_png(const char *path, const gim *g, char *err, size_t errlen);
+
 /* Analytic shapes sampled through the octahedral map. */
 typedef enum { GIM_SPHERE, GIM_ELLIPSOID, GIM_BLOB, GIM_SUPERQUADRIC, GIM_NSHAPES } gim_shape;
 const char *gim_shape_name(gim_shape s);

@@ -1,0 +1,355 @@
+// mesh_io.cc - reading and validating meshes with OpenMesh.
+#include "sgi_mesh.h"
+
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+struct Traits : public OpenMesh::DefaultTraits {
+    typedef OpenMesh::Vec3d Point;
+    VertexAttributes(OpenMesh::Attributes::Status);
+    FaceAttributes(OpenMesh::Attributes::Status);
+    EdgeAttributes(OpenMesh::Attributes::Status);
+};
+typedef OpenMesh::PolyMesh_ArrayKernelT<Traits> Poly;
+typedef OpenMesh::TriMesh_ArrayKernelT<Traits> Tri;
+
+void say(char *err, size_t len, const std::string &s)
+{
+    if (err && len)
+        std::snprintf(err, len, "%s", s.c_str());
+}
+
+int count_of(const std::string &log, const char *what)
+{
+    int n = 0;
+    for (size_t p = log.find(what); p != std::string::npos; p = log.find(what, p + 1))
+        n++;
+    return n;
+}
+
+// The checks on a triangle mesh held as arrays; appends problems to out.
+void check_arrays(const sgi_trimesh *m, std::vector<std::string> &out)
+{
+    if (m->nv == 0 || m->nf == 0) {
+        out.push_back("the mesh is empty (" + std::to_string(m->nv) + " vertices, " +
+                      std::to_string(m->nf) + " faces)");
+        return;
+    }
+    for (int i = 0; i < m->nv * 3; i++)
+        if (!std::isfinite(m->v[i])) {
+            out.push_back("vertex " + std::to_string(i / 3) + " has a NaN or infinite coordinate");
+            return;
+        }
+    // connectivity through OpenMesh, so that non-manifold faces show
+    Tri t;
+    t.request_vertex_status();
+    t.request_face_status();
+    t.request_edge_status();
+    std::vector<Tri::VertexHandle> vh(m->nv);
+    for (int i = 0; i < m->nv; i++)
+        vh[i] = t.add_vertex(Tri::Point(m->v[3 * i], m->v[3 * i + 1], m->v[3 * i + 2]));
+    int nonmanifold = 0, first_nm = -1, repeated = 0, first_rep = -1;
+    std::ostringstream sink;
+    ::omerr().disable();
+    for (int f = 0; f < m->nf; f++) {
+        int a = m->f[3 * f], b = m->f[3 * f + 1], c = m->f[3 * f + 2];
+        if (a < 0 || b < 0 || c < 0 || a >= m->nv || b >= m->nv || c >= m->nv) {
+            ::omerr().enable();
+            out.push_back("face " + std::to_string(f) + " refers to a vertex that does not exist");
+            return;
+        }
+        if (a == b || b == c || a == c) {
+            repeated++;
+            if (first_rep < 0)
+                first_rep = f;
+            continue;
+        }
+        if (!t.add_face(vh[a], vh[b], vh[c]).is_valid()) {
+            nonmanifold++;
+            if (first_nm < 0)
+                first_nm = f;
+        }
+    }
+    ::omerr().enable();
+    if (repeated)
+        out.push_back(std::to_string(repeated) + " degenerate faces with a repeated vertex (e.g. face " +
+                      std::to_string(first_rep) + ")");
+    if (nonmanifold)
+        out.push_back("non-manifold edges or vertices: " + std::to_string(nonmanifold) +
+                      " faces cannot join the surface as a 2-manifold (e.g. face " +
+                      std::to_string(first_nm) + ")");
+    if (repeated || nonmanifold)
+        return;
+    // isolated vertices are not part of any surface
+    int isolated = 0;
+    for (auto v : t.vertices())
+        if (t.is_isolated(v))
+            isolated++;
+    if (isolated)
+        out.push_back(std::to_string(isolated) + " vertices belong to no face");
+    // connected components (over faces)
+    std::vector<int> comp(t.n_faces(), -1);
+    int ncomp = 0;
+    for (auto f0 : t.faces()) {
+        if (comp[f0.idx()] >= 0)
+            continue;
+        std::vector<Tri::FaceHandle> stack{f0};
+        comp[f0.idx()] = ncomp;
+        while (!stack.empty()) {
+            auto f = stack.back();
+            stack.pop_back();
+            for (auto g : t.ff_range(f))
+                if (comp[g.idx()] < 0) {
+                    comp[g.idx()] = ncomp;
+                    stack.push_back(g);
+                }
+        }
+        ncomp++;
+    }
+    if (ncomp > 1)
+        out.push_back(std::to_string(ncomp) + " connected components (the method needs one)");
+    // boundary loops
+    std::vector<char> seen(t.n_halfedges(), 0);
+    int loops = 0;
+    for (auto h : t.halfedges()) {
+        if (!t.is_boundary(h) || seen[h.idx()])
+            continue;
+        loops++;
+        for (auto g = h; !seen[g.idx()]; g = t.next_halfedge_handle(g))
+            seen[g.idx()] = 1;
+    }
+    if (loops)
+        out.push_back(std::to_string(loops) + " boundary loop" + (loops > 1 ? "s" : "") +
+                      " (the surface must be closed)");
+    if (ncomp == 1 && !loops && !isolated) {
+        long chi = (long)t.n_vertices() - (long)t.n_edges() + (long)t.n_faces();
+        if (chi != 2)
+            out.push_back("genus " + std::to_string((2 - chi) / 2) +
+                          " (Euler characteristic " + std::to_string(chi) +
+                          "; the method needs genus 0)");
+    }
+    // zero-area faces, relative to the bounding box
+    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+    for (int i = 0; i < m->nv; i++)
+        for (int k = 0; k < 3; k++) {
+            lo[k] = std::min(lo[k], m->v[3 * i + k]);
+            hi[k] = std::max(hi[k], m->v[3 * i + k]);
+        }
+    double d2 = 0;
+    for (int k = 0; k < 3; k++)
+        d2 += (hi[k] - lo[k]) * (hi[k] - lo[k]);
+    int zero = 0, first_zero = -1;
+    for (int f = 0; f < m->nf; f++) {
+        const double *a = m->v + 3 * m->f[3 * f], *b = m->v + 3 * m->f[3 * f + 1],
+                     *c = m->v + 3 * m->f[3 * f + 2];
+        double u[3], w[3];
+        for (int k = 0; k < 3; k++) {
+            u[k] = b[k] - a[k];
+            w[k] = c[k] - a[k];
+        }
+        double x = u[1] * w[2] - u[2] * w[1], y = u[2] * w[0] - u[0] * w[2],
+               z = u[0] * w[1] - u[1] * w[0];
+        if (std::sqrt(x * x + y * y + z * z) <= 1e-14 * d2) {
+            zero++;
+            if (first_zero < 0)
+                first_zero = f;
+        }
+    }
+    if (zero)
+        out.push_back(std::to_string(zero) + " zero-area faces (e.g. face " +
+                      std::to_string(first_zero) + ")");
+}
+
+std::string join(const std::vector<std::string> &v)
+{
+    std::string s;
+    for (size_t i = 0; i < v.size(); i++)
+        s += (i ? "; " : "") + v[i];
+    return s;
+}
+
+} // namespace
+
+extern "C" int sgi_mesh_validate(const sgi_trimesh *m, char *err, size_t errlen)
+{
+    std::vector<std::string> problems;
+    check_arrays(m, problems);
+    if (problems.empty())
+        return 0;
+    say(err, errlen, join(problems));
+    return -1;
+}
+
+// Read and triangulate; problems found by the reader go to `problems`.
+static int read_file(const char *path, sgi_trimesh *m, int *dropped, std::vector<std::string> &problems,
+                     char *err, size_t errlen)
+{
+    m->nv = m->nf = 0;
+    m->v = nullptr;
+    m->f = nullptr;
+    if (dropped)
+        *dropped = 0;
+    FILE *probe = std::fopen(path, "rb");
+    if (!probe) {
+        say(err, errlen, std::string(path) + ": " + std::strerror(errno));
+        return -1;
+    }
+    std::fseek(probe, 0, SEEK_END);
+    long size = std::ftell(probe);
+    std::fclose(probe);
+    if (size == 0) {
+        say(err, errlen, std::string(path) + ": empty file");
+        return -1;
+    }
+    std::string ext = path;
+    ext = ext.substr(ext.find_last_of('.') == std::string::npos ? ext.size() : ext.find_last_of('.') + 1);
+    for (auto &ch : ext)
+        ch = (char)std::tolower((unsigned char)ch);
+    if (ext != "off" && ext != "obj" && ext != "ply" && ext != "stl") {
+        say(err, errlen, std::string(path) + ": unknown mesh format '." + ext +
+                             "' (OFF, OBJ, PLY or STL)");
+        return -1;
+    }
+    Poly mesh;
+    mesh.request_vertex_status();
+    mesh.request_face_status();
+    mesh.request_edge_status();
+    std::ostringstream log;
+    ::omerr().disconnect(std::cerr);
+    ::omerr().connect(log);
+    ::omlog().disable();
+    OpenMesh::IO::Options opt;
+    bool ok = OpenMesh::IO::read_mesh(mesh, path, opt);
+    ::omerr().flush();
+    ::omerr().disconnect(log);
+    ::omerr().connect(std::cerr);
+    if (!ok) {
+        std::string why = log.str();
+        while (!why.empty() && (why.back() == '\n' || why.back() == ' '))
+            why.pop_back();
+        say(err, errlen, std::string(path) + ": cannot be read as " + ext +
+                             (why.empty() ? "" : " (" + why + ")"));
+        return -1;
+    }
+    int repeated = count_of(log.str(), "equal vertices"), bad = count_of(log.str(), "invalid vertex");
+    if (repeated)
+        problems.push_back(std::to_string(repeated) + " degenerate faces with a repeated vertex");
+    if (bad)
+        problems.push_back(std::to_string(bad) + " faces refer to vertices that do not exist");
+    int nonmanifold = 0;
+    for (auto f : mesh.faces())
+        if (mesh.status(f).fixed_nonmanifold())
+            nonmanifold++;
+    if (nonmanifold)
+        problems.push_back("non-manifold edges or vertices: " + std::to_string(nonmanifold) +
+                           " faces cannot join the surface as a 2-manifold");
+    // drop vertices that no face uses
+    int isolated = 0;
+    for (auto v : mesh.vertices())
+        if (mesh.is_isolated(v)) {
+            mesh.delete_vertex(v, false);
+            isolated++;
+        }
+    mesh.garbage_collection();
+    if (dropped)
+        *dropped = isolated;
+    mesh.triangulate();
+    m->nv = (int)mesh.n_vertices();
+    m->nf = (int)mesh.n_faces();
+    m->v = (double *)std::malloc(sizeof(double) * 3 * (m->nv ? m->nv : 1));
+    m->f = (int *)std::malloc(sizeof(int) * 3 * (m->nf ? m->nf : 1));
+    if (!m->v || !m->f) {
+        sgi_trimesh_free(m);
+        say(err, errlen, "out of memory");
+        return -1;
+    }
+    for (auto v : mesh.vertices())
+        for (int k = 0; k < 3; k++)
+            m->v[3 * v.idx() + k] = mesh.point(v)[k];
+    for (auto f : mesh.faces()) {
+        int k = 0;
+        for (auto v : mesh.fv_range(f))
+            if (k < 3)
+                m->f[3 * f.idx() + k++] = v.idx();
+        if (k != 3)
+            problems.push_back("face " + std::to_string(f.idx()) + " is not a triangle after triangulation");
+    }
+    return 0;
+}
+
+extern "C" int sgi_mesh_load(const char *path, sgi_trimesh *m, int *dropped, char *err,
+                             size_t errlen)
+{
+    std::vector<std::string> problems;
+    if (read_file(path, m, dropped, problems, err, errlen) < 0)
+        return -1;
+    if (problems.empty())
+        check_arrays(m, problems);
+    if (!problems.empty()) {
+        say(err, errlen, std::string(path) + ": " + join(problems));
+        sgi_trimesh_free(m);
+        return -1;
+    }
+    return 0;
+}
+
+extern "C" int sgi_mesh_read_any(const char *path, sgi_trimesh *m, char *err, size_t errlen)
+{
+    std::vector<std::string> problems;
+    if (read_file(path, m, nullptr, problems, err, errlen) < 0)
+        return -1;
+    for (int i = 0; i < 3 * m->nv; i++)
+        if (!std::isfinite(m->v[i])) {
+            say(err, errlen, std::string(path) + ": a vertex has a NaN or infinite coordinate");
+            sgi_trimesh_free(m);
+            return -1;
+        }
+    if (m->nf == 0) {
+        say(err, errlen, std::string(path) + ": the mesh has no faces");
+        sgi_trimesh_free(m);
+        return -1;
+    }
+    return 0;
+}
+
+extern "C" void sgi_trimesh_free(sgi_trimesh *m)
+{
+    std::free(m->v);
+    std::free(m->f);
+    m->v = nullptr;
+    m->f = nullptr;
+    m->nv = m->nf = 0;
+}
+
+extern "C" int sgi_trimesh_face_adjacency(const sgi_trimesh *m, int *adj)
+{
+    Tri t;
+    std::vector<Tri::VertexHandle> vh(m->nv);
+    for (int i = 0; i < m->nv; i++)
+        vh[i] = t.add_vertex(Tri::Point(m->v[3 * i], m->v[3 * i + 1], m->v[3 * i + 2]));
+    for (int f = 0; f < m->nf; f++)
+        if (!t.add_face(vh[m->f[3 * f]], vh[m->f[3 * f + 1]], vh[m->f[3 * f + 2]]).is_valid())
+            return -1;
+    for (auto f : t.faces())
+        for (auto h : t.fh_range(f)) {
+            // the halfedge from f[i] to f[i+1] gives slot i
+            int a = t.from_vertex_handle(h).idx();
+            int i = m->f[3 * f.idx()] == a ? 0 : m->f[3 * f.idx() + 1] == a ? 1 : 2;
+            auto g = t.opposite_face_handle(h);
+            adj[3 * f.idx() + i] = g.is_valid() ? g.idx() : -1;
+        }
+    return 0;
+}

@@ -1,0 +1,203 @@
+// pm.cc - progressive mesh down to a tetrahedron, and its replay.
+#include "sgi_mesh.h"
+
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <OpenMesh/Tools/Decimater/DecimaterT.hh>
+#include <OpenMesh/Tools/Decimater/ModProgMeshT.hh>
+#include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace {
+
+struct Traits : public OpenMesh::DefaultTraits {
+    typedef OpenMesh::Vec3d Point;
+    VertexAttributes(OpenMesh::Attributes::Status);
+    FaceAttributes(OpenMesh::Attributes::Status);
+    EdgeAttributes(OpenMesh::Attributes::Status);
+};
+typedef OpenMesh::TriMesh_ArrayKernelT<Traits> Mesh;
+typedef OpenMesh::Decimater::DecimaterT<Mesh> Decimater;
+typedef OpenMesh::Decimater::ModQuadricT<Mesh>::Handle ModQuadric;
+typedef OpenMesh::Decimater::ModProgMeshT<Mesh>::Handle ModProgMesh;
+
+bool build(Mesh &m, const sgi_trimesh *t)
+{
+    std::vector<Mesh::VertexHandle> vh(t->nv);
+    for (int i = 0; i < t->nv; i++)
+        vh[i] = m.add_vertex(Mesh::Point(t->v[3 * i], t->v[3 * i + 1], t->v[3 * i + 2]));
+    for (int f = 0; f < t->nf; f++)
+        if (!m.add_face(vh[t->f[3 * f]], vh[t->f[3 * f + 1]], vh[t->f[3 * f + 2]]).is_valid())
+            return false;
+    return true;
+}
+
+int live_vertices(const Mesh &m)
+{
+    int n = 0;
+    for (auto v : m.vertices())
+        if (!m.status(v).deleted())
+            n++;
+    return n;
+}
+
+// Collapse any legal half-edge, shortest first among a sweep, until four
+// vertices remain: every triangulated sphere but the tetrahedron has one.
+bool finish_by_hand(Mesh &m, std::vector<sgi_vsplit> &rec)
+{
+    while (live_vertices(m) > 4) {
+        Mesh::HalfedgeHandle best;
+        double bl = 1e300;
+        for (auto h : m.halfedges()) {
+            if (m.status(m.edge_handle(h)).deleted() || !m.is_collapse_ok(h))
+                continue;
+            double l = (m.point(m.to_vertex_handle(h)) - m.point(m.from_vertex_handle(h))).sqrnorm();
+            if (l < bl) {
+                bl = l;
+                best = h;
+            }
+        }
+        if (!best.is_valid())
+            return false;
+        sgi_vsplit s;
+        s.v0 = m.from_vertex_handle(best).idx();
+        s.v1 = m.to_vertex_handle(best).idx();
+        s.vl = m.to_vertex_handle(m.next_halfedge_handle(best)).idx();
+        s.vr = m.to_vertex_handle(m.next_halfedge_handle(m.opposite_halfedge_handle(best))).idx();
+        m.collapse(best);
+        rec.push_back(s);
+    }
+    return true;
+}
+
+} // namespace
+
+struct sgi_pm {
+    std::vector<sgi_vsplit> splits; // coarse to fine
+    int base_v[4];
+    int base_f[12];
+    Mesh cur; // connectivity as refined so far
+    int next = 0;
+};
+
+extern "C" sgi_pm *sgi_pm_build(const sgi_trimesh *t, char *err, size_t errlen)
+{
+    Mesh m;
+    if (!build(m, t)) {
+        std::snprintf(err, errlen, "the mesh is not a 2-manifold");
+        return nullptr;
+    }
+    std::vector<sgi_vsplit> rec; // fine to coarse
+    {
+        Decimater dec(m);
+        ModQuadric quadric;
+        ModProgMesh pm;
+        dec.add(quadric);
+        dec.add(pm);
+        dec.module(quadric).unset_max_err();
+        if (!dec.initialize()) {
+            std::snprintf(err, errlen, "decimater initialisation failed");
+            return nullptr;
+        }
+        dec.decimate_to(4);
+        for (auto &i : dec.module(pm).pmi())
+            rec.push_back({i.v0.idx(), i.v1.idx(), i.vl.idx(), i.vr.idx()});
+    }
+    // the priority may stall before the tetrahedron: go on by hand
+    if (!finish_by_hand(m, rec)) {
+        std::snprintf(err, errlen, "simplification stalled at %d vertices", live_vertices(m));
+        return nullptr;
+    }
+    sgi_pm *pm = new sgi_pm;
+    pm->splits.assign(rec.rbegin(), rec.rend());
+    int nb = 0, nf = 0;
+    for (auto v : m.vertices())
+        if (!m.status(v).deleted() && nb < 4)
+            pm->base_v[nb++] = v.idx();
+    for (auto f : m.faces()) {
+        if (m.status(f).deleted())
+            continue;
+        int k = 0;
+        for (auto v : m.fv_range(f))
+            if (nf < 4)
+                pm->base_f[3 * nf + k++] = v.idx();
+        nf++;
+    }
+    if (nb != 4 || nf != 4) {
+        std::snprintf(err, errlen, "simplification ended at %d vertices and %d faces, not a tetrahedron", nb, nf);
+        delete pm;
+        return nullptr;
+    }
+    // replay from the base, keeping the full mesh's vertex ids
+    std::vector<Mesh::VertexHandle> vh(t->nv);
+    for (int i = 0; i < t->nv; i++)
+        vh[i] = pm->cur.add_vertex(Mesh::Point(t->v[3 * i], t->v[3 * i + 1], t->v[3 * i + 2]));
+    for (int f = 0; f < 4; f++)
+        pm->cur.add_face(vh[pm->base_f[3 * f]], vh[pm->base_f[3 * f + 1]], vh[pm->base_f[3 * f + 2]]);
+    return pm;
+}
+
+extern "C" void sgi_pm_free(sgi_pm *pm)
+{
+    delete pm;
+}
+
+extern "C" int sgi_pm_num_splits(const sgi_pm *pm)
+{
+    return (int)pm->splits.size();
+}
+
+extern "C" sgi_vsplit sgi_pm_split(const sgi_pm *pm, int i)
+{
+    return pm->splits[(size_t)i];
+}
+
+extern "C" void sgi_pm_base(const sgi_pm *pm, int v[4], int faces[12])
+{
+    for (int i = 0; i < 4; i++)
+        v[i] = pm->base_v[i];
+    for (int i = 0; i < 12; i++)
+        faces[i] = pm->base_f[i];
+}
+
+extern "C" int sgi_pm_refine(sgi_pm *pm)
+{
+    if (pm->next >= (int)pm->splits.size())
+        return -1;
+    const sgi_vsplit &s = pm->splits[(size_t)pm->next];
+    Mesh &m = pm->cur;
+    m.vertex_split(m.vertex_handle(s.v0), m.vertex_handle(s.v1), m.vertex_handle(s.vl),
+                   m.vertex_handle(s.vr));
+    return pm->next++;
+}
+
+extern "C" int sgi_pm_ring(const sgi_pm *pm, int v, int *ring, int max)
+{
+    const Mesh &m = pm->cur;
+    auto vh = m.vertex_handle(v);
+    if (!vh.is_valid() || m.is_isolated(vh))
+        return -1;
+    int n = 0;
+    for (auto w : m.vv_ccw_range(vh)) {
+        if (n == max)
+            break;
+        ring[n++] = w.idx();
+    }
+    return n;
+}
+
+extern "C" int sgi_pm_faces(const sgi_pm *pm, int *f, int max)
+{
+    int n = 0;
+    for (auto fh : pm->cur.faces()) {
+        if (n == max)
+            break;
+        int k = 0;
+        for (auto v : pm->cur.fv_range(fh))
+            f[3 * n + k++] = v.idx();
+        n++;
+    }
+    return n;
+}

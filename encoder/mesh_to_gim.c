@@ -1,0 +1,55 @@
+/* mesh_to_gim.c - parametrization and remeshing, timed. */
+#include "mesh_to_gim.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+void sgi_gim_defaults(sgi_gim_options *o)
+{
+    o->size = 513;
+    sgi_octa_defaults(&o->octa);
+    sgi_param_defaults(&o->param);
+    o->verbose = 0;
+}
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+int sgi_mesh_to_gim(const sgi_trimesh *m, const sgi_gim_options *o, float *xyz, double *sphere,
+                    sgi_gim_stats *stats, char *err, size_t errlen)
+{
+    sgi_gim_stats dummy;
+    if (!stats)
+        stats = &dummy;
+    memset(stats, 0, sizeof *stats);
+    int n = o->size;
+    if (n < 65 || n > 1025 || ((n - 1) & (n - 2))) {
+        snprintf(err, errlen, "size %d: the geometry image is 2^k+1 from 65 to 1025", n);
+        return -1;
+    }
+    double *s = sphere ? sphere : malloc(sizeof(double) * 3 * (size_t)m->nv);
+    if (!s) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    sgi_param_options po = o->param;
+    po.verbose = o->verbose;
+    int rc = sgi_sphere_parametrize(m, &po, s, &stats->param, err, errlen);
+    if (rc == 0) {
+        if (o->verbose)
+            fprintf(stderr, "sgi-encode: remeshing onto %dx%d (%s octahedron)\n", n, n,
+                    o->octa.domain == SGI_DOMAIN_FLAT ? "flat" : "regular");
+        double t0 = now();
+        rc = sgi_remesh(m, s, n, &o->octa, xyz, &stats->remesh, err, errlen);
+        stats->seconds_remesh = now() - t0;
+    }
+    if (!sphere)
+        free(s);
+    return rc;
+}

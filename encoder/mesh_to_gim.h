@@ -1,0 +1,35 @@
+/*
+ * mesh_to_gim.h - the encoder's front end: a closed genus-0 mesh to a
+ * spherical geometry image (parametrization, then remeshing).
+ */
+#ifndef SGI_MESH_TO_GIM_H
+#define SGI_MESH_TO_GIM_H
+
+#include <stddef.h>
+
+#include "octa_map.h"
+#include "remesh.h"
+#include "sgi_mesh.h"
+#include "sphere_param.h"
+
+typedef struct {
+    int size;              /* samples per side, 2^k+1 from 65 to 1025 (default 513) */
+    sgi_octa_options octa; /* domain and grid-to-sphere map */
+    sgi_param_options param;
+    int verbose;
+} sgi_gim_options;
+
+typedef struct {
+    sgi_param_stats param;
+    sgi_remesh_stats remesh;
+    double seconds_remesh;
+} sgi_gim_stats;
+
+void sgi_gim_defaults(sgi_gim_options *o);
+
+/* Parametrize m on the sphere (sphere[3 nv], may be NULL) and resample it
+ * into xyz[3 size^2].  Returns 0, or -1 with err. */
+int sgi_mesh_to_gim(const sgi_trimesh *m, const sgi_gim_options *o, float *xyz, double *sphere,
+                    sgi_gim_stats *stats, char *err, size_t errlen);
+
+#endif

@@ -1,0 +1,47 @@
+/*
+ * sphere_param.h - spherical parametrization of a genus-0 mesh
+ * (Praun & Hoppe 2003, as summarised in section 3 of Hoppe & Praun).
+ *
+ * The mesh is simplified to a tetrahedron (encoder/mesh), the tetrahedron
+ * is mapped to a regular one inscribed in the unit sphere, and the vertex
+ * splits are replayed coarse to fine.  Each new vertex is placed inside the
+ * kernel of its spherical 1-ring, so the map stays one-to-one; the L2
+ * stretch (Sander et al. 2001) of the sphere-to-surface map is minimised
+ * locally after each insertion and globally each time the vertex count has
+ * grown by 1.5x.  Every move keeps every spherical triangle positively
+ * oriented.
+ */
+#ifndef SGI_SPHERE_PARAM_H
+#define SGI_SPHERE_PARAM_H
+
+#include <stddef.h>
+
+#include "sgi_mesh.h"
+
+typedef struct {
+    int final_sweeps; /* global passes after the last insertion (default 4) */
+    int verbose;      /* progress on stderr */
+} sgi_param_options;
+
+typedef struct {
+    double stretch_efficiency; /* sqrt(area / 4 pi) / L2 stretch, 1 = ideal */
+    double seconds_simplify, seconds_embed;
+    double min_orientation;    /* smallest triangle orientation det (> 0) */
+    double area_error;         /* |sum of spherical areas - 4 pi| */
+} sgi_param_stats;
+
+void sgi_param_defaults(sgi_param_options *o);
+
+/* Map every vertex of m to the unit sphere: sphere[3 v .. 3 v + 2].
+ * Returns 0 on success (the map is a verified bijection), -1 with err. */
+int sgi_sphere_parametrize(const sgi_trimesh *m, const sgi_param_options *o, double *sphere,
+                           sgi_param_stats *stats, char *err, size_t errlen);
+
+/* Check a spherical map: every triangle positively oriented and the
+ * spherical areas summing to 4 pi.  Returns 0 if it is a bijection. */
+int sgi_sphere_check(const sgi_trimesh *m, const double *sphere, sgi_param_stats *stats);
+
+/* L2 stretch efficiency of a spherical map (1 = uniform). */
+double sgi_sphere_stretch_efficiency(const sgi_trimesh *m, const double *sphere);
+
+#endif

@@ -1,0 +1,33 @@
+/*
+ * octa_map.h - the map from the geometry-image grid to the sphere.
+ *
+ * Grid sample (x, y) of an n x n image lies on the unfolded octahedron
+ * (one pole at the centre, the other at the corners).  Two domains
+ * (Hoppe & Praun 2003, Fig. 1): the flat octahedron (the square itself,
+ * sampled bilinearly, for image wavelets) and the regular octahedron
+ * (sampled by the 3-tap triangle filter over its faces, for spherical
+ * wavelets).  The map to the sphere starts as the normalised octahedron
+ * point and is then optimised for the stretch of the domain-to-sphere map,
+ * on a coarse grid whose samples are interpolated with the domain's filter.
+ */
+#ifndef SGI_OCTA_MAP_H
+#define SGI_OCTA_MAP_H
+
+typedef enum { SGI_DOMAIN_FLAT = 0, SGI_DOMAIN_OCTA = 1 } sgi_domain;
+
+typedef struct {
+    sgi_domain domain;
+    int optimize;    /* 0: the normalised octahedron point */
+    int coarse;      /* grid of the optimisation, 2^k+1 (default 65) */
+    int sweeps;      /* optimisation passes (default 60) */
+} sgi_octa_options;
+
+void sgi_octa_defaults(sgi_octa_options *o);
+
+/* Sphere point of every sample of an n x n grid: dir[3 (y n + x) ..].
+ * Boundary twins get identical points.  Returns 0, -1 out of memory.
+ * *efficiency (if not NULL) receives the stretch efficiency of the
+ * domain-to-sphere map on the coarse grid. */
+int sgi_octa_map(int n, const sgi_octa_options *o, double *dir, double *efficiency);
+
+#endif

@@ -1,0 +1,139 @@
+/* test_mesh_input - reading and validating meshes: every bad-input class
+ * gets its own precise message; the formats read and weld as they should. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "sgi_mesh.h"
+
+static const char *meshes(void)
+{
+    const char *d = getenv("SGI_MESHES");
+    return d ? d : "meshes";
+}
+
+static char path[512];
+
+static const char *write_file(const char *name, const char *text)
+{
+    snprintf(path, sizeof path, "/tmp/sgi_test_%s", name);
+    FILE *f = fopen(path, "wb");
+    fputs(text, f);
+    fclose(f);
+    return path;
+}
+
+/* load and expect failure whose message contains `what` */
+static void refused(const char *file, const char *what)
+{
+    sgi_trimesh m;
+    char err[1024];
+    int rc = sgi_mesh_load(file, &m, NULL, err, sizeof err);
+    if (rc == 0 || !strstr(err, what))
+        fail_msg("%s: rc %d, message '%s', wanted '%s'", file, rc, rc ? err : "", what);
+}
+
+static void accepted(const char *file, int nv, int nf)
+{
+    sgi_trimesh m;
+    char err[1024];
+    if (sgi_mesh_load(file, &m, NULL, err, sizeof err) != 0)
+        fail_msg("%s: %s", file, err);
+    assert_int_equal(m.nv, nv);
+    assert_int_equal(m.nf, nf);
+    sgi_trimesh_free(&m);
+}
+
+#define TETRA_V "0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
+#define TETRA_F "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n"
+
+/* a binary PLY tetrahedron, with vertex 1's z replaced by `z1` */
+static const char *tetra_ply(const char *name, float z1)
+{
+    snprintf(path, sizeof path, "/tmp/sgi_test_%s", name);
+    FILE *f = fopen(path, "wb");
+    fputs("ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+          "property float z\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n", f);
+    float v[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+    v[5] = z1;
+    int faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+    fwrite(v, 4, 12, f);
+    for (int i = 0; i < 4; i++) {
+        unsigned char three = 3;
+        fwrite(&three, 1, 1, f);
+        fwrite(faces[i], 4, 3, f);
+    }
+    fclose(f);
+    return path;
+}
+
+static void good_formats(void **state)
+{
+    (void)state;
+    accepted(write_file("tetra.off", "OFF\n4 4 0\n" TETRA_V TETRA_F), 4, 4);
+    /* quads are triangulated */
+    accepted(write_file("cube.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+                                    "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n"),
+             8, 12);
+    /* STL lists each facet's corners: they are welded */
+    accepted(write_file("tetra.stl",
+                        "solid t\n"
+                        "facet normal 0 0 -1\nouter loop\nvertex 0 0 0\nvertex 0 1 0\nvertex 1 0 0\nendloop\nendfacet\n"
+                        "facet normal 0 -1 0\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 0 1\nendloop\nendfacet\n"
+                        "facet normal -1 0 0\nouter loop\nvertex 0 0 0\nvertex 0 0 1\nvertex 0 1 0\nendloop\nendfacet\n"
+                        "facet normal 1 1 1\nouter loop\nvertex 1 0 0\nvertex 0 1 0\nvertex 0 0 1\nendloop\nendfacet\n"
+                        "endsolid t\n"),
+             4, 4);
+    /* binary PLY */
+    accepted(tetra_ply("tetra.ply", 0), 4, 4);
+}
+
+static void bad_inputs(void **state)
+{
+    (void)state;
+    refused("/tmp/sgi_test_does_not_exist.off", "No such file");
+    refused(write_file("empty.off", ""), "empty file");
+    refused(write_file("garbage.off", "this is not a mesh\n"), "cannot be read");
+    refused(write_file("mesh.xyz", "1 2 3\n"), "unknown mesh format");
+    refused(write_file("novert.off", "OFF\n0 0 0\n"), "empty");
+    refused(write_file("open.off", "OFF\n4 3 0\n" TETRA_V "3 0 2 1\n3 0 1 3\n3 0 3 2\n"),
+            "1 boundary loop");
+    refused(write_file("two.off", "OFF\n8 8 0\n" TETRA_V "5 0 0\n6 0 0\n5 1 0\n5 0 1\n" TETRA_F
+                                  "3 4 6 5\n3 4 5 7\n3 4 7 6\n3 5 6 7\n"),
+            "2 connected components");
+    /* a fin: a third face on an edge of a closed tetrahedron */
+    refused(write_file("fin.off", "OFF\n5 5 0\n" TETRA_V "1 1 1\n" TETRA_F "3 0 1 4\n"),
+            "non-manifold");
+    /* two tetrahedra sharing only a vertex */
+    refused(write_file("bowtie.off", "OFF\n7 8 0\n" TETRA_V "-1 0 0\n0 -1 0\n0 0 -1\n" TETRA_F
+                                     "3 0 4 5\n3 0 5 6\n3 0 6 4\n3 4 6 5\n"),
+            "non-manifold");
+    /* a closed surface with one face on a straight line */
+    refused(write_file("flat.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n2 0 0\n0 1 1\n"
+                                   "3 0 1 2\n3 0 3 1\n3 1 3 2\n3 2 3 0\n"),
+            "1 zero-area faces");
+    refused(tetra_ply("nan.ply", 0.0f / 0.0f), "NaN");
+    refused(write_file("repeat.off", "OFF\n4 4 0\n" TETRA_V "3 0 2 1\n3 0 1 3\n3 0 3 3\n3 1 2 3\n"),
+            "repeated vertex");
+    /* the real meshes the issue names */
+    char p[512];
+    snprintf(p, sizeof p, "%s/elephant.off", meshes());
+    refused(p, "genus 3");
+    snprintf(p, sizeof p, "%s/head.off", meshes());
+    refused(p, "boundary loops");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(good_formats),
+        cmocka_unit_test(bad_inputs),
+    };
+    return cmocka_run_group_tests_name("mesh input", tests, NULL, NULL);
+}

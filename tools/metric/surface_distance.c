@@ -1,0 +1,256 @@
+/* surface_distance.c - uniform area sampling, a triangle grid, and exact
+ * point-to-triangle distances. */
+#include "surface_distance.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct {
+    const sgi_trimesh *m;
+    double lo[3], cell;
+    int g[3];
+    int *start, *items; /* CSR: triangles per cell */
+} tri_grid;
+
+static void sub(const double *a, const double *b, double *c)
+{
+    c[0] = a[0] - b[0], c[1] = a[1] - b[1], c[2] = a[2] - b[2];
+}
+
+static double dot(const double *a, const double *b)
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* squared distance from p to triangle abc (Ericson, Real-Time Collision
+ * Detection, 5.1.5) */
+static double dist2_point_triangle(const double *p, const double *a, const double *b,
+                                   const double *c)
+{
+    double ab[3], ac[3], ap[3], bp[3], cp[3], q[3];
+    sub(b, a, ab), sub(c, a, ac), sub(p, a, ap);
+    double d1 = dot(ab, ap), d2 = dot(ac, ap);
+    if (d1 <= 0 && d2 <= 0)
+        return dot(ap, ap);
+    sub(p, b, bp);
+    double d3 = dot(ab, bp), d4 = dot(ac, bp);
+    if (d3 >= 0 && d4 <= d3)
+        return dot(bp, bp);
+    double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+        double v = d1 / (d1 - d3);
+        for (int k = 0; k < 3; k++)
+            q[k] = ap[k] - v * ab[k];
+        return dot(q, q);
+    }
+    sub(p, c, cp);
+    double d5 = dot(ab, cp), d6 = dot(ac, cp);
+    if (d6 >= 0 && d5 <= d6)
+        return dot(cp, cp);
+    double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+        double w = d2 / (d2 - d6);
+        for (int k = 0; k < 3; k++)
+            q[k] = ap[k] - w * ac[k];
+        return dot(q, q);
+    }
+    double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+        double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+        for (int k = 0; k < 3; k++)
+            q[k] = bp[k] - w * (c[k] - b[k]);
+        return dot(q, q);
+    }
+    double den = 1.0 / (va + vb + vc), v = vb * den, w = vc * den;
+    for (int k = 0; k < 3; k++)
+        q[k] = ap[k] - ab[k] * v - ac[k] * w;
+    return dot(q, q);
+}
+
+static int cell_index(const tri_grid *g, int x, int y, int z)
+{
+    return (z * g->g[1] + y) * g->g[0] + x;
+}
+
+static void cell_of(const tri_grid *g, const double *p, int c[3])
+{
+    for (int k = 0; k < 3; k++) {
+        int i = (int)floor((p[k] - g->lo[k]) / g->cell);
+        c[k] = i < 0 ? 0 : i >= g->g[k] ? g->g[k] - 1 : i;
+    }
+}
+
+static int grid_build(tri_grid *g, const sgi_trimesh *m)
+{
+    memset(g, 0, sizeof *g);
+    g->m = m;
+    double hi[3];
+    for (int k = 0; k < 3; k++)
+        g->lo[k] = INFINITY, hi[k] = -INFINITY;
+    for (int i = 0; i < m->nv; i++)
+        for (int k = 0; k < 3; k++) {
+            g->lo[k] = fmin(g->lo[k], m->v[3 * i + k]);
+            hi[k] = fmax(hi[k], m->v[3 * i + k]);
+        }
+    double ext = fmax(hi[0] - g->lo[0], fmax(hi[1] - g->lo[1], hi[2] - g->lo[2]));
+    double target = cbrt((double)m->nf / 2.0) + 1;
+    g->cell = ext > 0 ? ext / target : 1;
+    long cells = 1;
+    for (int k = 0; k < 3; k++) {
+        g->g[k] = (int)((hi[k] - g->lo[k]) / g->cell) + 1;
+        cells *= g->g[k];
+    }
+    g->start = calloc((size_t)cells + 1, sizeof(int));
+    if (!g->start)
+        return -1;
+    /* two passes: count, then fill */
+    for (int pass = 0; pass < 2; pass++) {
+        int *fill = pass ? calloc((size_t)cells, sizeof(int)) : NULL;
+        if (pass && !fill)
+            return -1;
+        for (int f = 0; f < m->nf; f++) {
+            int lo[3] = {1 << 30, 1 << 30, 1 << 30}, up[3] = {-1, -1, -1};
+            for (int j = 0; j < 3; j++) {
+                int c[3];
+                cell_of(g, m->v + 3 * m->f[3 * f + j], c);
+                for (int k = 0; k < 3; k++)
+                    lo[k] = c[k] < lo[k] ? c[k] : lo[k], up[k] = c[k] > up[k] ? c[k] : up[k];
+            }
+            for (int z = lo[2]; z <= up[2]; z++)
+                for (int y = lo[1]; y <= up[1]; y++)
+                    for (int x = lo[0]; x <= up[0]; x++) {
+                        int ci = cell_index(g, x, y, z);
+                        if (pass)
+                            g->items[g->start[ci] + fill[ci]++] = f;
+                        else
+                            g->start[ci + 1]++;
+                    }
+        }
+        if (!pass) {
+            for (long i = 0; i < cells; i++)
+                g->start[i + 1] += g->start[i];
+            g->items = malloc(sizeof(int) * (size_t)(g->start[cells] ? g->start[cells] : 1));
+            if (!g->items)
+                return -1;
+        }
+        free(fill);
+    }
+    return 0;
+}
+
+/* distance to the nearest triangle: cells in growing shells until the
+ * shell is farther than the best distance found */
+static double nearest(const tri_grid *g, const double *p)
+{
+    int c[3];
+    cell_of(g, p, c);
+    double best = INFINITY;
+    const sgi_trimesh *m = g->m;
+    int maxr = g->g[0] + g->g[1] + g->g[2];
+    for (int r = 0; r <= maxr; r++) {
+        /* shell r lies outside the box of shells 0..r-1: no closer than
+         * p's distance to that box's faces */
+        if (r > 0) {
+            double reach = INFINITY;
+            for (int k = 0; k < 3; k++) {
+                double lo = g->lo[k] + (c[k] - r + 1) * g->cell, hi = g->lo[k] + (c[k] + r) * g->cell;
+                reach = fmin(reach, fmin(p[k] - lo, hi - p[k]));
+            }
+            if (reach > 0 && reach * reach > best)
+                break;
+        }
+        for (int z = c[2] - r; z <= c[2] + r; z++)
+            for (int y = c[1] - r; y <= c[1] + r; y++)
+                for (int x = c[0] - r; x <= c[0] + r; x++) {
+                    if (abs(x - c[0]) != r && abs(y - c[1]) != r && abs(z - c[2]) != r)
+                        continue;
+                    if (x < 0 || y < 0 || z < 0 || x >= g->g[0] || y >= g->g[1] || z >= g->g[2])
+                        continue;
+                    int ci = cell_index(g, x, y, z);
+                    for (int i = g->start[ci]; i < g->start[ci + 1]; i++) {
+                        const int *t = m->f + 3 * g->items[i];
+                        double d = dist2_point_triangle(p, m->v + 3 * t[0], m->v + 3 * t[1], m->v + 3 * t[2]);
+                        if (d < best)
+                            best = d;
+                    }
+                }
+    }
+    return sqrt(best);
+}
+
+static double tri_area(const sgi_trimesh *m, int f)
+{
+    const double *a = m->v + 3 * m->f[3 * f], *b = m->v + 3 * m->f[3 * f + 1], *c = m->v + 3 * m->f[3 * f + 2];
+    double u[3], w[3];
+    sub(b, a, u), sub(c, a, w);
+    double x = u[1] * w[2] - u[2] * w[1], y = u[2] * w[0] - u[0] * w[2], z = u[0] * w[1] - u[1] * w[0];
+    return 0.5 * sqrt(x * x + y * y + z * z);
+}
+
+static double next01(unsigned long long *s)
+{
+    *s = *s * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (double)(*s >> 11) * (1.0 / 9007199254740992.0);
+}
+
+/* RMS and maximum distance of `samples` area-uniform points of a to b */
+static int one_way(const sgi_trimesh *a, const tri_grid *gb, long samples, unsigned seed,
+                   double *rms, double *mx)
+{
+    double *cdf = malloc(sizeof(double) * (size_t)a->nf);
+    if (!cdf)
+        return -1;
+    double acc = 0;
+    for (int f = 0; f < a->nf; f++)
+        cdf[f] = acc += tri_area(a, f);
+    unsigned long long s = 0x9E3779B97F4A7C15ULL ^ seed;
+    double sum = 0, m = 0;
+    for (long i = 0; i < samples; i++) {
+        double r = next01(&s) * acc;
+        int lo = 0, hi = a->nf - 1;
+        while (lo < hi) {
+            int mid = (lo + hi) / 2;
+            if (cdf[mid] < r)
+                lo = mid + 1;
+            else
+                hi = mid;
+        }
+        double u = sqrt(next01(&s)), v = next01(&s), p[3];
+        const int *t = a->f + 3 * lo;
+        for (int k = 0; k < 3; k++)
+            p[k] = (1 - u) * a->v[3 * t[0] + k] + u * (1 - v) * a->v[3 * t[1] + k] + u * v * a->v[3 * t[2] + k];
+        double d = nearest(gb, p);
+        sum += d * d;
+        if (d > m)
+            m = d;
+    }
+    free(cdf);
+    *rms = sqrt(sum / (double)samples);
+    *mx = m;
+    return 0;
+}
+
+int sgi_surface_distance(const sgi_trimesh *a, const sgi_trimesh *b, long samples,
+                         unsigned seed, sgi_surface_error *out)
+{
+    tri_grid ga, gb;
+    int rc = -1;
+    memset(out, 0, sizeof *out);
+    if (grid_build(&ga, a) == 0 && grid_build(&gb, b) == 0 &&
+        one_way(a, &gb, samples, seed, &out->rms_ab, &out->max_ab) == 0 &&
+        one_way(b, &ga, samples, seed + 1, &out->rms_ba, &out->max_ba) == 0)
+        rc = 0;
+    free(ga.start), free(ga.items), free(gb.start), free(gb.items);
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (int i = 0; i < a->nv; i++)
+        for (int k = 0; k < 3; k++)
+            lo[k] = fmin(lo[k], a->v[3 * i + k]), hi[k] = fmax(hi[k], a->v[3 * i + k]);
+    out->diagonal = sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                         (hi[2] - lo[2]) * (hi[2] - lo[2]));
+    out->rms = fmax(out->rms_ab, out->rms_ba);
+    out->hausdorff = fmax(out->max_ab, out->max_ba);
+    out->psnr = out->rms > 0 ? 20 * log10(out->diagonal / out->rms) : INFINITY;
+    out->samples = samples;
+    return rc;
+}

@@ -1,0 +1,27 @@
+/*
+ * surface_distance.h - surface-to-surface error, measured as Metro does:
+ * points sampled uniformly by area on one surface, each one's exact
+ * distance to the other surface (closest point on a triangle, found through
+ * a uniform grid), in both directions.
+ */
+#ifndef SGI_SURFACE_DISTANCE_H
+#define SGI_SURFACE_DISTANCE_H
+
+#include "sgi_mesh.h"
+
+typedef struct {
+    double rms_ab, rms_ba;     /* RMS distance of A's samples to B, and B's to A */
+    double max_ab, max_ba;     /* one-sided Hausdorff distances */
+    double rms;                /* symmetric: the larger RMS */
+    double hausdorff;          /* the larger maximum */
+    double diagonal;           /* bounding-box diagonal of A */
+    double psnr;               /* 20 log10(diagonal / rms) */
+    long samples;              /* per direction */
+} sgi_surface_error;
+
+/* Compare A and B with `samples` points per direction (deterministic for
+ * a given seed).  Returns 0, or -1 when out of memory. */
+int sgi_surface_distance(const sgi_trimesh *a, const sgi_trimesh *b, long samples,
+                         unsigned seed, sgi_surface_error *out);
+
+#endif
