@@ -23,6 +23,7 @@ LDLIBS_HOST := -lOpenMeshTools -lOpenMeshCore -lpng -lstdc++ -lm -lpthread
 # ---- Debian packages the build and the tests need ------------------------
 DEB_BUILD := build-essential pkg-config libopenmesh-dev libpng-dev
 DEB_TEST  := libcmocka-dev clang libclang-rt-14-dev gcc-arm-none-eabi libnewlib-arm-none-eabi
+DEB_BENCH := draco gnuplot-nox time
 DEB_ALL   := $(DEB_BUILD) $(DEB_TEST)
 
 DEC_SRC := $(wildcard decoder/*.c)
@@ -33,10 +34,10 @@ DEC_OBJ := $(DEC_SRC:%.c=$(OBJ)/%.o)
 ENC_OBJ := $(ENC_SRC:%.c=$(OBJ)/%.o) $(MESH_SRC:%.cc=$(OBJ)/%.o)
 GIM_OBJ := $(GIM_SRC:%.c=$(OBJ)/%.o)
 
-TOOLS := sgi-encode sgi-decode sgi-info sgi-shape sgi-compare sgi-metric
+TOOLS := sgi-encode sgi-decode sgi-info sgi-shape sgi-compare sgi-metric sgi-decimate
 TESTS := test_rc test_wavelet test_decoder test_codec test_mesh test_mesh_input test_param
 
-.PHONY: all deps demo test check sanitize fuzz fuzz-replay arm bench install clean help meshes
+.PHONY: all deps deps-bench install-debs demo test check sanitize fuzz fuzz-replay arm bench install clean help meshes
 all: $(addprefix $(BIN)/,$(TOOLS)) $(LIB)/libsgidec.a
 
 help:
@@ -51,7 +52,11 @@ help:
 
 # Installs only what is missing; quiet when everything is there.
 deps:
-	@missing=$$(for p in $(DEB_ALL); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | \
+	@$(MAKE) --no-print-directory install-debs PKGS="$(DEB_ALL)"
+deps-bench: deps
+	@$(MAKE) --no-print-directory install-debs PKGS="$(DEB_BENCH)"
+install-debs:
+	@missing=$$(for p in $(PKGS); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | \
 	  grep -q 'ok installed' || echo $$p; done); \
 	if [ -n "$$missing" ]; then \
 	  echo "installing:$$(echo $$missing)"; \
@@ -136,8 +141,13 @@ demo: all
 	$(BIN)/sgi-compare $(BUILD)/demo/$(DEMO_SHAPE).pfm $(BUILD)/demo/$(DEMO_SHAPE)-decoded.pfm --sgi $(BUILD)/demo/$(DEMO_SHAPE).sgi
 
 # ---- benchmarks -------------------------------------------------------------
-bench: all $(BIN)/bench_decode
+BENCH_MESHES ?= bunny00 armadillo camel fandisk cow
+bench: all $(BIN)/bench_decode | deps-bench meshes
 	@sh tools/bench.sh $(BIN)
+	@echo
+	@echo "## Real meshes (make meshes), 513x513, against Draco"
+	@echo
+	@sh tools/bench_meshes.sh $(BIN) meshes docs $(BENCH_MESHES)
 
 $(BIN)/bench_decode: $(OBJ)/tools/bench_decode.o $(HOST_LIBS)
 	$(CC) $< $(HOST_LIBS) $(LDLIBS_HOST) -o $@

@@ -227,15 +227,15 @@ static int read_file(const char *path, sgi_trimesh *m, int *dropped, std::vector
     mesh.request_vertex_status();
     mesh.request_face_status();
     mesh.request_edge_status();
+    // OpenMesh reports what it skips on omerr, which writes to std::cerr:
+    // catch it by lending std::cerr our buffer (connect() would leak)
     std::ostringstream log;
-    ::omerr().disconnect(std::cerr);
-    ::omerr().connect(log);
     ::omlog().disable();
+    std::streambuf *saved = std::cerr.rdbuf(log.rdbuf());
     OpenMesh::IO::Options opt;
     bool ok = OpenMesh::IO::read_mesh(mesh, path, opt);
     ::omerr().flush();
-    ::omerr().disconnect(log);
-    ::omerr().connect(std::cerr);
+    std::cerr.rdbuf(saved);
     if (!ok) {
         std::string why = log.str();
         while (!why.empty() && (why.back() == '\n' || why.back() == ' '))

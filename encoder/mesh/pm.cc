@@ -7,6 +7,7 @@
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
 
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -137,6 +138,42 @@ extern "C" sgi_pm *sgi_pm_build(const sgi_trimesh *t, char *err, size_t errlen)
     for (int f = 0; f < 4; f++)
         pm->cur.add_face(vh[pm->base_f[3 * f]], vh[pm->base_f[3 * f + 1]], vh[pm->base_f[3 * f + 2]]);
     return pm;
+}
+
+extern "C" int sgi_mesh_decimate(const sgi_trimesh *t, int vertices, sgi_trimesh *out, char *err,
+                                 size_t errlen)
+{
+    Mesh m;
+    if (!build(m, t)) {
+        std::snprintf(err, errlen, "the mesh is not a 2-manifold");
+        return -1;
+    }
+    {
+        Decimater dec(m);
+        ModQuadric quadric;
+        dec.add(quadric);
+        dec.module(quadric).unset_max_err();
+        dec.initialize();
+        dec.decimate_to((size_t)(vertices < 4 ? 4 : vertices));
+    }
+    m.garbage_collection();
+    out->nv = (int)m.n_vertices();
+    out->nf = (int)m.n_faces();
+    out->v = (double *)std::malloc(sizeof(double) * 3 * (size_t)out->nv);
+    out->f = (int *)std::malloc(sizeof(int) * 3 * (size_t)out->nf);
+    if (!out->v || !out->f) {
+        std::snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    for (auto v : m.vertices())
+        for (int k = 0; k < 3; k++)
+            out->v[3 * v.idx() + k] = m.point(v)[k];
+    for (auto f : m.faces()) {
+        int k = 0;
+        for (auto v : m.fv_range(f))
+            out->f[3 * f.idx() + k++] = v.idx();
+    }
+    return 0;
 }
 
 extern "C" void sgi_pm_free(sgi_pm *pm)

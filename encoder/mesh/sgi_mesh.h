@@ -38,6 +38,11 @@ void sgi_trimesh_free(sgi_trimesh *m);
 /* adj[3f+i]: the face across edge (f[3f+i], f[3f+(i+1)%3]) of face f */
 int sgi_trimesh_face_adjacency(const sgi_trimesh *m, int *adj);
 
+/* Simplify to about `vertices` vertices by quadric-error half-edge
+ * collapses (for comparisons with other codecs).  Returns 0 or -1. */
+int sgi_mesh_decimate(const sgi_trimesh *m, int vertices, sgi_trimesh *out, char *err,
+                      size_t errlen);
+
 /* ---- progressive mesh ------------------------------------------------- */
 
 typedef struct sgi_pm sgi_pm;
