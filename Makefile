@@ -130,15 +130,16 @@ test: check sanitize arm fuzz-replay
 	@echo "make test: all suites passed"
 
 # ---- the main job -----------------------------------------------------------
-DEMO_SHAPE ?= blob
+# Encode the CGAL bunny into 3,000 bytes, decode it, report size and quality.
+DEMO_MESH  ?= bunny00
 DEMO_BYTES ?= 3000
-demo: all
+DEMO := $(BUILD)/demo/$(DEMO_MESH)
+demo: all | meshes
 	@mkdir -p $(BUILD)/demo
-	$(BIN)/sgi-shape $(DEMO_SHAPE) -n 513 -o $(BUILD)/demo/$(DEMO_SHAPE).pfm
-	$(BIN)/sgi-encode $(BUILD)/demo/$(DEMO_SHAPE).pfm -o $(BUILD)/demo/$(DEMO_SHAPE).sgi --bytes $(DEMO_BYTES)
-	$(BIN)/sgi-decode $(BUILD)/demo/$(DEMO_SHAPE).sgi -o $(BUILD)/demo/$(DEMO_SHAPE).ply
-	$(BIN)/sgi-decode $(BUILD)/demo/$(DEMO_SHAPE).sgi -o $(BUILD)/demo/$(DEMO_SHAPE)-decoded.pfm
-	$(BIN)/sgi-compare $(BUILD)/demo/$(DEMO_SHAPE).pfm $(BUILD)/demo/$(DEMO_SHAPE)-decoded.pfm --sgi $(BUILD)/demo/$(DEMO_SHAPE).sgi
+	$(BIN)/sgi-encode meshes/$(DEMO_MESH).off -o $(DEMO).sgi --bytes $(DEMO_BYTES) --write-png $(DEMO).png
+	$(BIN)/sgi-decode $(DEMO).sgi -o $(DEMO).ply
+	@echo "$(DEMO).sgi: $$(wc -c < $(DEMO).sgi) bytes (budget $(DEMO_BYTES));" \
+	  "$$($(BIN)/sgi-metric meshes/$(DEMO_MESH).off $(DEMO).ply)"
 
 # ---- benchmarks -------------------------------------------------------------
 BENCH_MESHES ?= bunny00 armadillo camel fandisk cow
