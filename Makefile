@@ -14,7 +14,7 @@ WARN    := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wno-unused-parameter
 SAN     ?=
 CFLAGS_DEC := -std=c99 $(OPT) $(WARN) -Wpedantic -Iinclude -Idecoder $(SAN)
 HOST_INC    := -Iinclude -Idecoder -Iencoder -Iencoder/mesh -Iencoder/param -Iencoder/remesh \
-               -Itools/gim -Itools/metric
+               -Itools/gim -Itools/metric -Ifirmware_demo
 CFLAGS_HOST := -std=c11 -D_POSIX_C_SOURCE=200809L $(OPT) $(WARN) $(HOST_INC) $(SAN)
 CXX     ?= g++
 CXXFLAGS_MESH := -std=c++17 $(OPT) -Wall -Wextra -Wno-maybe-uninitialized -Iencoder/mesh $(SAN)
@@ -22,7 +22,8 @@ LDLIBS_HOST := -lOpenMeshTools -lOpenMeshCore -lpng -lstdc++ -lm -lpthread
 
 # ---- Debian packages the build and the tests need ------------------------
 DEB_BUILD := build-essential pkg-config libopenmesh-dev libpng-dev
-DEB_TEST  := libcmocka-dev clang libclang-rt-14-dev gcc-arm-none-eabi libnewlib-arm-none-eabi
+DEB_TEST  := libcmocka-dev clang libclang-rt-14-dev gcc-arm-none-eabi libnewlib-arm-none-eabi \
+             qemu-system-arm
 DEB_BENCH := draco gnuplot-nox time
 DEB_ALL   := $(DEB_BUILD) $(DEB_TEST)
 
@@ -30,14 +31,15 @@ DEC_SRC := $(wildcard decoder/*.c)
 ENC_SRC := $(wildcard encoder/*.c encoder/param/*.c encoder/remesh/*.c)
 MESH_SRC := $(wildcard encoder/mesh/*.cc)
 GIM_SRC := $(wildcard tools/gim/*.c tools/metric/*.c)
+FW_HOST_SRC := firmware_demo/fw_core.c firmware_demo/board_host.c
 DEC_OBJ := $(DEC_SRC:%.c=$(OBJ)/%.o)
 ENC_OBJ := $(ENC_SRC:%.c=$(OBJ)/%.o) $(MESH_SRC:%.cc=$(OBJ)/%.o)
-GIM_OBJ := $(GIM_SRC:%.c=$(OBJ)/%.o)
+GIM_OBJ := $(GIM_SRC:%.c=$(OBJ)/%.o) $(FW_HOST_SRC:%.c=$(OBJ)/%.o)
 
-TOOLS := sgi-encode sgi-decode sgi-info sgi-shape sgi-compare sgi-metric sgi-decimate
-TESTS := test_rc test_wavelet test_decoder test_codec test_mesh test_mesh_input test_param
+TOOLS := sgi-encode sgi-decode sgi-info sgi-shape sgi-compare sgi-metric sgi-decimate sgi-render
+TESTS := test_rc test_wavelet test_decoder test_codec test_mesh test_mesh_input test_param test_firmware
 
-.PHONY: all deps deps-bench install-debs demo test check sanitize fuzz fuzz-replay arm bench install clean help meshes
+.PHONY: all deps deps-bench install-debs demo test qemu-test check sanitize fuzz fuzz-replay arm bench install clean help meshes
 all: $(addprefix $(BIN)/,$(TOOLS)) $(LIB)/libsgidec.a
 
 help:
@@ -74,7 +76,7 @@ $(OBJ)/%.o: %.c $(HOST_H) | deps
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_HOST) -c $< -o $@
 
-$(OBJ)/%.o: %.cc encoder/mesh/sgi_mesh.h | deps
+$(OBJ)/%.o: %.cc encoder/mesh/sgi_mesh.h encoder/mesh/om_mesh.hh | deps
 	@mkdir -p $(dir $@)
 	$(CXX) $(CXXFLAGS_MESH) -c $< -o $@
 
@@ -126,7 +128,11 @@ fuzz-replay: $(FUZZ_BIN)
 	@mkdir -p $(BUILD)/fuzz/corpus
 	$(FUZZ_BIN) -max_total_time=20 -max_len=4096 -timeout=10 $(BUILD)/fuzz/corpus tests/fuzz/corpus
 
-test: check sanitize arm fuzz-replay
+# The firmware on an emulated Cortex-M4, against the host decoder.
+qemu-test: all | deps
+	@sh tests/qemu_tests.sh $(BIN)
+
+test: check sanitize arm qemu-test fuzz-replay
 	@echo "make test: all suites passed"
 
 # ---- the main job -----------------------------------------------------------

@@ -6,7 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
+#include "timer.h"
 
 #include "bitstream.h"
 #include "local_frames.h"
@@ -21,13 +21,6 @@ void sgi_encode_defaults(sgi_encode_params *p)
     p->levels = 0;
     p->normal_weight = 3.0;
     p->verbose = 0;
-}
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
 static int fail(char *err, size_t len, const char *fmt, ...)
@@ -140,7 +133,7 @@ int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint
     if (check_twins(xyz, n, diag, err, errlen) < 0)
         return -1;
 
-    double t0 = now();
+    double t0 = sgi_seconds();
     size_t cells = (size_t)n * n * 3;
     double *img = malloc(cells * sizeof *img);
     if (!img)
@@ -156,7 +149,7 @@ int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint
         mq *= 0.5;
     }
     sp.quant_shift = ci.quant_shift;
-    double t1 = now();
+    double t1 = sgi_seconds();
 
     sgi_packet pk[SGI_MAX_LEVELS + 1];
     memset(pk, 0, sizeof pk);
@@ -170,7 +163,7 @@ int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint
             fprintf(stderr, "sgi-encode: level %d: %d planes, %zu bytes coded\n", l,
                     pk[l].nplanes, pk[l].len);
     }
-    double t2 = now();
+    double t2 = sgi_seconds();
     size_t keep[SGI_MAX_LEVELS + 1];
     if (!sgi_rate_allocate(pk, np, prm->max_bytes, keep)) {
         fail(err, errlen, "a budget of %zu bytes is too small", prm->max_bytes);
@@ -181,7 +174,7 @@ int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint
         fail(err, errlen, "out of memory");
         goto done;
     }
-    double t3 = now();
+    double t3 = sgi_seconds();
     stats->seconds_transform = t1 - t0;
     stats->seconds_coding = t2 - t1;
     stats->seconds_rate = t3 - t2;

@@ -4,7 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
+#include "timer.h"
 
 void sgi_gim_defaults(sgi_gim_options *o)
 {
@@ -12,13 +12,6 @@ void sgi_gim_defaults(sgi_gim_options *o)
     sgi_octa_defaults(&o->octa);
     sgi_param_defaults(&o->param);
     o->verbose = 0;
-}
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
 int sgi_mesh_to_gim(const sgi_trimesh *m, const sgi_gim_options *o, float *xyz, double *sphere,
@@ -45,9 +38,9 @@ int sgi_mesh_to_gim(const sgi_trimesh *m, const sgi_gim_options *o, float *xyz, 
         if (o->verbose)
             fprintf(stderr, "sgi-encode: remeshing onto %dx%d (%s octahedron)\n", n, n,
                     o->octa.domain == SGI_DOMAIN_FLAT ? "flat" : "regular");
-        double t0 = now();
+        double t0 = sgi_seconds();
         rc = sgi_remesh(m, s, n, &o->octa, xyz, &stats->remesh, err, errlen);
-        stats->seconds_remesh = now() - t0;
+        stats->seconds_remesh = sgi_seconds() - t0;
     }
     if (!sphere)
         free(s);

@@ -22,7 +22,7 @@ says() {
         fail=$((fail + 1)); echo "FAIL: $2: no '$1' in:"; cat "$T/err"; fi
 }
 
-for t in sgi-encode sgi-decode sgi-info sgi-shape sgi-compare; do
+for t in sgi-encode sgi-decode sgi-info sgi-shape sgi-compare sgi-metric sgi-decimate sgi-render; do
     expect 0 "$t --help" "$BIN/$t" --help
     says usage "$t --help prints usage"
     expect 2 "$t without arguments" "$BIN/$t"
@@ -88,6 +88,12 @@ if head -c 8 "$T/cow.png" | od -An -c | grep -q 'P   N   G'; then pass=$((pass +
 expect 0 "metric between a mesh and a decoded stream" "$BIN/sgi-decode" "$T/cow.sgi" -o "$T/cow.ply"
 expect 0 "metric" "$BIN/sgi-metric" "$MESHES/cow.off" "$T/cow.ply" --samples 20000 --json
 says '"psnr"' "metric json"
+expect 0 "render" "$BIN/sgi-render" "$T/cow.ply" "$T/cow-view.png" --size 64 --view side
+if head -c 8 "$T/cow-view.png" | od -An -c | grep -q 'P   N   G'; then pass=$((pass + 1)); else
+    fail=$((fail + 1)); echo "FAIL: sgi-render wrote no PNG"; fi
+expect 0 "decimate" "$BIN/sgi-decimate" "$MESHES/cow.off" "$T/cow-small.ply" --vertices 500
+expect 0 "the decimated mesh is a valid input" "$BIN/sgi-encode" "$T/cow-small.ply" -o "$T/cs.sgi" --size 65 --bytes 800
+expect 2 "decimate onto its input" "$BIN/sgi-decimate" "$T/cow-small.ply" "$T/cow-small.ply"
 expect 1 "genus 3 refused" "$BIN/sgi-encode" "$MESHES/elephant.off" -o "$T/e.sgi"
 says "genus 3" "genus named"
 expect 1 "boundaries refused" "$BIN/sgi-encode" "$MESHES/head.off" -o "$T/h.sgi"

@@ -96,6 +96,9 @@ static double end_to_end(const char *name, size_t bytes, int n, gim *g_out)
     sgi_trimesh d = {dm.nv, dm.nf, malloc(sizeof(double) * 3 * (size_t)dm.nv), dm.f};
     for (int i = 0; i < 3 * dm.nv; i++)
         d.v[i] = dm.v[i];
+    /* the decoded mesh is a closed, connected, manifold genus-0 surface */
+    if (sgi_mesh_validate(&d, err, sizeof err) != 0)
+        fail_msg("decoded %s: %s", name, err);
     sgi_surface_error e;
     assert_int_equal(sgi_surface_distance(&m, &d, 200000, 1, &e), 0);
     free(d.v);

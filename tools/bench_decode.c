@@ -8,18 +8,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
+#include "timer.h"
 
 #include "gim.h"
 #include "sgi_decoder.h"
 #include "sgi_encoder.h"
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
-}
 
 static int cmp(const void *a, const void *b)
 {
@@ -34,12 +27,12 @@ static double decode_ms(const uint8_t *s, size_t len, unsigned level, int32_t *b
     for (int r = 0; r < runs; r++) {
         sgi_decoder d;
         sgi_image img;
-        double t0 = now();
+        double t0 = sgi_seconds();
         sgi_decoder_init(&d, buf, size, level);
         sgi_status st = sgi_decoder_feed(&d, s, len);
         if (st >= 0)
             st = sgi_decoder_finish(&d, &img);
-        t[r] = (now() - t0) * 1e3;
+        t[r] = (sgi_seconds() - t0) * 1e3;
         if (st != SGI_OK) {
             fprintf(stderr, "bench_decode: %s\n", sgi_status_str(st));
             exit(1);
@@ -70,12 +63,12 @@ int main(int argc, char **argv)
     uint8_t *s;
     size_t len;
     char err[256];
-    double t0 = now();
+    double t0 = sgi_seconds();
     if (sgi_encode_image(g.xyz, g.n, &p, &s, &len, NULL, err, sizeof err) < 0) {
         fprintf(stderr, "bench_decode: %s\n", err);
         return 1;
     }
-    double enc = now() - t0;
+    double enc = sgi_seconds() - t0;
     size_t size = SGI_DECODER_BUFFER_SIZE(513);
     int32_t *buf = malloc(size);
     double best, best129;

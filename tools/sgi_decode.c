@@ -4,18 +4,34 @@
 #include <string.h>
 
 #include "cli.h"
+#include "crc32.h"
 #include "gim.h"
 #include "sgi_decoder.h"
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: sgi-decode IN.sgi -o OUT.(ply|obj|off|pfm) [--level L] [--bytes K]\n"
+    fprintf(f, "usage: sgi-decode IN.sgi -o OUT.(ply|obj|off|pfm) [--level L] [--bytes K] [--checksum]\n"
                "Decodes a stream: a watertight genus-0 mesh (.ply .obj .off) or the geometry\n"
                "image itself (.pfm).\n"
                "  --level L   decode the coarser level L (0 = coarsest; default: finest)\n"
                "  --bytes K   use only the first K bytes of the stream (progressive decoding)\n"
+               "  --checksum  print the CRC-32 of the decoded samples (int32 little-endian),\n"
+               "              as a device reports it; -o is then optional\n"
                "exit status: 0 ok, 1 failure (corrupt or unreadable stream), 2 usage error\n");
 }
+
+static uint32_t checksum(const int32_t *v, size_t count)
+{
+    uint32_t c = 0;
+    for (size_t i = 0; i < count; i++) {
+        uint8_t le[4] = {(uint8_t)v[i], (uint8_t)(v[i] >> 8), (uint8_t)(v[i] >> 16),
+                         (uint8_t)(v[i] >> 24)};
+        c = sgi_crc32(c, le, 4);
+    }
+    return c;
+}
+
+static int print_checksum;
 
 static int decode(const uint8_t *s, size_t len, unsigned level, gim *g, int *partial,
                   char *err, size_t errlen)
@@ -53,6 +69,9 @@ static int decode(const uint8_t *s, size_t len, unsigned level, gim *g, int *par
         return -1;
     }
     *partial = st == SGI_PARTIAL;
+    if (print_checksum)
+        printf("grid %u level %u checksum %08x\n", img.grid, img.level,
+               checksum(img.samples, (size_t)img.grid * img.grid * 3));
     int rc = gim_from_decoded(img.samples, (int)img.grid, info.offset_bits, info.scale_bits, g);
     free(buf);
     if (rc < 0)
@@ -77,6 +96,8 @@ int main(int argc, char **argv)
                 fprintf(stderr, "sgi-decode: --level takes 0..%d\n", SGI_MAX_LEVELS);
                 return CLI_USAGE;
             }
+        } else if (!strcmp(a, "--checksum")) {
+            print_checksum = 1;
         } else if (!strcmp(a, "--bytes") && more) {
             if ((bytes = cli_parse_count(argv[++i], 1L << 30)) < 0) {
                 fprintf(stderr, "sgi-decode: --bytes takes a byte count\n");
@@ -90,17 +111,17 @@ int main(int argc, char **argv)
             return CLI_USAGE;
         }
     }
-    if (!in || !out) {
+    if (!in || (!out && !print_checksum)) {
         fprintf(stderr, "sgi-decode: need an input and -o OUTPUT\n");
         usage(stderr);
         return CLI_USAGE;
     }
-    const char *ext = cli_ext(out);
-    if (strcmp(ext, "ply") && strcmp(ext, "obj") && strcmp(ext, "off") && strcmp(ext, "pfm")) {
+    const char *ext = out ? cli_ext(out) : "";
+    if (out && strcmp(ext, "ply") && strcmp(ext, "obj") && strcmp(ext, "off") && strcmp(ext, "pfm")) {
         fprintf(stderr, "sgi-decode: %s: output must be .ply, .obj, .off or .pfm\n", out);
         return CLI_USAGE;
     }
-    if (cli_same_file(in, out) || !strcmp(in, out)) {
+    if (out && (cli_same_file(in, out) || !strcmp(in, out))) {
         fprintf(stderr, "sgi-decode: output %s is the input; refusing to overwrite it\n", out);
         return CLI_USAGE;
     }
@@ -120,6 +141,10 @@ int main(int argc, char **argv)
     if (rc < 0) {
         fprintf(stderr, "sgi-decode: %s: %s\n", in, err);
         return CLI_FAIL;
+    }
+    if (!out) {
+        gim_free(&g);
+        return CLI_OK;
     }
     if (!strcmp(ext, "pfm")) {
         rc = gim_write_pfm(out, &g, err, sizeof err);

@@ -4,7 +4,7 @@
 #include <string.h>
 
 #include <sys/resource.h>
-#include <time.h>
+#include "timer.h"
 
 #include "cli.h"
 #include "gim.h"
@@ -35,13 +35,6 @@ static void usage(FILE *f)
             "exit status: 0 ok, 1 failure, 2 usage error\n");
 }
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
 static long peak_rss_mb(void)
 {
     struct rusage ru;
@@ -55,12 +48,12 @@ static int from_mesh(const char *in, const sgi_gim_options *go, gim *g, const ch
 {
     sgi_trimesh m;
     int dropped = 0;
-    double t0 = now();
+    double t0 = sgi_seconds();
     if (sgi_mesh_load(in, &m, &dropped, err, errlen) < 0)
         return -1;
     if (dropped)
         fprintf(stderr, "sgi-encode: %s: note: %d vertices used by no face were dropped\n", in, dropped);
-    double t1 = now();
+    double t1 = sgi_seconds();
     fprintf(stderr, "sgi-encode: %s: %d vertices, %d faces; simplifying to a tetrahedron\n", in,
             m.nv, m.nf);
     g->n = go->size;

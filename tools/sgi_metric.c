@@ -18,6 +18,22 @@ static void usage(FILE *f)
                "exit status: 0 ok, 1 failure, 2 usage error\n");
 }
 
+/* a JSON string: quotes, backslashes and control characters escaped */
+static void json_string(const char *s)
+{
+    putchar('"');
+    for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\')
+            printf("\\%c", c);
+        else if (c < 0x20)
+            printf("\\u%04x", c);
+        else
+            putchar(c);
+    }
+    putchar('"');
+}
+
 /* a mesh file, or a geometry image (.pfm) as its watertight mesh */
 static int load(const char *path, sgi_trimesh *m, char *err, size_t errlen)
 {
@@ -102,13 +118,17 @@ int main(int argc, char **argv)
         fprintf(stderr, "sgi-metric: out of memory\n");
         return CLI_FAIL;
     }
-    if (json)
-        printf("{\"a\": \"%s\", \"b\": \"%s\", \"samples\": %ld, \"rms_ab\": %.9g, \"rms_ba\": %.9g, "
-               "\"rms\": %.9g, \"hausdorff_ab\": %.9g, \"hausdorff_ba\": %.9g, \"hausdorff\": %.9g, "
+    if (json) {
+        printf("{\"a\": ");
+        json_string(pa);
+        printf(", \"b\": ");
+        json_string(pb);
+        printf(", \"samples\": %ld, \"rms_ab\": %.9g, \"rms_ba\": %.9g, \"rms\": %.9g, "
+               "\"hausdorff_ab\": %.9g, \"hausdorff_ba\": %.9g, \"hausdorff\": %.9g, "
                "\"diagonal\": %.9g, \"psnr\": %.4f}\n",
-               pa, pb, e.samples, e.rms_ab, e.rms_ba, e.rms, e.max_ab, e.max_ba, e.hausdorff,
-               e.diagonal, e.psnr);
-    else
+               e.samples, e.rms_ab, e.rms_ba, e.rms, e.max_ab, e.max_ba, e.hausdorff, e.diagonal,
+               e.psnr);
+    } else
         printf("rms %.6g (A->B %.6g, B->A %.6g)  hausdorff %.6g  diagonal %.6g  psnr %.2f dB\n", e.rms,
                e.rms_ab, e.rms_ba, e.hausdorff, e.diagonal, e.psnr);
     return CLI_OK;

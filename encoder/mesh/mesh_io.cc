@@ -2,8 +2,8 @@
 #include "sgi_mesh.h"
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
-#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
-#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+
+#include "om_mesh.hh"
 
 #include <cerrno>
 #include <cmath>
@@ -17,14 +17,8 @@
 
 namespace {
 
-struct Traits : public OpenMesh::DefaultTraits {
-    typedef OpenMesh::Vec3d Point;
-    VertexAttributes(OpenMesh::Attributes::Status);
-    FaceAttributes(OpenMesh::Attributes::Status);
-    EdgeAttributes(OpenMesh::Attributes::Status);
-};
-typedef OpenMesh::PolyMesh_ArrayKernelT<Traits> Poly;
-typedef OpenMesh::TriMesh_ArrayKernelT<Traits> Tri;
+using sgi_om::Poly;
+using sgi_om::Tri;
 
 void say(char *err, size_t len, const std::string &s)
 {

@@ -1,7 +1,6 @@
 // pm.cc - progressive mesh down to a tetrahedron, and its replay.
 #include "sgi_mesh.h"
 
-#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
 #include <OpenMesh/Tools/Decimater/ModProgMeshT.hh>
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
@@ -11,15 +10,11 @@
 #include <string>
 #include <vector>
 
+#include "om_mesh.hh"
+
 namespace {
 
-struct Traits : public OpenMesh::DefaultTraits {
-    typedef OpenMesh::Vec3d Point;
-    VertexAttributes(OpenMesh::Attributes::Status);
-    FaceAttributes(OpenMesh::Attributes::Status);
-    EdgeAttributes(OpenMesh::Attributes::Status);
-};
-typedef OpenMesh::TriMesh_ArrayKernelT<Traits> Mesh;
+typedef sgi_om::Tri Mesh;
 typedef OpenMesh::Decimater::DecimaterT<Mesh> Decimater;
 typedef OpenMesh::Decimater::ModQuadricT<Mesh>::Handle ModQuadric;
 typedef OpenMesh::Decimater::ModProgMeshT<Mesh>::Handle ModProgMesh;

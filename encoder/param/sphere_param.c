@@ -6,7 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
+#include "timer.h"
 #include <unistd.h>
 
 #include "spherical.h"
@@ -25,15 +25,8 @@ typedef struct {
 
 void sgi_param_defaults(sgi_param_options *o)
 {
-    o->final_sweeps = 4;
+    o->final_sweeps = 12;
     o->verbose = 0;
-}
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
 /* stretch energy of one face: squared L2 stretch of the sphere-to-surface
@@ -250,11 +243,11 @@ int sgi_sphere_parametrize(const sgi_trimesh *m, const sgi_param_options *o, dou
     if (!stats)
         stats = &dummy;
     memset(stats, 0, sizeof *stats);
-    double t0 = now();
+    double t0 = sgi_seconds();
     sgi_pm *pm = sgi_pm_build(m, err, errlen);
     if (!pm)
         return -1;
-    double t1 = now();
+    double t1 = sgi_seconds();
     embed e = {m, pm, sphere, calloc((size_t)m->nv, 1), malloc(sizeof(int) * (size_t)m->nv), 0};
     int rc = -1;
     if (!e.present || !e.order) {
@@ -305,7 +298,7 @@ int sgi_sphere_parametrize(const sgi_trimesh *m, const sgi_param_options *o, dou
     rc = 0;
 done:
     stats->seconds_simplify = t1 - t0;
-    stats->seconds_embed = now() - t1;
+    stats->seconds_embed = sgi_seconds() - t1;
     free(e.present);
     free(e.order);
     sgi_pm_free(pm);

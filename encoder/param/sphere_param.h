@@ -19,7 +19,7 @@
 #include "sgi_mesh.h"
 
 typedef struct {
-    int final_sweeps; /* global passes after the last insertion (default 4) */
+    int final_sweeps; /* global passes after the last insertion (default 12) */
     int verbose;      /* progress on stderr */
 } sgi_param_options;
 

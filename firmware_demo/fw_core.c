@@ -1,0 +1,353 @@
+/* fw_core.c - A/B slots, commit records and the command handler. */
+#include "fw_core.h"
+
+#include "crc32.h"
+
+#define RECORD_MAGIC 0x53494753u /* "SGIS" */
+#define RECORD_SIZE 20
+#define CHUNK 256
+
+static void put16(uint8_t *p, uint32_t v)
+{
+    p[0] = (uint8_t)v;
+    p[1] = (uint8_t)(v >> 8);
+}
+
+static void put32(uint8_t *p, uint32_t v)
+{
+    for (int i = 0; i < 4; i++)
+        p[i] = (uint8_t)(v >> (8 * i));
+}
+
+static uint32_t get32(const uint8_t *p)
+{
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+}
+
+static uint32_t slot_base(const fw_board *b, int i)
+{
+    uint32_t half = (b->flash_size / 2) & ~(b->sector_size - 1);
+    return (uint32_t)i * half;
+}
+
+uint32_t fw_slot_capacity(const fw_board *b)
+{
+    return slot_base(b, 1) - b->sector_size;
+}
+
+/* CRC-32 of len bytes of flash at addr; -1 on a read error */
+static int flash_crc(const fw_board *b, uint32_t addr, uint32_t len, uint32_t *crc)
+{
+    uint8_t buf[CHUNK];
+    uint32_t c = 0;
+    for (uint32_t off = 0; off < len; off += CHUNK) {
+        uint32_t n = len - off < CHUNK ? len - off : CHUNK;
+        if (b->flash_read(b->ctx, addr + off, buf, n) != 0)
+            return -1;
+        c = sgi_crc32(c, buf, n);
+    }
+    *crc = c;
+    return 0;
+}
+
+/* a slot is valid when its commit record checks and its data still
+ * matches the CRC the record holds */
+static void load_slot(fw_state *fw, int i)
+{
+    const fw_board *b = fw->board;
+    uint8_t r[RECORD_SIZE];
+    fw_slot *s = &fw->slot[i];
+    s->state = 0;
+    s->seq = s->length = s->crc = 0;
+    if (b->flash_read(b->ctx, slot_base(b, i), r, RECORD_SIZE) != 0)
+        return;
+    if (get32(r) != RECORD_MAGIC || get32(r + 16) != sgi_crc32(0, r, 16))
+        return;
+    uint32_t length = get32(r + 8), crc = get32(r + 12), data;
+    if (length > fw_slot_capacity(b) ||
+        flash_crc(b, slot_base(b, i) + b->sector_size, length, &data) != 0 || data != crc)
+        return;
+    s->state = 2;
+    s->seq = get32(r + 4);
+    s->length = length;
+    s->crc = crc;
+}
+
+static void pick_active(fw_state *fw)
+{
+    fw->active = -1;
+    for (int i = 0; i < 2; i++)
+        if (fw->slot[i].state == 2 && (fw->active < 0 || fw->slot[i].seq > fw->slot[fw->active].seq))
+            fw->active = i;
+}
+
+void fw_init(fw_state *fw, const fw_board *board, int32_t *ram, uint32_t ram_bytes)
+{
+    fw->board = board;
+    fw->ram = ram;
+    fw->ram_bytes = ram_bytes;
+    fw->target = -1;
+    fw->want_length = fw->want_crc = fw->received = 0;
+    fw->decoded = 0;
+    fw->image_bytes = 0;
+    for (int i = 0; i < 2; i++)
+        load_slot(fw, i);
+    pick_active(fw);
+}
+
+static int erase_slot(fw_state *fw, int i, uint32_t data_bytes)
+{
+    const fw_board *b = fw->board;
+    uint32_t span = b->sector_size + ((data_bytes + b->sector_size - 1) & ~(b->sector_size - 1));
+    return b->flash_erase(b->ctx, slot_base(b, i), span);
+}
+
+static uint16_t largest_grid(uint32_t ram)
+{
+    uint32_t n = 0;
+    for (uint32_t k = SGI_MIN_GRID_LOG2; k <= SGI_MAX_GRID_LOG2; k++)
+        if (SGI_DECODER_BUFFER_SIZE((1u << k) + 1) <= ram)
+            n = (1u << k) + 1;
+    return (uint16_t)n;
+}
+
+/* ---- commands ---------------------------------------------------------- */
+
+static int cmd_info(fw_state *fw, uint8_t *out, uint32_t *len)
+{
+    put16(out, FW_VERSION);
+    out[2] = (uint8_t)(fw->active < 0 ? 255 : fw->active);
+    out[3] = fw->slot[0].state;
+    out[4] = fw->slot[1].state;
+    out[5] = 0;
+    put16(out + 6, largest_grid(fw->ram_bytes));
+    put32(out + 8, fw_slot_capacity(fw->board));
+    put32(out + 12, fw->slot[0].length);
+    put32(out + 16, fw->slot[1].length);
+    put32(out + 20, fw->ram_bytes);
+    put32(out + 24, fw->target >= 0 ? fw->received : 0);
+    put32(out + 28, fw->target >= 0 ? fw->want_length : 0);
+    *len = FW_INFO_SIZE;
+    return FW_OK;
+}
+
+static int cmd_begin(fw_state *fw, const uint8_t *p, uint32_t n)
+{
+    if (n != 8)
+        return FW_E_LENGTH;
+    uint32_t length = get32(p), crc = get32(p + 4);
+    if (length > fw_slot_capacity(fw->board))
+        return FW_E_TOO_LARGE;
+    int t = fw->active == 0 ? 1 : 0; /* never the active slot */
+    fw->slot[t].state = 1;
+    fw->slot[t].length = 0;
+    fw->target = -1;
+    if (erase_slot(fw, t, length) != 0)
+        return FW_E_FLASH;
+    fw->target = t;
+    fw->want_length = length;
+    fw->want_crc = crc;
+    fw->received = 0;
+    return FW_OK;
+}
+
+static int cmd_write(fw_state *fw, const uint8_t *p, uint32_t n)
+{
+    if (n < 4)
+        return FW_E_LENGTH;
+    if (fw->target < 0)
+        return FW_E_STATE;
+    uint32_t off = get32(p), len = n - 4;
+    /* in order, or again over what already arrived (a retried chunk) */
+    if (off > fw->received || len > fw->want_length || off > fw->want_length - len)
+        return FW_E_OFFSET;
+    const fw_board *b = fw->board;
+    if (b->flash_write(b->ctx, slot_base(b, fw->target) + b->sector_size + off, p + 4, len) != 0)
+        return FW_E_FLASH;
+    if (off + len > fw->received)
+        fw->received = off + len;
+    return FW_OK;
+}
+
+/* the stream in flash is an sgi stream of exactly its length */
+static int check_stream(const fw_board *b, uint32_t addr, uint32_t length)
+{
+    uint8_t hdr[SGI_HDR_MAX_SIZE];
+    uint32_t n = length < sizeof hdr ? length : (uint32_t)sizeof hdr;
+    sgi_info info;
+    if (b->flash_read(b->ctx, addr, hdr, n) != 0)
+        return FW_E_FLASH;
+    if (sgi_read_header(hdr, n, &info) != SGI_OK ||
+        (uint64_t)info.header_bytes + info.payload_bytes != length)
+        return FW_E_STREAM;
+    return FW_OK;
+}
+
+static int cmd_activate(fw_state *fw)
+{
+    if (fw->target < 0)
+        return FW_E_STATE;
+    if (fw->received != fw->want_length)
+        return FW_E_INCOMPLETE;
+    const fw_board *b = fw->board;
+    int t = fw->target;
+    uint32_t data = slot_base(b, t) + b->sector_size, crc;
+    if (flash_crc(b, data, fw->want_length, &crc) != 0)
+        return FW_E_FLASH;
+    int st = crc != fw->want_crc ? FW_E_CRC : check_stream(b, data, fw->want_length);
+    if (st != FW_OK) {
+        /* bad data: the transfer is over; the slot stays empty */
+        fw->target = -1;
+        fw->slot[t].state = 0;
+        return st;
+    }
+    uint32_t seq = 1;
+    for (int i = 0; i < 2; i++)
+        if (fw->slot[i].state == 2 && fw->slot[i].seq >= seq)
+            seq = fw->slot[i].seq + 1;
+    uint8_t r[RECORD_SIZE];
+    put32(r, RECORD_MAGIC);
+    put32(r + 4, seq);
+    put32(r + 8, fw->want_length);
+    put32(r + 12, crc);
+    put32(r + 16, sgi_crc32(0, r, 16));
+    if (b->flash_write(b->ctx, slot_base(b, t), r, RECORD_SIZE) != 0)
+        return FW_E_FLASH;
+    load_slot(fw, t); /* read back: the commit counts only if it reads true */
+    if (fw->slot[t].state != 2)
+        return FW_E_FLASH;
+    fw->target = -1;
+    fw->decoded = 0;
+    pick_active(fw);
+    return FW_OK;
+}
+
+static int cmd_decode(fw_state *fw, const uint8_t *p, uint32_t n, uint8_t *out, uint32_t *len)
+{
+    if (n != 1)
+        return FW_E_LENGTH;
+    if (fw->active < 0)
+        return FW_E_NO_ACTIVE;
+    const fw_board *b = fw->board;
+    unsigned level = p[0] == 255 ? SGI_LEVEL_FIT : p[0];
+    uint32_t addr = slot_base(b, fw->active) + b->sector_size, length = fw->slot[fw->active].length;
+    uint32_t t0 = b->cycles(b->ctx);
+    fw->decoded = 0;
+    sgi_status st = sgi_decoder_init(&fw->dec, fw->ram, fw->ram_bytes, level);
+    uint8_t buf[CHUNK];
+    for (uint32_t off = 0; st >= 0 && off < length; off += CHUNK) {
+        uint32_t c = length - off < CHUNK ? length - off : CHUNK;
+        if (b->flash_read(b->ctx, addr + off, buf, c) != 0)
+            return FW_E_FLASH;
+        st = sgi_decoder_feed(&fw->dec, buf, c);
+    }
+    sgi_image img;
+    if (st >= 0)
+        st = sgi_decoder_finish(&fw->dec, &img);
+    uint32_t cycles = b->cycles(b->ctx) - t0;
+    /* a refusal answers the decoder's own status in byte 3 */
+    out[0] = out[1] = out[2] = 0;
+    out[3] = (uint8_t)(int8_t)st;
+    *len = 4;
+    if (st < 0)
+        return st == SGI_ERR_BUFFER || st == SGI_ERR_ARG ? FW_E_MEMORY : FW_E_DECODE;
+    uint32_t count = img.grid * img.grid * 3u;
+    int32_t lo[3], hi[3];
+    uint32_t crc = 0;
+    for (int k = 0; k < 3; k++)
+        lo[k] = hi[k] = img.samples[k];
+    for (uint32_t i = 0; i < count; i++) {
+        int32_t v = img.samples[i];
+        uint8_t le[4];
+        put32(le, (uint32_t)v);
+        crc = sgi_crc32(crc, le, 4);
+        if (v < lo[i % 3])
+            lo[i % 3] = v;
+        if (v > hi[i % 3])
+            hi[i % 3] = v;
+    }
+    put16(out, img.grid);
+    out[2] = img.level;
+    for (int k = 0; k < 3; k++) {
+        put32(out + 4 + 4 * k, (uint32_t)lo[k]);
+        put32(out + 16 + 4 * k, (uint32_t)hi[k]);
+    }
+    put32(out + 28, crc);
+    put32(out + 32, cycles);
+    put32(out + 36, count * 4u);
+    *len = FW_DECODE_SIZE;
+    fw->decoded = 1;
+    fw->image_bytes = count * 4u;
+    return FW_OK;
+}
+
+static int cmd_read(fw_state *fw, const uint8_t *p, uint32_t n, uint8_t *out, uint32_t *len)
+{
+    if (n != 6)
+        return FW_E_LENGTH;
+    if (!fw->decoded)
+        return FW_E_STATE;
+    uint32_t off = get32(p), want = (uint32_t)p[4] | (uint32_t)p[5] << 8;
+    if (want > FW_MAX_PAYLOAD || off > fw->image_bytes || want > fw->image_bytes - off)
+        return FW_E_OFFSET;
+    for (uint32_t i = 0; i < want; i++) {
+        uint32_t w = (uint32_t)fw->ram[(off + i) / 4];
+        out[i] = (uint8_t)(w >> (8 * ((off + i) % 4)));
+    }
+    *len = want;
+    return FW_OK;
+}
+
+static int cmd_erase(fw_state *fw, const uint8_t *p, uint32_t n)
+{
+    if (n != 1 || (p[0] > 1 && p[0] != 255))
+        return FW_E_LENGTH;
+    for (int i = 0; i < 2; i++) {
+        if (p[0] != 255 && p[0] != i)
+            continue;
+        if (erase_slot(fw, i, fw_slot_capacity(fw->board)) != 0)
+            return FW_E_FLASH;
+        fw->slot[i].state = 0;
+        fw->slot[i].length = 0;
+        if (fw->target == i)
+            fw->target = -1;
+    }
+    fw->decoded = 0;
+    pick_active(fw);
+    return FW_OK;
+}
+
+size_t fw_handle(fw_state *fw, const uint8_t *req, size_t len, uint8_t *resp, size_t cap)
+{
+    uint32_t out_len = 0;
+    int st;
+    uint8_t *out = resp + FW_RESP_HEADER;
+    if (cap < FW_RESP_HEADER + FW_MAX_PAYLOAD)
+        return 0;
+    if (len < FW_REQ_HEADER) {
+        st = FW_E_LENGTH;
+    } else {
+        uint32_t n = (uint32_t)req[2] | (uint32_t)req[3] << 8;
+        const uint8_t *p = req + FW_REQ_HEADER;
+        if (n != len - FW_REQ_HEADER || n > FW_MAX_PAYLOAD + 8) {
+            st = FW_E_LENGTH;
+        } else {
+            switch (req[0]) {
+            case FW_CMD_INFO: st = n ? FW_E_LENGTH : cmd_info(fw, out, &out_len); break;
+            case FW_CMD_BEGIN: st = cmd_begin(fw, p, n); break;
+            case FW_CMD_WRITE: st = cmd_write(fw, p, n); break;
+            case FW_CMD_ACTIVATE: st = n ? FW_E_LENGTH : cmd_activate(fw); break;
+            case FW_CMD_DECODE: st = cmd_decode(fw, p, n, out, &out_len); break;
+            case FW_CMD_READ: st = cmd_read(fw, p, n, out, &out_len); break;
+            case FW_CMD_ERASE: st = cmd_erase(fw, p, n); break;
+            default: st = FW_E_COMMAND; break;
+            }
+        }
+    }
+    resp[0] = (uint8_t)((len ? req[0] : 0) | 0x80);
+    resp[1] = len > 1 ? req[1] : 0;
+    resp[2] = (uint8_t)st;
+    resp[3] = 0;
+    put16(resp + 4, out_len);
+    return FW_RESP_HEADER + out_len;
+}

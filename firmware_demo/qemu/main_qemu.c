@@ -1,0 +1,232 @@
+/*
+ * main_qemu.c - the firmware on an emulated Cortex-M4 (QEMU mps2-an386).
+ *
+ * The transport is semihosting: the command line names a bitstream on the
+ * host; the firmware receives it in chunks through the same commands a USB
+ * host would send (BEGIN, WRITE, ACTIVATE), decodes the active slot in its
+ * fixed RAM and prints grid, level, bounding box, the checksum of the
+ * reconstruction and the cycle count.
+ * Command line: FILE.sgi [LEVEL] ... (several files are flashed in turn).
+ */
+#include <stdint.h>
+
+#include "board.h"
+#include "crc32.h"
+#include "fw_core.h"
+#include "semihost.h"
+
+#define FLASH_SIZE (256u * 1024u)
+#define SECTOR 4096u
+#ifndef RAM_SIZE
+#define RAM_SIZE (256u * 1024u)
+#endif
+/* the decoder buffer: all RAM but what the state, stack and the rest need */
+#define RESERVE (24u * 1024u)
+#define RAM_BYTES (RAM_SIZE - RESERVE)
+
+void cycles_start(void);
+uint32_t cycles_now(void);
+
+__attribute__((section(".flash"))) static uint8_t flash[FLASH_SIZE];
+static int32_t ram[RAM_BYTES / 4];
+static fw_state fw;
+static uint8_t req[FW_REQ_HEADER + FW_MAX_PAYLOAD + 8], resp[FW_RESP_HEADER + FW_MAX_PAYLOAD];
+
+/* ---- the board: NOR flash in memory ---- */
+static int f_read(void *c, uint32_t a, void *b, uint32_t n)
+{
+    (void)c;
+    if (a > FLASH_SIZE || n > FLASH_SIZE - a)
+        return -1;
+    for (uint32_t i = 0; i < n; i++)
+        ((uint8_t *)b)[i] = flash[a + i];
+    return 0;
+}
+static int f_write(void *c, uint32_t a, const void *b, uint32_t n)
+{
+    (void)c;
+    if (a > FLASH_SIZE || n > FLASH_SIZE - a)
+        return -1;
+    for (uint32_t i = 0; i < n; i++)
+        flash[a + i] &= ((const uint8_t *)b)[i];
+    return 0;
+}
+static int f_erase(void *c, uint32_t a, uint32_t n)
+{
+    (void)c;
+    if (a > FLASH_SIZE || n > FLASH_SIZE - a)
+        return -1;
+    for (uint32_t i = 0; i < n; i++)
+        flash[a + i] = 0xFF;
+    return 0;
+}
+static uint32_t cyc(void *c)
+{
+    (void)c;
+    return cycles_now();
+}
+static void lg(void *c, const char *m)
+{
+    (void)c;
+    semihost_puts(m);
+    semihost_puts("\n");
+}
+static const fw_board board = {0, FLASH_SIZE, SECTOR, f_read, f_write, f_erase, cyc, lg};
+
+/* ---- tiny formatting ---- */
+static char *put_u(char *p, uint32_t v)
+{
+    char t[11];
+    int n = 0;
+    do
+        t[n++] = (char)('0' + v % 10);
+    while (v /= 10);
+    while (n)
+        *p++ = t[--n];
+    return p;
+}
+static char *put_i(char *p, int32_t v)
+{
+    if (v < 0) {
+        *p++ = '-';
+        return put_u(p, (uint32_t)(-(int64_t)v));
+    }
+    return put_u(p, (uint32_t)v);
+}
+static char *put_x(char *p, uint32_t v)
+{
+    for (int i = 7; i >= 0; i--)
+        *p++ = "0123456789abcdef"[(v >> (4 * i)) & 15];
+    return p;
+}
+static char *put_s(char *p, const char *s)
+{
+    while (*s)
+        *p++ = *s++;
+    return p;
+}
+static uint32_t u32(const uint8_t *p)
+{
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+}
+
+static int command(uint8_t c, uint16_t n)
+{
+    req[0] = c;
+    req[1] = 0;
+    req[2] = (uint8_t)n;
+    req[3] = (uint8_t)(n >> 8);
+    fw_handle(&fw, req, FW_REQ_HEADER + n, resp, sizeof resp);
+    return resp[2];
+}
+
+static void put32(uint8_t *p, uint32_t v)
+{
+    for (int i = 0; i < 4; i++)
+        p[i] = (uint8_t)(v >> (8 * i));
+}
+
+/* send a host file to the device as a USB host would */
+static int flash_file(const char *path)
+{
+    int fd = semihost_open(path, 0);
+    if (fd < 0)
+        return -1;
+    long len = semihost_flen(fd);
+    uint32_t crc = 0;
+    uint8_t *chunk = req + FW_REQ_HEADER + 4;
+    for (long off = 0; off < len; off += FW_MAX_PAYLOAD) { /* first pass: the CRC */
+        uint32_t n = (uint32_t)(len - off < FW_MAX_PAYLOAD ? len - off : FW_MAX_PAYLOAD);
+        if (semihost_read(fd, chunk, n) != (int)n)
+            return -1;
+        crc = sgi_crc32(crc, chunk, n);
+    }
+    semihost_close(fd);
+    put32(req + FW_REQ_HEADER, (uint32_t)len);
+    put32(req + FW_REQ_HEADER + 4, crc);
+    int st = command(FW_CMD_BEGIN, 8);
+    fd = semihost_open(path, 0);
+    for (long off = 0; !st && off < len; off += FW_MAX_PAYLOAD) {
+        uint32_t n = (uint32_t)(len - off < FW_MAX_PAYLOAD ? len - off : FW_MAX_PAYLOAD);
+        if (semihost_read(fd, chunk, n) != (int)n)
+            return -1;
+        put32(req + FW_REQ_HEADER, (uint32_t)off);
+        st = command(FW_CMD_WRITE, (uint16_t)(4 + n));
+    }
+    semihost_close(fd);
+    return st ? st : command(FW_CMD_ACTIVATE, 0);
+}
+
+/* split the command line at spaces, in place */
+static int split(char *s, char **argv, int max)
+{
+    int n = 0;
+    while (*s && n < max) {
+        while (*s == ' ')
+            *s++ = 0;
+        if (!*s)
+            break;
+        argv[n++] = s;
+        while (*s && *s != ' ')
+            s++;
+    }
+    return n;
+}
+
+int main(void)
+{
+    static char cmdline[512], line[200];
+    char *argv[16];
+    cycles_start();
+    fw_init(&fw, &board, ram, RAM_BYTES);
+    if (semihost_cmdline(cmdline, sizeof cmdline) != 0) {
+        semihost_puts("firmware: no command line\n");
+        return 2;
+    }
+    int argc = split(cmdline, argv, 16), failures = 0;
+    /* argv[0] is the program; then FILE [LEVEL] pairs */
+    for (int i = 1; i < argc; i++) {
+        const char *file = argv[i];
+        uint8_t level = 255;
+        if (i + 1 < argc && argv[i + 1][0] >= '0' && argv[i + 1][0] <= '9')
+            level = (uint8_t)(argv[++i][0] - '0');
+        char *p = put_s(line, "firmware: ");
+        p = put_s(p, file);
+        int st = flash_file(file);
+        if (st != 0) {
+            p = put_s(p, ": flash failed, status ");
+            p = put_i(p, st);
+            put_s(p, "\n")[0] = 0;
+            semihost_puts(line);
+            failures++;
+            continue;
+        }
+        req[FW_REQ_HEADER] = level;
+        st = command(FW_CMD_DECODE, 1);
+        const uint8_t *r = resp + FW_RESP_HEADER;
+        if (st != 0) {
+            p = put_s(p, ": decode failed, status ");
+            p = put_i(p, st);
+            p = put_s(p, " decoder ");
+            p = put_i(p, (int8_t)r[3]);
+        } else {
+            p = put_s(p, ": grid ");
+            p = put_u(p, (uint32_t)(r[0] | r[1] << 8));
+            p = put_s(p, " level ");
+            p = put_u(p, r[2]);
+            p = put_s(p, " bbox");
+            for (int k = 0; k < 6; k++) {
+                *p++ = ' ';
+                p = put_i(p, (int32_t)u32(r + 4 + 4 * k));
+            }
+            p = put_s(p, " checksum ");
+            p = put_x(p, u32(r + 28));
+            p = put_s(p, " cycles ");
+            p = put_u(p, u32(r + 32));
+        }
+        put_s(p, "\n")[0] = 0;
+        semihost_puts(line);
+        failures += st != 0;
+    }
+    return failures;
+}

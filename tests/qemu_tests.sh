@@ -1,0 +1,86 @@
+#!/bin/sh
+# qemu_tests.sh BIN - the firmware on an emulated Cortex-M4 (QEMU
+# mps2-an386): builds it for 256 KiB and 1 MiB of RAM, checks that the
+# build refuses an allocator and a RAM overflow, then flashes real streams
+# through the firmware's own commands and compares every decode's checksum
+# with the host decoder's, bit for bit.
+set -u
+BIN=${1:-build/bin}
+OUT=build/arm
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+
+CFLAGS="-std=c99 -Wall -Wextra -Werror -mcpu=cortex-m4 -mthumb -mfloat-abi=soft -O2 -ffreestanding \
+ -ffunction-sections -fstack-usage -Iinclude -Idecoder -Ifirmware_demo -Ifirmware_demo/qemu"
+SRC="firmware_demo/qemu/main_qemu.c firmware_demo/qemu/startup.c firmware_demo/qemu/semihost.c \
+ firmware_demo/fw_core.c decoder/*.c"
+# build RAM_BYTES [LINK_RAM] [EXTRA_SOURCE]: the firmware image
+build() {
+    arm-none-eabi-gcc $CFLAGS -DRAM_SIZE="$1"u $SRC ${3:-} -nostdlib -lgcc -Wl,--gc-sections \
+        -Wl,--defsym=RAM_SIZE="${2:-$1}" -Wl,--defsym=STACK_MIN=4096 -T firmware_demo/qemu/link.ld \
+        -o "$4" 2>"$T/build.log"
+}
+mkdir -p "$OUT"
+for ram in 262144 1048576; do
+    if build $ram $ram "" "$OUT/fw-$ram.elf"; then ok; else bad "firmware build for $ram bytes"; cat "$T/build.log"; fi
+done
+printf '#include <stdlib.h>\nvoid *grab(void) { return malloc(16); }\n' >"$T/alloc.c"
+if build 262144 262144 "$T/alloc.c -Wl,-u,grab" "$T/x.elf"; then bad "a build that calls malloc links"; else
+    grep -q "undefined reference to .malloc" "$T/build.log" && ok || { bad "malloc not named"; cat "$T/build.log"; }; fi
+if build 262144 131072 "" "$T/x.elf"; then bad "a RAM overflow links"; else
+    grep -q "RAM' overflowed\|RAM overflow" "$T/build.log" && ok || { bad "overflow not named"; cat "$T/build.log"; }; fi
+
+# streams: shape, grid, budget
+i=0
+for spec in "blob 513 12000" "superquadric 513 3000" "sphere 257 6000" "ellipsoid 129 1500"; do
+    set -- $spec
+    "$BIN/sgi-shape" "$1" -n "$2" -o "$T/s.pfm"
+    "$BIN/sgi-encode" "$T/s.pfm" -o "$T/s$i.sgi" --bytes "$3" >/dev/null
+    i=$((i + 1))
+done
+head -c 900 "$T/s0.sgi" >"$T/cut.sgi"
+cp "$T/s1.sgi" "$T/flip.sgi"
+printf '\001' | dd of="$T/flip.sgi" bs=1 seek=700 conv=notrunc 2>/dev/null
+
+run() { # ELF ARGS...: the firmware's output
+    elf=$1
+    shift
+    args=""
+    for a in fw "$@"; do args="$args,arg=$a"; done
+    (cd "$T" && timeout 120 qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none \
+        -semihosting-config "enable=on,target=native$args" -kernel "$elf") >"$T/out" 2>&1
+    echo $? >"$T/rc"
+}
+for ram in 262144 1048576; do
+    elf=$(pwd)/$OUT/fw-$ram.elf
+    run "$elf" s0.sgi s1.sgi s2.sgi s3.sgi s0.sgi 2 cut.sgi flip.sgi s3.sgi
+    n=0
+    for f in s0.sgi s1.sgi s2.sgi s3.sgi "s0.sgi 2"; do
+        set -- $f
+        line=$(grep "firmware: $1: " "$T/out" | sed -n "$(( $(echo "$f" | grep -c ' ') + 1 ))p")
+        [ "$f" = "s0.sgi 2" ] && line=$(grep "firmware: s0.sgi: " "$T/out" | sed -n 2p)
+        grid=$(echo "$line" | sed -n 's/.* grid \([0-9]*\) level \([0-9]*\) .*/\1 \2/p')
+        if [ -z "$grid" ]; then bad "$ram: no decode of $f: $line"; continue; fi
+        lvl=$(echo "$grid" | awk '{print $2}')
+        want=$("$BIN/sgi-decode" "$T/$1" --checksum --level "$lvl" | awk '{print $NF}')
+        got=$(echo "$line" | sed -n 's/.* checksum \([0-9a-f]*\) .*/\1/p')
+        if [ "$got" = "$want" ]; then ok; else bad "$ram: $f: device checksum $got, host $want"; fi
+        n=$((n + 1))
+    done
+    # with 256 KiB the 513 stream decodes at 129x129, with 1 MiB at 257x257
+    want_grid=$([ $ram = 262144 ] && echo 129 || echo 257)
+    grep -q "s0.sgi: grid $want_grid " "$T/out" && ok || bad "$ram: 513 stream not decoded at $want_grid"
+    grep -q "cut.sgi: flash failed, status 8" "$T/out" && ok || bad "$ram: truncated stream not refused"
+    grep -q "flip.sgi: decode failed, status 10 decoder -6" "$T/out" && ok || bad "$ram: corrupt stream not refused"
+    # the device kept working after the refusals
+    [ "$(grep -c 's3.sgi: grid' "$T/out")" -eq 2 ] && ok || bad "$ram: no decode after the refusals"
+    [ "$(cat "$T/rc")" -eq 2 ] && ok || bad "$ram: exit status $(cat "$T/rc"), want 2 (two refused streams)"
+done
+text=$(arm-none-eabi-size "$OUT/fw-262144.elf" | awk 'NR == 2 {print $1}')
+echo "qemu: firmware .text $text bytes; decoder checksums equal the host's"
+echo "qemu: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]

@@ -1,0 +1,301 @@
+/* test_firmware - the firmware core on the host board: A/B slots, every
+ * command, power cuts at any point of a transfer, bad streams. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "board_host.h"
+#include "crc32.h"
+#include "fw_core.h"
+#include "helpers.h"
+
+#define FLASH "/tmp/sgi_test_flash.bin"
+#define FLASH_SIZE (256 * 1024)
+#define SECTOR 4096
+#define RAM_BYTES (SGI_DECODER_BUFFER_SIZE(129))
+
+static int32_t ram[RAM_BYTES / 4];
+static fw_board board;
+static fw_host_flash flash;
+static fw_state fw;
+static uint8_t resp[FW_RESP_HEADER + FW_MAX_PAYLOAD];
+
+static void boot(int fresh)
+{
+    if (fresh)
+        remove(FLASH);
+    assert_int_equal(fw_host_board_open(&board, &flash, FLASH, FLASH_SIZE, SECTOR), 0);
+    fw_init(&fw, &board, ram, RAM_BYTES);
+}
+
+static void power_off(void)
+{
+    fw_host_board_close(&flash);
+}
+
+/* send one command; returns the status, payload in resp + 6 */
+static int cmd(uint8_t c, const void *payload, uint16_t n)
+{
+    uint8_t req[FW_REQ_HEADER + FW_MAX_PAYLOAD + 8];
+    req[0] = c;
+    req[1] = 7;
+    req[2] = (uint8_t)n;
+    req[3] = (uint8_t)(n >> 8);
+    memcpy(req + 4, payload, n);
+    size_t r = fw_handle(&fw, req, FW_REQ_HEADER + n, resp, sizeof resp);
+    assert_true(r >= FW_RESP_HEADER);
+    assert_int_equal(resp[0], c | 0x80);
+    assert_int_equal(resp[1], 7);
+    return resp[2];
+}
+
+static uint32_t u32(const uint8_t *p)
+{
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+}
+
+static int begin(uint32_t len, uint32_t crc)
+{
+    uint8_t p[8];
+    for (int i = 0; i < 4; i++)
+        p[i] = (uint8_t)(len >> (8 * i)), p[4 + i] = (uint8_t)(crc >> (8 * i));
+    return cmd(FW_CMD_BEGIN, p, 8);
+}
+
+/* write `upto` bytes of s in 700-byte chunks; the first failing status */
+static int write_stream(const uint8_t *s, size_t upto)
+{
+    uint8_t p[4 + 700];
+    for (size_t off = 0; off < upto; off += 700) {
+        size_t n = upto - off < 700 ? upto - off : 700;
+        for (int i = 0; i < 4; i++)
+            p[i] = (uint8_t)(off >> (8 * i));
+        memcpy(p + 4, s + off, n);
+        int st = cmd(FW_CMD_WRITE, p, (uint16_t)(4 + n));
+        if (st)
+            return st;
+    }
+    return FW_OK;
+}
+
+static int flash_stream(const uint8_t *s, size_t len)
+{
+    int st = begin((uint32_t)len, sgi_crc32(0, s, len));
+    if (!st)
+        st = write_stream(s, len);
+    if (!st)
+        st = cmd(FW_CMD_ACTIVATE, NULL, 0);
+    return st;
+}
+
+/* the CRC of the host decoder's samples, as the device computes it */
+static uint32_t host_checksum(const uint8_t *s, size_t len, unsigned level)
+{
+    sgi_info info;
+    sgi_read_header(s, len, &info);
+    uint32_t n = sgi_level_grid(&info, level == 255 ? info.levels : level);
+    int32_t *buf = malloc(SGI_DECODER_BUFFER_SIZE(n));
+    sgi_decoder d;
+    sgi_image img;
+    assert_int_equal(sgi_decoder_init(&d, buf, SGI_DECODER_BUFFER_SIZE(n), level == 255 ? SGI_LEVEL_FINEST : level), 0);
+    sgi_decoder_feed(&d, s, len);
+    assert_int_equal(sgi_decoder_finish(&d, &img), SGI_OK);
+    uint32_t c = 0;
+    for (uint32_t i = 0; i < n * n * 3; i++) {
+        uint8_t le[4] = {(uint8_t)buf[i], (uint8_t)(buf[i] >> 8), (uint8_t)(buf[i] >> 16), (uint8_t)(buf[i] >> 24)};
+        c = sgi_crc32(c, le, 4);
+    }
+    free(buf);
+    return c;
+}
+
+static int active(void)
+{
+    assert_int_equal(cmd(FW_CMD_INFO, NULL, 0), FW_OK);
+    return resp[6 + 2] == 255 ? -1 : resp[6 + 2];
+}
+
+static uint32_t device_checksum(uint8_t level)
+{
+    assert_int_equal(cmd(FW_CMD_DECODE, &level, 1), FW_OK);
+    return u32(resp + 6 + 28);
+}
+
+static uint8_t *stream_a, *stream_b;
+static size_t len_a, len_b;
+
+static int setup(void **state)
+{
+    (void)state;
+    stream_a = th_encode_shape(GIM_BLOB, 129, 5000, 0, &len_a);
+    stream_b = th_encode_shape(GIM_SUPERQUADRIC, 129, 9000, 0, &len_b);
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    free(stream_a);
+    free(stream_b);
+    remove(FLASH);
+    return 0;
+}
+
+static void flash_and_decode(void **state)
+{
+    (void)state;
+    boot(1);
+    assert_int_equal(active(), -1);
+    assert_int_equal(u32(resp + 6 + 8), fw_slot_capacity(&board));
+    uint8_t fit = 255;
+    assert_int_equal(cmd(FW_CMD_DECODE, &fit, 1), FW_E_NO_ACTIVE);
+    assert_int_equal(flash_stream(stream_a, len_a), FW_OK);
+    assert_int_equal(active(), 0);
+    assert_int_equal(device_checksum(255), host_checksum(stream_a, len_a, 255));
+    assert_int_equal(resp[6] | resp[7] << 8, 129);
+    /* read back the first samples of the decoded image */
+    uint8_t rd[6] = {0, 0, 0, 0, 0, 1}; /* offset 0, 256 bytes */
+    assert_int_equal(cmd(FW_CMD_READ, rd, 6), FW_OK);
+    assert_int_equal(resp[4] | resp[5] << 8, 256);
+    assert_memory_equal(resp + 6, ram, 256);
+    /* a coarser level */
+    assert_int_equal(device_checksum(3), host_checksum(stream_a, len_a, 3));
+    power_off();
+    /* after a restart the stream is still there */
+    boot(0);
+    assert_int_equal(active(), 0);
+    assert_int_equal(device_checksum(255), host_checksum(stream_a, len_a, 255));
+    power_off();
+}
+
+/* A power cut at any point of a new transfer, even inside the commit
+ * record, leaves the old stream active and intact after a restart. */
+static void power_cut_keeps_old_stream(void **state)
+{
+    (void)state;
+    boot(1);
+    assert_int_equal(flash_stream(stream_a, len_a), FW_OK);
+    uint32_t want = host_checksum(stream_a, len_a, 255);
+    power_off();
+    long cuts[] = {0, 1, 1000, (long)len_b / 2, (long)len_b - 1, (long)len_b, (long)len_b + 10};
+    for (size_t i = 0; i < sizeof cuts / sizeof *cuts; i++) {
+        boot(0);
+        flash.write_budget = cuts[i];
+        flash_stream(stream_b, len_b); /* fails somewhere */
+        power_off();
+        boot(0);
+        assert_int_equal(active(), 0);
+        assert_int_equal(device_checksum(255), want);
+        power_off();
+    }
+    /* and the retry then succeeds */
+    boot(0);
+    assert_int_equal(flash_stream(stream_b, len_b), FW_OK);
+    assert_int_equal(active(), 1);
+    assert_int_equal(device_checksum(255), host_checksum(stream_b, len_b, 255));
+    /* a third stream replaces the older slot, not the active one */
+    assert_int_equal(flash_stream(stream_a, len_a), FW_OK);
+    assert_int_equal(active(), 0);
+    power_off();
+}
+
+static void resume_and_retry(void **state)
+{
+    (void)state;
+    boot(1);
+    assert_int_equal(begin((uint32_t)len_a, sgi_crc32(0, stream_a, len_a)), FW_OK);
+    assert_int_equal(write_stream(stream_a, 2100), FW_OK);
+    assert_int_equal(cmd(FW_CMD_INFO, NULL, 0), FW_OK);
+    uint32_t got = u32(resp + 6 + 24);
+    assert_int_equal(got, 2100);
+    /* a chunk sent twice is harmless; a gap is refused */
+    uint8_t p[4 + 100];
+    memset(p, 0, 4);
+    memcpy(p + 4, stream_a, 100);
+    assert_int_equal(cmd(FW_CMD_WRITE, p, sizeof p), FW_OK);
+    p[0] = 0x10, p[1] = 0x27; /* offset 10000 */
+    assert_int_equal(cmd(FW_CMD_WRITE, p, sizeof p), FW_E_OFFSET);
+    assert_int_equal(cmd(FW_CMD_ACTIVATE, NULL, 0), FW_E_INCOMPLETE);
+    /* resume from what the device has */
+    uint8_t q[4 + 700];
+    for (size_t off = got; off < len_a; off += 700) {
+        size_t n = len_a - off < 700 ? len_a - off : 700;
+        for (int i = 0; i < 4; i++)
+            q[i] = (uint8_t)(off >> (8 * i));
+        memcpy(q + 4, stream_a + off, n);
+        assert_int_equal(cmd(FW_CMD_WRITE, q, (uint16_t)(4 + n)), FW_OK);
+    }
+    assert_int_equal(cmd(FW_CMD_ACTIVATE, NULL, 0), FW_OK);
+    assert_int_equal(active(), 0);
+    power_off();
+}
+
+static void bad_streams_refused(void **state)
+{
+    (void)state;
+    boot(1);
+    assert_int_equal(flash_stream(stream_a, len_a), FW_OK);
+    /* announced CRC does not match the bytes */
+    assert_int_equal(begin((uint32_t)len_b, 0x12345678), FW_OK);
+    assert_int_equal(write_stream(stream_b, len_b), FW_OK);
+    assert_int_equal(cmd(FW_CMD_ACTIVATE, NULL, 0), FW_E_CRC);
+    /* too large for a slot */
+    assert_int_equal(begin(fw_slot_capacity(&board) + 1, 0), FW_E_TOO_LARGE);
+    /* a truncated stream, with its own (correct) CRC: not a whole sgi stream */
+    assert_int_equal(flash_stream(stream_b, len_b / 2), FW_E_STREAM);
+    /* not an sgi stream at all */
+    uint8_t junk[3000];
+    for (size_t i = 0; i < sizeof junk; i++)
+        junk[i] = (uint8_t)(i * 7 + 3);
+    assert_int_equal(flash_stream(junk, sizeof junk), FW_E_STREAM);
+    /* malformed requests */
+    assert_int_equal(cmd(0x42, NULL, 0), FW_E_COMMAND);
+    assert_int_equal(cmd(FW_CMD_BEGIN, junk, 3), FW_E_LENGTH);
+    assert_int_equal(cmd(FW_CMD_WRITE, junk, 10), FW_E_STATE);
+    uint8_t rd[6] = {0xFF, 0xFF, 0xFF, 0x00, 0, 1};
+    assert_int_equal(cmd(FW_CMD_READ, rd, 6), FW_E_STATE);
+    /* the good stream survived all of it */
+    assert_int_equal(active(), 0);
+    assert_int_equal(device_checksum(255), host_checksum(stream_a, len_a, 255));
+    assert_int_equal(cmd(FW_CMD_READ, rd, 6), FW_E_OFFSET);
+    /* erase */
+    uint8_t both = 255;
+    assert_int_equal(cmd(FW_CMD_ERASE, &both, 1), FW_OK);
+    assert_int_equal(active(), -1);
+    power_off();
+}
+
+/* with little RAM the device decodes the finest level that fits */
+static void small_ram(void **state)
+{
+    (void)state;
+    boot(1);
+    fw_init(&fw, &board, ram, (uint32_t)SGI_DECODER_BUFFER_SIZE(65));
+    assert_int_equal(flash_stream(stream_a, len_a), FW_OK);
+    assert_int_equal(cmd(FW_CMD_INFO, NULL, 0), FW_OK);
+    assert_int_equal(resp[6 + 6] | resp[6 + 7] << 8, 65);
+    uint8_t fit = 255, finest = 5; /* 129 x 129 with 5 levels */
+    assert_int_equal(cmd(FW_CMD_DECODE, &fit, 1), FW_OK);
+    assert_int_equal(resp[6] | resp[7] << 8, 65);
+    assert_int_equal(cmd(FW_CMD_DECODE, &finest, 1), FW_E_MEMORY);
+    assert_int_equal((int8_t)resp[6 + 3], SGI_ERR_BUFFER);
+    power_off();
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(flash_and_decode),
+        cmocka_unit_test(power_cut_keeps_old_stream),
+        cmocka_unit_test(resume_and_retry),
+        cmocka_unit_test(bad_streams_refused),
+        cmocka_unit_test(small_ram),
+    };
+    return cmocka_run_group_tests_name("firmware core", tests, setup, teardown);
+}
