@@ -34,6 +34,17 @@ if build 262144 262144 "$T/alloc.c -Wl,-u,grab" "$T/x.elf"; then bad "a build th
 if build 262144 131072 "" "$T/x.elf"; then bad "a RAM overflow links"; else
     grep -q "RAM' overflowed\|RAM overflow" "$T/build.log" && ok || { bad "overflow not named"; cat "$T/build.log"; }; fi
 
+# worst-case stack by static analysis of the call graph (function
+# pointers: the decoder's symbol source and the board's callbacks)
+mkdir -p "$T/ci"
+(cd "$T/ci" && arm-none-eabi-gcc $(echo "$CFLAGS" | sed "s|-I|-I$OLDPWD/|g") -DRAM_SIZE=262144u \
+    -fcallgraph-info=su -c $(for f in $SRC; do echo "$OLDPWD/$f"; done)) 2>"$T/build.log"
+stack=$(awk -v root=reset_handler -v indirect="decode_symbol f_read f_write f_erase cyc lg" \
+    -v irq="systick_handler" -f tools/stack_usage.awk "$T"/ci/*.ci)
+if [ $? -eq 0 ] && [ "$(echo "$stack" | awk 'NR == 1 {print $3}')" -lt 4096 ]; then ok; else
+    bad "stack bound: $stack"; cat "$T/build.log"; fi
+echo "qemu: $stack" | head -1
+
 # streams: shape, grid, budget
 i=0
 for spec in "blob 513 12000" "superquadric 513 3000" "sphere 257 6000" "ellipsoid 129 1500"; do

@@ -47,7 +47,8 @@ static int cmd(uint8_t c, const void *payload, uint16_t n)
     req[1] = 7;
     req[2] = (uint8_t)n;
     req[3] = (uint8_t)(n >> 8);
-    memcpy(req + 4, payload, n);
+    if (n)
+        memcpy(req + 4, payload, n);
     size_t r = fw_handle(&fw, req, FW_REQ_HEADER + n, resp, sizeof resp);
     assert_true(r >= FW_RESP_HEADER);
     assert_int_equal(resp[0], c | 0x80);
