@@ -37,7 +37,7 @@ extern "C" {
 /* bytes of coefficient buffer for an n x n reconstruction */
 #define SGI_DECODER_BUFFER_SIZE(n) ((size_t)(n) * (size_t)(n) * 3u * sizeof(int32_t))
 /* upper bound of the stack any decoder call uses (measured on x86-64 by
- * tests/test_decoder.c: about 620 bytes; less on 32-bit Cortex-M) */
+ * tests/test_decoder.c: about 600 bytes; less on 32-bit Cortex-M) */
 #define SGI_DECODER_STACK_BYTES 1024u
 
 /* `level` arguments of sgi_decoder_init */

@@ -14,7 +14,7 @@ BUDGETS="1500 3000 12000"
 metric() { "$BIN/sgi-metric" "$1" "$2" --samples "${3:-1000000}" | awk '{print $(NF-1)}'; }
 size() { wc -c <"$1" | tr -d ' '; }
 
-echo "| mesh | vertices | encode (s): read+simplify / parametrize / remesh / code | peak MB | stretch eff. | remesh PSNR | sgi 1500 / 3000 / 12000 B | Draco+decimation best at 1500 / 3000 / 12000 B | Draco full mesh -qp 8 / 10 / 12 |"
+echo "| mesh | vertices | encode (s): read+simplify / parametrize / remesh / code | peak MB | stretch eff. | remesh PSNR | sgi 1500 / 3000 / 12000 B | Draco, best decimation (vertices, qp) at 1500 / 3000 / 12000 B | Draco full mesh -qp 8 / 10 / 12 |"
 echo "|---|---|---|---|---|---|---|---|---|"
 for m in "$@"; do
     src="$MESHES/$m.off"
@@ -39,6 +39,7 @@ for m in "$@"; do
     done
     # Draco on the full mesh
     "$BIN/sgi-decimate" "$src" "$T/full.ply"
+    : >"$T/fullpts"
     full=""
     for qp in 8 10 12; do
         draco_encoder -i "$T/full.ply" -o "$T/d.drc" -qp "$qp" -cl 10 >/dev/null 2>&1
@@ -46,8 +47,10 @@ for m in "$@"; do
         p=$(metric "$src" "$T/d.ply" 300000)
         full="$full${full:+ / }$p ($(size "$T/d.drc") B)"
         echo "draco-full $(size "$T/d.drc") $p" >>"$OUT/rd-$m.dat"
+        echo "$(size "$T/d.drc") $p ${nv:-0} $qp" >>"$T/fullpts"
     done
-    # Draco on decimated meshes: the best PSNR at or under each budget
+    # Draco on decimated meshes (and on the full mesh, the mildest
+    # decimation): the best PSNR at or under each budget
     : >"$T/ladder"
     for v in 100 160 250 400 600 900 1300 2000 3000 4500 7000; do
         [ "$v" -lt "${nv:-0}" ] || continue
@@ -60,7 +63,7 @@ for m in "$@"; do
     done
     best=""
     for b in $BUDGETS; do
-        r=$(awk -v b="$b" '$1 <= b && $2 > p {p = $2; s = $1; v = $3; q = $4} END {if (p) print p, s, v, q; else print "-"}' "$T/ladder")
+        r=$(cat "$T/ladder" "$T/fullpts" | awk -v b="$b" '$1 <= b && $2 > p {p = $2; s = $1; v = $3; q = $4} END {if (p) print p, s, v, q; else print "-"}')
         best="$best${best:+ / }$(echo "$r" | awk '{ if ($1 == "-") print "-"; else printf "%s (%d v, qp %d)", $1, $3, $4 }')"
     done
     awk '{print "draco-dec", $1, $2}' "$T/ladder" >>"$OUT/rd-$m.dat"
