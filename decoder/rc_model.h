@@ -3,7 +3,8 @@
  *
  * Probabilities are 15-bit estimates of P(bit = 0) that adapt fast while a
  * context is young (rate 1/2, 1/4, ... as its count grows) and settle at a
- * rate of 1/32.  The range coder is the carry-less-decoder / cache-encoder
+ * rate of 1/16 (measured better than 1/32 for these short streams).  The
+ * range coder is the carry-less-decoder / cache-encoder
  * design of LZMA; the decoder normalises *before* each symbol so that it can
  * stop, and resume, exactly between two symbols when its input runs out.
  * Shared by the encoder (model only) and the decoder.
@@ -30,7 +31,7 @@ static inline void sgi_ctx_init(sgi_ctx *c)
 
 static inline void sgi_ctx_update(sgi_ctx *c, int bit)
 {
-    /* shift = floor(log2(n + 2)), capped at 5 */
+    /* shift = floor(log2(n + 2)), capped at 4 */
     static const uint8_t rate[31] = {1, 1, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3, 4, 4,
                                      4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4};
     unsigned sh = rate[c->n];
