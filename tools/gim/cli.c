@@ -57,14 +57,16 @@ uint8_t *cli_read_file(const char *path, size_t *len, size_t max, char *err, siz
     return buf;
 }
 
-int cli_write_file(const char *path, const uint8_t *data, size_t len, char *err, size_t errlen)
+FILE *cli_create(const char *path, char *err, size_t errlen)
 {
     FILE *f = fopen(path, "wb");
-    if (!f) {
+    if (!f)
         snprintf(err, errlen, "%s: %s", path, strerror(errno));
-        return -1;
-    }
-    int ok = fwrite(data, 1, len, f) == len;
+    return f;
+}
+
+int cli_close_written(FILE *f, int ok, const char *path, char *err, size_t errlen)
+{
     if (fclose(f) != 0)
         ok = 0;
     if (!ok) {
@@ -72,6 +74,14 @@ int cli_write_file(const char *path, const uint8_t *data, size_t len, char *err,
         return -1;
     }
     return 0;
+}
+
+int cli_write_file(const char *path, const uint8_t *data, size_t len, char *err, size_t errlen)
+{
+    FILE *f = cli_create(path, err, errlen);
+    if (!f)
+        return -1;
+    return cli_close_written(f, fwrite(data, 1, len, f) == len, path, err, errlen);
 }
 
 long cli_parse_count(const char *s, long max)

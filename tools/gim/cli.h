@@ -14,6 +14,13 @@ int cli_same_file(const char *a, const char *b);
 /* Read a whole file (malloc'd); NULL with a message in err. */
 uint8_t *cli_read_file(const char *path, size_t *len, size_t max, char *err, size_t errlen);
 
+/* Open a file for writing (NULL with a message in err), and close one
+ * after writing it: `ok` says whether every write succeeded; returns 0, or
+ * -1 with a message when a write or the close failed. */
+#include <stdio.h>
+FILE *cli_create(const char *path, char *err, size_t errlen);
+int cli_close_written(FILE *f, int ok, const char *path, char *err, size_t errlen);
+
 /* Write a whole file; -1 with a message in err. */
 int cli_write_file(const char *path, const uint8_t *data, size_t len, char *err, size_t errlen);
 

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli.h"
 #include "gim.h"
 #include "sgi_grid.h"
 
@@ -100,11 +101,9 @@ int gim_mesh_write(const char *path, const gim_mesh *m, char *err, size_t errlen
         snprintf(err, errlen, "%s: unknown mesh format '.%s' (use .ply, .obj or .off)", path, e);
         return -1;
     }
-    FILE *f = fopen(path, "wb");
-    if (!f) {
-        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+    FILE *f = cli_create(path, err, errlen);
+    if (!f)
         return -1;
-    }
     int ok = 1;
     if (kind == 0) {
         uint16_t one = 1;
@@ -130,11 +129,5 @@ int gim_mesh_write(const char *path, const gim_mesh *m, char *err, size_t errlen
                             : fprintf(f, "3 %d %d %d\n", t[0], t[1], t[2])) > 0;
         }
     }
-    if (fclose(f) != 0)
-        ok = 0;
-    if (!ok) {
-        snprintf(err, errlen, "%s: write failed: %s", path, strerror(errno));
-        return -1;
-    }
-    return 0;
+    return cli_close_written(f, ok, path, err, errlen);
 }

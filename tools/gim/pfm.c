@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli.h"
 #include "gim.h"
 
 static int host_little_endian(void)
@@ -72,22 +73,14 @@ bad:
 
 int gim_write_pfm(const char *path, const gim *g, char *err, size_t errlen)
 {
-    FILE *f = fopen(path, "wb");
-    if (!f) {
-        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+    FILE *f = cli_create(path, err, errlen);
+    if (!f)
         return -1;
-    }
     int ok = fprintf(f, "PF\n%d %d\n%s\n", g->n, g->n, host_little_endian() ? "-1.0" : "1.0") > 0;
     for (int y = g->n - 1; ok && y >= 0; y--)
         ok = fwrite(g->xyz + (size_t)y * g->n * 3, sizeof(float), (size_t)g->n * 3, f) ==
              (size_t)g->n * 3;
-    if (fclose(f) != 0)
-        ok = 0;
-    if (!ok) {
-        snprintf(err, errlen, "%s: write failed: %s", path, strerror(errno));
-        return -1;
-    }
-    return 0;
+    return cli_close_written(f, ok, path, err, errlen);
 }
 
 void gim_free(gim *g)
