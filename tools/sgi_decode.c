@@ -121,10 +121,8 @@ int main(int argc, char **argv)
         fprintf(stderr, "sgi-decode: %s: output must be .ply, .obj, .off or .pfm\n", out);
         return CLI_USAGE;
     }
-    if (out && (cli_same_file(in, out) || !strcmp(in, out))) {
-        fprintf(stderr, "sgi-decode: output %s is the input; refusing to overwrite it\n", out);
+    if (cli_refuse_overwrite("sgi-decode", in, out))
         return CLI_USAGE;
-    }
     char err[512];
     size_t len;
     uint8_t *s = cli_read_file(in, &len, (size_t)1 << 30, err, sizeof err);

@@ -154,16 +154,12 @@ int main(int argc, char **argv)
         usage(stderr);
         return CLI_USAGE;
     }
-    if (cli_same_file(in, out) || !strcmp(in, out)) {
-        fprintf(stderr, "sgi-encode: output %s is the input; refusing to overwrite it\n", out);
+    if (cli_refuse_overwrite("sgi-encode", in, out))
         return CLI_USAGE;
-    }
     const char *outs[] = {write_gim, write_sphere, write_png};
     for (int k = 0; k < 3; k++)
-        if (outs[k] && (cli_same_file(in, outs[k]) || !strcmp(in, outs[k]))) {
-            fprintf(stderr, "sgi-encode: %s is the input; refusing to overwrite it\n", outs[k]);
+        if (cli_refuse_overwrite("sgi-encode", in, outs[k]))
             return CLI_USAGE;
-        }
     char err[1024];
     gim g;
     go.verbose = 1; /* progress lines for the long stages */

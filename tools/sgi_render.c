@@ -111,10 +111,8 @@ int main(int argc, char **argv)
         usage(stderr);
         return CLI_USAGE;
     }
-    if (cli_same_file(in, out) || !strcmp(in, out)) {
-        fprintf(stderr, "sgi-render: output %s is the input; refusing to overwrite it\n", out);
+    if (cli_refuse_overwrite("sgi-render", in, out))
         return CLI_USAGE;
-    }
     sgi_trimesh m;
     char err[1024];
     if (sgi_mesh_read_any(in, &m, err, sizeof err) < 0) {

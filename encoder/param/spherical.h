@@ -32,16 +32,23 @@ static inline void sg_normalize(double *v)
             v[k] /= l;
 }
 
-/* Orientation of a spherical triangle seen from outside: > 0 when a, b, c
- * run counter-clockwise (computed on edge vectors, for small triangles). */
-static inline double sg_orient(const double *a, const double *b, const double *c)
+/* (b - a) x (c - a): twice the area along the triangle's normal */
+static inline void sg_tri_normal(const double *a, const double *b, const double *c, double *n)
 {
-    double u[3], w[3], n[3];
+    double u[3], w[3];
     for (int k = 0; k < 3; k++) {
         u[k] = b[k] - a[k];
         w[k] = c[k] - a[k];
     }
     sg_cross(u, w, n);
+}
+
+/* Orientation of a spherical triangle seen from outside: > 0 when a, b, c
+ * run counter-clockwise (computed on edge vectors, for small triangles). */
+static inline double sg_orient(const double *a, const double *b, const double *c)
+{
+    double n[3];
+    sg_tri_normal(a, b, c, n);
     return sg_dot(n, a);
 }
 
@@ -57,12 +64,8 @@ static inline double sg_sphere_area(const double *a, const double *b, const doub
 
 static inline double sg_tri_area(const double *a, const double *b, const double *c)
 {
-    double u[3], w[3], n[3];
-    for (int k = 0; k < 3; k++) {
-        u[k] = b[k] - a[k];
-        w[k] = c[k] - a[k];
-    }
-    sg_cross(u, w, n);
+    double n[3];
+    sg_tri_normal(a, b, c, n);
     return 0.5 * sqrt(sg_dot(n, n));
 }
 

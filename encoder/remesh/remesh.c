@@ -83,12 +83,8 @@ static void blend(const locator *L, int f, const double *s, float *out)
 {
     const int *t = L->m->f + 3 * f;
     const double *a = L->p + 3 * t[0], *b = L->p + 3 * t[1], *c = L->p + 3 * t[2];
-    double u[3], w[3], n[3], x[3];
-    for (int k = 0; k < 3; k++) {
-        u[k] = b[k] - a[k];
-        w[k] = c[k] - a[k];
-    }
-    sg_cross(u, w, n);
+    double n[3], x[3];
+    sg_tri_normal(a, b, c, n);
     double lam = sg_dot(n, a) / sg_dot(n, s), nn = sg_dot(n, n), bc[3];
     for (int k = 0; k < 3; k++)
         x[k] = lam * s[k];

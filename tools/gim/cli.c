@@ -15,6 +15,14 @@ int cli_same_file(const char *a, const char *b)
     return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
 
+int cli_refuse_overwrite(const char *tool, const char *in, const char *out)
+{
+    if (!out || !(cli_same_file(in, out) || !strcmp(in, out)))
+        return 0;
+    fprintf(stderr, "%s: output %s is the input; refusing to overwrite it\n", tool, out);
+    return 1;
+}
+
 uint8_t *cli_read_file(const char *path, size_t *len, size_t max, char *err, size_t errlen)
 {
     FILE *f = fopen(path, "rb");

@@ -11,6 +11,10 @@ enum { CLI_OK = 0, CLI_FAIL = 1, CLI_USAGE = 2 };
 /* Non-zero when both paths name one existing file. */
 int cli_same_file(const char *a, const char *b);
 
+/* Non-zero (after saying so on stderr, as `tool`) when writing `out`
+ * would overwrite the input `in`. */
+int cli_refuse_overwrite(const char *tool, const char *in, const char *out);
+
 /* Read a whole file (malloc'd); NULL with a message in err. */
 uint8_t *cli_read_file(const char *path, size_t *len, size_t max, char *err, size_t errlen);
 
