@@ -11,6 +11,7 @@
 #define Q_DELTA 476211856     /*  0.443506852 */
 #define Q_KAPPA 1320889387    /*  1.230174105 */
 #define Q_2_KAPPA 1745674567  /*  2 / 1.230174105 */
+#define Q_DELTA_2_KAPPA 774218632 /* 2 delta / K = 0.721047290 */
 
 #define SAT_LIMIT 0x3FFFFFFF
 
@@ -53,13 +54,36 @@ static void unlift_even(int32_t *l, const int32_t *partner, uint32_t m, uint32_t
     }
 }
 
-static void rescale(int32_t *l, uint32_t m, uint32_t step)
+/* The first two steps with the band scaling folded in (one pass fewer):
+ * even: s = K s - (2 delta / K) (d- + d+), on the unscaled odd samples;
+ * odd:  d = (2 / K) d - gamma (s- + s+). */
+static int32_t scaled_lift(int32_t x, int32_t scale, int32_t a, int32_t b, int32_t c)
 {
-    for (uint32_t i = 0; i < m; i++) {
+    int64_t p = (int64_t)x * scale - ((int64_t)a + b) * c;
+    return sat((p + (1 << (Q - 1))) >> Q);
+}
+
+static void first_even(int32_t *l, const int32_t *partner, uint32_t m, uint32_t step)
+{
+    int32_t *first = l, *last = l + (m - 1) * step;
+    for (int k = 0; k < 3; k++) {
+        first[k] = scaled_lift(first[k], Q_KAPPA, partner[step + k], first[step + k], Q_DELTA_2_KAPPA);
+        last[k] = scaled_lift(last[k], Q_KAPPA, last[k - (int32_t)step], partner[(m - 2) * step + k],
+                              Q_DELTA_2_KAPPA);
+    }
+    for (uint32_t i = 2; i < m - 1; i += 2) {
         int32_t *p = l + i * step;
-        int32_t c = (i & 1) ? Q_2_KAPPA : Q_KAPPA;
         for (int k = 0; k < 3; k++)
-            p[k] = sat(((int64_t)p[k] * c + (1 << (Q - 1))) >> Q);
+            p[k] = scaled_lift(p[k], Q_KAPPA, p[k - (int32_t)step], p[k + step], Q_DELTA_2_KAPPA);
+    }
+}
+
+static void first_odd(int32_t *l, uint32_t m, uint32_t step)
+{
+    for (uint32_t i = 1; i < m; i += 2) {
+        int32_t *p = l + i * step;
+        for (int k = 0; k < 3; k++)
+            p[k] = scaled_lift(p[k], Q_2_KAPPA, p[k - (int32_t)step], p[k + step], Q_GAMMA);
     }
 }
 
@@ -78,11 +102,14 @@ static void step_pair(int32_t *a, int32_t *b, uint32_t m, uint32_t step, int32_t
 
 static void lines_inverse(int32_t *a, int32_t *b, uint32_t m, uint32_t step)
 {
-    rescale(a, m, step);
+    /* the even pass reads the partner's odd samples before they are scaled,
+     * and both lines' even samples before the odd pass reads them */
+    first_even(a, b, m, step);
     if (b != a)
-        rescale(b, m, step);
-    step_pair(a, b, m, step, Q_DELTA, 0);
-    step_pair(a, b, m, step, Q_GAMMA, 1);
+        first_even(b, a, m, step);
+    first_odd(a, m, step);
+    if (b != a)
+        first_odd(b, m, step);
     step_pair(a, b, m, step, Q_BETA, 0);
     step_pair(a, b, m, step, Q_ALPHA, 1);
 }
