@@ -106,7 +106,7 @@ check: $(addprefix $(BIN)/tests/,$(TESTS)) $(addprefix $(BIN)/,$(TOOLS)) | meshe
 
 # The whole suite again under AddressSanitizer and UBSan, in its own tree.
 sanitize: | deps
-	@$(MAKE) --no-print-directory BUILD=build/asan OPT="-O1 -g" \
+	@SKIP_INSTALL_TEST=1 $(MAKE) --no-print-directory BUILD=build/asan OPT="-O1 -g" \
 	  SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" check
 
 # The decoder must build for a Cortex-M4 without allocator, floats or libm.

@@ -7,5 +7,9 @@ for t in "$@"; do
     if "$BIN/tests/$t"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAILED: $t"; fi
 done
 if BIN="$BIN" sh tests/cli_tests.sh; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAILED: cli_tests"; fi
+# the install check builds the default tree, so it runs once, not under sanitizers
+if [ -z "${SKIP_INSTALL_TEST:-}" ]; then
+    if sh tests/install_test.sh; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAILED: install_test"; fi
+fi
 echo "suites: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
