@@ -39,6 +39,9 @@ GIM_OBJ := $(GIM_SRC:%.c=$(OBJ)/%.o) $(FW_HOST_SRC:%.c=$(OBJ)/%.o)
 TOOLS := sgi-encode sgi-decode sgi-info sgi-shape sgi-compare sgi-metric sgi-decimate sgi-render
 TESTS := test_rc test_wavelet test_decoder test_codec test_mesh test_mesh_input test_param test_firmware
 
+# keep the objects the pattern rules chain through
+.SECONDARY:
+
 .PHONY: all deps deps-bench install-debs demo test qemu-test check sanitize fuzz fuzz-replay arm bench install clean help meshes
 all: $(addprefix $(BIN)/,$(TOOLS)) $(LIB)/libsgidec.a
 
