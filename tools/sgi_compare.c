@@ -25,10 +25,8 @@ int main(int argc, char **argv)
             return CLI_OK;
         } else if (!strcmp(argv[i], "--sgi") && i + 1 < argc) {
             sgi = argv[++i];
-        } else if (argv[i][0] != '-' && !a) {
-            a = argv[i];
-        } else if (argv[i][0] != '-' && !b) {
-            b = argv[i];
+        } else if (cli_two_paths(argv[i], &a, &b)) {
+            continue;
         } else {
             usage(stderr);
             return CLI_USAGE;

@@ -29,10 +29,8 @@ int main(int argc, char **argv)
                 fprintf(stderr, "sgi-decimate: --vertices takes a count of at least 4\n");
                 return CLI_USAGE;
             }
-        } else if (argv[i][0] != '-' && !in) {
-            in = argv[i];
-        } else if (argv[i][0] != '-' && !out) {
-            out = argv[i];
+        } else if (cli_two_paths(argv[i], &in, &out)) {
+            continue;
         } else {
             usage(stderr);
             return CLI_USAGE;

@@ -85,10 +85,8 @@ int main(int argc, char **argv)
                 fprintf(stderr, "sgi-metric: --seed takes a number\n");
                 return CLI_USAGE;
             }
-        } else if (argv[i][0] != '-' && !pa) {
-            pa = argv[i];
-        } else if (argv[i][0] != '-' && !pb) {
-            pb = argv[i];
+        } else if (cli_two_paths(argv[i], &pa, &pb)) {
+            continue;
         } else {
             fprintf(stderr, "sgi-metric: unexpected argument '%s'\n", argv[i]);
             usage(stderr);

@@ -98,10 +98,8 @@ int main(int argc, char **argv)
                 fprintf(stderr, "sgi-render: --view is front, side or top\n");
                 return CLI_USAGE;
             }
-        } else if (argv[i][0] != '-' && !in) {
-            in = argv[i];
-        } else if (argv[i][0] != '-' && !out) {
-            out = argv[i];
+        } else if (cli_two_paths(argv[i], &in, &out)) {
+            continue;
         } else {
             usage(stderr);
             return CLI_USAGE;

@@ -92,6 +92,19 @@ int cli_write_file(const char *path, const uint8_t *data, size_t len, char *err,
     return cli_close_written(f, fwrite(data, 1, len, f) == len, path, err, errlen);
 }
 
+int cli_two_paths(const char *arg, const char **first, const char **second)
+{
+    if (arg[0] == '-')
+        return 0;
+    if (!*first)
+        *first = arg;
+    else if (!*second)
+        *second = arg;
+    else
+        return 0;
+    return 1;
+}
+
 long cli_parse_count(const char *s, long max)
 {
     if (!s || !*s)

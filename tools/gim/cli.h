@@ -28,6 +28,11 @@ int cli_close_written(FILE *f, int ok, const char *path, char *err, size_t errle
 /* Write a whole file; -1 with a message in err. */
 int cli_write_file(const char *path, const uint8_t *data, size_t len, char *err, size_t errlen);
 
+/* For tools taking two paths: stores a non-option argument in the first
+ * free one of *first, *second; returns 0 when it is an option or both
+ * are taken (the caller then reports a usage error). */
+int cli_two_paths(const char *arg, const char **first, const char **second);
+
 /* Parse a non-negative integer option value; -1 when it is not one. */
 long cli_parse_count(const char *s, long max);
 
