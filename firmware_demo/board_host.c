@@ -19,23 +19,32 @@ static int wr(void *ctx, uint32_t addr, const void *buf, uint32_t len)
 {
     fw_host_flash *fl = ctx;
     const uint8_t *d = buf;
-    for (uint32_t i = 0; i < len; i++) {
-        if (fl->dead)
+    uint8_t old[256];
+    int cut = 0;
+    if (fl->dead)
+        return -1;
+    if (fl->write_budget >= 0 && (long)len > fl->write_budget) {
+        len = (uint32_t)fl->write_budget; /* what gets written before the power fails */
+        cut = 1;
+    }
+    if (fl->write_budget >= 0)
+        fl->write_budget -= (long)len;
+    for (uint32_t off = 0; off < len; off += sizeof old) {
+        uint32_t n = len - off < sizeof old ? len - off : (uint32_t)sizeof old;
+        if (fseek(fl->f, (long)(addr + off), SEEK_SET) != 0 || fread(old, 1, n, fl->f) != n)
             return -1;
-        if (fl->write_budget == 0) {
-            fl->dead = 1;
-            return -1;
-        }
-        if (fl->write_budget > 0)
-            fl->write_budget--;
-        uint8_t old;
-        if (fseek(fl->f, (long)(addr + i), SEEK_SET) != 0 || fread(&old, 1, 1, fl->f) != 1)
-            return -1;
-        old &= d[i];
-        if (fseek(fl->f, (long)(addr + i), SEEK_SET) != 0 || fwrite(&old, 1, 1, fl->f) != 1)
+        for (uint32_t i = 0; i < n; i++)
+            old[i] &= d[off + i];
+        if (fseek(fl->f, (long)(addr + off), SEEK_SET) != 0 || fwrite(old, 1, n, fl->f) != n)
             return -1;
     }
-    return fflush(fl->f) == 0 ? 0 : -1;
+    if (fflush(fl->f) != 0)
+        return -1;
+    if (cut) {
+        fl->dead = 1;
+        return -1;
+    }
+    return 0;
 }
 
 static int er(void *ctx, uint32_t addr, uint32_t len)
@@ -71,10 +80,13 @@ int fw_host_board_open(fw_board *b, fw_host_flash *fl, const char *path, uint32_
                        uint32_t sector)
 {
     struct stat st;
-    int fresh = stat(path, &st) != 0 || (uint32_t)st.st_size != size;
-    fl->f = fopen(path, fresh ? "w+b" : "r+b");
+    int fresh = stat(path, &st) != 0;
     fl->write_budget = -1;
     fl->dead = 0;
+    fl->f = NULL;
+    if (!fresh && (uint64_t)st.st_size != size)
+        return -2; /* someone else's file, or another flash size: leave it alone */
+    fl->f = fopen(path, fresh ? "w+b" : "r+b");
     if (!fl->f)
         return -1;
     b->ctx = fl;

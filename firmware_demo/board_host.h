@@ -16,7 +16,9 @@ typedef struct {
     int dead;          /* power lost: every later flash call fails */
 } fw_host_flash;
 
-/* Open (creating, erased) the flash file of `size` bytes. 0 or -1. */
+/* Open the flash file of `size` bytes, creating it erased if it does not
+ * exist.  0; -1 if it cannot be opened; -2 if it exists with another size
+ * (it is left untouched). */
 int fw_host_board_open(fw_board *b, fw_host_flash *fl, const char *path, uint32_t size,
                        uint32_t sector);
 void fw_host_board_close(fw_host_flash *fl);

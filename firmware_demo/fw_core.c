@@ -3,8 +3,15 @@
 
 #include "crc32.h"
 
+/* The first sector of a slot holds its records: the commit record at 0
+ * (written last, it makes the slot valid) and the begin record at
+ * BEGIN_AT (written when a transfer starts, so that a transfer cut by a
+ * power loss can resume after the restart). */
 #define RECORD_MAGIC 0x53494753u /* "SGIS" */
 #define RECORD_SIZE 20
+#define BEGIN_MAGIC 0x42494753u /* "SGIB" */
+#define BEGIN_AT 32
+#define BEGIN_SIZE 16
 #define CHUNK 256
 
 static void put16(uint8_t *p, uint32_t v)
@@ -28,6 +35,11 @@ static uint32_t slot_base(const fw_board *b, int i)
 {
     uint32_t half = (b->flash_size / 2) & ~(b->sector_size - 1);
     return (uint32_t)i * half;
+}
+
+static uint32_t slot_data(const fw_board *b, int i)
+{
+    return slot_base(b, i) + b->sector_size;
 }
 
 uint32_t fw_slot_capacity(const fw_board *b)
@@ -65,7 +77,7 @@ static void load_slot(fw_state *fw, int i)
         return;
     uint32_t length = get32(r + 8), crc = get32(r + 12), data;
     if (length > fw_slot_capacity(b) ||
-        flash_crc(b, slot_base(b, i) + b->sector_size, length, &data) != 0 || data != crc)
+        flash_crc(b, slot_data(b, i), length, &data) != 0 || data != crc)
         return;
     s->state = 2;
     s->seq = get32(r + 4);
@@ -81,6 +93,51 @@ static void pick_active(fw_state *fw)
             fw->active = i;
 }
 
+/* the slot a new transfer goes to: never the active one */
+static int inactive_slot(const fw_state *fw)
+{
+    return fw->active == 0 ? 1 : 0;
+}
+
+/* Bytes of a cut transfer that are surely in flash: up to (not
+ * including) the last programmed byte, which a power cut may have left
+ * half written.  Writing the same data again is harmless on NOR flash. */
+static int written_prefix(const fw_board *b, uint32_t addr, uint32_t len, uint32_t *out)
+{
+    uint8_t buf[CHUNK];
+    uint32_t last = 0;
+    for (uint32_t off = 0; off < len; off += CHUNK) {
+        uint32_t n = len - off < CHUNK ? len - off : CHUNK;
+        if (b->flash_read(b->ctx, addr + off, buf, n) != 0)
+            return -1;
+        for (uint32_t i = 0; i < n; i++)
+            if (buf[i] != 0xFF)
+                last = off + i;
+    }
+    *out = last;
+    return 0;
+}
+
+/* After a restart: a begin record without a commit in the slot a new
+ * transfer would use is a transfer to resume. */
+static void recover_transfer(fw_state *fw)
+{
+    const fw_board *b = fw->board;
+    int t = inactive_slot(fw);
+    uint8_t r[BEGIN_SIZE];
+    if (fw->slot[t].state == 2 || b->flash_read(b->ctx, slot_base(b, t) + BEGIN_AT, r, BEGIN_SIZE) != 0)
+        return;
+    uint32_t length = get32(r + 4), crc = get32(r + 8), got;
+    if (get32(r) != BEGIN_MAGIC || get32(r + 12) != sgi_crc32(0, r, 12) ||
+        length > fw_slot_capacity(b) || written_prefix(b, slot_data(b, t), length, &got) != 0)
+        return;
+    fw->slot[t].state = 1;
+    fw->target = t;
+    fw->want_length = length;
+    fw->want_crc = crc;
+    fw->received = got;
+}
+
 void fw_init(fw_state *fw, const fw_board *board, int32_t *ram, uint32_t ram_bytes)
 {
     fw->board = board;
@@ -93,6 +150,7 @@ void fw_init(fw_state *fw, const fw_board *board, int32_t *ram, uint32_t ram_byt
     for (int i = 0; i < 2; i++)
         load_slot(fw, i);
     pick_active(fw);
+    recover_transfer(fw);
 }
 
 static int erase_slot(fw_state *fw, int i, uint32_t data_bytes)
@@ -127,6 +185,7 @@ static int cmd_info(fw_state *fw, uint8_t *out, uint32_t *len)
     put32(out + 20, fw->ram_bytes);
     put32(out + 24, fw->target >= 0 ? fw->received : 0);
     put32(out + 28, fw->target >= 0 ? fw->want_length : 0);
+    put32(out + 32, fw->target >= 0 ? fw->want_crc : 0);
     *len = FW_INFO_SIZE;
     return FW_OK;
 }
@@ -136,13 +195,23 @@ static int cmd_begin(fw_state *fw, const uint8_t *p, uint32_t n)
     if (n != 8)
         return FW_E_LENGTH;
     uint32_t length = get32(p), crc = get32(p + 4);
+    if (length == 0)
+        return FW_E_STREAM;
     if (length > fw_slot_capacity(fw->board))
         return FW_E_TOO_LARGE;
-    int t = fw->active == 0 ? 1 : 0; /* never the active slot */
+    const fw_board *b = fw->board;
+    int t = inactive_slot(fw);
     fw->slot[t].state = 1;
     fw->slot[t].length = 0;
     fw->target = -1;
     if (erase_slot(fw, t, length) != 0)
+        return FW_E_FLASH;
+    uint8_t r[BEGIN_SIZE];
+    put32(r, BEGIN_MAGIC);
+    put32(r + 4, length);
+    put32(r + 8, crc);
+    put32(r + 12, sgi_crc32(0, r, 12));
+    if (b->flash_write(b->ctx, slot_base(b, t) + BEGIN_AT, r, BEGIN_SIZE) != 0)
         return FW_E_FLASH;
     fw->target = t;
     fw->want_length = length;
@@ -162,7 +231,7 @@ static int cmd_write(fw_state *fw, const uint8_t *p, uint32_t n)
     if (off > fw->received || len > fw->want_length || off > fw->want_length - len)
         return FW_E_OFFSET;
     const fw_board *b = fw->board;
-    if (b->flash_write(b->ctx, slot_base(b, fw->target) + b->sector_size + off, p + 4, len) != 0)
+    if (b->flash_write(b->ctx, slot_data(b, fw->target) + off, p + 4, len) != 0)
         return FW_E_FLASH;
     if (off + len > fw->received)
         fw->received = off + len;
@@ -191,14 +260,18 @@ static int cmd_activate(fw_state *fw)
         return FW_E_INCOMPLETE;
     const fw_board *b = fw->board;
     int t = fw->target;
-    uint32_t data = slot_base(b, t) + b->sector_size, crc;
+    uint32_t data = slot_data(b, t), crc;
     if (flash_crc(b, data, fw->want_length, &crc) != 0)
         return FW_E_FLASH;
     int st = crc != fw->want_crc ? FW_E_CRC : check_stream(b, data, fw->want_length);
     if (st != FW_OK) {
-        /* bad data: the transfer is over; the slot stays empty */
+        /* bad data: the transfer is over, for good (its begin record is
+         * cleared so that a restart does not bring it back) */
+        static const uint8_t zero[4] = {0, 0, 0, 0};
         fw->target = -1;
         fw->slot[t].state = 0;
+        if (b->flash_write(b->ctx, slot_base(b, t) + BEGIN_AT, zero, 4) != 0)
+            return FW_E_FLASH;
         return st;
     }
     uint32_t seq = 1;
@@ -230,7 +303,7 @@ static int cmd_decode(fw_state *fw, const uint8_t *p, uint32_t n, uint8_t *out, 
         return FW_E_NO_ACTIVE;
     const fw_board *b = fw->board;
     unsigned level = p[0] == 255 ? SGI_LEVEL_FIT : p[0];
-    uint32_t addr = slot_base(b, fw->active) + b->sector_size, length = fw->slot[fw->active].length;
+    uint32_t addr = slot_data(b, fw->active), length = fw->slot[fw->active].length;
     uint32_t t0 = b->cycles(b->ctx);
     fw->decoded = 0;
     sgi_status st = sgi_decoder_init(&fw->dec, fw->ram, fw->ram_bytes, level);
@@ -275,6 +348,9 @@ static int cmd_decode(fw_state *fw, const uint8_t *p, uint32_t n, uint8_t *out, 
     put32(out + 28, crc);
     put32(out + 32, cycles);
     put32(out + 36, count * 4u);
+    for (int k = 0; k < 3; k++)
+        put32(out + 40 + 4 * k, img.info->offset_bits[k]);
+    put32(out + 52, img.info->scale_bits);
     *len = FW_DECODE_SIZE;
     fw->decoded = 1;
     fw->image_bytes = count * 4u;

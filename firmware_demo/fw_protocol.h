@@ -43,14 +43,17 @@ enum fw_status {
  * u8 state of slot 0 and of slot 1 (0 empty, 1 being written, 2 valid),
  * u8 0, u16 largest grid the RAM decodes, u32 slot capacity,
  * u32 stream length in slot 0 and in slot 1, u32 decoder RAM bytes,
- * u32 bytes of the current transfer received in order, u32 its length */
-#define FW_INFO_SIZE 32
+ * u32 bytes of the current transfer received in order, u32 its length,
+ * u32 its CRC (a host resumes only a transfer of the same stream).  A
+ * transfer cut by a power loss is found again after the restart. */
+#define FW_INFO_SIZE 36
 
 /* DECODE payload (40 bytes): u16 grid, u8 level, i8 decoder status,
  * i32 bounding box min[3] and max[3] in coordinate units, u32 CRC-32 of
  * the samples (int32 little-endian, row-major xyz), u32 cycles,
- * u32 image bytes (what READ can return) */
-#define FW_DECODE_SIZE 40
+ * u32 image bytes (what READ can return), u32 offset_bits[3] and u32
+ * scale_bits of the stream header (world = offset + sample * scale) */
+#define FW_DECODE_SIZE 56
 /* a refused DECODE (FW_E_DECODE, FW_E_MEMORY) answers 4 bytes, the
  * decoder's sgi_status in the last */
 

@@ -69,20 +69,26 @@ static int begin(uint32_t len, uint32_t crc)
     return cmd(FW_CMD_BEGIN, p, 8);
 }
 
-/* write `upto` bytes of s in 700-byte chunks; the first failing status */
-static int write_stream(const uint8_t *s, size_t upto)
+/* write s from `from` to the end in 700-byte chunks */
+static int write_from(const uint8_t *s, size_t len, size_t from)
 {
-    uint8_t p[4 + 700];
-    for (size_t off = 0; off < upto; off += 700) {
-        size_t n = upto - off < 700 ? upto - off : 700;
+    uint8_t q[4 + 700];
+    for (size_t off = from; off < len; off += 700) {
+        size_t n = len - off < 700 ? len - off : 700;
         for (int i = 0; i < 4; i++)
-            p[i] = (uint8_t)(off >> (8 * i));
-        memcpy(p + 4, s + off, n);
-        int st = cmd(FW_CMD_WRITE, p, (uint16_t)(4 + n));
+            q[i] = (uint8_t)(off >> (8 * i));
+        memcpy(q + 4, s + off, n);
+        int st = cmd(FW_CMD_WRITE, q, (uint16_t)(4 + n));
         if (st)
             return st;
     }
     return FW_OK;
+}
+
+/* write the first `upto` bytes of s; the first failing status */
+static int write_stream(const uint8_t *s, size_t upto)
+{
+    return write_from(s, upto, 0);
 }
 
 static int flash_stream(const uint8_t *s, size_t len)
@@ -224,17 +230,74 @@ static void resume_and_retry(void **state)
     assert_int_equal(cmd(FW_CMD_WRITE, p, sizeof p), FW_E_OFFSET);
     assert_int_equal(cmd(FW_CMD_ACTIVATE, NULL, 0), FW_E_INCOMPLETE);
     /* resume from what the device has */
-    uint8_t q[4 + 700];
-    for (size_t off = got; off < len_a; off += 700) {
-        size_t n = len_a - off < 700 ? len_a - off : 700;
-        for (int i = 0; i < 4; i++)
-            q[i] = (uint8_t)(off >> (8 * i));
-        memcpy(q + 4, stream_a + off, n);
-        assert_int_equal(cmd(FW_CMD_WRITE, q, (uint16_t)(4 + n)), FW_OK);
-    }
+    assert_int_equal(write_from(stream_a, len_a, got), FW_OK);
     assert_int_equal(cmd(FW_CMD_ACTIVATE, NULL, 0), FW_OK);
     assert_int_equal(active(), 0);
     power_off();
+}
+
+/* A transfer cut by a power loss is found again after the restart, with
+ * at most what surely reached the flash, and resumes from there. */
+static void resume_after_power_cut(void **state)
+{
+    (void)state;
+    boot(1);
+    assert_int_equal(flash_stream(stream_a, len_a), FW_OK);
+    power_off();
+    long cuts[] = {16 + 1500, 16 + (long)len_b - 1};
+    for (size_t i = 0; i < sizeof cuts / sizeof *cuts; i++) {
+        boot(0);
+        flash.write_budget = cuts[i]; /* the begin record, then part of the data */
+        uint32_t crc = sgi_crc32(0, stream_b, len_b);
+        assert_int_equal(begin((uint32_t)len_b, crc), FW_OK);
+        assert_int_not_equal(write_stream(stream_b, len_b), FW_OK);
+        power_off();
+        boot(0);
+        assert_int_equal(cmd(FW_CMD_INFO, NULL, 0), FW_OK);
+        uint32_t got = u32(resp + 6 + 24);
+        assert_true(got > 0 && got < (uint32_t)(cuts[i] - 16));
+        assert_int_equal(u32(resp + 6 + 28), len_b);
+        assert_int_equal(u32(resp + 6 + 32), crc);
+        assert_int_equal(resp[6 + 2], 0); /* the old stream is still the active one */
+        assert_int_equal(write_from(stream_b, len_b, got), FW_OK);
+        assert_int_equal(cmd(FW_CMD_ACTIVATE, NULL, 0), FW_OK);
+        assert_int_equal(active(), 1);
+        assert_int_equal(device_checksum(255), host_checksum(stream_b, len_b, 255));
+        /* back to stream a in slot 0 for the next round */
+        assert_int_equal(flash_stream(stream_a, len_a), FW_OK);
+        assert_int_equal(active(), 0);
+        power_off();
+    }
+    /* a transfer refused at activation does not come back after a restart */
+    boot(0);
+    assert_int_equal(begin((uint32_t)len_b, 0x12345678), FW_OK);
+    assert_int_equal(write_stream(stream_b, len_b), FW_OK);
+    assert_int_equal(cmd(FW_CMD_ACTIVATE, NULL, 0), FW_E_CRC);
+    power_off();
+    boot(0);
+    assert_int_equal(cmd(FW_CMD_INFO, NULL, 0), FW_OK);
+    assert_int_equal(u32(resp + 6 + 28), 0);
+    assert_int_equal(cmd(FW_CMD_ACTIVATE, NULL, 0), FW_E_STATE);
+    power_off();
+}
+
+/* the flash file of another size is refused, not overwritten */
+static void foreign_flash_file_kept(void **state)
+{
+    (void)state;
+    FILE *f = fopen(FLASH, "wb");
+    assert_non_null(f);
+    fputs("not a flash image", f);
+    fclose(f);
+    fw_board b;
+    fw_host_flash fl;
+    assert_int_equal(fw_host_board_open(&b, &fl, FLASH, FLASH_SIZE, SECTOR), -2);
+    f = fopen(FLASH, "rb");
+    char buf[32] = {0};
+    assert_non_null(fgets(buf, sizeof buf, f));
+    fclose(f);
+    assert_string_equal(buf, "not a flash image");
+    remove(FLASH);
 }
 
 static void bad_streams_refused(void **state)
@@ -248,6 +311,7 @@ static void bad_streams_refused(void **state)
     assert_int_equal(cmd(FW_CMD_ACTIVATE, NULL, 0), FW_E_CRC);
     /* too large for a slot */
     assert_int_equal(begin(fw_slot_capacity(&board) + 1, 0), FW_E_TOO_LARGE);
+    assert_int_equal(begin(0, 0), FW_E_STREAM);
     /* a truncated stream, with its own (correct) CRC: not a whole sgi stream */
     assert_int_equal(flash_stream(stream_b, len_b / 2), FW_E_STREAM);
     /* not an sgi stream at all */
@@ -295,6 +359,8 @@ int main(void)
         cmocka_unit_test(flash_and_decode),
         cmocka_unit_test(power_cut_keeps_old_stream),
         cmocka_unit_test(resume_and_retry),
+        cmocka_unit_test(resume_after_power_cut),
+        cmocka_unit_test(foreign_flash_file_kept),
         cmocka_unit_test(bad_streams_refused),
         cmocka_unit_test(small_ram),
     };
