@@ -14,14 +14,15 @@ WARN    := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wno-unused-parameter
 SAN     ?=
 CFLAGS_DEC := -std=c99 $(OPT) $(WARN) -Wpedantic -Iinclude -Idecoder $(SAN)
 HOST_INC    := -Iinclude -Idecoder -Iencoder -Iencoder/mesh -Iencoder/param -Iencoder/remesh \
-               -Itools/gim -Itools/metric -Ifirmware_demo
+               -Itools/gim -Itools/metric -Itools/flash -Itools/usb_emu -Ifirmware_demo
 CFLAGS_HOST := -std=c11 -D_POSIX_C_SOURCE=200809L $(OPT) $(WARN) $(HOST_INC) $(SAN)
 CXX     ?= g++
 CXXFLAGS_MESH := -std=c++17 $(OPT) -Wall -Wextra -Wno-maybe-uninitialized -Iencoder/mesh $(SAN)
 LDLIBS_HOST := -lOpenMeshTools -lOpenMeshCore -lpng -lstdc++ -lm -lpthread
 
 # ---- Debian packages the build and the tests need ------------------------
-DEB_BUILD := build-essential pkg-config libopenmesh-dev libpng-dev
+DEB_BUILD := build-essential pkg-config libopenmesh-dev libpng-dev libusb-1.0-0-dev \
+             libumockdev-dev umockdev
 DEB_TEST  := libcmocka-dev clang libclang-rt-14-dev gcc-arm-none-eabi libnewlib-arm-none-eabi \
              qemu-system-arm
 DEB_BENCH := draco gnuplot-nox time
@@ -36,7 +37,8 @@ DEC_OBJ := $(DEC_SRC:%.c=$(OBJ)/%.o)
 ENC_OBJ := $(ENC_SRC:%.c=$(OBJ)/%.o) $(MESH_SRC:%.cc=$(OBJ)/%.o)
 GIM_OBJ := $(GIM_SRC:%.c=$(OBJ)/%.o) $(FW_HOST_SRC:%.c=$(OBJ)/%.o)
 
-TOOLS := sgi-encode sgi-decode sgi-info sgi-shape sgi-compare sgi-metric sgi-decimate sgi-render
+TOOLS := sgi-encode sgi-decode sgi-info sgi-shape sgi-compare sgi-metric sgi-decimate sgi-render \
+         sgi-flash sgi-usb-emu
 TESTS := test_rc test_wavelet test_decoder test_codec test_mesh test_mesh_input test_param test_firmware
 
 # keep the objects the pattern rules chain through
@@ -98,6 +100,23 @@ HOST_LIBS := $(LIB)/libsgienc.a $(LIB)/libsgigim.a $(LIB)/libsgidec.a
 $(BIN)/sgi-%: $(OBJ)/tools/sgi_%.o $(HOST_LIBS)
 	@mkdir -p $(BIN)
 	$(CC) $(SAN) $< $(HOST_LIBS) $(LDLIBS_HOST) -o $@
+
+# The device path: the libusb flashing tool and the umockdev USB device
+# emulator.  pkg-config runs when the recipe does, after `deps`.
+USB_CFLAGS = $(shell pkg-config --cflags libusb-1.0)
+USB_LIBS   = $(shell pkg-config --libs libusb-1.0)
+EMU_CFLAGS = $(shell pkg-config --cflags umockdev-1.0)
+EMU_LIBS   = $(shell pkg-config --libs umockdev-1.0) -lpthread
+FLASH_OBJ := $(patsubst %.c,$(OBJ)/%.o,$(wildcard tools/flash/*.c))
+EMU_OBJ   := $(patsubst %.c,$(OBJ)/%.o,$(wildcard tools/usb_emu/*.c))
+$(FLASH_OBJ) $(OBJ)/tools/sgi_flash.o: CFLAGS_HOST += $(USB_CFLAGS)
+$(EMU_OBJ): CFLAGS_HOST += $(EMU_CFLAGS)
+$(BIN)/sgi-flash: $(OBJ)/tools/sgi_flash.o $(FLASH_OBJ) $(HOST_LIBS)
+	@mkdir -p $(BIN)
+	$(CC) $(SAN) $(OBJ)/tools/sgi_flash.o $(FLASH_OBJ) $(HOST_LIBS) $(USB_LIBS) $(LDLIBS_HOST) -o $@
+$(BIN)/sgi-usb-emu: $(EMU_OBJ) $(HOST_LIBS)
+	@mkdir -p $(BIN)
+	$(CC) $(SAN) $(EMU_OBJ) $(HOST_LIBS) $(EMU_LIBS) $(LDLIBS_HOST) -o $@
 
 # ---- tests ----------------------------------------------------------------
 $(BIN)/tests/%: $(OBJ)/tests/%.o $(OBJ)/tests/helpers.o $(HOST_LIBS)

@@ -47,18 +47,27 @@ uint32_t fw_slot_capacity(const fw_board *b)
     return slot_base(b, 1) - b->sector_size;
 }
 
-/* CRC-32 of len bytes of flash at addr; -1 on a read error */
-static int flash_crc(const fw_board *b, uint32_t addr, uint32_t len, uint32_t *crc)
+/* CRC-32 of len bytes of flash at addr; with `own`, also the stream's
+ * own CRC (its CRC field read as zero, as the format defines it).  -1 on
+ * a read error. */
+static int flash_crc(const fw_board *b, uint32_t addr, uint32_t len, uint32_t *crc, uint32_t *own)
 {
     uint8_t buf[CHUNK];
-    uint32_t c = 0;
+    uint32_t c = 0, o = 0;
     for (uint32_t off = 0; off < len; off += CHUNK) {
         uint32_t n = len - off < CHUNK ? len - off : CHUNK;
         if (b->flash_read(b->ctx, addr + off, buf, n) != 0)
             return -1;
         c = sgi_crc32(c, buf, n);
+        if (own) {
+            for (uint32_t i = SGI_HDR_CRC; off == 0 && i < SGI_HDR_CRC + 4 && i < n; i++)
+                buf[i] = 0;
+            o = sgi_crc32(o, buf, n);
+        }
     }
     *crc = c;
+    if (own)
+        *own = o;
     return 0;
 }
 
@@ -77,7 +86,7 @@ static void load_slot(fw_state *fw, int i)
         return;
     uint32_t length = get32(r + 8), crc = get32(r + 12), data;
     if (length > fw_slot_capacity(b) ||
-        flash_crc(b, slot_data(b, i), length, &data) != 0 || data != crc)
+        flash_crc(b, slot_data(b, i), length, &data, NULL) != 0 || data != crc)
         return;
     s->state = 2;
     s->seq = get32(r + 4);
@@ -238,8 +247,9 @@ static int cmd_write(fw_state *fw, const uint8_t *p, uint32_t n)
     return FW_OK;
 }
 
-/* the stream in flash is an sgi stream of exactly its length */
-static int check_stream(const fw_board *b, uint32_t addr, uint32_t length)
+/* the stream in flash is an sgi stream of exactly its length, and its
+ * own CRC holds */
+static int check_stream(const fw_board *b, uint32_t addr, uint32_t length, uint32_t own_crc)
 {
     uint8_t hdr[SGI_HDR_MAX_SIZE];
     uint32_t n = length < sizeof hdr ? length : (uint32_t)sizeof hdr;
@@ -249,7 +259,7 @@ static int check_stream(const fw_board *b, uint32_t addr, uint32_t length)
     if (sgi_read_header(hdr, n, &info) != SGI_OK ||
         (uint64_t)info.header_bytes + info.payload_bytes != length)
         return FW_E_STREAM;
-    return FW_OK;
+    return info.crc == own_crc ? FW_OK : FW_E_STREAM_CRC;
 }
 
 static int cmd_activate(fw_state *fw)
@@ -260,10 +270,10 @@ static int cmd_activate(fw_state *fw)
         return FW_E_INCOMPLETE;
     const fw_board *b = fw->board;
     int t = fw->target;
-    uint32_t data = slot_data(b, t), crc;
-    if (flash_crc(b, data, fw->want_length, &crc) != 0)
+    uint32_t data = slot_data(b, t), crc, own;
+    if (flash_crc(b, data, fw->want_length, &crc, &own) != 0)
         return FW_E_FLASH;
-    int st = crc != fw->want_crc ? FW_E_CRC : check_stream(b, data, fw->want_length);
+    int st = crc != fw->want_crc ? FW_E_CRC : check_stream(b, data, fw->want_length, own);
     if (st != FW_OK) {
         /* bad data: the transfer is over, for good (its begin record is
          * cleared so that a restart does not bring it back) */

@@ -36,7 +36,8 @@ enum fw_status {
     FW_E_NO_ACTIVE = 9, /* decode with no active stream */
     FW_E_DECODE = 10,  /* the decoder refused the stream (details in `detail`) */
     FW_E_FLASH = 11,   /* flash read, write or erase failed */
-    FW_E_MEMORY = 12   /* the requested level needs more RAM than the device has */
+    FW_E_MEMORY = 12,  /* the requested level needs more RAM than the device has */
+    FW_E_STREAM_CRC = 13 /* the stream arrived intact but its own CRC fails: corrupt file */
 };
 
 /* INFO payload (32 bytes): u16 version, u8 active slot (255: none),

@@ -86,7 +86,7 @@ for ram in 262144 1048576; do
     want_grid=$([ $ram = 262144 ] && echo 129 || echo 257)
     grep -q "s0.sgi: grid $want_grid " "$T/out" && ok || bad "$ram: 513 stream not decoded at $want_grid"
     grep -q "cut.sgi: flash failed, status 8" "$T/out" && ok || bad "$ram: truncated stream not refused"
-    grep -q "flip.sgi: decode failed, status 10 decoder -6" "$T/out" && ok || bad "$ram: corrupt stream not refused"
+    grep -q "flip.sgi: flash failed, status 13" "$T/out" && ok || bad "$ram: corrupt stream not refused"
     # the device kept working after the refusals
     [ "$(grep -c 's3.sgi: grid' "$T/out")" -eq 2 ] && ok || bad "$ram: no decode after the refusals"
     [ "$(cat "$T/rc")" -eq 2 ] && ok || bad "$ram: exit status $(cat "$T/rc"), want 2 (two refused streams)"

@@ -314,6 +314,12 @@ static void bad_streams_refused(void **state)
     assert_int_equal(begin(0, 0), FW_E_STREAM);
     /* a truncated stream, with its own (correct) CRC: not a whole sgi stream */
     assert_int_equal(flash_stream(stream_b, len_b / 2), FW_E_STREAM);
+    /* a corrupt file, sent intact: its own CRC fails */
+    uint8_t *flip = malloc(len_b);
+    memcpy(flip, stream_b, len_b);
+    flip[len_b - 10] ^= 1;
+    assert_int_equal(flash_stream(flip, len_b), FW_E_STREAM_CRC);
+    free(flip);
     /* not an sgi stream at all */
     uint8_t junk[3000];
     for (size_t i = 0; i < sizeof junk; i++)

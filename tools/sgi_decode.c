@@ -144,17 +144,7 @@ int main(int argc, char **argv)
         gim_free(&g);
         return CLI_OK;
     }
-    if (!strcmp(ext, "pfm")) {
-        rc = gim_write_pfm(out, &g, err, sizeof err);
-    } else {
-        gim_mesh m;
-        rc = gim_to_mesh(&g, &m);
-        if (rc < 0)
-            snprintf(err, sizeof err, "out of memory");
-        else
-            rc = gim_mesh_write(out, &m, err, sizeof err);
-        gim_mesh_free(&m);
-    }
+    rc = gim_write_output(out, &g, err, sizeof err);
     if (rc < 0) {
         fprintf(stderr, "sgi-decode: %s\n", err);
         gim_free(&g);

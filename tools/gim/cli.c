@@ -7,6 +7,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "crc32.h"
+
 int cli_same_file(const char *a, const char *b)
 {
     struct stat sa, sb;
@@ -121,4 +123,30 @@ const char *cli_ext(const char *path)
 {
     const char *d = strrchr(path, '.'), *s = strrchr(path, '/');
     return d && (!s || d > s) ? d + 1 : "";
+}
+
+int cli_check_stream(const uint8_t *s, size_t len, sgi_info *info, char *err, size_t errlen)
+{
+    sgi_status st = sgi_read_header(s, len, info);
+    if (st != SGI_OK) {
+        snprintf(err, errlen, "not a valid sgi stream: %s",
+                 sgi_status_str(st == SGI_NEED_MORE ? SGI_ERR_TRUNCATED : st));
+        return -1;
+    }
+    uint64_t want = (uint64_t)info->header_bytes + info->payload_bytes;
+    if (len != want) {
+        snprintf(err, errlen, "%s: the header declares %llu bytes, the file has %zu",
+                 len < want ? "truncated" : "trailing bytes", (unsigned long long)want, len);
+        return -1;
+    }
+    static const uint8_t zero[4];
+    uint32_t crc = sgi_crc32(0, s, SGI_HDR_CRC);
+    crc = sgi_crc32(crc, zero, 4);
+    crc = sgi_crc32(crc, s + SGI_HDR_CRC + 4, len - SGI_HDR_CRC - 4);
+    if (crc != info->crc) {
+        snprintf(err, errlen, "CRC-32 mismatch (header %08x, data %08x): the file is corrupt",
+                 info->crc, crc);
+        return -1;
+    }
+    return 0;
 }

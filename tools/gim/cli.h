@@ -5,6 +5,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "sgi_decoder.h"
+
 /* exit codes every tool uses */
 enum { CLI_OK = 0, CLI_FAIL = 1, CLI_USAGE = 2 };
 
@@ -38,5 +40,9 @@ long cli_parse_count(const char *s, long max);
 
 /* The extension of a path, without the dot ("" if none). */
 const char *cli_ext(const char *path);
+
+/* A whole, intact stream: header, length and CRC-32.  0, or -1 with the
+ * reason in err. */
+int cli_check_stream(const uint8_t *s, size_t len, sgi_info *info, char *err, size_t errlen);
 
 #endif

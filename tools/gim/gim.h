@@ -46,6 +46,8 @@ int gim_to_mesh(const gim *g, gim_mesh *m);
 void gim_mesh_free(gim_mesh *m);
 /* Write by extension: .ply (binary), .obj, .off.  -1 with err on failure. */
 int gim_mesh_write(const char *path, const gim_mesh *m, char *err, size_t errlen);
+/* The geometry image itself (.pfm) or its mesh (.ply .obj .off), by extension. */
+int gim_write_output(const char *path, const gim *g, char *err, size_t errlen);
 
 /* Errors on the samples: RMS distance, and PSNR against the bbox diagonal
  * of the reference. b is compared at every `stride`-th sample of a. */

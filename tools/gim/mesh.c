@@ -131,3 +131,17 @@ int gim_mesh_write(const char *path, const gim_mesh *m, char *err, size_t errlen
     }
     return cli_close_written(f, ok, path, err, errlen);
 }
+
+int gim_write_output(const char *path, const gim *g, char *err, size_t errlen)
+{
+    if (!strcmp(cli_ext(path), "pfm"))
+        return gim_write_pfm(path, g, err, errlen);
+    gim_mesh m;
+    int rc = gim_to_mesh(g, &m);
+    if (rc < 0)
+        snprintf(err, errlen, "out of memory");
+    else
+        rc = gim_mesh_write(path, &m, err, errlen);
+    gim_mesh_free(&m);
+    return rc;
+}

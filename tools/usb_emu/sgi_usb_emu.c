@@ -1,0 +1,500 @@
+/*
+ * sgi-usb-emu - runs a command against an emulated sgi device.
+ *
+ * The device is a umockdev testbed device whose usbdevfs ioctls are
+ * answered here: URBs on its two bulk endpoints go to the host build of
+ * firmware_demo (see usb_device.c), so an unmodified libusb program such
+ * as sgi-flash talks to the real firmware core, its flash kept in a file.
+ *
+ * The ioctl handlers run on umockdev's thread and never block.  The
+ * device node is a FIFO kept full while nothing is there to reap, so a
+ * client's poll() sleeps instead of spinning; it is drained when a URB
+ * completes.  A clock thread completes responses that a `slow` fault
+ * holds back.
+ */
+#define _GNU_SOURCE
+#include <errno.h>
+#include <fcntl.h>
+#include <sys/ioctl.h>
+#include <linux/usb/ch9.h>
+#include <linux/usbdevice_fs.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+#include <umockdev.h>
+
+#include "usb_device.h"
+
+#define EMU_FAIL 125 /* the emulator itself failed (timeout(1) style) */
+#define EMU_NOEXEC 127
+#define DEVNODE "/dev/bus/usb/001/001"
+#define SYSPATH "/devices/pci0000:00/usb1/1-1"
+
+typedef struct {
+    GMutex lock;
+    GCond changed;
+    usbdev dev;
+    GList *pending_in; /* IN URBs (UMockdevIoctlData) waiting for a response */
+    GQueue done;       /* completed URBs, to be reaped in order */
+    int fifo;          /* our end of the device node; -1 when it is a plain file */
+    int fifo_full;
+    int quit;
+    int verbose;
+} emu;
+
+static int64_t now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (int64_t)ts.tv_sec * 1000 + ts.tv_nsec / 1000000;
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: sgi-usb-emu [options] -- COMMAND [ARGS...]\n"
+            "Runs COMMAND against an emulated sgi device (USB %04x:%04x) whose firmware is the\n"
+            "host build of firmware_demo, through umockdev: COMMAND is an unmodified libusb\n"
+            "program (e.g. sgi-flash); it runs with LD_PRELOAD=libumockdev-preload.so.0.\n"
+            "  --flash FILE      the device's flash (kept across runs; created erased if\n"
+            "                    missing; default: a fresh one for this run)\n"
+            "  --flash-size N    flash bytes (default 262144; two slots)\n"
+            "  --ram N           decoder RAM bytes (default 262144: grids up to 129x129)\n"
+            "  --fault SPEC      inject a fault (repeatable):\n"
+            "                      unplug=BYTES    the device drops off after BYTES sent to it\n"
+            "                      powercut=BYTES  power fails after BYTES written to flash\n"
+            "                      corrupt=K       flip a byte in the data of write request K\n"
+            "                      stall=K[xN]     stall the OUT endpoint on write request K\n"
+            "                                      (N times in a row, default once)\n"
+            "                      slow=MS         every response MS milliseconds late\n"
+            "                      busy            the interface is claimed by someone else\n"
+            "  --plain-node      a plain-file device node (the client busy-polls)\n"
+            "  -v, --verbose     log every ioctl\n"
+            "exit status: COMMAND's; 125 if the emulator fails, 127 if COMMAND cannot run\n",
+            USBDEV_VID, USBDEV_PID);
+}
+
+/* ---- waking the client --------------------------------------------------- */
+
+/* The client polls the node for POLLOUT: writable iff there is something
+ * to reap (or the device is gone). */
+static void update_wakeup(emu *e)
+{
+    if (e->fifo < 0)
+        return;
+    int ready = !g_queue_is_empty(&e->done) || e->dev.gone;
+    char buf[4096];
+    if (ready && e->fifo_full) {
+        while (read(e->fifo, buf, sizeof buf) > 0)
+            ;
+        e->fifo_full = 0;
+    } else if (!ready && !e->fifo_full) {
+        memset(buf, 0, sizeof buf);
+        while (write(e->fifo, buf, sizeof buf) > 0)
+            ;
+        /* a pipe reports POLLOUT while a page is free: fill it to the byte */
+        while (write(e->fifo, buf, 1) > 0)
+            ;
+        e->fifo_full = 1;
+    }
+}
+
+/* ---- URBs ---------------------------------------------------------------- */
+
+static struct usbdevfs_urb *urb_of(UMockdevIoctlData *d)
+{
+    return (struct usbdevfs_urb *)d->data;
+}
+
+static void complete_urb(emu *e, UMockdevIoctlData *d, int status, int actual)
+{
+    urb_of(d)->status = status;
+    urb_of(d)->actual_length = actual;
+    g_queue_push_tail(&e->done, d);
+}
+
+/* answer waiting IN URBs with the responses that are due */
+static void serve_in(emu *e)
+{
+    while (e->pending_in) {
+        UMockdevIoctlData *d = e->pending_in->data;
+        struct usbdevfs_urb *u = urb_of(d);
+        int r = usbdev_in(&e->dev, u->buffer, (size_t)u->buffer_length, now_ms());
+        if (r == -EAGAIN)
+            break;
+        e->pending_in = g_list_delete_link(e->pending_in, e->pending_in);
+        complete_urb(e, d, r < 0 ? (r == -ENODEV ? -ESHUTDOWN : r) : 0, r < 0 ? 0 : r);
+    }
+}
+
+/* the device went away: what is in flight ends with -ESHUTDOWN */
+static void flush_gone(emu *e)
+{
+    if (e->dev.gone)
+        serve_in(e);
+}
+
+static int submit(emu *e, UMockdevIoctlData *arg)
+{
+    UMockdevIoctlData *d = umockdev_ioctl_data_resolve(arg, 0, sizeof(struct usbdevfs_urb), NULL);
+    if (!d)
+        return EFAULT;
+    struct usbdevfs_urb *u = urb_of(d);
+    if (u->buffer_length < 0 ||
+        !umockdev_ioctl_data_resolve(d, G_STRUCT_OFFSET(struct usbdevfs_urb, buffer),
+                                     (gsize)u->buffer_length, NULL)) {
+        umockdev_ioctl_data_unref(d);
+        return EFAULT;
+    }
+    /* resolve() keeps the child in its parent: the buffer lives as long as d */
+    if (e->dev.gone) {
+        umockdev_ioctl_data_unref(d);
+        return ENODEV;
+    }
+    uint8_t *buf = u->buffer;
+    if (u->type == USBDEVFS_URB_TYPE_CONTROL && u->endpoint == 0 && u->buffer_length >= 8) {
+        int r = usbdev_control(&e->dev, buf, buf + 8, (size_t)u->buffer_length - 8);
+        complete_urb(e, d, r < 0 ? r : 0, r < 0 ? 0 : r);
+    } else if (u->type == USBDEVFS_URB_TYPE_BULK && u->endpoint == USBDEV_EP_OUT) {
+        int r = usbdev_out(&e->dev, buf, (size_t)u->buffer_length, now_ms());
+        complete_urb(e, d, r == -ENODEV ? -ESHUTDOWN : r, r == 0 ? u->buffer_length : 0);
+        serve_in(e);
+        flush_gone(e);
+    } else if (u->type == USBDEVFS_URB_TYPE_BULK && u->endpoint == USBDEV_EP_IN) {
+        e->pending_in = g_list_append(e->pending_in, d);
+        serve_in(e);
+    } else {
+        umockdev_ioctl_data_unref(d);
+        return EINVAL;
+    }
+    g_cond_signal(&e->changed);
+    return 0;
+}
+
+static int reap(emu *e, UMockdevIoctlData *arg)
+{
+    serve_in(e);
+    UMockdevIoctlData *d = g_queue_pop_head(&e->done);
+    if (!d)
+        return e->dev.gone ? ENODEV : EAGAIN;
+    UMockdevIoctlData *p = umockdev_ioctl_data_resolve(arg, 0, sizeof(gpointer), NULL);
+    if (!p) {
+        g_queue_push_head(&e->done, d);
+        return EFAULT;
+    }
+    umockdev_ioctl_data_set_ptr(p, 0, d); /* hands the URB (and its buffer) back */
+    umockdev_ioctl_data_unref(p);
+    umockdev_ioctl_data_unref(d);
+    return 0;
+}
+
+static gint same_client_addr(gconstpointer data, gconstpointer addr)
+{
+    return ((const UMockdevIoctlData *)data)->client_addr != (gulong)addr;
+}
+
+static int discard(emu *e, UMockdevIoctlData *arg)
+{
+    GList *l = g_list_find_custom(e->pending_in, *(void **)arg->data, same_client_addr);
+    if (!l)
+        return EINVAL;
+    UMockdevIoctlData *d = l->data;
+    e->pending_in = g_list_delete_link(e->pending_in, l);
+    complete_urb(e, d, -ENOENT, 0); /* a discarded URB is still reaped, with -ENOENT */
+    return 0;
+}
+
+static int put_u32(UMockdevIoctlData *arg, uint32_t v)
+{
+    UMockdevIoctlData *d = umockdev_ioctl_data_resolve(arg, 0, sizeof v, NULL);
+    if (!d)
+        return EFAULT;
+    memcpy(d->data, &v, sizeof v);
+    umockdev_ioctl_data_unref(d);
+    return 0;
+}
+
+static int connect_info(UMockdevIoctlData *arg)
+{
+    UMockdevIoctlData *d = umockdev_ioctl_data_resolve(arg, 0, sizeof(struct usbdevfs_connectinfo), NULL);
+    if (!d)
+        return EFAULT;
+    struct usbdevfs_connectinfo ci = {.devnum = 1, .slow = 0};
+    memcpy(d->data, &ci, sizeof ci);
+    umockdev_ioctl_data_unref(d);
+    return 0;
+}
+
+static const char *ioctl_name(gulong req)
+{
+    switch (req) {
+    case USBDEVFS_SUBMITURB: return "SUBMITURB";
+    case USBDEVFS_REAPURBNDELAY: return "REAPURBNDELAY";
+    case USBDEVFS_REAPURB: return "REAPURB";
+    case USBDEVFS_DISCARDURB: return "DISCARDURB";
+    case USBDEVFS_CLAIMINTERFACE: return "CLAIMINTERFACE";
+    case USBDEVFS_RELEASEINTERFACE: return "RELEASEINTERFACE";
+    case USBDEVFS_GET_CAPABILITIES: return "GET_CAPABILITIES";
+    case USBDEVFS_CLEAR_HALT: return "CLEAR_HALT";
+    default: return "?";
+    }
+}
+
+static gboolean on_ioctl(UMockdevIoctlBase *h, UMockdevIoctlClient *c, gpointer user)
+{
+    (void)h;
+    emu *e = user;
+    gulong req = umockdev_ioctl_client_get_request(c);
+    UMockdevIoctlData *arg = umockdev_ioctl_client_get_arg(c);
+    int err = 0, result = 0;
+    g_mutex_lock(&e->lock);
+    switch (req) {
+    case USBDEVFS_GET_CAPABILITIES:
+        err = put_u32(arg, USBDEVFS_CAP_BULK_CONTINUATION | USBDEVFS_CAP_NO_PACKET_SIZE_LIM |
+                               USBDEVFS_CAP_REAP_AFTER_DISCONNECT | USBDEVFS_CAP_ZERO_PACKET);
+        break;
+    case USBDEVFS_CLAIMINTERFACE:
+    case USBDEVFS_DISCONNECT_CLAIM:
+        err = e->dev.gone ? ENODEV : e->dev.faults.busy ? EBUSY : 0;
+        break;
+    case USBDEVFS_CLEAR_HALT:
+        e->dev.halted = 0;
+        err = e->dev.gone ? ENODEV : 0;
+        break;
+    case USBDEVFS_RELEASEINTERFACE:
+    case USBDEVFS_SETINTERFACE:
+    case USBDEVFS_SETCONFIGURATION:
+    case USBDEVFS_RESET:
+    case USBDEVFS_RESETEP:
+        err = e->dev.gone ? ENODEV : 0;
+        break;
+    case USBDEVFS_GETDRIVER:
+    case USBDEVFS_IOCTL:
+        err = ENODATA; /* no kernel driver bound */
+        break;
+    case USBDEVFS_CONNECTINFO:
+        err = connect_info(arg);
+        break;
+    case USBDEVFS_GET_SPEED:
+        result = USB_SPEED_HIGH;
+        break;
+    case USBDEVFS_SUBMITURB:
+        err = submit(e, arg);
+        break;
+    case USBDEVFS_REAPURB:
+    case USBDEVFS_REAPURBNDELAY:
+        err = reap(e, arg);
+        break;
+    case USBDEVFS_DISCARDURB:
+        err = discard(e, arg);
+        break;
+    default:
+        err = ENOTTY;
+        break;
+    }
+    if (e->verbose && req != USBDEVFS_REAPURBNDELAY)
+        fprintf(stderr, "sgi-usb-emu: ioctl %s (0x%lx): %s\n", ioctl_name(req), req,
+                err ? strerror(err) : "ok");
+    update_wakeup(e);
+    g_mutex_unlock(&e->lock);
+    umockdev_ioctl_client_complete(c, err ? -1 : result, err);
+    return TRUE;
+}
+
+/* completes IN URBs whose (late) responses fall due */
+static gpointer clock_thread(gpointer user)
+{
+    emu *e = user;
+    g_mutex_lock(&e->lock);
+    while (!e->quit) {
+        int64_t due = e->pending_in ? usbdev_next_due(&e->dev) : -1;
+        if (due >= 0 && due <= now_ms()) {
+            serve_in(e);
+            update_wakeup(e);
+            continue;
+        }
+        gint64 until = g_get_monotonic_time() + (due >= 0 ? (due - now_ms()) * 1000 : G_USEC_PER_SEC);
+        g_cond_wait_until(&e->changed, &e->lock, until);
+    }
+    g_mutex_unlock(&e->lock);
+    return NULL;
+}
+
+/* ---- the testbed --------------------------------------------------------- */
+
+static char *device_record(void)
+{
+    uint8_t desc[64];
+    size_t n = usbdev_descriptors(desc, sizeof desc);
+    GString *s = g_string_new(NULL);
+    g_string_append(s, "P: " SYSPATH "\nN: bus/usb/001/001\n"
+                       "E: SUBSYSTEM=usb\nE: DEVTYPE=usb_device\nE: DRIVER=usb\n"
+                       "E: BUSNUM=001\nE: DEVNUM=001\nE: DEVNAME=" DEVNODE "\n");
+    g_string_append_printf(s, "E: PRODUCT=%x/%x/%x\n", USBDEV_VID, USBDEV_PID, FW_VERSION);
+    g_string_append(s, "A: busnum=1\\n\nA: devnum=1\\n\nA: speed=480\\n\n"
+                       "A: bConfigurationValue=1\\n\nA: bNumConfigurations=1\\n\n");
+    g_string_append_printf(s, "A: idVendor=%04x\\n\nA: idProduct=%04x\\n\n", USBDEV_VID, USBDEV_PID);
+    g_string_append(s, "H: descriptors=");
+    for (size_t i = 0; i < n; i++)
+        g_string_append_printf(s, "%02X", desc[i]);
+    g_string_append(s, "\n");
+    return g_string_free(s, FALSE);
+}
+
+/* make the device node a FIFO, full, so the client sleeps in poll() */
+static int make_fifo_node(emu *e, const char *root)
+{
+    char *node = g_build_filename(root, DEVNODE, NULL);
+    int ok = unlink(node) == 0 && mkfifo(node, 0666) == 0 &&
+             (e->fifo = open(node, O_RDWR | O_NONBLOCK)) >= 0;
+    g_free(node);
+    if (!ok)
+        return -1;
+    e->fifo_full = 0;
+    update_wakeup(e);
+    return 0;
+}
+
+static int run(char **cmd, const char *tmpdir)
+{
+    pid_t pid = fork();
+    if (pid < 0) {
+        perror("sgi-usb-emu: fork");
+        return EMU_FAIL;
+    }
+    if (pid == 0) {
+        const char *pre = getenv("LD_PRELOAD");
+        char *all = g_strdup_printf("libumockdev-preload.so.0%s%s", pre && *pre ? ":" : "", pre ? pre : "");
+        setenv("LD_PRELOAD", all, 1);
+        if (tmpdir)
+            setenv("TMPDIR", tmpdir, 1);
+        else
+            unsetenv("TMPDIR");
+        execvp(cmd[0], cmd);
+        fprintf(stderr, "sgi-usb-emu: cannot run %s: %s\n", cmd[0], strerror(errno));
+        _exit(EMU_NOEXEC);
+    }
+    signal(SIGINT, SIG_IGN); /* Ctrl-C goes to the command; we follow it */
+    int status;
+    while (waitpid(pid, &status, 0) < 0)
+        if (errno != EINTR)
+            return EMU_FAIL;
+    if (WIFEXITED(status))
+        return WEXITSTATUS(status);
+    return 128 + WTERMSIG(status);
+}
+
+static long parse_size(const char *s)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    return errno || *end || v <= 0 ? -1 : v;
+}
+
+int main(int argc, char **argv)
+{
+    static emu e;
+    const char *flash = NULL;
+    long flash_size = 262144, ram = 262144;
+    int plain = 0, i;
+    char err[512];
+    usbdev_no_faults(&e.dev.faults);
+    for (i = 1; i < argc && strcmp(argv[i], "--"); i++) {
+        const char *a = argv[i];
+        int more = i + 1 < argc;
+        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+            usage(stdout);
+            return 0;
+        } else if (!strcmp(a, "--flash") && more) {
+            flash = argv[++i];
+        } else if (!strcmp(a, "--flash-size") && more) {
+            if ((flash_size = parse_size(argv[++i])) < 16384 || flash_size > (1L << 30)) {
+                fprintf(stderr, "sgi-usb-emu: --flash-size takes 16384 .. 2^30 bytes\n");
+                return EMU_FAIL;
+            }
+        } else if (!strcmp(a, "--ram") && more) {
+            if ((ram = parse_size(argv[++i])) < 4096 || ram > (1L << 30)) {
+                fprintf(stderr, "sgi-usb-emu: --ram takes 4096 .. 2^30 bytes\n");
+                return EMU_FAIL;
+            }
+        } else if (!strcmp(a, "--fault") && more) {
+            if (usbdev_parse_fault(&e.dev.faults, argv[++i], err, sizeof err) != 0) {
+                fprintf(stderr, "sgi-usb-emu: %s\n", err);
+                return EMU_FAIL;
+            }
+        } else if (!strcmp(a, "--plain-node")) {
+            plain = 1;
+        } else if (!strcmp(a, "-v") || !strcmp(a, "--verbose")) {
+            e.verbose = 1;
+        } else {
+            fprintf(stderr, "sgi-usb-emu: unexpected argument '%s'\n", a);
+            usage(stderr);
+            return EMU_FAIL;
+        }
+    }
+    if (i + 1 >= argc) {
+        fprintf(stderr, "sgi-usb-emu: no command given (put it after --)\n");
+        usage(stderr);
+        return EMU_FAIL;
+    }
+    /* the testbed's unix sockets need a short path (108 bytes) */
+    const char *tmp = getenv("TMPDIR");
+    char *user_tmp = tmp ? g_strdup(tmp) : NULL;
+    if (tmp && strlen(tmp) > 40)
+        setenv("TMPDIR", "/tmp", 1);
+
+    UMockdevTestbed *tb = umockdev_testbed_new();
+    const char *root = umockdev_testbed_get_root_dir(tb);
+    char *flash_path = flash ? g_strdup(flash) : g_build_filename(root, "flash.bin", NULL);
+    int32_t *mem = g_malloc0((gsize)ram);
+    e.fifo = -1;
+    g_mutex_init(&e.lock);
+    g_cond_init(&e.changed);
+    g_queue_init(&e.done);
+    int rc = EMU_FAIL;
+    if (usbdev_power_on(&e.dev, flash_path, (uint32_t)flash_size, mem, (uint32_t)ram, err, sizeof err) != 0) {
+        fprintf(stderr, "sgi-usb-emu: %s\n", err);
+        goto out;
+    }
+    UMockdevIoctlBase *handler = umockdev_ioctl_base_new();
+    g_signal_connect(handler, "handle-ioctl", G_CALLBACK(on_ioctl), &e);
+    GError *gerr = NULL;
+    char *record = device_record();
+    /* attach first: the node must answer by the time it exists */
+    if (!umockdev_testbed_attach_ioctl(tb, DEVNODE, handler, &gerr) ||
+        !umockdev_testbed_add_from_string(tb, record, &gerr)) {
+        fprintf(stderr, "sgi-usb-emu: umockdev: %s\n", gerr ? gerr->message : "failed");
+        g_free(record);
+        goto out_dev;
+    }
+    g_free(record);
+    if (!plain && make_fifo_node(&e, root) != 0) {
+        fprintf(stderr, "sgi-usb-emu: cannot make the device node a FIFO: %s\n", strerror(errno));
+        goto out_dev;
+    }
+    GThread *clock = g_thread_new("clock", clock_thread, &e);
+    rc = run(argv + i + 1, user_tmp);
+    g_mutex_lock(&e.lock);
+    e.quit = 1;
+    g_cond_signal(&e.changed);
+    g_mutex_unlock(&e.lock);
+    g_thread_join(clock);
+out_dev:
+    umockdev_testbed_detach_ioctl(tb, DEVNODE, NULL);
+    g_object_unref(handler);
+    usbdev_power_off(&e.dev);
+out:
+    if (e.fifo >= 0)
+        close(e.fifo);
+    g_object_unref(tb);
+    g_free(mem);
+    g_free(flash_path);
+    g_free(user_tmp);
+    return rc;
+}
