@@ -44,14 +44,14 @@ TESTS := test_rc test_wavelet test_decoder test_codec test_mesh test_mesh_input 
 # keep the objects the pattern rules chain through
 .SECONDARY:
 
-.PHONY: all deps deps-bench install-debs demo test qemu-test check sanitize fuzz fuzz-replay arm bench install clean help meshes
+.PHONY: all deps deps-bench install-debs demo test usb-test qemu-test check sanitize fuzz fuzz-replay arm bench install clean help meshes
 all: $(addprefix $(BIN)/,$(TOOLS)) $(LIB)/libsgidec.a
 
 help:
 	@echo "make deps      install the Debian packages the build and tests need (as root)"
 	@echo "make           build libraries and tools into build/"
 	@echo "make demo      the main job: encode a default shape, decode it, report size and quality"
-	@echo "make test      every test: unit, codec, sanitizers, Cortex-M build, fuzz replay"
+	@echo "make test      every test: unit, codec, USB device path, sanitizers, Cortex-M, fuzz replay"
 	@echo "make bench     benchmarks (results in BENCHMARKS.md)"
 	@echo "make fuzz      fuzz the decoder (FUZZ_SECONDS=60)"
 	@echo "make install   PREFIX=/usr/local: tools, headers, libsgidec.a, sgidec.pc"
@@ -127,9 +127,11 @@ check: $(addprefix $(BIN)/tests/,$(TESTS)) $(addprefix $(BIN)/,$(TOOLS)) | meshe
 	@BIN=$(BIN) sh tests/run_tests.sh $(TESTS)
 
 # The whole suite again under AddressSanitizer and UBSan, in its own tree.
+# (umockdev's preload library comes before the ASan runtime in the USB tests.)
 sanitize: | deps
-	@SKIP_INSTALL_TEST=1 $(MAKE) --no-print-directory BUILD=build/asan OPT="-O1 -g" \
-	  SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" check
+	@SKIP_INSTALL_TEST=1 ASAN_OPTIONS=verify_asan_link_order=0 \
+	  $(MAKE) --no-print-directory BUILD=build/asan OPT="-O1 -g" \
+	  SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" check usb-test
 
 # The decoder must build for a Cortex-M4 without allocator, floats or libm.
 arm: | deps
@@ -150,11 +152,15 @@ fuzz-replay: $(FUZZ_BIN)
 	@mkdir -p $(BUILD)/fuzz/corpus
 	$(FUZZ_BIN) -max_total_time=20 -max_len=4096 -timeout=10 $(BUILD)/fuzz/corpus tests/fuzz/corpus
 
+# sgi-flash against the umockdev USB device emulator: flashing, decoding, faults.
+usb-test: all
+	@sh tests/usb_tests.sh $(BIN)
+
 # The firmware on an emulated Cortex-M4, against the host decoder.
 qemu-test: all | deps
 	@sh tests/qemu_tests.sh $(BIN)
 
-test: check sanitize arm qemu-test fuzz-replay
+test: check usb-test sanitize arm qemu-test fuzz-replay
 	@echo "make test: all suites passed"
 
 # ---- the main job -----------------------------------------------------------

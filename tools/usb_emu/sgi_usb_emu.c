@@ -450,7 +450,7 @@ int main(int argc, char **argv)
         setenv("TMPDIR", "/tmp", 1);
 
     UMockdevTestbed *tb = umockdev_testbed_new();
-    const char *root = umockdev_testbed_get_root_dir(tb);
+    char *root = umockdev_testbed_get_root_dir(tb); /* ours to free */
     char *flash_path = flash ? g_strdup(flash) : g_build_filename(root, "flash.bin", NULL);
     int32_t *mem = g_malloc0((gsize)ram);
     e.fifo = -1;
@@ -493,6 +493,7 @@ out:
     if (e.fifo >= 0)
         close(e.fifo);
     g_object_unref(tb);
+    g_free(root);
     g_free(mem);
     g_free(flash_path);
     g_free(user_tmp);

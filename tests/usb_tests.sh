@@ -1,0 +1,170 @@
+#!/bin/sh
+# usb_tests.sh BIN - the device path without hardware: an unmodified
+# sgi-flash (libusb) against sgi-usb-emu (umockdev) running the host build
+# of the firmware.  Checks that device and host decoders agree bit for
+# bit, that every injected fault is reported and leaves the previous
+# stream intact after a restart from the flash file, that a retry or a
+# resume then succeeds, and that bad streams are refused by the tool and
+# by the device.
+set -u
+BIN=${1:-build/bin}
+T=$(mktemp -d /tmp/sgi-usb.XXXXXX)
+trap 'rm -rf "$T"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*"; sed 's/^/    | /' "$T/out" | tail -12; }
+
+FLASH=$T/flash.bin
+# dev [EMU OPTIONS] -- SGI-FLASH ARGS: run sgi-flash on the emulated device
+dev() {
+    opts=""
+    while [ "$1" != "--" ]; do opts="$opts $1"; shift; done
+    shift
+    timeout 120 "$BIN/sgi-usb-emu" --flash "$FLASH" $opts -- "$BIN/sgi-flash" "$@" >"$T/out" 2>&1
+    echo $? >"$T/rc"
+}
+rc() { cat "$T/rc"; }
+# expect WANT_RC PATTERN WHAT: the last run's exit status and output
+expect() {
+    if [ "$(rc)" -eq "$1" ] && { [ -z "$2" ] || grep -q -- "$2" "$T/out"; }; then ok; else bad "$3 (exit $(rc), want $1; want '$2')"; fi
+}
+host_sum() { # FILE LEVEL
+    "$BIN/sgi-decode" "$1" --checksum --level "$2" | awk '{print $NF}'
+}
+# active_is FILE WHAT: after a restart, the device decodes FILE's stream
+active_is() {
+    dev -- decode
+    lvl=$(sed -n 's/^grid .*(level \([0-9]*\))/\1/p' "$T/out")
+    got=$(sed -n 's/^checksum *//p' "$T/out")
+    if [ -n "$lvl" ] && [ "$got" = "$(host_sum "$1" "$lvl")" ]; then ok; else
+        bad "$2: the device does not decode $(basename "$1") (level '$lvl', checksum '$got')"; fi
+}
+
+# streams
+"$BIN/sgi-shape" blob -n 129 -o "$T/blob.pfm"
+"$BIN/sgi-shape" superquadric -n 129 -o "$T/sq.pfm"
+"$BIN/sgi-shape" blob -n 513 -o "$T/big.pfm"
+"$BIN/sgi-encode" "$T/blob.pfm" -o "$T/a.sgi" --bytes 6000 >/dev/null
+"$BIN/sgi-encode" "$T/sq.pfm" -o "$T/b.sgi" --bytes 9000 >/dev/null
+"$BIN/sgi-encode" "$T/big.pfm" -o "$T/c.sgi" --bytes 20000 >/dev/null
+"$BIN/sgi-encode" "$T/big.pfm" -o "$T/huge.sgi" --bytes 40000 >/dev/null
+head -c 3000 "$T/a.sgi" >"$T/cut.sgi"
+cp "$T/b.sgi" "$T/flip.sgi"
+printf '\001' | dd of="$T/flip.sgi" bs=1 seek=5000 conv=notrunc 2>/dev/null
+
+# ---- the tool without a device --------------------------------------------
+"$BIN/sgi-flash" --help >"$T/out" 2>&1; echo $? >"$T/rc"
+expect 0 "exit status" "--help"
+"$BIN/sgi-flash" frobnicate >"$T/out" 2>&1; echo $? >"$T/rc"
+expect 2 "unknown command" "unknown command"
+"$BIN/sgi-flash" info >"$T/out" 2>&1; echo $? >"$T/rc"
+expect 3 "no sgi device found" "no device"
+
+# ---- flash, activate, decode ---------------------------------------------------
+dev -- list
+expect 0 "1209:0001 bus 1 device 1" "list"
+dev -- info
+expect 0 "active       none" "info on a fresh device"
+dev -- write "$T/a.sgi"
+expect 0 "verified and active in slot 0" "write"
+dev -- info
+expect 0 "slot 0       valid, 6000 bytes (active)" "info after write"
+active_is "$T/a.sgi" "write"
+dev -- decode -o "$T/dev.ply"
+"$BIN/sgi-decode" "$T/a.sgi" -o "$T/host.ply" 2>/dev/null
+if [ "$(rc)" -eq 0 ] && cmp -s "$T/dev.ply" "$T/host.ply"; then ok; else bad "decode -o: device mesh differs from the host's"; fi
+dev -- write "$T/c.sgi"
+expect 0 "decode at a coarser level" "a 513 stream on 256 KiB"
+dev -- decode
+expect 0 "grid      129x129" "256 KiB decodes 129x129 of a 513 stream"
+active_is "$T/c.sgi" "513 stream"
+dev --ram 1048576 -- decode
+expect 0 "grid      257x257" "1 MiB decodes 257x257"
+dev -- decode --level 2
+lvl2=$(sed -n 's/^checksum *//p' "$T/out")
+[ "$(rc)" -eq 0 ] && [ "$lvl2" = "$(host_sum "$T/c.sgi" 2)" ] && ok || bad "decode --level 2"
+dev -- decode --level 7
+expect 1 "needs more RAM" "a level beyond the RAM"
+dev -- erase
+expect 0 "erased both slots" "erase"
+dev -- decode
+expect 1 "no active stream" "decode after erase"
+dev -- write -q "$T/a.sgi"
+expect 0 "" "write a again"
+
+# ---- faults: reported, previous stream intact after a restart, then recovered
+dev --fault unplug=3500 -- write "$T/b.sgi"
+expect 4 "disconnected" "unplug"
+active_is "$T/a.sgi" "after unplug"
+dev -- info
+expect 0 "transfer     .* of 9000 bytes received" "the cut transfer is known after the restart"
+dev -- write "$T/b.sgi"
+expect 0 "resuming an interrupted transfer" "resume after unplug"
+active_is "$T/b.sgi" "resumed after unplug"
+
+dev --fault powercut=2500 -- write "$T/a.sgi"
+expect 4 "disconnected" "power cut while writing flash"
+active_is "$T/b.sgi" "after power cut"
+dev -- write "$T/a.sgi"
+expect 0 "resuming an interrupted transfer" "resume after power cut"
+active_is "$T/a.sgi" "resumed after power cut"
+
+dev --fault corrupt=2 -- write "$T/b.sgi"
+expect 1 "bad CRC" "corrupted chunk"
+grep -q "still has its previous stream" "$T/out" && ok || bad "corrupt: previous stream not mentioned"
+active_is "$T/a.sgi" "after corrupted chunk"
+dev -- write "$T/b.sgi"
+expect 0 "verified and active" "write after corrupted chunk"
+active_is "$T/b.sgi" "rewritten after corruption"
+
+dev --fault stall=3 -- write "$T/a.sgi"
+expect 0 "stalled the endpoint; retrying (1 of 3)" "one stall is retried"
+active_is "$T/a.sgi" "after a retried stall"
+dev --fault stall=2x9 -- write "$T/b.sgi"
+expect 4 "stalled the endpoint" "stalls beyond the retries"
+active_is "$T/a.sgi" "after stalls"
+dev -- write "$T/b.sgi"
+expect 0 "resuming" "resume after stalls"
+active_is "$T/b.sgi" "resumed after stalls"
+
+dev --fault slow=150 -- --timeout 50 --retries 1 write "$T/a.sgi"
+expect 4 "timeout" "slow device, short timeout"
+active_is "$T/b.sgi" "after timeouts"
+dev --fault slow=40 -- --timeout 1000 write "$T/a.sgi"
+expect 0 "verified and active" "slow device, long enough timeout"
+active_is "$T/a.sgi" "written to a slow device"
+
+dev --fault busy -- info
+expect 3 "device busy" "interface claimed elsewhere"
+
+# ---- bad streams: refused by the tool, and by the device (--force) ------------
+dev -- write "$T/flip.sgi"
+expect 1 "CRC-32 mismatch" "tool refuses a corrupt file"
+dev -- write --force "$T/flip.sgi"
+expect 1 "own CRC-32 fails" "device refuses a corrupt file"
+dev -- write "$T/cut.sgi"
+expect 1 "truncated" "tool refuses a truncated file"
+dev -- write --force "$T/cut.sgi"
+expect 1 "no valid sgi stream" "device refuses a truncated file"
+active_is "$T/a.sgi" "after refused streams"
+FLASH=$T/small.bin
+dev --flash-size 65536 -- write "$T/huge.sgi"
+expect 1 "is 40000 bytes; the device's slot holds 28672 bytes" "tool refuses an oversize stream"
+dev --flash-size 65536 -- write --force "$T/huge.sgi"
+expect 1 "larger than a slot" "device refuses an oversize stream"
+
+# ---- the emulator itself ---------------------------------------------------------
+printf 'precious' >"$T/precious"
+timeout 60 "$BIN/sgi-usb-emu" --flash "$T/precious" -- true >"$T/out" 2>&1; echo $? >"$T/rc"
+[ "$(cat "$T/precious")" = precious ] && ok || bad "a foreign flash file was overwritten"
+expect 125 "not a flash image" "a foreign flash file is refused"
+timeout 60 "$BIN/sgi-usb-emu" -- sh -c 'exit 7' >"$T/out" 2>&1; echo $? >"$T/rc"
+[ "$(rc)" -eq 7 ] && ok || bad "exit status of the command not passed on ($(rc))"
+timeout 60 "$BIN/sgi-usb-emu" -- /nonexistent/cmd >"$T/out" 2>&1; echo $? >"$T/rc"
+expect 127 "cannot run" "a missing command"
+timeout 60 "$BIN/sgi-usb-emu" --fault bogus=1 -- true >"$T/out" 2>&1; echo $? >"$T/rc"
+expect 125 "bad fault" "a bad fault spec"
+
+echo "usb: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
