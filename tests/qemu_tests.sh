@@ -17,7 +17,7 @@ bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
 CFLAGS="-std=c99 -Wall -Wextra -Werror -mcpu=cortex-m4 -mthumb -mfloat-abi=soft -O2 -ffreestanding \
  -ffunction-sections -fstack-usage -Iinclude -Idecoder -Ifirmware_demo -Ifirmware_demo/qemu"
 SRC="firmware_demo/qemu/main_qemu.c firmware_demo/qemu/startup.c firmware_demo/qemu/semihost.c \
- firmware_demo/fw_core.c decoder/*.c"
+ firmware_demo/qemu/fmt.c firmware_demo/fw_core.c decoder/*.c"
 # build RAM_BYTES [LINK_RAM] [EXTRA_SOURCE]: the firmware image
 build() {
     arm-none-eabi-gcc $CFLAGS -DRAM_SIZE="$1"u $SRC ${3:-} -nostdlib -lgcc -Wl,--gc-sections \
@@ -91,6 +91,29 @@ for ram in 262144 1048576; do
     [ "$(grep -c 's3.sgi: grid' "$T/out")" -eq 2 ] && ok || bad "$ram: no decode after the refusals"
     [ "$(cat "$T/rc")" -eq 2 ] && ok || bad "$ram: exit status $(cat "$T/rc"), want 2 (two refused streams)"
 done
+
+# the decoder's own unit tests on the Cortex-M4, in fixed memory with guards
+M4SRC="tests/m4/test_decoder_m4.c firmware_demo/qemu/startup.c firmware_demo/qemu/semihost.c \
+ firmware_demo/qemu/fmt.c decoder/*.c"
+if arm-none-eabi-gcc $CFLAGS $M4SRC -nostdlib -lgcc -Wl,--gc-sections -Wl,--defsym=RAM_SIZE=1048576 \
+    -Wl,--defsym=STACK_MIN=4096 -T firmware_demo/qemu/link.ld -o "$OUT/test-decoder-m4.elf" 2>"$T/build.log"; then
+    ok
+    m4args=""
+    for spec in "s3.sgi" "s2.sgi" "s1.sgi --level 5"; do # 129, 257, and 129 of a 513 stream
+        set -- $spec
+        f=$1
+        shift
+        set -- $f $("$BIN/sgi-decode" "$T/$f" --checksum "$@" | awk '{print $4, "0x" $6}')
+        m4args="$m4args $*"
+    done
+    run "$(pwd)/$OUT/test-decoder-m4.elf" $m4args
+    grep "^decoder-m4: \|^FAIL" "$T/out" | sed 's/^/qemu: /'
+    if [ "$(cat "$T/rc")" -eq 0 ] && grep -q "^decoder-m4: [1-9][0-9]* passed, 0 failed" "$T/out"; then ok; else
+        bad "decoder unit tests on the Cortex-M4 (exit $(cat "$T/rc"))"; tail -5 "$T/out"; fi
+else
+    bad "decoder test build for the Cortex-M4"; cat "$T/build.log"
+fi
+
 text=$(arm-none-eabi-size "$OUT/fw-262144.elf" | awk 'NR == 2 {print $1}')
 echo "qemu: firmware .text $text bytes; decoder checksums equal the host's"
 echo "qemu: $pass passed, $fail failed"

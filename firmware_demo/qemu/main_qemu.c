@@ -12,6 +12,7 @@
 
 #include "board.h"
 #include "crc32.h"
+#include "fmt.h"
 #include "fw_core.h"
 #include "semihost.h"
 
@@ -73,38 +74,6 @@ static void lg(void *c, const char *m)
 }
 static const fw_board board = {0, FLASH_SIZE, SECTOR, f_read, f_write, f_erase, cyc, lg};
 
-/* ---- tiny formatting ---- */
-static char *put_u(char *p, uint32_t v)
-{
-    char t[11];
-    int n = 0;
-    do
-        t[n++] = (char)('0' + v % 10);
-    while (v /= 10);
-    while (n)
-        *p++ = t[--n];
-    return p;
-}
-static char *put_i(char *p, int32_t v)
-{
-    if (v < 0) {
-        *p++ = '-';
-        return put_u(p, (uint32_t)(-(int64_t)v));
-    }
-    return put_u(p, (uint32_t)v);
-}
-static char *put_x(char *p, uint32_t v)
-{
-    for (int i = 7; i >= 0; i--)
-        *p++ = "0123456789abcdef"[(v >> (4 * i)) & 15];
-    return p;
-}
-static char *put_s(char *p, const char *s)
-{
-    while (*s)
-        *p++ = *s++;
-    return p;
-}
 static uint32_t u32(const uint8_t *p)
 {
     return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
@@ -157,22 +126,6 @@ static int flash_file(const char *path)
     return st ? st : command(FW_CMD_ACTIVATE, 0);
 }
 
-/* split the command line at spaces, in place */
-static int split(char *s, char **argv, int max)
-{
-    int n = 0;
-    while (*s && n < max) {
-        while (*s == ' ')
-            *s++ = 0;
-        if (!*s)
-            break;
-        argv[n++] = s;
-        while (*s && *s != ' ')
-            s++;
-    }
-    return n;
-}
-
 int main(void)
 {
     static char cmdline[512], line[200];
@@ -183,7 +136,7 @@ int main(void)
         semihost_puts("firmware: no command line\n");
         return 2;
     }
-    int argc = split(cmdline, argv, 16), failures = 0;
+    int argc = split_words(cmdline, argv, 16), failures = 0;
     /* argv[0] is the program; then FILE [LEVEL] pairs */
     for (int i = 1; i < argc; i++) {
         const char *file = argv[i];
