@@ -51,7 +51,8 @@ enum fw_status {
 
 /* DECODE payload (40 bytes): u16 grid, u8 level, i8 decoder status,
  * i32 bounding box min[3] and max[3] in coordinate units, u32 CRC-32 of
- * the samples (int32 little-endian, row-major xyz), u32 cycles,
+ * the samples (int32 little-endian, row-major xyz), u32 decode time in
+ * device clock ticks (CPU cycles on the Cortex-M; ns in the host build),
  * u32 image bytes (what READ can return), u32 offset_bits[3] and u32
  * scale_bits of the stream header (world = offset + sample * scale) */
 #define FW_DECODE_SIZE 56

@@ -114,7 +114,10 @@ else
     bad "decoder test build for the Cortex-M4"; cat "$T/build.log"
 fi
 
-text=$(arm-none-eabi-size "$OUT/fw-262144.elf" | awk 'NR == 2 {print $1}')
-echo "qemu: firmware .text $text bytes; decoder checksums equal the host's"
+for ram in 262144 1048576; do
+    arm-none-eabi-size "$OUT/fw-$ram.elf" | awk -v ram=$ram 'NR == 2 {
+        printf "qemu: firmware for %d KiB RAM: .text %d bytes, static RAM %d bytes (.data %d, .bss %d, of which the decoder buffer is all but 24 KiB)\n", ram / 1024, $1, $2 + $3, $2, $3 }'
+done
+echo "qemu: decoder checksums equal the host's"
 echo "qemu: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

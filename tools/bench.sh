@@ -27,3 +27,11 @@ echo
 echo "## Decoder footprint on a Cortex-M4"
 echo
 sh tests/check_arm.sh | head -1
+echo
+echo "## Firmware on a Cortex-M4 (QEMU mps2-an386)"
+echo
+sh tests/qemu_tests.sh "$BIN" | grep '^qemu: \(worst\|firmware\|decoder-m4: [0-9]\)' | sed 's/^qemu: //'
+echo
+echo "## USB device path (sgi-flash through sgi-usb-emu)"
+echo
+sh tools/bench_usb.sh "$BIN"

@@ -387,7 +387,7 @@ static int cmd_decode(fw_client *c, const options *o)
            f32(r.offset_bits[2]) + r.lo[2] * scale, f32(r.offset_bits[0]) + r.hi[0] * scale,
            f32(r.offset_bits[1]) + r.hi[1] * scale, f32(r.offset_bits[2]) + r.hi[2] * scale);
     printf("checksum  %08x\n", r.checksum);
-    printf("time      %u cycles\n", r.cycles);
+    printf("time      %u device clock ticks\n", r.cycles);
     return o->out ? read_back(c, o, &r) : EX_OK;
 }
 
