@@ -2,7 +2,7 @@
 # check_arm.sh - the decoder builds for a Cortex-M4 (soft float, freestanding)
 # and needs no allocator, no floating point and no libm.
 set -eu
-out=build/arm
+out=build/arm/decoder
 mkdir -p "$out"
 bad=0
 for c in decoder/*.c; do

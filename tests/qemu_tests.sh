@@ -115,8 +115,10 @@ else
 fi
 
 for ram in 262144 1048576; do
-    arm-none-eabi-size "$OUT/fw-$ram.elf" | awk -v ram=$ram 'NR == 2 {
-        printf "qemu: firmware for %d KiB RAM: .text %d bytes, static RAM %d bytes (.data %d, .bss %d, of which the decoder buffer is all but 24 KiB)\n", ram / 1024, $1, $2 + $3, $2, $3 }'
+    text=$(arm-none-eabi-size -A "$OUT/fw-$ram.elf" | awk '$1 == ".text" {print $2}')
+    static=$(arm-none-eabi-size -A "$OUT/fw-$ram.elf" | awk '$1 == ".data" || $1 == ".bss" {s += $2} END {print s}')
+    echo "qemu: firmware for $((ram / 1024)) KiB RAM: .text $text bytes; static RAM $static bytes," \
+        "decoder buffer $((ram - 24576)) of them; the stack gets the remaining $((ram - static)) bytes"
 done
 echo "qemu: decoder checksums equal the host's"
 echo "qemu: $pass passed, $fail failed"
