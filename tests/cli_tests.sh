@@ -22,10 +22,12 @@ says() {
         fail=$((fail + 1)); echo "FAIL: $2: no '$1' in:"; cat "$T/err"; fi
 }
 
-for t in sgi-encode sgi-decode sgi-info sgi-shape sgi-compare sgi-metric sgi-decimate sgi-render; do
+for t in sgi-encode sgi-decode sgi-info sgi-shape sgi-compare sgi-metric sgi-decimate sgi-render \
+    sgi-flash sgi-usb-emu; do
     expect 0 "$t --help" "$BIN/$t" --help
     says usage "$t --help prints usage"
-    expect 2 "$t without arguments" "$BIN/$t"
+    # sgi-usb-emu passes on its command's status; its own errors are 125
+    expect "$([ $t = sgi-usb-emu ] && echo 125 || echo 2)" "$t without arguments" "$BIN/$t"
 done
 
 expect 0 "make a shape" "$BIN/sgi-shape" blob -n 129 -o "$T/blob.pfm"

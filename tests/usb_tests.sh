@@ -93,6 +93,13 @@ expect 1 "no active stream" "decode after erase"
 dev -- write -q "$T/a.sgi"
 expect 0 "" "write a again"
 
+# progress: plain lines in a log, a bar on a terminal (script(1) gives one)
+dev -- write --restart "$T/b.sgi"
+expect 0 "^writing: 100% (9000 of 9000 bytes" "progress lines without a terminal"
+script -qec "'$BIN/sgi-usb-emu' --flash '$FLASH' -- '$BIN/sgi-flash' write --restart '$T/a.sgi'" /dev/null \
+    2>&1 | tr '\r' '\n' >"$T/out"
+grep -q '^writing \[#*\] 100% 6000/6000 bytes' "$T/out" && ok || bad "progress bar on a terminal"
+
 # ---- faults: reported, previous stream intact after a restart, then recovered
 dev --fault unplug=3500 -- write "$T/b.sgi"
 expect 4 "disconnected" "unplug"
