@@ -173,5 +173,13 @@ expect 127 "cannot run" "a missing command"
 timeout 60 "$BIN/sgi-usb-emu" --fault bogus=1 -- true >"$T/out" 2>&1; echo $? >"$T/rc"
 expect 125 "bad fault" "a bad fault spec"
 
+# a long TMPDIR would break umockdev's socket paths: the emulator uses /tmp
+# for its testbed, and the command still sees the caller's TMPDIR
+long=$T/a-temporary-directory-with-a-name-long-enough-to-overflow-a-unix-socket-path
+mkdir -p "$long"
+TMPDIR=$long timeout 60 "$BIN/sgi-usb-emu" -- sh -c "'$BIN/sgi-flash' info && echo \"tmp=\$TMPDIR\"" \
+    >"$T/out" 2>&1; echo $? >"$T/rc"
+expect 0 "tmp=$long" "a long TMPDIR"
+
 echo "usb: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
