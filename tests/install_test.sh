@@ -9,7 +9,7 @@ fail=0
 check() { if eval "$2"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $1"; fi; }
 make -s install PREFIX="$T/usr" >"$T/log" 2>&1
 check "make install" '[ $? -eq 0 ]'
-for f in bin/sgi-encode bin/sgi-decode bin/sgi-info include/sgi/sgi_decoder.h lib/libsgidec.a \
+for f in bin/sgi-encode bin/sgi-decode bin/sgi-info bin/sgi-flash include/sgi/sgi_decoder.h lib/libsgidec.a \
          lib/pkgconfig/sgidec.pc; do
     check "installed $f" '[ -e "$T/usr/$f" ]'
 done

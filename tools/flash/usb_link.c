@@ -90,8 +90,9 @@ static int open_one(usb_link *l, libusb_device *dev, const struct libusb_device_
     describe(dev, NULL, d, where, sizeof where);
     int r = libusb_open(dev, &h);
     if (r == LIBUSB_ERROR_ACCESS) {
-        snprintf(err, errlen, "permission denied opening %04x:%04x at %s: run as root, or add a "
-                 "udev rule giving you access to it", d->idVendor, d->idProduct, where);
+        snprintf(err, errlen, "permission denied opening %04x:%04x at %s: run as root, or give "
+                 "yourself access with a udev rule (tools/flash/70-sgi-device.rules)",
+                 d->idVendor, d->idProduct, where);
         return r;
     }
     if (r < 0) {
