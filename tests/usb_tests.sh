@@ -142,6 +142,12 @@ dev --fault slow=40 -- --timeout 1000 write "$T/a.sgi"
 expect 0 "verified and active" "slow device, long enough timeout"
 active_is "$T/a.sgi" "written to a slow device"
 
+# a client killed with a request in flight: the next one is not confused
+timeout 60 "$BIN/sgi-usb-emu" --flash "$FLASH" --fault slow=200 -- sh -c \
+    "timeout -s KILL 0.1 '$BIN/sgi-flash' info; '$BIN/sgi-flash' --timeout 1000 info" >"$T/out" 2>&1
+echo $? >"$T/rc"
+expect 0 "firmware     1.00" "a client killed mid-request"
+
 dev --fault busy -- info
 expect 3 "device busy" "interface claimed elsewhere"
 

@@ -39,8 +39,8 @@ typedef struct {
     GMutex lock;
     GCond changed;
     usbdev dev;
-    GList *pending_in; /* IN URBs (UMockdevIoctlData) waiting for a response */
-    GQueue done;       /* completed URBs, to be reaped in order */
+    GList *pending_in; /* IN URBs (urb_ref) waiting for a response */
+    GQueue done;       /* completed URBs (urb_ref), reaped in order by their owners */
     int fifo;          /* our end of the device node; -1 when it is a plain file */
     int fifo_full;
     int quit;
@@ -106,45 +106,71 @@ static void update_wakeup(emu *e)
 
 /* ---- URBs ---------------------------------------------------------------- */
 
-static struct usbdevfs_urb *urb_of(UMockdevIoctlData *d)
+/* an URB and the client (connection) that submitted it */
+typedef struct {
+    UMockdevIoctlData *d;
+    UMockdevIoctlClient *owner;
+} urb_ref;
+
+static struct usbdevfs_urb *urb_of(const urb_ref *r)
 {
-    return (struct usbdevfs_urb *)d->data;
+    return (struct usbdevfs_urb *)r->d->data;
 }
 
-static void complete_urb(emu *e, UMockdevIoctlData *d, int status, int actual)
+static void urb_free(gpointer p)
 {
-    urb_of(d)->status = status;
-    urb_of(d)->actual_length = actual;
-    g_queue_push_tail(&e->done, d);
+    urb_ref *r = p;
+    umockdev_ioctl_data_unref(r->d);
+    g_free(r);
+}
+
+static void complete_urb(emu *e, urb_ref *r, int status, int actual)
+{
+    urb_of(r)->status = status;
+    urb_of(r)->actual_length = actual;
+    g_queue_push_tail(&e->done, r);
 }
 
 /* answer waiting IN URBs with the responses that are due */
 static void serve_in(emu *e)
 {
     while (e->pending_in) {
-        UMockdevIoctlData *d = e->pending_in->data;
-        struct usbdevfs_urb *u = urb_of(d);
-        int r = usbdev_in(&e->dev, u->buffer, (size_t)u->buffer_length, now_ms());
-        if (r == -EAGAIN)
+        urb_ref *r = e->pending_in->data;
+        struct usbdevfs_urb *u = urb_of(r);
+        int n = usbdev_in(&e->dev, u->buffer, (size_t)u->buffer_length, now_ms());
+        if (n == -EAGAIN)
             break;
         e->pending_in = g_list_delete_link(e->pending_in, e->pending_in);
-        complete_urb(e, d, r < 0 ? (r == -ENODEV ? -ESHUTDOWN : r) : 0, r < 0 ? 0 : r);
+        complete_urb(e, r, n < 0 ? (n == -ENODEV ? -ESHUTDOWN : n) : 0, n < 0 ? 0 : n);
     }
 }
 
-/* the device went away: what is in flight ends with -ESHUTDOWN */
-static void flush_gone(emu *e)
+/* Forget the URBs of one client (drop_mine) or of every other one: they
+ * point into a process that has closed the device or died. */
+static void drop_urbs(emu *e, UMockdevIoctlClient *c, int drop_mine)
 {
-    if (e->dev.gone)
-        serve_in(e);
+    for (GList *l = e->pending_in, *next; l; l = next) {
+        next = l->next;
+        if ((((urb_ref *)l->data)->owner == c) == drop_mine) {
+            urb_free(l->data);
+            e->pending_in = g_list_delete_link(e->pending_in, l);
+        }
+    }
+    for (GList *l = e->done.head, *next; l; l = next) {
+        next = l->next;
+        if ((((urb_ref *)l->data)->owner == c) == drop_mine) {
+            urb_free(l->data);
+            g_queue_delete_link(&e->done, l);
+        }
+    }
 }
 
-static int submit(emu *e, UMockdevIoctlData *arg)
+static int submit(emu *e, UMockdevIoctlClient *c, UMockdevIoctlData *arg)
 {
     UMockdevIoctlData *d = umockdev_ioctl_data_resolve(arg, 0, sizeof(struct usbdevfs_urb), NULL);
     if (!d)
         return EFAULT;
-    struct usbdevfs_urb *u = urb_of(d);
+    struct usbdevfs_urb *u = (struct usbdevfs_urb *)d->data;
     if (u->buffer_length < 0 ||
         !umockdev_ioctl_data_resolve(d, G_STRUCT_OFFSET(struct usbdevfs_urb, buffer),
                                      (gsize)u->buffer_length, NULL)) {
@@ -156,57 +182,60 @@ static int submit(emu *e, UMockdevIoctlData *arg)
         umockdev_ioctl_data_unref(d);
         return ENODEV;
     }
+    urb_ref *r = g_new(urb_ref, 1);
+    r->d = d;
+    r->owner = c;
     uint8_t *buf = u->buffer;
     if (u->type == USBDEVFS_URB_TYPE_CONTROL && u->endpoint == 0 && u->buffer_length >= 8) {
-        int r = usbdev_control(&e->dev, buf, buf + 8, (size_t)u->buffer_length - 8);
-        complete_urb(e, d, r < 0 ? r : 0, r < 0 ? 0 : r);
+        int n = usbdev_control(&e->dev, buf, buf + 8, (size_t)u->buffer_length - 8);
+        complete_urb(e, r, n < 0 ? n : 0, n < 0 ? 0 : n);
     } else if (u->type == USBDEVFS_URB_TYPE_BULK && u->endpoint == USBDEV_EP_OUT) {
-        int r = usbdev_out(&e->dev, buf, (size_t)u->buffer_length, now_ms());
-        complete_urb(e, d, r == -ENODEV ? -ESHUTDOWN : r, r == 0 ? u->buffer_length : 0);
-        serve_in(e);
-        flush_gone(e);
+        int n = usbdev_out(&e->dev, buf, (size_t)u->buffer_length, now_ms());
+        complete_urb(e, r, n == -ENODEV ? -ESHUTDOWN : n, n == 0 ? u->buffer_length : 0);
+        serve_in(e); /* an answer due now, or -ESHUTDOWN if the device just went away */
     } else if (u->type == USBDEVFS_URB_TYPE_BULK && u->endpoint == USBDEV_EP_IN) {
-        e->pending_in = g_list_append(e->pending_in, d);
+        e->pending_in = g_list_append(e->pending_in, r);
         serve_in(e);
     } else {
-        umockdev_ioctl_data_unref(d);
+        urb_free(r);
         return EINVAL;
     }
     g_cond_signal(&e->changed);
     return 0;
 }
 
-static int reap(emu *e, UMockdevIoctlData *arg)
+/* the client's oldest completed URB */
+static int reap(emu *e, UMockdevIoctlClient *c, UMockdevIoctlData *arg)
 {
     serve_in(e);
-    UMockdevIoctlData *d = g_queue_pop_head(&e->done);
-    if (!d)
-        return e->dev.gone ? ENODEV : EAGAIN;
-    UMockdevIoctlData *p = umockdev_ioctl_data_resolve(arg, 0, sizeof(gpointer), NULL);
-    if (!p) {
-        g_queue_push_head(&e->done, d);
-        return EFAULT;
-    }
-    umockdev_ioctl_data_set_ptr(p, 0, d); /* hands the URB (and its buffer) back */
-    umockdev_ioctl_data_unref(p);
-    umockdev_ioctl_data_unref(d);
-    return 0;
-}
-
-static gint same_client_addr(gconstpointer data, gconstpointer addr)
-{
-    return ((const UMockdevIoctlData *)data)->client_addr != (gulong)addr;
-}
-
-static int discard(emu *e, UMockdevIoctlData *arg)
-{
-    GList *l = g_list_find_custom(e->pending_in, *(void **)arg->data, same_client_addr);
+    GList *l = e->done.head;
+    while (l && ((urb_ref *)l->data)->owner != c)
+        l = l->next;
     if (!l)
-        return EINVAL;
-    UMockdevIoctlData *d = l->data;
-    e->pending_in = g_list_delete_link(e->pending_in, l);
-    complete_urb(e, d, -ENOENT, 0); /* a discarded URB is still reaped, with -ENOENT */
+        return e->dev.gone ? ENODEV : EAGAIN;
+    urb_ref *r = l->data;
+    UMockdevIoctlData *p = umockdev_ioctl_data_resolve(arg, 0, sizeof(gpointer), NULL);
+    if (!p)
+        return EFAULT;
+    g_queue_delete_link(&e->done, l);
+    umockdev_ioctl_data_set_ptr(p, 0, r->d); /* hands the URB (and its buffer) back */
+    umockdev_ioctl_data_unref(p);
+    urb_free(r);
     return 0;
+}
+
+static int discard(emu *e, UMockdevIoctlClient *c, UMockdevIoctlData *arg)
+{
+    gulong addr = (gulong) * (void **)arg->data;
+    for (GList *l = e->pending_in; l; l = l->next) {
+        urb_ref *r = l->data;
+        if (r->owner == c && r->d->client_addr == addr) {
+            e->pending_in = g_list_delete_link(e->pending_in, l);
+            complete_urb(e, r, -ENOENT, 0); /* a discarded URB is still reaped, with -ENOENT */
+            return 0;
+        }
+    }
+    return EINVAL;
 }
 
 static int put_u32(UMockdevIoctlData *arg, uint32_t v)
@@ -261,6 +290,8 @@ static gboolean on_ioctl(UMockdevIoctlBase *h, UMockdevIoctlClient *c, gpointer 
     case USBDEVFS_CLAIMINTERFACE:
     case USBDEVFS_DISCONNECT_CLAIM:
         err = e->dev.gone ? ENODEV : e->dev.faults.busy ? EBUSY : 0;
+        if (!err)
+            drop_urbs(e, c, 0); /* the interface is the claimer's alone now */
         break;
     case USBDEVFS_CLEAR_HALT:
         e->dev.halted = 0;
@@ -284,14 +315,14 @@ static gboolean on_ioctl(UMockdevIoctlBase *h, UMockdevIoctlClient *c, gpointer 
         result = USB_SPEED_HIGH;
         break;
     case USBDEVFS_SUBMITURB:
-        err = submit(e, arg);
+        err = submit(e, c, arg);
         break;
     case USBDEVFS_REAPURB:
     case USBDEVFS_REAPURBNDELAY:
-        err = reap(e, arg);
+        err = reap(e, c, arg);
         break;
     case USBDEVFS_DISCARDURB:
-        err = discard(e, arg);
+        err = discard(e, c, arg);
         break;
     default:
         err = ENOTTY;
@@ -304,6 +335,19 @@ static gboolean on_ioctl(UMockdevIoctlBase *h, UMockdevIoctlClient *c, gpointer 
     g_mutex_unlock(&e->lock);
     umockdev_ioctl_client_complete(c, err ? -1 : result, err);
     return TRUE;
+}
+
+/* A client went away (closed the device, or died with URBs in flight):
+ * forget its URBs.  The firmware keeps running, as a device does when its
+ * host goes away; a stale answer is told apart by its sequence number. */
+static void on_client_vanished(UMockdevIoctlBase *h, UMockdevIoctlClient *c, gpointer user)
+{
+    (void)h;
+    emu *e = user;
+    g_mutex_lock(&e->lock);
+    drop_urbs(e, c, 1);
+    update_wakeup(e);
+    g_mutex_unlock(&e->lock);
 }
 
 /* completes IN URBs whose (late) responses fall due */
@@ -464,6 +508,7 @@ int main(int argc, char **argv)
     }
     UMockdevIoctlBase *handler = umockdev_ioctl_base_new();
     g_signal_connect(handler, "handle-ioctl", G_CALLBACK(on_ioctl), &e);
+    g_signal_connect(handler, "client-vanished", G_CALLBACK(on_client_vanished), &e);
     GError *gerr = NULL;
     char *record = device_record();
     /* attach first: the node must answer by the time it exists */
