@@ -143,14 +143,23 @@ $(FUZZ_BIN): tests/fuzz/fuzz_decoder.c $(DEC_SRC) | deps
 	@mkdir -p $(dir $@)
 	$(CLANG) -g -O1 -std=c99 -Iinclude -Idecoder -fsanitize=fuzzer,address,undefined \
 	  -fno-sanitize-recover=undefined $< $(DEC_SRC) -o $@
-fuzz: $(FUZZ_BIN)
-	@mkdir -p $(BUILD)/fuzz/corpus
+# The firmware's command handler: what a USB host sends is untrusted too.
+FUZZ_FW_BIN := $(BUILD)/fuzz/fuzz_firmware
+$(FUZZ_FW_BIN): tests/fuzz/fuzz_firmware.c firmware_demo/fw_core.c $(DEC_SRC) $(wildcard firmware_demo/*.h) | deps
+	@mkdir -p $(dir $@)
+	$(CLANG) -g -O1 -std=c99 -Iinclude -Idecoder -Ifirmware_demo -fsanitize=fuzzer,address,undefined \
+	  -fno-sanitize-recover=undefined $< firmware_demo/fw_core.c $(DEC_SRC) -o $@
+fuzz: $(FUZZ_BIN) $(FUZZ_FW_BIN)
+	@mkdir -p $(BUILD)/fuzz/corpus $(BUILD)/fuzz/corpus_fw
 	$(FUZZ_BIN) -max_total_time=$(FUZZ_SECONDS) -max_len=4096 $(BUILD)/fuzz/corpus tests/fuzz/corpus
-# Replay the checked-in corpus, then fuzz briefly (bounded).
-fuzz-replay: $(FUZZ_BIN)
+	$(FUZZ_FW_BIN) -max_total_time=$(FUZZ_SECONDS) -max_len=8192 $(BUILD)/fuzz/corpus_fw tests/fuzz/corpus_fw
+# Replay the checked-in corpora, then fuzz briefly (bounded).
+fuzz-replay: $(FUZZ_BIN) $(FUZZ_FW_BIN)
 	$(FUZZ_BIN) -runs=0 tests/fuzz/corpus
-	@mkdir -p $(BUILD)/fuzz/corpus
+	$(FUZZ_FW_BIN) -runs=0 tests/fuzz/corpus_fw
+	@mkdir -p $(BUILD)/fuzz/corpus $(BUILD)/fuzz/corpus_fw
 	$(FUZZ_BIN) -max_total_time=20 -max_len=4096 -timeout=10 $(BUILD)/fuzz/corpus tests/fuzz/corpus
+	$(FUZZ_FW_BIN) -max_total_time=15 -max_len=8192 -timeout=10 $(BUILD)/fuzz/corpus_fw tests/fuzz/corpus_fw
 
 # sgi-flash against the umockdev USB device emulator: flashing, decoding, faults.
 usb-test: all
