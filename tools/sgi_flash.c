@@ -5,13 +5,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
-#include <unistd.h>
 
 #include "cli.h"
 #include "crc32.h"
 #include "fw_client.h"
 #include "gim.h"
+#include "progress.h"
 #include "usb_link.h"
 
 /* exit codes */
@@ -59,67 +58,6 @@ static void usage(FILE *f)
         "exit status: 0 ok; 1 refused (bad file, or the device refused: CRC, size, ...);\n"
         "2 usage error; 3 no device, permission denied or device busy; 4 transfer failed\n"
         "(timeout, disconnect, stalls beyond the retries)\n");
-}
-
-static double seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
-/* ---- progress -------------------------------------------------------------- */
-
-typedef struct {
-    const char *what;
-    double t0;
-    uint64_t base; /* bytes done before this run (a resumed transfer) */
-    int tty, last;
-    int quiet;
-} progress;
-
-static void progress_start(progress *p, const char *what, int quiet)
-{
-    p->what = what;
-    p->t0 = seconds();
-    p->tty = isatty(2);
-    p->last = -1;
-    p->quiet = quiet;
-    p->base = (uint64_t)-1;
-}
-
-/* a bar on a terminal, a line every 25% otherwise */
-static void progress_show(progress *p, uint64_t done, uint64_t total)
-{
-    if (p->quiet || total == 0)
-        return;
-    if (p->base == (uint64_t)-1)
-        p->base = done;
-    int pct = (int)(done * 100 / total);
-    double rate = (done - p->base) / 1024.0 / (seconds() - p->t0 + 1e-9);
-    if (p->tty) {
-        if (pct == p->last && done != total)
-            return;
-        char bar[31];
-        int fill = pct * 30 / 100;
-        for (int i = 0; i < 30; i++)
-            bar[i] = i < fill ? '#' : '.';
-        bar[30] = 0;
-        fprintf(stderr, "\r%s [%s] %3d%% %llu/%llu bytes %.1f KiB/s", p->what, bar, pct,
-                (unsigned long long)done, (unsigned long long)total, rate);
-        if (done == total)
-            fputc('\n', stderr);
-    } else if (p->last < 0 || pct / 25 != p->last / 25 || (done == total && p->last != 100)) {
-        fprintf(stderr, "%s: %d%% (%llu of %llu bytes, %.1f KiB/s)\n", p->what, pct,
-                (unsigned long long)done, (unsigned long long)total, rate);
-    }
-    p->last = pct;
-}
-
-static void progress_break(progress *p)
-{
-    if (!p->quiet && p->tty && p->last >= 0)
-        fputc('\n', stderr);
 }
 
 /* ---- errors ------------------------------------------------------------------ */
@@ -270,7 +208,7 @@ static int cmd_write(fw_client *c, const options *o, const char *path)
     progress p;
     progress_start(&p, "writing", o->quiet);
     current_progress = &p;
-    double t0 = seconds();
+    double t0 = progress_seconds();
     uint32_t first = off;
     for (; off < len; off += FW_MAX_PAYLOAD) {
         size_t n = len - off < FW_MAX_PAYLOAD ? len - off : FW_MAX_PAYLOAD;
@@ -292,7 +230,7 @@ static int cmd_write(fw_client *c, const options *o, const char *path)
     }
     progress_show(&p, len, len);
     current_progress = NULL;
-    double dt = seconds() - t0;
+    double dt = progress_seconds() - t0;
     if (!o->quiet)
         fprintf(stderr, "sgi-flash: sent %u bytes in %.3f s (%.1f KiB/s)\n", (unsigned)(len - first),
                 dt, (len - first) / 1024.0 / (dt + 1e-9));
@@ -512,7 +450,7 @@ int main(int argc, char **argv)
         return EX_NODEV;
     }
     fw_client c = {.io = &link, .send = usb_link_send, .recv = usb_link_recv,
-                   .timeout_ms = o.timeout_ms, .seq = (uint8_t)(seconds() * 1000),
+                   .timeout_ms = o.timeout_ms, .seq = (uint8_t)(progress_seconds() * 1000),
                    .retries = o.retries, .retryable = usb_link_retryable, .on_retry = on_retry};
     int rc;
     switch (k) {
