@@ -60,6 +60,8 @@ expect 0 "exit status" "--help"
 expect 2 "unknown command" "unknown command"
 "$BIN/sgi-flash" info >"$T/out" 2>&1; echo $? >"$T/rc"
 expect 3 "no sgi device found" "no device"
+"$BIN/sgi-flash" list >"$T/out" 2>&1; echo $? >"$T/rc"
+expect 3 "no sgi device found" "list without a device"
 
 # ---- flash, activate, decode ---------------------------------------------------
 dev -- list

@@ -83,7 +83,8 @@ static int cmd_list(const options *o)
 {
     int n = usb_link_list((uint16_t)o->vid, (uint16_t)o->pid, stdout);
     if (n < 0) {
-        fprintf(stderr, "sgi-flash: cannot list USB devices: %s\n", usb_link_error_str(n));
+        fprintf(stderr, "sgi-flash: no sgi device found: cannot list USB devices (libusb: %s)\n",
+                usb_link_error_str(n));
         return EX_NODEV;
     }
     if (n == 0) {

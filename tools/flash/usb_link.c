@@ -130,7 +130,9 @@ int usb_link_open(usb_link *l, uint16_t vid, uint16_t pid, const char *serial, c
     memset(l, 0, sizeof *l);
     int r = libusb_init(&ctx);
     if (r < 0) {
-        snprintf(err, errlen, "libusb: %s", usb_link_error_str(r));
+        /* e.g. a container without /dev/bus/usb */
+        snprintf(err, errlen, "no sgi device found: USB is not available here (libusb: %s)",
+                 usb_link_error_str(r));
         return r;
     }
     ssize_t n = libusb_get_device_list(ctx, &list);
