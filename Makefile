@@ -44,13 +44,14 @@ TESTS := test_rc test_wavelet test_decoder test_codec test_mesh test_mesh_input 
 # keep the objects the pattern rules chain through
 .SECONDARY:
 
-.PHONY: all deps deps-bench install-debs demo test usb-test qemu-test check sanitize fuzz fuzz-replay arm bench install clean help meshes
+.PHONY: all deps deps-bench install-debs demo device-demo test usb-test qemu-test check sanitize fuzz fuzz-replay arm bench install clean help meshes
 all: $(addprefix $(BIN)/,$(TOOLS)) $(LIB)/libsgidec.a
 
 help:
 	@echo "make deps      install the Debian packages the build and tests need (as root)"
 	@echo "make           build libraries and tools into build/"
 	@echo "make demo      the main job: encode a default shape, decode it, report size and quality"
+	@echo "make device-demo  the same stream flashed to the emulated USB device and decoded there"
 	@echo "make test      every test: unit, codec, USB device path, sanitizers, Cortex-M, fuzz replay"
 	@echo "make bench     benchmarks (results in BENCHMARKS.md)"
 	@echo "make fuzz      fuzz the decoder (FUZZ_SECONDS=60)"
@@ -183,6 +184,15 @@ demo: all | meshes
 	$(BIN)/sgi-decode $(DEMO).sgi -o $(DEMO).ply
 	@echo "$(DEMO).sgi: $$(wc -c < $(DEMO).sgi) bytes (budget $(DEMO_BYTES));" \
 	  "$$($(BIN)/sgi-metric meshes/$(DEMO_MESH).off $(DEMO).ply)"
+
+# The demo's stream through the device path, without hardware: flashed
+# with sgi-flash to the emulated device (1 MiB of RAM: it decodes 257x257),
+# decoded there, read back and measured against the mesh.
+device-demo: demo
+	@rm -f $(DEMO)-flash.bin
+	$(BIN)/sgi-usb-emu --flash $(DEMO)-flash.bin --ram 1048576 -- \
+	  sh -c '$(BIN)/sgi-flash write $(DEMO).sgi && $(BIN)/sgi-flash decode -o $(DEMO)-device.ply'
+	@echo "decoded on the device: $$($(BIN)/sgi-metric meshes/$(DEMO_MESH).off $(DEMO)-device.ply)"
 
 # ---- benchmarks -------------------------------------------------------------
 BENCH_MESHES ?= bunny00 armadillo camel fandisk cow
