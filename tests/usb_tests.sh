@@ -68,6 +68,14 @@ dev -- list
 expect 0 "1209:0001 bus 1 device 1" "list"
 dev -- info
 expect 0 "active       none" "info on a fresh device"
+dev -- --serial EMU0001 info
+expect 0 "serial EMU0001" "--serial picks the device"
+dev -- --serial NOPE info
+expect 3 "with serial NOPE" "--serial of no device"
+dev -- --device 1209:0002 info
+expect 3 "looked for 1209:0002" "--device of no device"
+dev -- --device 12x9 info
+expect 2 "VID:PID" "a bad --device"
 dev -- write "$T/a.sgi"
 expect 0 "verified and active in slot 0" "write"
 dev -- info
