@@ -276,12 +276,13 @@ static int cmd_activate(fw_state *fw)
     int st = crc != fw->want_crc ? FW_E_CRC : check_stream(b, data, fw->want_length, own);
     if (st != FW_OK) {
         /* bad data: the transfer is over, for good (its begin record is
-         * cleared so that a restart does not bring it back) */
+         * cleared so that a restart does not bring it back; should that
+         * fail, a restart offers the transfer again and it fails the same
+         * checks again, so the reason stays the answer) */
         static const uint8_t zero[4] = {0, 0, 0, 0};
         fw->target = -1;
         fw->slot[t].state = 0;
-        if (b->flash_write(b->ctx, slot_base(b, t) + BEGIN_AT, zero, 4) != 0)
-            return FW_E_FLASH;
+        (void)b->flash_write(b->ctx, slot_base(b, t) + BEGIN_AT, zero, 4);
         return st;
     }
     uint32_t seq = 1;
