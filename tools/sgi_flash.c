@@ -263,7 +263,7 @@ static float f32(uint32_t u)
 /* READ the decoded image back and write it as a mesh or a PFM */
 static int read_back(fw_client *c, const options *o, const fw_decoded *r)
 {
-    if (r->image_bytes != r->grid * r->grid * 12u) {
+    if (r->grid > (1u << SGI_MAX_GRID_LOG2) + 1 || r->image_bytes != r->grid * r->grid * 12u) {
         fprintf(stderr, "sgi-flash: decode: the device reports %u image bytes for a %ux%u grid\n",
                 r->image_bytes, r->grid, r->grid);
         return EX_LINK;
