@@ -204,6 +204,7 @@ bench: all $(BIN)/bench_decode | deps-bench meshes
 	@sh tools/bench_meshes.sh $(BIN) meshes docs $(BENCH_MESHES)
 
 $(BIN)/bench_decode: $(OBJ)/tools/bench_decode.o $(HOST_LIBS)
+	@mkdir -p $(BIN)
 	$(CC) $< $(HOST_LIBS) $(LDLIBS_HOST) -o $@
 
 # ---- test meshes (Debian package libcgal-demo) ------------------------------
