@@ -238,11 +238,14 @@ static void dequantize(state *s, unsigned l)
         uint64_t step = sgi_step_q16((int)depth, tr->band);
         if (tr->cls)
             step = sgi_step_normal_q16((uint32_t)step, in->normal_weight_q8);
+        uint32_t du = tr->f * sc->stride * 3u; /* next u in the buffer */
         for (uint32_t v = 0; v < tr->h; v++) {
-            for (uint32_t u = 0; u < tr->w; u++) {
-                uint32_t idx = sgi_scan_index(sc, tr, u, v);
+            uint32_t idx = sgi_scan_index(sc, tr, 0, v);
+            for (uint32_t u = 0; u < tr->w; u++, idx += du) {
                 uint32_t c = (uint32_t)s->buf[idx], mag = c & SGI_SM_MAG;
                 int32_t val = 0;
+                if (!c)
+                    continue; /* most are zero, and stay so */
                 if (mag && !sgi_grid_is_copy((int)sc->m, (int)(tr->ox + tr->f * u),
                                              (int)(tr->oy + tr->f * v))) {
                     uint32_t mo = sgi_morton_part(u) | sgi_morton_part(v) << 1;

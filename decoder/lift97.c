@@ -114,11 +114,64 @@ static void lines_inverse(int32_t *a, int32_t *b, uint32_t m, uint32_t step)
     step_pair(a, b, m, step, Q_ALPHA, 1);
 }
 
+/* x - c * (a + b) over n contiguous values; the rows do not overlap.
+ * Every value is within +-SAT_LIMIT, so a + b fits in 32 bits and the
+ * product is a 32 x 32 -> 64-bit multiply (vectorisable). */
+static void lift_run(int32_t *restrict p, const int32_t *restrict a, const int32_t *restrict b,
+                     uint32_t n, int32_t c)
+{
+    for (uint32_t j = 0; j < n; j++) {
+        int64_t v = (int64_t)p[j] - (((int64_t)(a[j] + b[j]) * c + (1 << (Q - 1))) >> Q);
+        p[j] = (int32_t)(v > SAT_LIMIT ? SAT_LIMIT : v < -SAT_LIMIT ? -SAT_LIMIT : v);
+    }
+}
+
+static void scaled_run(int32_t *restrict p, const int32_t *restrict a, const int32_t *restrict b,
+                       uint32_t n, int32_t scale, int32_t c)
+{
+    for (uint32_t j = 0; j < n; j++) {
+        int64_t v = ((int64_t)p[j] * scale - (int64_t)(a[j] + b[j]) * c + (1 << (Q - 1))) >> Q;
+        p[j] = (int32_t)(v > SAT_LIMIT ? SAT_LIMIT : v < -SAT_LIMIT ? -SAT_LIMIT : v);
+    }
+}
+
+/* One lifting step down every column at once, sweeping rows in memory
+ * order: the rows of one parity from the rows above and below.  An end
+ * row's missing neighbour is the partner column's (x -> m-1-x), as in
+ * lines_inverse; scale != 0 folds in the band scaling. */
+static void columns_step(int32_t *img, uint32_t m, uint32_t col_step, uint32_t row_step, int odd,
+                         int32_t scale, int32_t c)
+{
+    for (uint32_t y = odd ? 1 : 0; y < m; y += 2) {
+        int32_t *row = img + y * col_step;
+        const int32_t *up = y > 0 ? row - col_step : row + col_step;
+        const int32_t *down = y + 1 < m ? row + col_step : row - col_step;
+        if (y > 0 && y + 1 < m && row_step == 3) { /* the finest level: contiguous */
+            if (scale)
+                scaled_run(row, up, down, 3 * m, scale, c);
+            else
+                lift_run(row, up, down, 3 * m, c);
+            continue;
+        }
+        int mirror_up = y == 0, mirror_down = y + 1 == m;
+        for (uint32_t x = 0; x < m; x++) {
+            int32_t *p = row + x * row_step;
+            const int32_t *a = up + (mirror_up ? m - 1 - x : x) * row_step;
+            const int32_t *b = down + (mirror_down ? m - 1 - x : x) * row_step;
+            for (int k = 0; k < 3; k++)
+                p[k] = scale ? scaled_lift(p[k], scale, a[k], b[k], c) : lift(p[k], a[k], b[k], c);
+        }
+    }
+}
+
 void sgi_lift97_inverse_level(int32_t *img, uint32_t n, uint32_t stride, uint32_t m)
 {
     uint32_t col_step = stride * n * 3, row_step = stride * 3;
-    for (uint32_t x = 0; x <= (m - 1) / 2; x++)
-        lines_inverse(img + x * row_step, img + (m - 1 - x) * row_step, m, col_step);
+    /* the same steps as lines_inverse, in the same order per sample */
+    columns_step(img, m, col_step, row_step, 0, Q_KAPPA, Q_DELTA_2_KAPPA);
+    columns_step(img, m, col_step, row_step, 1, Q_2_KAPPA, Q_GAMMA);
+    columns_step(img, m, col_step, row_step, 0, 0, Q_BETA);
+    columns_step(img, m, col_step, row_step, 1, 0, Q_ALPHA);
     for (uint32_t y = 0; y <= (m - 1) / 2; y++)
         lines_inverse(img + y * col_step, img + (m - 1 - y) * col_step, m, row_step);
 }
