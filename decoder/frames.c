@@ -14,7 +14,8 @@ typedef struct {
 static const int32_t *at(const int32_t *img, uint32_t n, uint32_t stride, uint32_t m, int x,
                          int y)
 {
-    sgi_grid_extend((int)m, &x, &y);
+    if ((unsigned)x >= m || (unsigned)y >= m) /* only outside the grid do the rules apply */
+        sgi_grid_extend((int)m, &x, &y);
     return img + (((uint32_t)y * stride) * n + (uint32_t)x * stride) * 3u;
 }
 
@@ -36,18 +37,36 @@ static int64_t shift_down(int64_t v, unsigned s)
     return v < 0 ? -((-v) >> s) : v >> s;
 }
 
+/* bits needed for v (0 for 0) */
+static unsigned bit_length(uint64_t v)
+{
+    unsigned b = 0;
+    if (v >> 32) {
+        v >>= 32;
+        b = 32;
+    }
+    if (v >> 16) {
+        v >>= 16;
+        b += 16;
+    }
+    if (v >> 8) {
+        v >>= 8;
+        b += 8;
+    }
+    while (v) {
+        v >>= 1;
+        b++;
+    }
+    return b;
+}
+
 /* scale a vector down so every component fits in 15 bits */
 static vec reduce(vec a)
 {
-    int64_t mx = 0;
-    for (int k = 0; k < 3; k++) {
-        int64_t m = a.v[k] < 0 ? -a.v[k] : a.v[k];
-        if (m > mx)
-            mx = m;
-    }
-    unsigned s = 0;
-    while ((mx >> s) >= (1 << 15))
-        s++;
+    uint64_t any = 0; /* as many bits as the largest magnitude */
+    for (int k = 0; k < 3; k++)
+        any |= a.v[k] < 0 ? (uint64_t)-a.v[k] : (uint64_t)a.v[k];
+    unsigned len = bit_length(any), s = len > 15 ? len - 15 : 0;
     for (int k = 0; k < 3; k++)
         a.v[k] = shift_down(a.v[k], s);
     return a;
@@ -62,9 +81,7 @@ static vec cross(vec a, vec b)
 
 static uint32_t isqrt32(uint32_t v)
 {
-    uint32_t r = 0, bit = 1u << 30;
-    while (bit > v)
-        bit >>= 2;
+    uint32_t r = 0, bit = v ? 1u << ((bit_length(v) - 1) & ~1u) : 0;
     while (bit) {
         if (v >= r + bit) {
             v -= r + bit;
