@@ -89,6 +89,11 @@ expect 0 "decode at a coarser level" "a 513 stream on 256 KiB"
 dev -- decode
 expect 0 "grid      129x129" "256 KiB decodes 129x129 of a 513 stream"
 active_is "$T/c.sgi" "513 stream"
+dev -- decode -o "$T/dev.pfm"
+"$BIN/sgi-decode" "$T/c.sgi" --level "$(sed -n 's/^grid .*(level \([0-9]*\))/\1/p' "$T/out")" \
+    -o "$T/host.pfm" 2>/dev/null
+if [ "$(rc)" -eq 0 ] && cmp -s "$T/dev.pfm" "$T/host.pfm"; then ok; else
+    bad "decode -o .pfm: the device's geometry image differs from the host's"; fi
 dev --ram 1048576 -- decode
 expect 0 "grid      257x257" "1 MiB decodes 257x257"
 dev -- decode --level 2
