@@ -64,17 +64,11 @@ int main(int argc, char **argv)
                in.packet_bytes[l], in.nplanes[l]);
     }
     int rc = CLI_OK;
-    size_t want = (size_t)in.header_bytes + in.payload_bytes;
-    if (len != want) {
-        printf("integrity     %s: the header declares %zu bytes, the file has %zu\n",
-               len < want ? "TRUNCATED" : "TRAILING BYTES", want, len);
+    if (cli_check_stream(s, len, &in, err, sizeof err) != 0) {
+        printf("integrity     %s\n", err);
         rc = CLI_FAIL;
     } else {
-        memset(s + SGI_HDR_CRC, 0, 4);
-        uint32_t crc = sgi_crc32(0, s, len);
-        printf("crc32         %08x %s\n", in.crc, crc == in.crc ? "ok" : "MISMATCH");
-        if (crc != in.crc)
-            rc = CLI_FAIL;
+        printf("crc32         %08x ok\n", in.crc);
     }
     free(s);
     return rc;
