@@ -4,7 +4,6 @@
 #include <string.h>
 
 #include "cli.h"
-#include "crc32.h"
 #include "sgi_decoder.h"
 
 static float f32(uint32_t u)
