@@ -40,24 +40,16 @@ static int64_t shift_down(int64_t v, unsigned s)
 /* bits needed for v (0 for 0) */
 static unsigned bit_length(uint64_t v)
 {
+#if defined(__GNUC__)
+    return v ? 64u - (unsigned)__builtin_clzll(v) : 0u; /* CLZ on Cortex-M3 and up */
+#else
     unsigned b = 0;
-    if (v >> 32) {
-        v >>= 32;
-        b = 32;
-    }
-    if (v >> 16) {
-        v >>= 16;
-        b += 16;
-    }
-    if (v >> 8) {
-        v >>= 8;
-        b += 8;
-    }
     while (v) {
         v >>= 1;
         b++;
     }
     return b;
+#endif
 }
 
 /* scale a vector down so every component fits in 15 bits */
@@ -82,13 +74,10 @@ static vec cross(vec a, vec b)
 static uint32_t isqrt32(uint32_t v)
 {
     uint32_t r = 0, bit = v ? 1u << ((bit_length(v) - 1) & ~1u) : 0;
-    while (bit) {
-        if (v >= r + bit) {
-            v -= r + bit;
-            r = (r >> 1) + bit;
-        } else {
-            r >>= 1;
-        }
+    while (bit) { /* without branches: the digits are unpredictable */
+        uint32_t t = r + bit, take = 0u - (uint32_t)(v >= t);
+        v -= t & take;
+        r = (r >> 1) + (bit & take);
         bit >>= 2;
     }
     return r;
