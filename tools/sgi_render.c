@@ -105,12 +105,9 @@ int main(int argc, char **argv)
             return CLI_USAGE;
         }
     }
-    if (!in || !out) {
-        usage(stderr);
-        return CLI_USAGE;
-    }
-    if (cli_refuse_overwrite("sgi-render", in, out))
-        return CLI_USAGE;
+    int bad = cli_need_in_out("sgi-render", in, out, usage);
+    if (bad)
+        return bad;
     sgi_trimesh m;
     char err[1024];
     if (sgi_mesh_read_any(in, &m, err, sizeof err) < 0) {

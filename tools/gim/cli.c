@@ -25,6 +25,15 @@ int cli_refuse_overwrite(const char *tool, const char *in, const char *out)
     return 1;
 }
 
+int cli_need_in_out(const char *tool, const char *in, const char *out, void (*usage)(FILE *f))
+{
+    if (!in || !out) {
+        usage(stderr);
+        return CLI_USAGE;
+    }
+    return cli_refuse_overwrite(tool, in, out) ? CLI_USAGE : 0;
+}
+
 uint8_t *cli_read_file(const char *path, size_t *len, size_t max, char *err, size_t errlen)
 {
     FILE *f = fopen(path, "rb");

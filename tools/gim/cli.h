@@ -4,6 +4,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #include "sgi_decoder.h"
 
@@ -23,7 +24,6 @@ uint8_t *cli_read_file(const char *path, size_t *len, size_t max, char *err, siz
 /* Open a file for writing (NULL with a message in err), and close one
  * after writing it: `ok` says whether every write succeeded; returns 0, or
  * -1 with a message when a write or the close failed. */
-#include <stdio.h>
 FILE *cli_create(const char *path, char *err, size_t errlen);
 int cli_close_written(FILE *f, int ok, const char *path, char *err, size_t errlen);
 
@@ -34,6 +34,11 @@ int cli_write_file(const char *path, const uint8_t *data, size_t len, char *err,
  * free one of *first, *second; returns 0 when it is an option or both
  * are taken (the caller then reports a usage error). */
 int cli_two_paths(const char *arg, const char **first, const char **second);
+
+/* After the options of a tool that takes IN and OUT: 0 when both are
+ * given and OUT is not IN; otherwise the usage (a path missing) or the
+ * refusal on stderr, and CLI_USAGE to exit with. */
+int cli_need_in_out(const char *tool, const char *in, const char *out, void (*usage)(FILE *f));
 
 /* Parse a non-negative integer option value; -1 when it is not one. */
 long cli_parse_count(const char *s, long max);
