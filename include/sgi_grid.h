@@ -60,4 +60,13 @@ static inline void sgi_grid_canonical(int m, int *x, int *y)
         *y = e - *y;
 }
 
+/* The triangulation of the image (the decoder's mesh): cell (x, y)-(x+1, y+1)
+ * is split along the octahedron's edges, "/" (from (x+1, y) to (x, y+1)) in
+ * the upper-left and lower-right quadrants and "\" in the other two. */
+static inline int sgi_grid_cell_slash(int m, int x, int y)
+{
+    int h = (m - 1) / 2;
+    return (x < h) == (y < h);
+}
+
 #endif

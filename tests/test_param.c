@@ -1,5 +1,6 @@
 /* test_param - spherical parametrization, remeshing and the whole encoder
  * on real meshes (the CGAL test meshes, `make meshes`). */
+#include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -11,10 +12,12 @@
 #include <cmocka.h>
 
 #include "gim.h"
+#include "gim_stretch.h"
 #include "helpers.h"
 #include "mesh_to_gim.h"
 #include "sgi_encoder.h"
 #include "sgi_grid.h"
+#include "sphere_stretch.h"
 #include "surface_distance.h"
 
 static sgi_trimesh load(const char *name)
@@ -29,11 +32,14 @@ static sgi_trimesh load(const char *name)
     return m;
 }
 
-/* The map is a bijection: every spherical triangle positive, areas 4 pi. */
+/* The map is a bijection: every spherical triangle positive, areas 4 pi,
+ * every vertex on the unit sphere; and its efficiency stays above a floor
+ * a few percent under what this code reaches. */
 static void bijective_on_real_meshes(void **state)
 {
     (void)state;
     const char *names[] = {"cow", "camel", "fandisk"};
+    const double floor[] = {0.41, 0.26, 0.73}; /* measured 0.435, 0.274, 0.768 */
     for (size_t i = 0; i < sizeof names / sizeof *names; i++) {
         sgi_trimesh m = load(names[i]);
         double *s = malloc(sizeof(double) * 3 * (size_t)m.nv);
@@ -51,7 +57,8 @@ static void bijective_on_real_meshes(void **state)
         }
         print_message("%s: %d vertices, stretch efficiency %.3f\n", names[i], m.nv,
                       st.stretch_efficiency);
-        assert_true(st.stretch_efficiency > 0.3);
+        assert_true(st.stretch_efficiency > floor[i]);
+        assert_true(st.stretch_efficiency <= 1);
         /* a folded map is caught */
         int *f = m.f;
         int t = f[1];
@@ -63,9 +70,51 @@ static void bijective_on_real_meshes(void **state)
     }
 }
 
-/* remesh, encode, decode, and measure the surface error (as Metro) */
-static double end_to_end(const char *name, size_t bytes, int n, gim *g_out)
+/* The stretch measure is right where it matters: on slivers, where the
+ * chord triangle stays fat, it agrees with the subdivided reference and
+ * grows as the sliver thins, like 1 / height^2. */
+static void stretch_sees_slivers(void **state)
 {
+    (void)state;
+    const double q[3][3] = {{0, 0, 0}, {0.01, 0, 0}, {0.005, 0.008, 0}};
+    double prev = 0;
+    for (double h = 1e-2; h > 1e-5; h /= 10) {
+        /* a, b, c near the great circle z = 0, c lifted by h */
+        double a[3] = {1, 0, 0}, b[3] = {0, 1, 0}, c[3] = {0.6, 0.6, h};
+        double l = sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+        for (int k = 0; k < 3; k++)
+            c[k] /= l;
+        double e = sgi_tri_stretch(a, b, c, q[0], q[1], q[2]);
+        double ref = sgi_tri_stretch_fine(a, b, c, q[0], q[1], q[2], 16);
+        assert_true(fabs(e - ref) < 0.05 * ref);
+        if (prev > 0)
+            assert_true(e > 50 * prev); /* 1 / h^2: x100 per decade */
+        prev = e;
+    }
+    /* a small fat triangle: the chord stretch itself */
+    double a[3] = {0, 0, 1}, b[3] = {0.01, 0, 1}, c[3] = {0, 0.01, 1};
+    double *p[3] = {a, b, c};
+    for (int k = 0; k < 3; k++) {
+        double l = sqrt(p[k][0] * p[k][0] + p[k][1] * p[k][1] + p[k][2] * p[k][2]);
+        for (int x = 0; x < 3; x++)
+            p[k][x] /= l;
+    }
+    double e = sgi_tri_stretch(a, b, c, a, b, c); /* the identity: L2^2 = 1, times the area */
+    double area = 0.5e-4;
+    assert_true(fabs(e - area) < 0.01 * area);
+}
+
+typedef struct {
+    double efficiency;   /* of the geometry image */
+    double psnr, ab, ba; /* the remesh against the mesh */
+    double coded;        /* decoded at `bytes` */
+} result;
+
+/* remesh, measure the image, encode, decode, and measure the surface error
+ * (as Metro) */
+static result end_to_end(const char *name, size_t bytes, int n)
+{
+    result r;
     sgi_trimesh m = load(name);
     sgi_gim_options o;
     sgi_gim_defaults(&o);
@@ -82,6 +131,18 @@ static double end_to_end(const char *name, size_t bytes, int n, gim *g_out)
             assert_memory_equal(g.xyz + 3 * ((size_t)y * n + x), g.xyz + 3 * ((size_t)cy * n + cx),
                                 3 * sizeof(float));
         }
+    r.efficiency = sgi_gim_stretch_efficiency(g.xyz, n);
+    gim_mesh gm;
+    assert_int_equal(gim_to_mesh(&g, &gm), 0);
+    sgi_trimesh rm = {gm.nv, gm.nf, malloc(sizeof(double) * 3 * (size_t)gm.nv), gm.f};
+    for (int i = 0; i < 3 * gm.nv; i++)
+        rm.v[i] = gm.v[i];
+    sgi_surface_error e;
+    assert_int_equal(sgi_surface_distance(&m, &rm, 300000, 1, &e), 0);
+    r.psnr = e.psnr, r.ab = e.rms_ab, r.ba = e.rms_ba;
+    free(rm.v);
+    gim_mesh_free(&gm);
+
     sgi_encode_params p;
     sgi_encode_defaults(&p);
     p.max_bytes = bytes;
@@ -89,49 +150,57 @@ static double end_to_end(const char *name, size_t bytes, int n, gim *g_out)
     size_t len;
     assert_int_equal(sgi_encode_image(g.xyz, n, &p, &s, &len, NULL, err, sizeof err), 0);
     assert_true(len <= bytes);
-    th_decode_result r = th_decode(s, len, SGI_LEVEL_FINEST, 0, 0);
-    assert_int_equal(r.status, SGI_OK);
+    th_decode_result dr = th_decode(s, len, SGI_LEVEL_FINEST, 0, 0);
+    assert_int_equal(dr.status, SGI_OK);
     gim_mesh dm;
-    assert_int_equal(gim_to_mesh(&r.image, &dm), 0);
+    assert_int_equal(gim_to_mesh(&dr.image, &dm), 0);
     sgi_trimesh d = {dm.nv, dm.nf, malloc(sizeof(double) * 3 * (size_t)dm.nv), dm.f};
     for (int i = 0; i < 3 * dm.nv; i++)
         d.v[i] = dm.v[i];
     /* the decoded mesh is a closed, connected, manifold genus-0 surface */
     if (sgi_mesh_validate(&d, err, sizeof err) != 0)
         fail_msg("decoded %s: %s", name, err);
-    sgi_surface_error e;
     assert_int_equal(sgi_surface_distance(&m, &d, 200000, 1, &e), 0);
+    r.coded = e.psnr;
     free(d.v);
     gim_mesh_free(&dm);
-    th_result_free(&r);
+    th_result_free(&dr);
     free(s);
     sgi_trimesh_free(&m);
-    if (g_out)
-        *g_out = g;
-    else
-        gim_free(&g);
-    print_message("%s %dx%d at %zu bytes: %.2f dB (Metro-style surface PSNR)\n", name, n, n, len,
-                  e.psnr);
-    return e.psnr;
+    gim_free(&g);
+    print_message("%s %dx%d: stretch efficiency %.3f, remesh %.2f dB (RMS %.3g to the mesh, %.3g "
+                  "back), %.2f dB at %zu bytes (Metro-style surface PSNR)\n",
+                  name, n, n, r.efficiency, r.psnr, r.ab, r.ba, r.coded, len);
+    return r;
 }
 
-/* Floors this code reaches, to catch regressions (BENCHMARKS.md has the
- * full figures). */
+/* Floors this code reaches, a few percent under the measured figures, to
+ * catch regressions (BENCHMARKS.md has the full figures); the remesh error
+ * stays nearly symmetric, the signature of a surface sampled everywhere. */
 static void bunny_end_to_end(void **state)
 {
     (void)state;
-    assert_true(end_to_end("bunny00", 3000, 513, NULL) > 61.0);
+    result r = end_to_end("bunny00", 3000, 513); /* measured 0.711, 93.20 dB, 66.7 dB */
+    assert_true(r.efficiency > 0.68);
+    assert_true(r.psnr > 92.2);
+    assert_true(r.ba < 1.3 * r.ab);
+    assert_true(r.coded > 66.0);
 }
 
 static void camel_end_to_end(void **state)
 {
     (void)state;
-    assert_true(end_to_end("camel", 3000, 257, NULL) > 44.0);
+    result r = end_to_end("camel", 3000, 513); /* measured 0.310, 83.95 dB, 60.0 dB */
+    assert_true(r.efficiency > 0.295);
+    assert_true(r.psnr > 83.0);
+    assert_true(r.ba < 1.3 * r.ab);
+    assert_true(r.coded > 59.3);
 }
 
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(stretch_sees_slivers),
         cmocka_unit_test(bijective_on_real_meshes),
         cmocka_unit_test(bunny_end_to_end),
         cmocka_unit_test(camel_end_to_end),

@@ -8,6 +8,7 @@
 
 #include "cli.h"
 #include "gim.h"
+#include "gim_stretch.h"
 #include "mesh_to_gim.h"
 #include "sgi_encoder.h"
 
@@ -66,12 +67,14 @@ static int from_mesh(const char *in, const sgi_gim_options *go, gim *g, const ch
     else if (sgi_mesh_to_gim(&m, go, g->xyz, sphere, &st, err, errlen) == 0)
         rc = 0;
     if (rc == 0 && verbose) {
-        fprintf(stderr, "sgi-encode: read %.2f s, simplify %.2f s, parametrize %.2f s (stretch "
-                        "efficiency %.3f), remesh %.2f s (grid-to-sphere efficiency %.3f); peak "
-                        "memory %ld MB\n",
+        fprintf(stderr, "sgi-encode: read %.2f s, simplify %.2f s, parametrize %.2f s (sphere "
+                        "stretch efficiency %.3f), remesh %.2f s (grid-to-sphere efficiency %.3f",
                 t1 - t0, st.param.seconds_simplify, st.param.seconds_embed,
-                st.param.stretch_efficiency, st.seconds_remesh, st.remesh.octa_efficiency,
-                peak_rss_mb());
+                st.param.stretch_efficiency, st.seconds_remesh, st.remesh.octa_efficiency);
+        if (go->octa.orient)
+            fprintf(stderr, "; turning the sphere took the 129x129 image from %.3f to %.3f in %.2f s",
+                    st.remesh.orient_before, st.remesh.orient_after, st.remesh.seconds_orient);
+        fprintf(stderr, "); peak memory %ld MB\n", peak_rss_mb());
     }
     if (rc == 0 && write_sphere) {
         gim_mesh sm = {m.nv, m.nf, malloc(sizeof(float) * 3 * (size_t)m.nv), m.f};
@@ -178,6 +181,9 @@ int main(int argc, char **argv)
         gim_free(&g);
         return CLI_FAIL;
     }
+    if (p.verbose)
+        fprintf(stderr, "sgi-encode: geometry image %dx%d, stretch efficiency %.3f\n", g.n, g.n,
+                sgi_gim_stretch_efficiency(g.xyz, g.n));
     uint8_t *s = NULL;
     size_t len = 0;
     sgi_encode_stats st;

@@ -6,51 +6,61 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "timer.h"
 #include <unistd.h>
 
 #include "spherical.h"
+#include "sphere_stretch.h"
+#include "timer.h"
 
 #define MAX_RING 256
-#define MIN_ORIENT 1e-17 /* smallest accepted triangle orientation */
 
 typedef struct {
     const sgi_trimesh *m;
+    const sgi_param_options *o;
     sgi_pm *pm;
-    double *p;      /* sphere positions */
-    char *present;  /* inserted so far */
-    int *order;     /* inserted vertices, in insertion order */
+    double *p;     /* sphere positions */
+    int *order;    /* inserted vertices, in insertion order */
     int count;
+    int *faces;    /* scratch: the current mesh's faces */
+    sgi_barrier barrier;
 } embed;
 
 void sgi_param_defaults(sgi_param_options *o)
 {
-    o->final_sweeps = 12;
+    o->growth = 1.5;
+    o->tolerance = 1e-3;
+    o->max_sweeps = 20;
+    o->final_sweeps = 3;
+    o->barrier = 5e-6;
     o->verbose = 0;
 }
 
-/* stretch energy of one face: squared L2 stretch of the sphere-to-surface
- * map, measured per unit of spherical area, times the surface area */
-static double face_energy(const double *a, const double *b, const double *c, const double *qa,
-                          const double *qb, const double *qc)
+/* a face is usable while it is positively oriented, relative to its size
+ * (the orientation determinant is twice the chord triangle's area) */
+static int positive(const double *a, const double *b, const double *c)
 {
-    if (!(sg_orient(a, b, c) > MIN_ORIENT))
+    double n[3];
+    sg_tri_normal(a, b, c, n);
+    double o = sg_dot(n, a), l = sg_dot(n, n);
+    return o > 0 && o * o > 1e-24 * l;
+}
+
+static double face_energy(const embed *e, const double *a, const double *b, const double *c, int ia,
+                          int ib, int ic)
+{
+    if (!positive(a, b, c))
         return INFINITY;
-    const double *d[3] = {a, b, c}, *s[3] = {qa, qb, qc};
-    double chord = sg_tri_area(a, b, c), sph = sg_sphere_area(a, b, c);
-    return sg_stretch2(d, s) * (chord / sph) * sg_tri_area(qa, qb, qc);
+    const double *q = e->m->v;
+    return sgi_tri_energy(&e->barrier, a, b, c, q + 3 * ia, q + 3 * ib, q + 3 * ic);
 }
 
 /* energy of the faces around v with v at x (INFINITY if any folds) */
 static double vertex_energy(const embed *e, int v, const double *x, const int *ring, int n)
 {
-    const double *q = e->m->v;
     double sum = 0;
-    for (int i = 0; i < n; i++) {
+    for (int i = 0; i < n && sum < INFINITY; i++) {
         int a = ring[i], b = ring[(i + 1) % n];
-        sum += face_energy(x, e->p + 3 * a, e->p + 3 * b, q + 3 * v, q + 3 * a, q + 3 * b);
-        if (sum == INFINITY)
-            break;
+        sum += face_energy(e, x, e->p + 3 * a, e->p + 3 * b, v, a, b);
     }
     return sum;
 }
@@ -74,71 +84,152 @@ static void moved(const double *p, const double *t1, const double *t2, double u,
     sg_normalize(x);
 }
 
-/* Gradient steps with a backtracking line search that never leaves the
- * kernel (any point with all faces positive keeps the map one-to-one). */
+/* One step for vertex v: a Newton step on the energy over the tangent
+ * plane (gradient and Hessian by finite differences), halved until it
+ * lowers the energy; a gradient step where the Hessian is not positive.
+ * The energy is infinite outside the kernel, so no step leaves it. */
+static int step_vertex(embed *e, int v, const int *ring, int n, double *e0)
+{
+    double *p = e->p + 3 * v, t1[3], t2[3], x[3];
+    double len = 0, mn = INFINITY;
+    for (int i = 0; i < n; i++) {
+        double d = sqrt((e->p[3 * ring[i]] - p[0]) * (e->p[3 * ring[i]] - p[0]) +
+                        (e->p[3 * ring[i] + 1] - p[1]) * (e->p[3 * ring[i] + 1] - p[1]) +
+                        (e->p[3 * ring[i] + 2] - p[2]) * (e->p[3 * ring[i] + 2] - p[2]));
+        len += d / n;
+        mn = d < mn ? d : mn;
+    }
+    if (!(mn > 0))
+        return 0;
+    tangent_basis(p, t1, t2);
+    double h = 1e-4 * mn, E[2][2];
+    for (int k = 0; k < 2; k++)
+        for (int s = 0; s < 2; s++) {
+            double d = s ? -h : h;
+            moved(p, t1, t2, k ? 0 : d, k ? d : 0, x);
+            E[k][s] = vertex_energy(e, v, x, ring, n);
+        }
+    double g[2], H[3] = {0, 0, 0};
+    int newton = 1;
+    for (int k = 0; k < 2; k++) {
+        if (isfinite(E[k][0]) && isfinite(E[k][1])) {
+            g[k] = (E[k][0] - E[k][1]) / (2 * h);
+            H[2 * k] = (E[k][0] - 2 * *e0 + E[k][1]) / (h * h);
+        } else {
+            g[k] = isfinite(E[k][0]) ? (E[k][0] - *e0) / h : isfinite(E[k][1]) ? (*e0 - E[k][1]) / h : 0;
+            newton = 0;
+        }
+    }
+    double gl = sqrt(g[0] * g[0] + g[1] * g[1]);
+    if (!(gl > 0))
+        return 0;
+    double du, dv;
+    if (newton) {
+        moved(p, t1, t2, h, h, x);
+        double ehh = vertex_energy(e, v, x, ring, n);
+        H[1] = (ehh - E[0][0] - E[1][0] + *e0) / (h * h);
+        double det = H[0] * H[2] - H[1] * H[1];
+        newton = isfinite(ehh) && H[0] > 0 && det > 0;
+        if (newton) {
+            du = -(H[2] * g[0] - H[1] * g[1]) / det;
+            dv = -(H[0] * g[1] - H[1] * g[0]) / det;
+        }
+    }
+    double dl;
+    if (!newton || !((dl = sqrt(du * du + dv * dv)) > 0)) {
+        du = -g[0] / gl * 0.25 * len, dv = -g[1] / gl * 0.25 * len;
+        dl = 0.25 * len;
+    }
+    if (dl > 0.5 * len) { /* never more than half a ring edge at once */
+        du *= 0.5 * len / dl, dv *= 0.5 * len / dl;
+        dl = 0.5 * len;
+    }
+    for (; dl > 1e-7 * mn; dl *= 0.5, du *= 0.5, dv *= 0.5) {
+        moved(p, t1, t2, du, dv, x);
+        double e1 = vertex_energy(e, v, x, ring, n);
+        if (e1 < *e0) {
+            /* the full step helped: a longer one may help more (far from
+             * the minimum, as when a sliver opens, Newton steps are short) */
+            double xb[3];
+            while (dl < 0.25 * len) {
+                dl *= 2, du *= 2, dv *= 2;
+                moved(p, t1, t2, du, dv, xb);
+                double e2 = vertex_energy(e, v, xb, ring, n);
+                if (!(e2 < e1))
+                    break;
+                e1 = e2;
+                memcpy(x, xb, sizeof xb);
+            }
+            memcpy(p, x, sizeof x);
+            *e0 = e1;
+            return 1;
+        }
+    }
+    return 0;
+}
+
 static void optimize_vertex(embed *e, int v, int iterations)
 {
     int ring[MAX_RING];
     int n = sgi_pm_ring(e->pm, v, ring, MAX_RING);
     if (n < 3)
         return;
-    double *p = e->p + 3 * v, t1[3], t2[3], x[3];
-    double e0 = vertex_energy(e, v, p, ring, n);
+    double e0 = vertex_energy(e, v, e->p + 3 * v, ring, n);
     if (!isfinite(e0))
         return;
-    for (int iter = 0; iter < iterations; iter++) {
-        double len = 0, mn = INFINITY;
-        for (int i = 0; i < n; i++) {
-            const double *w = e->p + 3 * ring[i];
-            double d = sqrt((w[0] - p[0]) * (w[0] - p[0]) + (w[1] - p[1]) * (w[1] - p[1]) +
-                            (w[2] - p[2]) * (w[2] - p[2]));
-            len += d / n;
-            mn = d < mn ? d : mn;
-        }
-        if (!(mn > 0))
-            return;
-        tangent_basis(p, t1, t2);
-        double h = 1e-4 * mn, g[2];
-        for (int k = 0; k < 2; k++) {
-            moved(p, t1, t2, k == 0 ? h : 0, k == 1 ? h : 0, x);
-            double ep = vertex_energy(e, v, x, ring, n);
-            moved(p, t1, t2, k == 0 ? -h : 0, k == 1 ? -h : 0, x);
-            double em = vertex_energy(e, v, x, ring, n);
-            if (!isfinite(ep) || !isfinite(em))
-                g[k] = isfinite(ep) ? (ep - e0) / h : isfinite(em) ? (e0 - em) / h : 0;
-            else
-                g[k] = (ep - em) / (2 * h);
-        }
-        double gl = sqrt(g[0] * g[0] + g[1] * g[1]);
-        if (!(gl > 0))
-            return;
-        int moved_ok = 0;
-        for (double s = 0.5 * len; s > 1e-6 * mn; s *= 0.5) {
-            moved(p, t1, t2, -s * g[0] / gl, -s * g[1] / gl, x);
-            double e1 = vertex_energy(e, v, x, ring, n);
-            if (e1 < e0) {
-                memcpy(p, x, sizeof x);
-                e0 = e1;
-                moved_ok = 1;
-                break;
-            }
-        }
-        if (!moved_ok)
-            return;
-    }
+    for (int i = 0; i < iterations && step_vertex(e, v, ring, n, &e0); i++)
+        ;
 }
 
 static int feasible(const embed *e, const double *x, const int *ring, int n)
 {
     for (int i = 0; i < n; i++)
-        if (!(sg_orient(x, e->p + 3 * ring[i], e->p + 3 * ring[(i + 1) % n]) > MIN_ORIENT))
+        if (!positive(x, e->p + 3 * ring[i], e->p + 3 * ring[(i + 1) % n]))
             return 0;
     return 1;
 }
 
+/* a point just off ring vertex ring[at], inside the wedge between its two
+ * ring edges; 0 if the kernel does not reach there */
+static int place_near(const embed *e, const int *ring, int n, int at, double *x)
+{
+    const double *p1 = e->p + 3 * ring[at], *pa = e->p + 3 * ring[(at + n - 1) % n],
+                 *pb = e->p + 3 * ring[(at + 1) % n];
+    double ta[3], tb[3], d[3], c[3];
+    for (int k = 0; k < 3; k++) {
+        ta[k] = pa[k] - p1[k] * sg_dot(pa, p1);
+        tb[k] = pb[k] - p1[k] * sg_dot(pb, p1);
+    }
+    sg_normalize(ta);
+    sg_normalize(tb);
+    /* ring order a, v1, b runs counter-clockwise around the new vertex:
+     * the wedge is convex at v1 when a, v1, b turn left */
+    double sign = sg_orient(pa, p1, pb) > 0 ? 1 : -1;
+    for (int k = 0; k < 3; k++)
+        d[k] = sign * (ta[k] + tb[k]);
+    if (sqrt(sg_dot(d, d)) < 1e-12) /* straight: go sideways */
+        sg_cross(p1, ta, d);
+    sg_normalize(d);
+    double len = fmin(sqrt((pa[0] - p1[0]) * (pa[0] - p1[0]) + (pa[1] - p1[1]) * (pa[1] - p1[1]) +
+                           (pa[2] - p1[2]) * (pa[2] - p1[2])),
+                      sqrt((pb[0] - p1[0]) * (pb[0] - p1[0]) + (pb[1] - p1[1]) * (pb[1] - p1[1]) +
+                           (pb[2] - p1[2]) * (pb[2] - p1[2])));
+    for (double t = 0.25 * len; t > 1e-9 * len; t *= 0.5) {
+        for (int k = 0; k < 3; k++)
+            c[k] = p1[k] + t * d[k];
+        sg_normalize(c);
+        if (feasible(e, c, ring, n)) {
+            memcpy(x, c, sizeof c);
+            return 1;
+        }
+    }
+    return 0;
+}
+
 /* A point inside the kernel of v0's ring: the ring's centroid when that
- * works, else a point just off v1 inside the wedge between the ring edges
- * at v1 (the kernel is never empty next to v1). */
+ * works, else a point just off v1 inside the wedge between its ring edges
+ * (the kernel is never empty next to v1), else next to another ring
+ * vertex. */
 static int place(embed *e, const sgi_vsplit *s)
 {
     int ring[MAX_RING];
@@ -154,64 +245,62 @@ static int place(embed *e, const sgi_vsplit *s)
         memcpy(x, c, sizeof c);
         return 0;
     }
-    int at = -1;
+    int at = 0;
     for (int i = 0; i < n; i++)
         if (ring[i] == s->v1)
             at = i;
-    if (at < 0)
-        return -1;
-    const double *p1 = e->p + 3 * s->v1, *pa = e->p + 3 * ring[(at + n - 1) % n],
-                 *pb = e->p + 3 * ring[(at + 1) % n];
-    double ta[3], tb[3], d[3];
-    for (int k = 0; k < 3; k++) {
-        ta[k] = pa[k] - p1[k] * sg_dot(pa, p1);
-        tb[k] = pb[k] - p1[k] * sg_dot(pb, p1);
-    }
-    sg_normalize(ta);
-    sg_normalize(tb);
-    /* ring order a, v1, b runs counter-clockwise around v0: the wedge is
-     * convex at v1 when a, v1, b turn left */
-    double sign = sg_orient(pa, p1, pb) > 0 ? 1 : -1;
-    for (int k = 0; k < 3; k++)
-        d[k] = sign * (ta[k] + tb[k]);
-    if (sqrt(sg_dot(d, d)) < 1e-12) { /* straight: go sideways */
-        sg_cross(p1, ta, d);
-    }
-    sg_normalize(d);
-    double len = fmin(sqrt((pa[0] - p1[0]) * (pa[0] - p1[0]) + (pa[1] - p1[1]) * (pa[1] - p1[1]) +
-                           (pa[2] - p1[2]) * (pa[2] - p1[2])),
-                      sqrt((pb[0] - p1[0]) * (pb[0] - p1[0]) + (pb[1] - p1[1]) * (pb[1] - p1[1]) +
-                           (pb[2] - p1[2]) * (pb[2] - p1[2])));
-    for (double t = 0.25 * len; t > 1e-12 * len; t *= 0.5) {
-        for (int k = 0; k < 3; k++)
-            c[k] = p1[k] + t * d[k];
-        sg_normalize(c);
-        if (feasible(e, c, ring, n)) {
-            memcpy(x, c, sizeof c);
+    for (int i = 0; i < n; i++)
+        if (place_near(e, ring, n, (at + i) % n, x))
             return 0;
-        }
-    }
     return -1;
 }
 
 /* progress on stderr: a running count on a terminal, quarters otherwise */
-static void progress(const sgi_param_options *o, int done, int total)
+static void progress(const sgi_param_options *o, int done, int total, int *quarter)
 {
-    static int quarter;
     if (!o->verbose)
         return;
     if (isatty(2)) {
         fprintf(stderr, "\rsgi-encode: parametrization %d/%d vertices", done, total);
-    } else if (4L * done >= (long)(quarter + 1) * total && quarter < 3) {
-        quarter = (int)(4L * done / total);
+    } else if (4L * done >= (long)(*quarter + 1) * total && *quarter < 3) {
+        *quarter = (int)(4L * done / total);
         fprintf(stderr, "sgi-encode: parametrization %d/%d vertices\n", done, total);
     }
 }
 
-static void sweep(embed *e)
+/* the energy of the current mesh */
+static double level_energy(embed *e)
 {
-    for (int i = 0; i < e->count; i++)
-        optimize_vertex(e, e->order[i], 2);
+    int nf = sgi_pm_faces(e->pm, e->faces, 2 * e->m->nv);
+    double sum = 0;
+    const double *p = e->p;
+    for (int i = 0; i < nf; i++) {
+        const int *t = e->faces + 3 * i;
+        sum += face_energy(e, p + 3 * t[0], p + 3 * t[1], p + 3 * t[2], t[0], t[1], t[2]);
+    }
+    return sum;
+}
+
+/* Global passes over every vertex inserted so far, until a pass lowers the
+ * energy by less than the tolerance. */
+static void global_passes(embed *e, int max_sweeps)
+{
+    /* the barrier's scale follows the current mesh's area */
+    int nf = sgi_pm_faces(e->pm, e->faces, 2 * e->m->nv);
+    double area = 0;
+    const double *q = e->m->v;
+    for (int i = 0; i < nf; i++)
+        area += sg_tri_area(q + 3 * e->faces[3 * i], q + 3 * e->faces[3 * i + 1], q + 3 * e->faces[3 * i + 2]);
+    e->barrier.s2 = area / (4 * M_PI);
+    double before = level_energy(e);
+    for (int k = 0; k < max_sweeps; k++) {
+        for (int i = 0; i < e->count; i++)
+            optimize_vertex(e, e->order[i], 2);
+        double after = level_energy(e);
+        if (!(before - after > e->o->tolerance * after))
+            break;
+        before = after;
+    }
 }
 
 /* the base tetrahedron on a regular tetrahedron, positively oriented */
@@ -223,7 +312,6 @@ static void place_base(embed *e)
     for (int i = 0; i < 4; i++) {
         for (int k = 0; k < 3; k++)
             e->p[3 * bv[i] + k] = t[i][k] / sqrt(3.0);
-        e->present[bv[i]] = 1;
         e->order[e->count++] = bv[i];
     }
     const double *a = e->p + 3 * bf[0], *b = e->p + 3 * bf[1], *c = e->p + 3 * bf[2];
@@ -234,6 +322,46 @@ static void place_base(embed *e)
             e->p[3 * bv[1] + k] = tmp;
         }
     }
+}
+
+/* Replays the vertex splits; returns 0, or -1 with err. */
+static int embed_all(embed *e, char *err, size_t errlen)
+{
+    const sgi_param_options *o = e->o;
+    int next_global = 6, ns = sgi_pm_num_splits(e->pm), quarter = 0;
+    place_base(e);
+    global_passes(e, o->max_sweeps);
+    for (int i; (i = sgi_pm_refine(e->pm)) >= 0;) {
+        sgi_vsplit s = sgi_pm_split(e->pm, i);
+        if (place(e, &s) < 0) {
+            snprintf(err, errlen, "no point inside the kernel of vertex %d's 1-ring (split %d of %d)",
+                     s.v0, i, ns);
+            return -1;
+        }
+        e->order[e->count++] = s.v0;
+        /* local: the new vertex and its neighbours */
+        int ring[MAX_RING];
+        int n = sgi_pm_ring(e->pm, s.v0, ring, MAX_RING);
+        for (int pass = 0; pass < 2; pass++) {
+            optimize_vertex(e, s.v0, 3);
+            for (int j = 0; j < n; j++)
+                optimize_vertex(e, ring[j], 1);
+        }
+        if (e->count >= next_global) {
+            global_passes(e, o->max_sweeps);
+            next_global = (int)(e->count * o->growth) + 1;
+            progress(o, e->count, e->m->nv, &quarter);
+        }
+    }
+    global_passes(e, o->final_sweeps);
+    if (o->verbose)
+        fprintf(stderr, "%ssgi-encode: parametrization %d/%d vertices, done\n",
+                isatty(2) ? "\r" : "", e->count, e->m->nv);
+    if (e->count != e->m->nv) {
+        snprintf(err, errlen, "%d of %d vertices reached the sphere", e->count, e->m->nv);
+        return -1;
+    }
+    return 0;
 }
 
 int sgi_sphere_parametrize(const sgi_trimesh *m, const sgi_param_options *o, double *sphere,
@@ -248,59 +376,25 @@ int sgi_sphere_parametrize(const sgi_trimesh *m, const sgi_param_options *o, dou
     if (!pm)
         return -1;
     double t1 = sgi_seconds();
-    embed e = {m, pm, sphere, calloc((size_t)m->nv, 1), malloc(sizeof(int) * (size_t)m->nv), 0};
+    embed e = {m, o, pm, sphere, malloc(sizeof(int) * (size_t)m->nv), 0,
+               malloc(sizeof(int) * 6 * (size_t)m->nv), {o->barrier, 1}};
     int rc = -1;
-    if (!e.present || !e.order) {
+    if (!e.order || !e.faces)
         snprintf(err, errlen, "out of memory");
-        goto done;
+    else if (embed_all(&e, err, errlen) == 0) {
+        if (sgi_sphere_check(m, sphere, stats) < 0)
+            snprintf(err, errlen,
+                     "the spherical map is not one-to-one (smallest orientation %g, area error %g)",
+                     stats->min_orientation, stats->area_error);
+        else
+            rc = 0;
     }
-    place_base(&e);
-    int next_global = 6, ns = sgi_pm_num_splits(pm);
-    for (int i; (i = sgi_pm_refine(pm)) >= 0;) {
-        sgi_vsplit s = sgi_pm_split(pm, i);
-        if (place(&e, &s) < 0) {
-            snprintf(err, errlen, "no point inside the kernel of vertex %d's 1-ring (split %d of %d)",
-                     s.v0, i, ns);
-            goto done;
-        }
-        e.present[s.v0] = 1;
-        e.order[e.count++] = s.v0;
-        /* local: the new vertex and its neighbours */
-        int ring[MAX_RING];
-        int n = sgi_pm_ring(pm, s.v0, ring, MAX_RING);
-        for (int pass = 0; pass < 2; pass++) {
-            optimize_vertex(&e, s.v0, 3);
-            for (int j = 0; j < n; j++)
-                optimize_vertex(&e, ring[j], 1);
-        }
-        if (e.count >= next_global) {
-            sweep(&e);
-            next_global = (int)(e.count * 1.5) + 1;
-            progress(o, e.count, m->nv);
-        }
-    }
-    for (int k = 0; k < o->final_sweeps; k++)
-        sweep(&e);
-    if (o->verbose)
-        fprintf(stderr, "%ssgi-encode: parametrization %d/%d vertices, done\n",
-                isatty(2) ? "\r" : "", e.count, m->nv);
-    if (e.count != m->nv) {
-        snprintf(err, errlen, "%d of %d vertices reached the sphere", e.count, m->nv);
-        goto done;
-    }
-    if (sgi_sphere_check(m, sphere, stats) < 0) {
-        snprintf(err, errlen,
-                 "the spherical map is not one-to-one (smallest orientation %g, area error %g)",
-                 stats->min_orientation, stats->area_error);
-        goto done;
-    }
-    stats->stretch_efficiency = sgi_sphere_stretch_efficiency(m, sphere);
-    rc = 0;
-done:
     stats->seconds_simplify = t1 - t0;
     stats->seconds_embed = sgi_seconds() - t1;
-    free(e.present);
+    if (rc == 0)
+        stats->stretch_efficiency = sgi_sphere_stretch_efficiency(m, sphere);
     free(e.order);
+    free(e.faces);
     sgi_pm_free(pm);
     return rc;
 }
@@ -323,14 +417,12 @@ int sgi_sphere_check(const sgi_trimesh *m, const double *p, sgi_param_stats *sta
 double sgi_sphere_stretch_efficiency(const sgi_trimesh *m, const double *p)
 {
     double num = 0, area = 0;
+    const double *q = m->v;
     for (int f = 0; f < m->nf; f++) {
         const int *t = m->f + 3 * f;
-        const double *q = m->v;
-        double e = face_energy(p + 3 * t[0], p + 3 * t[1], p + 3 * t[2], q + 3 * t[0], q + 3 * t[1],
+        num += sgi_tri_stretch(p + 3 * t[0], p + 3 * t[1], p + 3 * t[2], q + 3 * t[0], q + 3 * t[1],
                                q + 3 * t[2]);
-        num += e;
         area += sg_tri_area(q + 3 * t[0], q + 3 * t[1], q + 3 * t[2]);
     }
-    double l2 = sqrt(num / area);
-    return sqrt(area / (4 * M_PI)) / l2;
+    return num > 0 ? area * area / (4 * M_PI * num) : 0;
 }

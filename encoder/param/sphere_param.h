@@ -6,10 +6,11 @@
  * is mapped to a regular one inscribed in the unit sphere, and the vertex
  * splits are replayed coarse to fine.  Each new vertex is placed inside the
  * kernel of its spherical 1-ring, so the map stays one-to-one; the L2
- * stretch (Sander et al. 2001) of the sphere-to-surface map is minimised
- * locally after each insertion and globally each time the vertex count has
- * grown by 1.5x.  Every move keeps every spherical triangle positively
- * oriented.
+ * stretch (Sander et al. 2001) of the sphere-to-surface map, measured as
+ * sphere_stretch.h does so that slivers on the sphere cost what they
+ * should, is minimised locally after each insertion and globally, until
+ * it settles, each time the vertex count has grown by 1.5x.  Every move
+ * keeps every spherical triangle positively oriented.
  */
 #ifndef SGI_SPHERE_PARAM_H
 #define SGI_SPHERE_PARAM_H
@@ -19,12 +20,19 @@
 #include "sgi_mesh.h"
 
 typedef struct {
-    int final_sweeps; /* global passes after the last insertion (default 12) */
+    double growth;    /* a global optimisation each time the vertex count has
+                       * grown by this factor (default 1.5) */
+    double tolerance; /* global passes stop when one lowers the energy by less
+                       * than this fraction (default 1e-3) */
+    int max_sweeps;   /* at most this many passes each time (default 20) */
+    int final_sweeps; /* and after the last insertion (default 3) */
+    double barrier;   /* weight of the barrier against extreme compression
+                       * (sphere_stretch.h; default 5e-6, 0: none) */
     int verbose;      /* progress on stderr */
 } sgi_param_options;
 
 typedef struct {
-    double stretch_efficiency; /* sqrt(area / 4 pi) / L2 stretch, 1 = ideal */
+    double stretch_efficiency; /* A^2 / (4 pi sum E(T)) (sphere_stretch.h), 1 = ideal */
     double seconds_simplify, seconds_embed;
     double min_orientation;    /* smallest triangle orientation det (> 0) */
     double area_error;         /* |sum of spherical areas - 4 pi| */
@@ -41,7 +49,8 @@ int sgi_sphere_parametrize(const sgi_trimesh *m, const sgi_param_options *o, dou
  * spherical areas summing to 4 pi.  Returns 0 if it is a bijection. */
 int sgi_sphere_check(const sgi_trimesh *m, const double *sphere, sgi_param_stats *stats);
 
-/* L2 stretch efficiency of a spherical map (1 = uniform). */
+/* L2 stretch efficiency of a spherical map, A^2 / (4 pi sum E(T)) (1 =
+ * uniform up to scale). */
 double sgi_sphere_stretch_efficiency(const sgi_trimesh *m, const double *sphere);
 
 #endif

@@ -14,6 +14,7 @@ void sgi_octa_defaults(sgi_octa_options *o)
     o->optimize = 1;
     o->coarse = 65;
     o->sweeps = 60;
+    o->orient = 1;
 }
 
 /* the point of the unfolded octahedron |x|+|y|+|z| = 1 for grid (gx, gy),
@@ -43,11 +44,11 @@ typedef struct {
 } grid_mesh;
 
 /* the quad (x, y)-(x+1, y+1) split along the octahedron's edges */
-static void quad(int x, int y, int h, int t[2][3][2])
+static void quad(int n, int x, int y, int t[2][3][2])
 {
     int a[2] = {x, y}, b[2] = {x + 1, y}, c[2] = {x, y + 1}, d[2] = {x + 1, y + 1};
     int (*q)[3][2] = t;
-    if ((x < h) == (y < h)) { /* "/" diagonal */
+    if (sgi_grid_cell_slash(n, x, y)) {
         memcpy(q[0][0], a, sizeof a), memcpy(q[0][1], c, sizeof a), memcpy(q[0][2], b, sizeof a);
         memcpy(q[1][0], b, sizeof a), memcpy(q[1][1], c, sizeof a), memcpy(q[1][2], d, sizeof a);
     } else {
@@ -81,7 +82,6 @@ static int grid_build(grid_mesh *g, int n, sgi_domain dom)
 {
     memset(g, 0, sizeof *g);
     g->n = n;
-    int h = (n - 1) / 2;
     g->id = malloc(sizeof(int) * (size_t)n * n);
     g->f = malloc(sizeof(int) * 6 * (size_t)(n - 1) * (n - 1));
     g->dom = malloc(sizeof(double) * 18 * (size_t)(n - 1) * (n - 1));
@@ -106,7 +106,7 @@ static int grid_build(grid_mesh *g, int n, sgi_domain dom)
     for (int y = 0; y < n - 1; y++)
         for (int x = 0; x < n - 1; x++) {
             int t[2][3][2];
-            quad(x, y, h, t);
+            quad(n, x, y, t);
             for (int i = 0; i < 2; i++, g->nf++)
                 for (int k = 0; k < 3; k++) {
                     g->f[3 * g->nf + k] = g->id[t[i][k][1] * n + t[i][k][0]];
@@ -212,13 +212,13 @@ static double efficiency(const grid_mesh *g)
         dom += sg_tri_area(g->dom + 9 * f, g->dom + 9 * f + 3, g->dom + 9 * f + 6);
     }
     /* ideal: uniform, L2^2 = 4 pi / domain area */
-    return sqrt(4 * M_PI / dom) / sqrt(e / (4 * M_PI));
+    return (4 * M_PI / dom) / (e / (4 * M_PI));
 }
 
 /* interpolate the coarse map at fine grid point (fx, fy) in coarse units */
 static void interpolate(const grid_mesh *g, sgi_domain dom, double fx, double fy, double out[3])
 {
-    int n = g->n, h = (n - 1) / 2;
+    int n = g->n;
     int x = (int)floor(fx), y = (int)floor(fy);
     if (x >= n - 1)
         x = n - 2;
@@ -229,7 +229,7 @@ static void interpolate(const grid_mesh *g, sgi_domain dom, double fx, double fy
                           g->s + 3 * g->id[(y + 1) * n + x], g->s + 3 * g->id[(y + 1) * n + x + 1]};
     if (dom == SGI_DOMAIN_FLAT) { /* bilinear */
         w[0] = (1 - a) * (1 - b), w[1] = a * (1 - b), w[2] = (1 - a) * b, w[3] = a * b;
-    } else if ((x < h) == (y < h)) { /* triangle filter, "/" diagonal */
+    } else if (sgi_grid_cell_slash(n, x, y)) { /* triangle filter, "/" diagonal */
         if (a + b <= 1)
             w[0] = 1 - a - b, w[1] = a, w[2] = b, w[3] = 0;
         else

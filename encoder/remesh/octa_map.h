@@ -20,6 +20,8 @@ typedef struct {
     int optimize;    /* 0: the normalised octahedron point */
     int coarse;      /* grid of the optimisation, 2^k+1 (default 65) */
     int sweeps;      /* optimisation passes (default 60) */
+    int orient;      /* rotate the sphere under the grid for the most even
+                      * sampling of the surface (orient.h; default 1) */
 } sgi_octa_options;
 
 void sgi_octa_defaults(sgi_octa_options *o);

@@ -1,8 +1,9 @@
 /*
  * remesh.h - resampling a spherically parametrized mesh onto a geometry
- * image: each grid sample is mapped to the sphere (octa_map.h), located in
- * the spherical triangulation, and given the barycentric blend of that
- * triangle's original positions.
+ * image: each grid sample is mapped to the sphere (octa_map.h), the sphere
+ * turned under the grid to where the image samples the surface most evenly
+ * (orient.h), and each sample located in the spherical triangulation and
+ * given the blend of that triangle's original positions (sphere_locate.h).
  */
 #ifndef SGI_REMESH_H
 #define SGI_REMESH_H
@@ -14,6 +15,8 @@
 
 typedef struct {
     double octa_efficiency; /* stretch efficiency of the grid-to-sphere map */
+    double orient_before, orient_after; /* image efficiency (129 x 129) unrotated, rotated */
+    double seconds_orient;
     long walk_steps;        /* point-location steps, all samples */
 } sgi_remesh_stats;
 

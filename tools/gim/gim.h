@@ -23,6 +23,21 @@ void gim_free(gim *g);
  * differences, two antipodal lights), as PNG. */
 int gim_write_png(const char *path, const gim *g, char *err, size_t errlen);
 
+/* Any 8-bit RGB picture (w * h * 3 bytes, rows top to bottom) as PNG. */
+int gim_write_rgb_png(const char *path, const unsigned char *rgb, int w, int h, char *err,
+                      size_t errlen);
+
+/* A mesh flat-shaded with a z-buffer into a W x W RGB picture, looking down
+ * -z (front), -x (side) or -y (top); each face takes the mean of its
+ * vertices' colours (vcolor: nv * 3 bytes, NULL for a plain grey-blue).
+ * Returns 0, or -1 when out of memory. */
+typedef enum { GIM_VIEW_FRONT, GIM_VIEW_SIDE, GIM_VIEW_TOP } gim_view;
+int gim_render(const double *v, int nv, const int *f, int nf, const unsigned char *vcolor,
+               gim_view view, int W, unsigned char *img);
+
+/* A colour ramp: blue (t = 0) through cyan, green and yellow to red (1). */
+void gim_ramp(double t, unsigned char rgb[3]);
+
 /* Analytic shapes sampled through the octahedral map. */
 typedef enum { GIM_SPHERE, GIM_ELLIPSOID, GIM_BLOB, GIM_SUPERQUADRIC, GIM_NSHAPES } gim_shape;
 const char *gim_shape_name(gim_shape s);

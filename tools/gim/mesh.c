@@ -33,7 +33,7 @@ static double signed_volume(const gim_mesh *m)
 
 int gim_to_mesh(const gim *g, gim_mesh *m)
 {
-    int n = g->n, h = (n - 1) / 2;
+    int n = g->n;
     memset(m, 0, sizeof *m);
     int *id = malloc((size_t)n * n * sizeof *id);
     m->v = malloc((size_t)n * n * 3 * sizeof(float));
@@ -60,9 +60,7 @@ int gim_to_mesh(const gim *g, gim_mesh *m)
     for (int y = 0; y < n - 1; y++)
         for (int x = 0; x < n - 1; x++) {
             int a = y * n + x, b = a + 1, c = a + n, d = c + 1;
-            /* diagonals follow the octahedron's edges: "/" in the upper-left
-             * and lower-right quadrants, "\" in the other two */
-            if ((x < h) == (y < h)) {
+            if (sgi_grid_cell_slash(n, x, y)) {
                 add_tri(m, id, n, a, c, b);
                 add_tri(m, id, n, b, c, d);
             } else {

@@ -37,7 +37,9 @@ static void shade(const gim *g, int x, int y, unsigned char rgb[3])
         rgb[k] = (unsigned char)(255 * (col[k] > 1 ? 1 : col[k]));
 }
 
-int gim_write_png(const char *path, const gim *g, char *err, size_t errlen)
+/* an 8-bit RGB picture, rows top to bottom; `row` fills row y */
+static int write_rgb(const char *path, int w, int h, void (*row)(const void *ctx, int y, unsigned char *out),
+                     const void *ctx, char *err, size_t errlen)
 {
     FILE *f = fopen(path, "wb");
     if (!f) {
@@ -46,29 +48,58 @@ int gim_write_png(const char *path, const gim *g, char *err, size_t errlen)
     }
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
     png_infop info = png ? png_create_info_struct(png) : NULL;
-    unsigned char *row = malloc((size_t)g->n * 3);
-    if (!png || !info || !row || setjmp(png_jmpbuf(png))) {
+    unsigned char *buf = malloc((size_t)w * 3);
+    if (!png || !info || !buf || setjmp(png_jmpbuf(png))) {
         png_destroy_write_struct(&png, &info);
-        free(row);
+        free(buf);
         fclose(f);
         snprintf(err, errlen, "%s: PNG write failed", path);
         return -1;
     }
     png_init_io(png, f);
-    png_set_IHDR(png, info, (png_uint_32)g->n, (png_uint_32)g->n, 8, PNG_COLOR_TYPE_RGB,
-                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_write_info(png, info);
-    for (int y = 0; y < g->n; y++) {
-        for (int x = 0; x < g->n; x++)
-            shade(g, x, y, row + 3 * x);
-        png_write_row(png, row);
+    for (int y = 0; y < h; y++) {
+        row(ctx, y, buf);
+        png_write_row(png, buf);
     }
     png_write_end(png, NULL);
     png_destroy_write_struct(&png, &info);
-    free(row);
+    free(buf);
     if (fclose(f) != 0) {
         snprintf(err, errlen, "%s: write failed: %s", path, strerror(errno));
         return -1;
     }
     return 0;
+}
+
+static void shaded_row(const void *ctx, int y, unsigned char *out)
+{
+    const gim *g = ctx;
+    for (int x = 0; x < g->n; x++)
+        shade(g, x, y, out + 3 * x);
+}
+
+int gim_write_png(const char *path, const gim *g, char *err, size_t errlen)
+{
+    return write_rgb(path, g->n, g->n, shaded_row, g, err, errlen);
+}
+
+typedef struct {
+    const unsigned char *rgb;
+    int w;
+} picture;
+
+static void picture_row(const void *ctx, int y, unsigned char *out)
+{
+    const picture *p = ctx;
+    memcpy(out, p->rgb + (size_t)3 * p->w * y, (size_t)3 * p->w);
+}
+
+int gim_write_rgb_png(const char *path, const unsigned char *rgb, int w, int h, char *err,
+                      size_t errlen)
+{
+    picture p = {rgb, w};
+    return write_rgb(path, w, h, picture_row, &p, err, errlen);
 }

@@ -139,6 +139,29 @@ static int grid_build(tri_grid *g, const sgi_trimesh *m)
     return 0;
 }
 
+/* squared distance from p to cell (x, y, z); the items of a cell may reach
+ * out of it, but a triangle that does is also listed in the cells it
+ * reaches, so a cell farther than the best distance holds nothing closer
+ * that another searched cell does not */
+static double box_dist2(const tri_grid *g, const double *p, int x, int y, int z)
+{
+    int c[3] = {x, y, z};
+    double d2 = 0;
+    for (int k = 0; k < 3; k++) {
+        double lo = g->lo[k] + c[k] * g->cell, hi = lo + g->cell, d = 0;
+        if (c[k] == 0)
+            lo = -INFINITY; /* edge cells hold what clamps into them */
+        if (c[k] == g->g[k] - 1)
+            hi = INFINITY;
+        if (p[k] < lo)
+            d = lo - p[k];
+        else if (p[k] > hi)
+            d = p[k] - hi;
+        d2 += d * d;
+    }
+    return d2;
+}
+
 /* distance to the nearest triangle: cells in growing shells until the
  * shell is farther than the best distance found */
 static double nearest(const tri_grid *g, const double *p)
@@ -166,6 +189,8 @@ static double nearest(const tri_grid *g, const double *p)
                     if (abs(x - c[0]) != r && abs(y - c[1]) != r && abs(z - c[2]) != r)
                         continue;
                     if (x < 0 || y < 0 || z < 0 || x >= g->g[0] || y >= g->g[1] || z >= g->g[2])
+                        continue;
+                    if (box_dist2(g, p, x, y, z) > best)
                         continue;
                     int ci = cell_index(g, x, y, z);
                     for (int i = g->start[ci]; i < g->start[ci + 1]; i++) {
@@ -229,6 +254,16 @@ static int one_way(const sgi_trimesh *a, const tri_grid *gb, long samples, unsig
     *rms = sqrt(sum / (double)samples);
     *mx = m;
     return 0;
+}
+
+int sgi_point_distances(const sgi_trimesh *m, const double *pts, long n, double *d)
+{
+    tri_grid g;
+    int rc = grid_build(&g, m);
+    for (long i = 0; rc == 0 && i < n; i++)
+        d[i] = nearest(&g, pts + 3 * i);
+    free(g.start), free(g.items);
+    return rc;
 }
 
 int sgi_surface_distance(const sgi_trimesh *a, const sgi_trimesh *b, long samples,

@@ -24,4 +24,8 @@ typedef struct {
 int sgi_surface_distance(const sgi_trimesh *a, const sgi_trimesh *b, long samples,
                          unsigned seed, sgi_surface_error *out);
 
+/* d[i]: the distance from point pts[3 i ..] to the surface m, for n points.
+ * Returns 0, or -1 when out of memory. */
+int sgi_point_distances(const sgi_trimesh *m, const double *pts, long n, double *d);
+
 #endif

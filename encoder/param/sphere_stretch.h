@@ -1,0 +1,59 @@
+/*
+ * sphere_stretch.h - the stretch of the map from a spherical triangle to its
+ * surface triangle: the energy the spherical parametrization minimises, and
+ * the figure it reports.
+ *
+ * Inside a face, the map from the sphere to the surface is the one the
+ * remesher samples: a sphere point is projected centrally onto the plane of
+ * the face's chord triangle, then mapped affinely onto the surface
+ * triangle.  Its L2 stretch (Sander et al. 2001) over the face, weighted by
+ * surface area, is
+ *
+ *     E(T) = integral over the surface triangle of (G^2 + g^2) / 2
+ *
+ * with G >= g the singular values of the sphere-to-surface Jacobian; the
+ * map's efficiency is A^2 / (4 pi sum E(T)), 1 for a map uniform up to
+ * scale.
+ *
+ * Measuring E on the chord triangle alone is wrong for slivers on the
+ * sphere: three points close to a great circle span a fat chord triangle,
+ * so the chord stretch stays moderate while the true one grows without
+ * bound.  sgi_tri_stretch therefore splits a spherical triangle at the point
+ * of its longest arc nearest the opposite vertex and sums the two pieces,
+ * whose chord triangles collapse when the spherical one does; triangles
+ * with a long arc (the coarsest levels) are first cut into four at their
+ * arcs' midpoints.  Small fat triangles, whose chord triangle is the
+ * spherical one to within a percent of its height, are measured directly.
+ */
+#ifndef SGI_SPHERE_STRETCH_H
+#define SGI_SPHERE_STRETCH_H
+
+/* E(T) of spherical triangle (a, b, c) (unit vectors, counter-clockwise
+ * seen from outside) mapped to surface triangle (qa, qb, qc); INFINITY if
+ * the spherical triangle is degenerate and the surface one is not. */
+double sgi_tri_stretch(const double *a, const double *b, const double *c, const double *qa,
+                       const double *qb, const double *qc);
+
+/* The energy the parametrization minimises: E(T) plus a barrier against
+ * extreme compression, eps * A_sph * s^4 * (s^2 / g^2)^3 over each piece,
+ * where g is the smaller singular value of the sphere-to-surface Jacobian
+ * and s^2 = (surface area) / 4 pi is g^2 for a map uniform up to scale.
+ * Stretch alone lets the optimizer buy a little stretch elsewhere by
+ * squeezing a region to nothing, which then samples badly in one
+ * direction; the barrier is steep enough to stop that and negligible
+ * elsewhere.  It is not part of the reported figure. */
+typedef struct {
+    double eps; /* 0: no barrier */
+    double s2;  /* surface area / 4 pi of the mesh being mapped */
+} sgi_barrier;
+
+double sgi_tri_energy(const sgi_barrier *B, const double *a, const double *b, const double *c,
+                      const double *qa, const double *qb, const double *qc);
+
+/* The same measured on a k x k subdivision of the chord triangle, each
+ * piece by sgi_tri_stretch: a slower reference that converges to the
+ * exact integral (used to test the fast one). */
+double sgi_tri_stretch_fine(const double *a, const double *b, const double *c, const double *qa,
+                            const double *qb, const double *qc, int k);
+
+#endif

@@ -1,0 +1,32 @@
+/*
+ * orient.h - where on the shape the geometry image's seams and cone points
+ * fall: the rotation of the spherical parametrization under the grid.
+ *
+ * The grid-to-sphere map distorts most near the octahedron's vertices (the
+ * four cone points at the edge midpoints of the flat octahedron), and the
+ * spherical map compresses some parts of the shape more than others; how
+ * the two line up decides how evenly the image samples the surface.  Any
+ * rotation of the sphere is as good a spherical map as any other, so the
+ * encoder rotates it to the orientation whose geometry image has the best
+ * stretch efficiency (gim_stretch.h): quasi-uniform rotations scored on a
+ * 65 x 65 image, the best few refined by a pattern search on 129 x 129.
+ */
+#ifndef SGI_ORIENT_H
+#define SGI_ORIENT_H
+
+#include "sphere_locate.h"
+
+typedef struct {
+    double before, after; /* efficiency on the 129 x 129 image, unrotated and rotated */
+    int evaluations;      /* images scored */
+} sgi_orient_stats;
+
+/* R (row-major) for the n x n grid whose sample (x, y) lies in direction
+ * dir[3 (y n + x) ..] on the sphere: sample s is taken at R s.  Returns
+ * 0, or -1 (out of memory, or a point could not be located). */
+int sgi_orient_sphere(sgi_locator *L, const double *dir, int n, double R[9], sgi_orient_stats *st);
+
+/* R p */
+void sgi_rotate(const double R[9], const double *p, double *out);
+
+#endif
