@@ -90,6 +90,18 @@ if head -c 8 "$T/cow.png" | od -An -c | grep -q 'P   N   G'; then pass=$((pass +
 expect 0 "metric between a mesh and a decoded stream" "$BIN/sgi-decode" "$T/cow.sgi" -o "$T/cow.ply"
 expect 0 "metric" "$BIN/sgi-metric" "$MESHES/cow.off" "$T/cow.ply" --samples 20000 --json
 says '"psnr"' "metric json"
+# the error pictures: an n x n map of a geometry image, and its mesh rendered
+expect 0 "error map" "$BIN/sgi-metric" "$MESHES/cow.off" "$T/cow.pfm" --samples 20000 \
+    --error-map "$T/cow-map.png" --error-render "$T/cow-err.png" --view top
+n=$(sed -n 2p "$T/cow.pfm" | awk "{print \$1}")
+w=$(od -An -tu1 -j16 -N4 "$T/cow-map.png" | awk '{print $1 * 16777216 + $2 * 65536 + $3 * 256 + $4}')
+if [ "$w" = "$n" ]; then pass=$((pass + 1)); else
+    fail=$((fail + 1)); echo "FAIL: the error map is $w pixels wide, the image $n samples"; fi
+if head -c 8 "$T/cow-err.png" | od -An -c | grep -q 'P   N   G'; then pass=$((pass + 1)); else
+    fail=$((fail + 1)); echo "FAIL: --error-render wrote no PNG"; fi
+expect 2 "error map of a mesh refused" "$BIN/sgi-metric" "$MESHES/cow.off" "$T/cow.ply" --error-map "$T/x.png"
+says "must be a .pfm" "error map needs a geometry image"
+expect 2 "error map onto an input" "$BIN/sgi-metric" "$MESHES/cow.off" "$T/cow.pfm" --error-map "$T/cow.pfm"
 expect 0 "render" "$BIN/sgi-render" "$T/cow.ply" "$T/cow-view.png" --size 64 --view side
 if head -c 8 "$T/cow-view.png" | od -An -c | grep -q 'P   N   G'; then pass=$((pass + 1)); else
     fail=$((fail + 1)); echo "FAIL: sgi-render wrote no PNG"; fi

@@ -39,7 +39,7 @@ static void bijective_on_real_meshes(void **state)
 {
     (void)state;
     const char *names[] = {"cow", "camel", "fandisk"};
-    const double floor[] = {0.41, 0.26, 0.73}; /* measured 0.435, 0.274, 0.768 */
+    const double floor[] = {0.41, 0.26, 0.81}; /* measured 0.433, 0.278, 0.854 */
     for (size_t i = 0; i < sizeof names / sizeof *names; i++) {
         sgi_trimesh m = load(names[i]);
         double *s = malloc(sizeof(double) * 3 * (size_t)m.nv);
@@ -180,21 +180,21 @@ static result end_to_end(const char *name, size_t bytes, int n)
 static void bunny_end_to_end(void **state)
 {
     (void)state;
-    result r = end_to_end("bunny00", 3000, 513); /* measured 0.711, 93.20 dB, 66.7 dB */
-    assert_true(r.efficiency > 0.68);
-    assert_true(r.psnr > 92.2);
+    result r = end_to_end("bunny00", 3000, 513); /* measured 0.702, 93.06 dB, 66.78 dB */
+    assert_true(r.efficiency > 0.67);
+    assert_true(r.psnr > 92.3);
     assert_true(r.ba < 1.3 * r.ab);
-    assert_true(r.coded > 66.0);
+    assert_true(r.coded > 66.1);
 }
 
 static void camel_end_to_end(void **state)
 {
     (void)state;
-    result r = end_to_end("camel", 3000, 513); /* measured 0.310, 83.95 dB, 60.0 dB */
-    assert_true(r.efficiency > 0.295);
-    assert_true(r.psnr > 83.0);
+    result r = end_to_end("camel", 3000, 513); /* measured 0.316, 84.14 dB, 60.26 dB */
+    assert_true(r.efficiency > 0.30);
+    assert_true(r.psnr > 83.3);
     assert_true(r.ba < 1.3 * r.ab);
-    assert_true(r.coded > 59.3);
+    assert_true(r.coded > 59.6);
 }
 
 int main(void)

@@ -1,8 +1,15 @@
 #!/bin/sh
-# bench_meshes.sh BIN MESHES OUTDIR MESH... - rate-distortion on real meshes against
-# Google Draco (full mesh, and decimated to fit each budget), remeshing
-# error, encode time per stage, memory and stretch efficiency.  Prints
-# markdown; writes OUTDIR/rd-MESH.dat and, with gnuplot, OUTDIR/rd-MESH.png.
+# bench_meshes.sh BIN MESHES OUTDIR MESH... - sgi on real meshes against the
+# strongest practical peer: MeshLab's quadric edge collapse, then Google
+# Draco (bench_peer.sh; OpenMesh's decimation as a second row).  Prints
+# markdown: the remeshing (encode time per stage, memory, stretch
+# efficiency, the remesh's error each way) and rate-distortion at 1.5, 3
+# and 12 KB; writes OUTDIR/rd-MESH.dat and, with gnuplot, OUTDIR/rd-MESH.png.
+#
+# The peer's search takes minutes per mesh and does not depend on sgi, so
+# its results are kept in build/bench/peer-MESH-KIND.txt, keyed by a
+# checksum of the mesh and bench_peer.sh's PEER_VERSION; delete them to
+# search again.
 set -eu
 BIN=$1
 MESHES=$2
@@ -10,12 +17,42 @@ OUT=$3
 shift 3
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
+CACHE=build/bench
+mkdir -p "$CACHE"
 BUDGETS="1500 3000 12000"
-metric() { "$BIN/sgi-metric" "$1" "$2" --samples "${3:-1000000}" | awk '{print $(NF-1)}'; }
+PLOT_BUDGETS="1000 2000 4500 6500 9000 18000 24000"
+
+metric() { "$BIN/sgi-metric" "$1" "$2" --samples "${3:-1000000}"; }
+psnr() { awk '{print $(NF-1)}'; }
 size() { wc -c <"$1" | tr -d ' '; }
 
-echo "| mesh | vertices | encode (s): read+simplify / parametrize / remesh / code | peak MB | stretch eff. | remesh PSNR | sgi 1500 / 3000 / 12000 B | Draco, best decimation (vertices, qp) at 1500 / 3000 / 12000 B | Draco full mesh -qp 8 / 10 / 12 |"
-echo "|---|---|---|---|---|---|---|---|---|"
+# peer MESH KIND: the peer's results, searched once per mesh and script
+peer() {
+    key=$( (cat "$MESHES/$1.off"; grep '^PEER_VERSION=' tools/bench_peer.sh) | md5sum | cut -c1-12)
+    f="$CACHE/peer-$1-$2.txt"
+    if [ ! -s "$f" ] || [ "$(cat "$f.key" 2>/dev/null)" != "$key" ]; then
+        echo "bench_meshes: searching the $2 + Draco peer for $1 (minutes; cached in $f)" >&2
+        sh tools/bench_peer.sh "$BIN" "$MESHES/$1.off" "$f" "$2"
+        echo "$key" >"$f.key"
+    fi
+    cat "$f"
+}
+
+# best BUDGET FILE FACES: "PSNR (details)" of the peer's best point at or
+# under BUDGET (FACES: the whole mesh's)
+best() {
+    awk -v b="$1" -v nf="$3" '$1 == "best" && $2 == b {
+        d = ($5 == nf) ? "whole mesh" : $5 " faces";
+        if ($6 != "-") d = d ", threshold " $6 (($7 == "true") ? ", planar" : "");
+        printf "%s (%s, qp %s, %s B)", $4, d, $8, $3; f = 1 }
+        END { if (!f) printf "-" }' "$2"
+}
+
+echo "### Remeshing (513x513, flat octahedron)"
+echo
+echo "| mesh | vertices | encode (s): read+simplify / parametrize / remesh / code (total) | peak MB | stretch efficiency: sphere / image | remesh alone | RMS mesh to remesh / remesh to mesh |"
+echo "|---|---|---|---|---|---|---|"
+: >"$T/rd"
 for m in "$@"; do
     src="$MESHES/$m.off"
     log="$T/$m.log"
@@ -24,60 +61,55 @@ for m in "$@"; do
     total=$(awk '{print $1}' "$T/time")
     peak=$(awk '{printf "%d", $2 / 1024}' "$T/time")
     nv=$(grep -o '[0-9]* vertices, [0-9]* faces' "$log" | head -1 | awk '{print $1}')
+    nf=$(grep -o '[0-9]* vertices, [0-9]* faces' "$log" | head -1 | awk '{print $3}')
     stages=$(grep 'parametrize' "$log" | sed 's/.*read \([0-9.]*\) s, simplify \([0-9.]*\) s, parametrize \([0-9.]*\) s.*remesh \([0-9.]*\) s.*/\1 \2 \3 \4/')
-    eff=$(grep -o 'stretch efficiency [0-9.]*' "$log" | awk '{print $3}')
+    seff=$(grep -o 'sphere stretch efficiency [0-9.]*' "$log" | awk '{print $4}')
+    geff=$(grep -o 'geometry image [0-9x]*, stretch efficiency [0-9.]*' "$log" | awk '{print $NF}')
     code=$(grep 'transform' "$log" | sed 's/.*transform \([0-9.]*\) s, coding \([0-9.]*\) s, rate allocation \([0-9.]*\) s.*/\1 \2 \3/' | awk '{printf "%.2f", $1 + $2 + $3}')
-    rem=$(metric "$src" "$T/$m.pfm")
-    ours=""
+    metric "$src" "$T/$m.pfm" >"$T/rem"
+    rem=$(psnr <"$T/rem")
+    dirs=$(sed 's/.*A->B \([0-9.e+-]*\), B->A \([0-9.e+-]*\)).*/\1 \2/' "$T/rem" | awk '{printf "%.3g / %.3g (%.2fx)", $1, $2, $2 / $1}')
+    echo "| $m | $nv | $(echo "$stages" | awk '{printf "%.2f / %.2f / %.2f", $1 + $2, $3, $4}') / $code ($total) | $peak | $seff / $geff | $rem dB | $dirs |"
+    # rate-distortion: the three budgets precisely, more points for the plot
     : >"$OUT/rd-$m.dat"
-    for b in $BUDGETS; do
+    : >"$T/ours"
+    for b in $BUDGETS $PLOT_BUDGETS; do
         "$BIN/sgi-encode" "$T/$m.pfm" -o "$T/o.sgi" --bytes "$b" >/dev/null
         "$BIN/sgi-decode" "$T/o.sgi" -o "$T/o.ply" 2>/dev/null
-        p=$(metric "$src" "$T/o.ply")
-        ours="$ours${ours:+ / }$p"
+        case " $BUDGETS " in
+        *" $b "*) p=$(metric "$src" "$T/o.ply" | psnr); echo "$b $p" >>"$T/ours" ;;
+        *) p=$(metric "$src" "$T/o.ply" 300000 | psnr) ;;
+        esac
         echo "sgi $(size "$T/o.sgi") $p" >>"$OUT/rd-$m.dat"
     done
-    # Draco on the full mesh
-    "$BIN/sgi-decimate" "$src" "$T/full.ply"
-    : >"$T/fullpts"
-    full=""
-    for qp in 8 10 12; do
-        draco_encoder -i "$T/full.ply" -o "$T/d.drc" -qp "$qp" -cl 10 >/dev/null 2>&1
-        draco_decoder -i "$T/d.drc" -o "$T/d.ply" >/dev/null 2>&1
-        p=$(metric "$src" "$T/d.ply" 300000)
-        full="$full${full:+ / }$p ($(size "$T/d.drc") B)"
-        echo "draco-full $(size "$T/d.drc") $p" >>"$OUT/rd-$m.dat"
-        echo "$(size "$T/d.drc") $p ${nv:-0} $qp" >>"$T/fullpts"
-    done
-    # Draco on decimated meshes (and on the full mesh, the mildest
-    # decimation): the best PSNR at or under each budget
-    : >"$T/ladder"
-    for v in 100 160 250 400 600 900 1300 2000 3000 4500 7000; do
-        [ "$v" -lt "${nv:-0}" ] || continue
-        "$BIN/sgi-decimate" "$src" "$T/dec.ply" --vertices "$v"
-        for qp in 8 9 10 11 12; do
-            draco_encoder -i "$T/dec.ply" -o "$T/d.drc" -qp "$qp" -cl 10 >/dev/null 2>&1
-            draco_decoder -i "$T/d.drc" -o "$T/d.ply" >/dev/null 2>&1
-            echo "$(size "$T/d.drc") $(metric "$src" "$T/d.ply" 300000) $v $qp" >>"$T/ladder"
-        done
-    done
-    best=""
-    for b in $BUDGETS; do
-        r=$(cat "$T/ladder" "$T/fullpts" | awk -v b="$b" '$1 <= b && $2 > p {p = $2; s = $1; v = $3; q = $4} END {if (p) print p, s, v, q; else print "-"}')
-        best="$best${best:+ / }$(echo "$r" | awk '{ if ($1 == "-") print "-"; else printf "%s (%d v, qp %d)", $1, $3, $4 }')"
-    done
-    awk '{print "draco-dec", $1, $2}' "$T/ladder" >>"$OUT/rd-$m.dat"
-    echo "| $m | $nv | $(echo "$stages" | awk '{printf "%.2f / %.2f / %.2f", $1 + $2, $3, $4}') / $code (total $total) | $peak | $eff | $rem | $ours | $best | $full |"
+    peer "$m" meshlab >"$T/meshlab"
+    peer "$m" openmesh >"$T/openmesh"
+    awk '$1 == "point" {print "meshlab", $2, $3}' "$T/meshlab" >>"$OUT/rd-$m.dat"
+    awk '$1 == "point" {print "openmesh", $2, $3}' "$T/openmesh" >>"$OUT/rd-$m.dat"
+    ours=$(awk '{print $2}' "$T/ours" | paste -sd/ | sed 's|/| / |g')
+    ml=$(for b in $BUDGETS; do best "$b" "$T/meshlab" "$nf"; echo; done | paste -sd/ | sed 's|/| / |g')
+    om=$(for b in $BUDGETS; do best "$b" "$T/openmesh" "$nf" | awk '{print $1}'; done | paste -sd/ | sed 's|/| / |g')
+    # sgi's margin over the MeshLab peer, bold where sgi wins
+    margin=$(awk 'NR == FNR {s[$1] = $2; next} $1 == "best" && ($2 in s) {
+        d = s[$2] - $4; printf "%s%s%.1f%s\n", (d > 0 ? "**" : ""), (d > 0 ? "+" : ""), d, (d > 0 ? "**" : "") }' \
+        "$T/ours" "$T/meshlab" | paste -sd/ | sed 's|/| / |g')
+    echo "| $m | $ours | $ml | $margin | $om |" >>"$T/rd"
     if command -v gnuplot >/dev/null 2>&1; then
         gnuplot <<GP
-set terminal png size 720,480
+set terminal png size 760,500
 set output "$OUT/rd-$m.png"
-set title "$m: PSNR (symmetric RMS surface distance) against file size"
+set title "$m: surface PSNR (symmetric RMS distance, as Metro) against file size"
 set xlabel "bytes"; set ylabel "PSNR (dB)"; set logscale x; set key bottom right; set grid
-set xrange [800:60000]
-plot "< grep '^sgi ' $OUT/rd-$m.dat" using 2:3 with linespoints lw 2 title "sgi (this codec)", \
-     "< grep '^draco-dec ' $OUT/rd-$m.dat | sort -n -k2" using 2:3 with points pt 7 ps 0.6 title "Draco on decimated meshes", \
-     "< grep '^draco-full ' $OUT/rd-$m.dat" using 2:3 with linespoints title "Draco, full mesh"
+set xrange [900:30000]
+plot "< grep '^sgi ' $OUT/rd-$m.dat | sort -n -k2" using 2:3 with linespoints lw 2 pt 7 title "sgi", \
+     "< grep '^meshlab ' $OUT/rd-$m.dat" using 2:3 with points pt 6 ps 0.5 title "MeshLab quadric edge collapse + Draco (every setting tried)", \
+     "< grep '^openmesh ' $OUT/rd-$m.dat" using 2:3 with points pt 1 ps 0.5 title "OpenMesh decimation + Draco"
 GP
     fi
 done
+echo
+echo "### Rate-distortion against Draco after decimation"
+echo
+echo "| mesh | sgi at 1500 / 3000 / 12000 B | MeshLab quadric edge collapse + Draco, best at or under each budget | sgi − MeshLab+Draco (dB) | OpenMesh decimation + Draco (second row) |"
+echo "|---|---|---|---|---|"
+cat "$T/rd"

@@ -19,6 +19,9 @@
 # samples each way (the figure sgi is given), as
 #     best BUDGET BYTES PSNR FACES QTHR PLANAR QP
 set -eu
+# what bench_meshes.sh keys its cache of these results on: bump it when a
+# change to this script changes what it finds
+PEER_VERSION=1
 BIN=$1
 SRC=$2
 OUT=$3

@@ -25,6 +25,10 @@ static void usage(FILE *f)
             "                      unfolded from (octa: regular octahedron, triangle filter)\n"
             "  --octa-map M        optimized (default: stretch-minimising) or fixed (the\n"
             "                      normalised octahedron point)\n"
+            "  --orient on|off     turn the sphere under the grid to where the image samples\n"
+            "                      the surface most evenly (default on)\n"
+            "  --barrier W         weight of the parametrization's barrier against extreme\n"
+            "                      compression (default 5e-6; 0: stretch alone)\n"
             "  --write-gim F.pfm   also write the geometry image\n"
             "  --write-sphere F    also write the spherical parametrization (.off .obj .ply)\n"
             "  --write-png F.png   also write the geometry image shaded, as a picture\n"
@@ -77,9 +81,14 @@ static int from_mesh(const char *in, const sgi_gim_options *go, gim *g, const ch
         fprintf(stderr, "); peak memory %ld MB\n", peak_rss_mb());
     }
     if (rc == 0 && write_sphere) {
+        /* as sampled: turned the way the remesher turned it */
         gim_mesh sm = {m.nv, m.nf, malloc(sizeof(float) * 3 * (size_t)m.nv), m.f};
-        for (int i = 0; sm.v && i < 3 * m.nv; i++)
-            sm.v[i] = (float)sphere[i];
+        const double *R = st.remesh.rotation;
+        for (int i = 0; sm.v && i < m.nv; i++) {
+            const double *p = sphere + 3 * i;
+            for (int k = 0; k < 3; k++)
+                sm.v[3 * i + k] = (float)(R[3 * k] * p[0] + R[3 * k + 1] * p[1] + R[3 * k + 2] * p[2]);
+        }
         rc = sm.v ? gim_mesh_write(write_sphere, &sm, err, errlen) : -1;
         free(sm.v);
     }
@@ -129,6 +138,20 @@ int main(int argc, char **argv)
                 return CLI_USAGE;
             }
             go.octa.optimize = !strcmp(v, "optimized");
+        } else if (!strcmp(a, "--orient") && v) {
+            i++;
+            if (strcmp(v, "on") && strcmp(v, "off")) {
+                fprintf(stderr, "sgi-encode: --orient is on or off, not '%s'\n", v);
+                return CLI_USAGE;
+            }
+            go.octa.orient = !strcmp(v, "on");
+        } else if (!strcmp(a, "--barrier") && v) {
+            char *end;
+            go.param.barrier = strtod(argv[++i], &end);
+            if (*end || !(go.param.barrier >= 0 && go.param.barrier < 1)) {
+                fprintf(stderr, "sgi-encode: --barrier takes a weight from 0 to 1, not '%s'\n", v);
+                return CLI_USAGE;
+            }
         } else if (!strcmp(a, "--write-gim") && v) {
             write_gim = argv[++i];
         } else if (!strcmp(a, "--write-sphere") && v) {

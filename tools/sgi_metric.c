@@ -7,6 +7,7 @@
 #include "cli.h"
 #include "gim.h"
 #include "sgi_grid.h"
+#include "sample_error.h"
 #include "surface_distance.h"
 
 static void usage(FILE *f)
@@ -82,61 +83,6 @@ static void error_colour(double d, double diag, unsigned char rgb[3])
     gim_ramp((MAP_TOP_DB - db) / (MAP_TOP_DB - MAP_BOTTOM_DB), rgb);
 }
 
-/* the triangles of cell (x, y) as corner offsets (dx, dy), and which of
- * its corners a, b, c, d ((0,0), (1,0), (0,1), (1,1)) each one has */
-static void cell_triangles(int n, int x, int y, int t[2][3][2])
-{
-    static const int slash[2][3][2] = {{{0, 0}, {0, 1}, {1, 0}}, {{1, 0}, {0, 1}, {1, 1}}};
-    static const int back[2][3][2] = {{{0, 0}, {0, 1}, {1, 1}}, {{0, 0}, {1, 1}, {1, 0}}};
-    memcpy(t, sgi_grid_cell_slash(n, x, y) ? slash : back, sizeof slash);
-}
-
-/* Every sample's error: the largest distance to A of the sample and of the
- * centroids of the image triangles around it, so that a full-precision
- * remesh (whose samples lie on A) shows where its triangles leave A. */
-static int sample_errors(const sgi_trimesh *a, const gim *g, double *err_out)
-{
-    int n = g->n;
-    long ns = (long)n * n, nt = 2L * (n - 1) * (n - 1);
-    double *pts = malloc(sizeof(double) * 3 * (size_t)(ns + nt)), *d = malloc(sizeof(double) * (size_t)(ns + nt));
-    if (!pts || !d) {
-        free(pts), free(d);
-        return -1;
-    }
-    for (long i = 0; i < 3 * ns; i++)
-        pts[i] = g->xyz[i];
-    for (int y = 0; y < n - 1; y++)
-        for (int x = 0; x < n - 1; x++) {
-            int t[2][3][2];
-            cell_triangles(n, x, y, t);
-            for (int k = 0; k < 2; k++) {
-                double *c = pts + 3 * (ns + 2L * ((long)y * (n - 1) + x) + k);
-                c[0] = c[1] = c[2] = 0;
-                for (int v = 0; v < 3; v++)
-                    for (int j = 0; j < 3; j++)
-                        c[j] += g->xyz[3 * ((long)(y + t[k][v][1]) * n + x + t[k][v][0]) + j] / 3.0;
-            }
-        }
-    int rc = sgi_point_distances(a, pts, ns + nt, d);
-    for (long i = 0; rc == 0 && i < ns; i++)
-        err_out[i] = d[i];
-    for (int y = 0; rc == 0 && y < n - 1; y++)
-        for (int x = 0; x < n - 1; x++) {
-            int t[2][3][2];
-            cell_triangles(n, x, y, t);
-            for (int k = 0; k < 2; k++) {
-                double dt = d[ns + 2L * ((long)y * (n - 1) + x) + k];
-                for (int v = 0; v < 3; v++) {
-                    double *e = err_out + (long)(y + t[k][v][1]) * n + x + t[k][v][0];
-                    if (dt > *e)
-                        *e = dt;
-                }
-            }
-        }
-    free(pts), free(d);
-    return rc;
-}
-
 /* The error pictures of geometry image B against mesh A: every sample's
  * error as a colour, in the image (map) and on B's mesh (render). */
 static int error_pictures(const sgi_trimesh *a, const char *pb, const char *map, const char *render,
@@ -150,7 +96,7 @@ static int error_pictures(const sgi_trimesh *a, const char *pb, const char *map,
     unsigned char *col = malloc((size_t)n * 3);
     int rc = -1;
     snprintf(err, errlen, "out of memory");
-    if (!d || !col || sample_errors(a, &g, d) < 0)
+    if (!d || !col || sgi_sample_errors(a, &g, d) < 0)
         goto done;
     for (long i = 0; i < n; i++)
         error_colour(d[i], diag, col + 3 * i);

@@ -2,6 +2,7 @@
 #include "sgi_mesh.h"
 
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
+#include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
 #include <OpenMesh/Tools/Decimater/ModProgMeshT.hh>
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
 
@@ -18,6 +19,7 @@ typedef sgi_om::Tri Mesh;
 typedef OpenMesh::Decimater::DecimaterT<Mesh> Decimater;
 typedef OpenMesh::Decimater::ModQuadricT<Mesh>::Handle ModQuadric;
 typedef OpenMesh::Decimater::ModProgMeshT<Mesh>::Handle ModProgMesh;
+typedef OpenMesh::Decimater::ModNormalFlippingT<Mesh>::Handle ModFlip;
 
 bool build(Mesh &m, const sgi_trimesh *t)
 {
@@ -85,14 +87,22 @@ extern "C" sgi_pm *sgi_pm_build(const sgi_trimesh *t, char *err, size_t errlen)
         std::snprintf(err, errlen, "the mesh is not a 2-manifold");
         return nullptr;
     }
+    m.request_face_normals(); // the normal-flip check keeps them up to date
+    m.update_face_normals();
     std::vector<sgi_vsplit> rec; // fine to coarse
     {
         Decimater dec(m);
         ModQuadric quadric;
         ModProgMesh pm;
+        ModFlip flip;
         dec.add(quadric);
         dec.add(pm);
+        dec.add(flip);
         dec.module(quadric).unset_max_err();
+        // no collapse may turn a face by more than 150 degrees: a thin part
+        // collapsed across folds the coarse mesh onto itself, and its
+        // slivers then jam the spherical embedding
+        dec.module(flip).set_max_normal_deviation(150.0);
         if (!dec.initialize()) {
             std::snprintf(err, errlen, "decimater initialisation failed");
             return nullptr;

@@ -1,6 +1,7 @@
 /* sphere_stretch.c - L2 stretch of a spherical triangle's map to the surface. */
 #include "sphere_stretch.h"
 
+#include <math.h>
 #include <stddef.h>
 
 #include "spherical.h"

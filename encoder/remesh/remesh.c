@@ -62,6 +62,7 @@ int sgi_remesh(const sgi_trimesh *m, const double *sphere, int n, const sgi_octa
                 memcpy(xyz + 3 * ((size_t)y * n + x), xyz + 3 * ((size_t)cy * n + cx), 3 * sizeof(float));
             }
     stats->walk_steps = L.steps;
+    memcpy(stats->rotation, R, sizeof R);
     rc = 0;
 done:
     sgi_locator_free(&L);

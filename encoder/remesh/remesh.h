@@ -17,6 +17,7 @@ typedef struct {
     double octa_efficiency; /* stretch efficiency of the grid-to-sphere map */
     double orient_before, orient_after; /* image efficiency (129 x 129) unrotated, rotated */
     double seconds_orient;
+    double rotation[9];     /* sample (x, y) was taken at rotation * dir(x, y) */
     long walk_steps;        /* point-location steps, all samples */
 } sgi_remesh_stats;
 

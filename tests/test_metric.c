@@ -1,0 +1,115 @@
+/* test_metric - the surface metric and the error map against shapes whose
+ * distances are known. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "gim.h"
+#include "sample_error.h"
+#include "surface_distance.h"
+
+/* the watertight mesh of a geometry image, as doubles */
+static sgi_trimesh mesh_of(const gim *g)
+{
+    gim_mesh gm;
+    assert_int_equal(gim_to_mesh(g, &gm), 0);
+    sgi_trimesh m = {gm.nv, gm.nf, malloc(sizeof(double) * 3 * (size_t)gm.nv), gm.f};
+    for (int i = 0; i < 3 * gm.nv; i++)
+        m.v[i] = gm.v[i];
+    free(gm.v);
+    return m;
+}
+
+/* the unit sphere's image scaled by r */
+static gim sphere(int n, double r)
+{
+    gim g;
+    assert_int_equal(gim_make_shape(GIM_SPHERE, n, &g), 0);
+    for (long i = 0; i < 3L * n * n; i++)
+        g.xyz[i] = (float)(g.xyz[i] * r);
+    return g;
+}
+
+static void identical_meshes_measure_zero(void **state)
+{
+    (void)state;
+    gim g = sphere(33, 1);
+    sgi_trimesh m = mesh_of(&g);
+    sgi_surface_error e;
+    assert_int_equal(sgi_surface_distance(&m, &m, 20000, 1, &e), 0);
+    assert_true(e.rms < 1e-12 && e.hausdorff < 1e-12);
+    assert_true(e.psnr > 200);
+    sgi_trimesh_free(&m);
+    gim_free(&g);
+}
+
+/* Spheres of radii 1 and 1 + d, both finely faceted: every distance is d
+ * to within the facets' sagitta, so the RMS is d each way and the PSNR
+ * follows from the diagonal 2 sqrt(3) (of the inner one's bounding box). */
+static void concentric_spheres_measure_their_gap(void **state)
+{
+    (void)state;
+    const double d = 0.01;
+    gim a = sphere(129, 1), b = sphere(129, 1 + d);
+    sgi_trimesh ma = mesh_of(&a), mb = mesh_of(&b);
+    sgi_surface_error e;
+    assert_int_equal(sgi_surface_distance(&ma, &mb, 100000, 1, &e), 0);
+    print_message("gap %g: rms %g each way %g / %g, psnr %.2f\n", d, e.rms, e.rms_ab, e.rms_ba, e.psnr);
+    assert_true(fabs(e.rms_ab - d) < 0.05 * d && fabs(e.rms_ba - d) < 0.05 * d);
+    assert_true(fabs(e.diagonal - 2 * sqrt(3.0)) < 1e-3);
+    assert_true(fabs(e.psnr - 20 * log10(e.diagonal / d)) < 0.5);
+    /* the error map: every sample of b is d from a, to the same accuracy */
+    double *err = malloc(sizeof(double) * 129 * 129);
+    assert_int_equal(sgi_sample_errors(&ma, &b, err), 0);
+    for (int i = 0; i < 129 * 129; i++)
+        assert_true(fabs(err[i] - d) < 0.05 * d);
+    /* against itself the map is zero: its samples and its triangles lie on
+     * the reference */
+    assert_int_equal(sgi_sample_errors(&mb, &b, err), 0);
+    for (int i = 0; i < 129 * 129; i++)
+        assert_true(err[i] < 1e-6);
+    free(err);
+    sgi_trimesh_free(&ma);
+    sgi_trimesh_free(&mb);
+    gim_free(&a);
+    gim_free(&b);
+}
+
+/* A coarse image of the sphere against a fine one: its samples lie on the
+ * sphere, its flat triangles inside it, deepest at their centroids: the map
+ * is larger between samples than the samples' own distance. */
+static void error_map_sees_between_samples(void **state)
+{
+    (void)state;
+    gim fine = sphere(257, 1), coarse = sphere(17, 1);
+    sgi_trimesh mf = mesh_of(&fine);
+    double *err = malloc(sizeof(double) * 17 * 17);
+    assert_int_equal(sgi_sample_errors(&mf, &coarse, err), 0);
+    double lo = INFINITY, hi = 0;
+    for (int i = 0; i < 17 * 17; i++)
+        lo = fmin(lo, err[i]), hi = fmax(hi, err[i]);
+    print_message("17x17 sphere against 257x257: sample errors %.3g .. %.3g\n", lo, hi);
+    /* a 17 x 17 image spans about 0.2 rad per cell: sagitta ~ 0.2^2 / 8 */
+    assert_true(lo > 1e-3 && hi < 0.03);
+    free(err);
+    sgi_trimesh_free(&mf);
+    gim_free(&fine);
+    gim_free(&coarse);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(identical_meshes_measure_zero),
+        cmocka_unit_test(concentric_spheres_measure_their_gap),
+        cmocka_unit_test(error_map_sees_between_samples),
+    };
+    return cmocka_run_group_tests_name("surface metric and error map", tests, NULL, NULL);
+}
