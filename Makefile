@@ -25,7 +25,7 @@ DEB_BUILD := build-essential pkg-config libopenmesh-dev libpng-dev libusb-1.0-0-
              libumockdev-dev umockdev
 DEB_TEST  := libcmocka-dev clang libclang-rt-14-dev gcc-arm-none-eabi libnewlib-arm-none-eabi \
              qemu-system-arm
-DEB_BENCH := draco gnuplot-nox time
+DEB_BENCH := draco gnuplot-nox time meshlab xvfb xauth
 DEB_ALL   := $(DEB_BUILD) $(DEB_TEST)
 
 DEC_SRC := $(wildcard decoder/*.c)
@@ -195,11 +195,13 @@ device-demo: demo
 	@echo "decoded on the device: $$($(BIN)/sgi-metric meshes/$(DEMO_MESH).off $(DEMO)-device.ply)"
 
 # ---- benchmarks -------------------------------------------------------------
-BENCH_MESHES ?= bunny00 armadillo camel fandisk cow
+# the dense closed genus-0 meshes of the CGAL set (10K vertices and more),
+# then two smaller ones
+BENCH_MESHES ?= bunny00 armadillo diplodocus man fandisk_large bear bear_bis camel fandisk cow
 bench: all $(BIN)/bench_decode | deps-bench meshes
 	@sh tools/bench.sh $(BIN)
 	@echo
-	@echo "## Real meshes (make meshes), 513x513, against Draco"
+	@echo "## Real meshes (make meshes) against Draco after decimation"
 	@echo
 	@sh tools/bench_meshes.sh $(BIN) meshes docs $(BENCH_MESHES)
 
