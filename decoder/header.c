@@ -31,6 +31,8 @@ static sgi_status parse_fixed(const uint8_t *p, sgi_info *info)
         return SGI_ERR_HEADER;
     if (info->quant_shift < SGI_MIN_QUANT_SHIFT || info->quant_shift > SGI_MAX_QUANT_SHIFT)
         return SGI_ERR_HEADER;
+    if (!sgi_world_floats_valid(info->offset_bits, info->scale_bits))
+        return SGI_ERR_HEADER;
     return SGI_OK;
 }
 
@@ -67,10 +69,10 @@ sgi_status sgi_read_header(const uint8_t *p, size_t len, sgi_info *info)
             if (!(b & 0x80))
                 break;
         }
-        if (v > SGI_MAX_PACKET_BYTES || (info->nplanes[l] == 0 && v != 0))
+        if (info->nplanes[l] == 0 && v != 0)
             return SGI_ERR_HEADER;
-        info->packet_bytes[l] = v;
-        total += v; /* at most 10 * 2^28: no overflow */
+        info->packet_bytes[l] = v; /* 4 LEB128 bytes: at most SGI_MAX_PACKET_BYTES */
+        total += v;                /* at most 10 * 2^28: no overflow */
     }
     if (len < pos + SGI_HDR_CHECK_SIZE)
         return SGI_NEED_MORE;

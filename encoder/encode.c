@@ -130,6 +130,15 @@ int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint
     if (check_finite(xyz, n, err, errlen) < 0)
         return -1;
     double diag = frame_coords(xyz, n, sp.offset, &sp.scale);
+    uint32_t ob[3], sb;
+    for (int c = 0; c < 3; c++)
+        memcpy(&ob[c], &sp.offset[c], 4);
+    memcpy(&sb, &sp.scale, 4);
+    if (!sgi_world_floats_valid(ob, sb))
+        return fail(err, errlen, "the shape's coordinates (bounding box from its centre %g, %g, %g, "
+                                 "half extent %g) are outside what the format holds: a half extent "
+                                 "from about 1e-32 to 4e34 and a centre within 8e37",
+                    sp.offset[0], sp.offset[1], sp.offset[2], sp.scale * (double)(1 << SGI_COORD_BITS) / 1.001);
     if (check_twins(xyz, n, diag, err, errlen) < 0)
         return -1;
 

@@ -44,11 +44,28 @@
 #define SGI_MAX_GRID_LOG2 10  /* 1025 x 1025 */
 #define SGI_MAX_LEVELS 9      /* at most k-1 levels, down to 3 x 3 */
 #define SGI_MAX_PLANES 30     /* coefficient magnitudes stay below 2^30 */
-#define SGI_MAX_PACKET_BYTES (1u << 28)
+#define SGI_MAX_PACKET_BYTES ((1u << 28) - 1) /* what 4 LEB128 bytes hold */
 #define SGI_MIN_QUANT_SHIFT (-8)
 #define SGI_MAX_QUANT_SHIFT 8
 #define SGI_MIN_NORMAL_WEIGHT 64    /* 0.25 */
 #define SGI_MAX_NORMAL_WEIGHT 4096  /* 16.0 */
+/* The world floats, checked on their bits (the decoder has no floating
+ * point): the scale positive and normal, below 2^95, each offset finite and
+ * below 2^126 in magnitude, so that offset + v * scale stays finite for
+ * every int32 sample v. */
+#define SGI_SCALE_MAX_EXPONENT 221  /* biased binary32 exponent: scale < 2^95 */
+#define SGI_OFFSET_MAX_EXPONENT 252 /* |offset| < 2^126 */
+
+static inline int sgi_world_floats_valid(const uint32_t offset_bits[3], uint32_t scale_bits)
+{
+    unsigned e = (scale_bits >> 23) & 0xFFu;
+    if ((scale_bits >> 31) != 0 || e < 1 || e > SGI_SCALE_MAX_EXPONENT)
+        return 0;
+    for (int k = 0; k < 3; k++)
+        if (((offset_bits[k] >> 23) & 0xFFu) > SGI_OFFSET_MAX_EXPONENT)
+            return 0;
+    return 1;
+}
 
 /* ---- fixed-point scales ------------------------------------------------ */
 /* Decoded samples are int32 "coordinate units": world = offset + v * scale.

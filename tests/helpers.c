@@ -1,14 +1,50 @@
 /* helpers.c - test helpers (see helpers.h). */
 #include "helpers.h"
 
+#include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "sgi_encoder.h"
 
 #define GUARD_BYTES 4096
 #define GUARD 0xA5
+
+static char tmp_dir[512];
+
+/* the directory holds only files the tests named */
+static void remove_tmp_dir(void)
+{
+    DIR *d = opendir(tmp_dir);
+    struct dirent *e;
+    char p[1024];
+    while (d && (e = readdir(d)))
+        if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) {
+            snprintf(p, sizeof p, "%s/%s", tmp_dir, e->d_name);
+            remove(p);
+        }
+    if (d)
+        closedir(d);
+    rmdir(tmp_dir);
+}
+
+const char *th_tmp(const char *name)
+{
+    static char path[1024];
+    if (!tmp_dir[0]) {
+        const char *t = getenv("TMPDIR");
+        snprintf(tmp_dir, sizeof tmp_dir, "%s/sgi-test.XXXXXX", t && *t ? t : "/tmp");
+        if (!mkdtemp(tmp_dir)) {
+            perror("mkdtemp");
+            abort();
+        }
+        atexit(remove_tmp_dir);
+    }
+    snprintf(path, sizeof path, "%s/%s", tmp_dir, name);
+    return path;
+}
 
 gim th_shape(gim_shape s, int n)
 {

@@ -31,6 +31,12 @@ th_decode_result th_decode(const uint8_t *data, size_t len, unsigned level, uint
                            long chunk);
 void th_result_free(th_decode_result *r);
 
+/* A path for `name` in a directory of this process's own (made on first
+ * use under $TMPDIR or /tmp, removed with its files at exit), so that
+ * test runs at the same time never share a file.  The returned buffer is
+ * reused by the next call. */
+const char *th_tmp(const char *name);
+
 /* Reference shape (as encoded) */
 gim th_shape(gim_shape s, int n);
 

@@ -9,10 +9,14 @@ BIN=${1:-build/bin}
 OUT=build/arm
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
+# every check below, counted: a check that is skipped fails the suite too
+PLANNED=27
 pass=0
 fail=0
 ok() { pass=$((pass + 1)); }
 bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+# a step the checks depend on: if it fails, nothing after it means anything
+setup() { "$@" || { echo "qemu: setup failed: $*" >&2; exit 1; }; }
 
 CFLAGS="-std=c99 -Wall -Wextra -Werror -mcpu=cortex-m4 -mthumb -mfloat-abi=soft -O2 -ffreestanding \
  -ffunction-sections -fstack-usage -Iinclude -Idecoder -Ifirmware_demo -Ifirmware_demo/qemu"
@@ -49,13 +53,19 @@ echo "qemu: $stack" | head -1
 i=0
 for spec in "blob 513 12000" "superquadric 513 3000" "sphere 257 6000" "ellipsoid 129 1500"; do
     set -- $spec
-    "$BIN/sgi-shape" "$1" -n "$2" -o "$T/s.pfm"
-    "$BIN/sgi-encode" "$T/s.pfm" -o "$T/s$i.sgi" --bytes "$3" >/dev/null
+    setup "$BIN/sgi-shape" "$1" -n "$2" -o "$T/s.pfm"
+    setup "$BIN/sgi-encode" "$T/s.pfm" -o "$T/s$i.sgi" --bytes "$3" >/dev/null
     i=$((i + 1))
 done
-head -c 900 "$T/s0.sgi" >"$T/cut.sgi"
-cp "$T/s1.sgi" "$T/flip.sgi"
-printf '\001' | dd of="$T/flip.sgi" bs=1 seek=700 conv=notrunc 2>/dev/null
+setup head -c 900 "$T/s0.sgi" >"$T/cut.sgi"
+setup cp "$T/s1.sgi" "$T/flip.sgi"
+printf '\001' | dd of="$T/flip.sgi" bs=1 seek=700 conv=notrunc 2>/dev/null || setup false
+# host_checksum FILE LEVEL: what sgi-decode --checksum gives (the suite
+# stops if it cannot say)
+host_checksum() {
+    setup "$BIN/sgi-decode" "$T/$1" --checksum --level "$2" >"$T/host"
+    awk '{print $NF}' "$T/host"
+}
 
 run() { # ELF ARGS...: the firmware's output
     elf=$1
@@ -77,7 +87,9 @@ for ram in 262144 1048576; do
         grid=$(echo "$line" | sed -n 's/.* grid \([0-9]*\) level \([0-9]*\) .*/\1 \2/p')
         if [ -z "$grid" ]; then bad "$ram: no decode of $f: $line"; continue; fi
         lvl=$(echo "$grid" | awk '{print $2}')
-        want=$("$BIN/sgi-decode" "$T/$1" --checksum --level "$lvl" | awk '{print $NF}')
+        # a level asked for is the level decoded; else the finest that fits
+        if [ $# -eq 2 ] && [ "$lvl" != "$2" ]; then bad "$ram: $f: decoded at level $lvl"; continue; fi
+        want=$(host_checksum "$1" "$lvl")
         got=$(echo "$line" | sed -n 's/.* checksum \([0-9a-f]*\) .*/\1/p')
         if [ "$got" = "$want" ]; then ok; else bad "$ram: $f: device checksum $got, host $want"; fi
         n=$((n + 1))
@@ -103,12 +115,12 @@ if arm-none-eabi-gcc $CFLAGS $M4SRC -nostdlib -lgcc -Wl,--gc-sections -Wl,--defs
         set -- $spec
         f=$1
         shift
-        set -- $f $("$BIN/sgi-decode" "$T/$f" --checksum "$@" | awk '{print $4, "0x" $6}')
-        m4args="$m4args $*"
+        setup "$BIN/sgi-decode" "$T/$f" --checksum "$@" >"$T/host"
+        m4args="$m4args $f $(awk '{print $4, "0x" $6}' "$T/host")"
     done
     run "$(pwd)/$OUT/test-decoder-m4.elf" $m4args
     grep "^decoder-m4: \|^FAIL" "$T/out" | sed 's/^/qemu: /'
-    if [ "$(cat "$T/rc")" -eq 0 ] && grep -q "^decoder-m4: [1-9][0-9]* passed, 0 failed" "$T/out"; then ok; else
+    if [ "$(cat "$T/rc")" -eq 0 ] && grep -q "^decoder-m4: 3 streams, [1-9][0-9]* passed, 0 failed" "$T/out"; then ok; else
         bad "decoder unit tests on the Cortex-M4 (exit $(cat "$T/rc"))"; tail -5 "$T/out"; fi
 else
     bad "decoder test build for the Cortex-M4"; cat "$T/build.log"
@@ -122,4 +134,5 @@ for ram in 262144 1048576; do
 done
 echo "qemu: decoder checksums equal the host's"
 echo "qemu: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+[ "$fail" -eq 0 ] || exit 1
+[ "$pass" -eq "$PLANNED" ] || { echo "qemu: $pass checks ran, $PLANNED planned"; exit 1; }

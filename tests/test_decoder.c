@@ -246,37 +246,111 @@ static void reseal(uint8_t *s, size_t len)
         s[SGI_HDR_CRC + i] = (uint8_t)(c >> (8 * i));
 }
 
+/* header status after writing `value` (little-endian, `width` bytes) at `at`
+ * and resealing both checks */
+static sgi_status header_with(uint8_t *s, size_t at, int width, uint32_t value)
+{
+    memcpy(s, stream, stream_len);
+    for (int i = 0; i < width; i++)
+        s[at + i] = (uint8_t)(value >> (8 * i));
+    reseal(s, stream_len);
+    sgi_info info;
+    return sgi_read_header(s, stream_len, &info);
+}
+
+/* Every header field at and just past each of its bounds: the bound is
+ * accepted, the value past it refused. */
+static void header_field_bounds(void **state)
+{
+    (void)state;
+    uint8_t *s = malloc(stream_len + 16);
+    const size_t P = SGI_HDR_FIXED_SIZE; /* packet 0's entry */
+    struct {
+        size_t at;
+        int width;
+        uint32_t value;
+        sgi_status expect;
+    } cases[] = {
+        {SGI_HDR_MAGIC, 1, 'X', SGI_ERR_MAGIC},
+        {SGI_HDR_VERSION, 1, 0, SGI_ERR_VERSION},
+        {SGI_HDR_VERSION, 1, 2, SGI_ERR_VERSION},
+        {SGI_HDR_WAVELET, 1, 0, SGI_ERR_HEADER},
+        {SGI_HDR_WAVELET, 1, 2, SGI_ERR_HEADER}, /* reserved for Butterfly wavelets */
+        {SGI_HDR_GRID_LOG2, 1, 1, SGI_ERR_HEADER},
+        {SGI_HDR_GRID_LOG2, 1, 10, SGI_OK},
+        {SGI_HDR_GRID_LOG2, 1, 11, SGI_ERR_HEADER},
+        {SGI_HDR_LEVELS, 1, 0, SGI_ERR_HEADER},
+        {SGI_HDR_LEVELS, 1, 7, SGI_ERR_HEADER}, /* = grid_log2 of the 129 x 129 stream */
+        {SGI_HDR_FLAGS, 1, 1, SGI_ERR_HEADER},
+        {SGI_HDR_FLAGS, 1, 0x80, SGI_ERR_HEADER},
+        {SGI_HDR_NORMAL_WEIGHT, 2, SGI_MIN_NORMAL_WEIGHT - 1, SGI_ERR_HEADER},
+        {SGI_HDR_NORMAL_WEIGHT, 2, SGI_MIN_NORMAL_WEIGHT, SGI_OK},
+        {SGI_HDR_NORMAL_WEIGHT, 2, SGI_MAX_NORMAL_WEIGHT, SGI_OK},
+        {SGI_HDR_NORMAL_WEIGHT, 2, SGI_MAX_NORMAL_WEIGHT + 1, SGI_ERR_HEADER},
+        {SGI_HDR_QUANT_SHIFT, 1, (uint8_t)(SGI_MIN_QUANT_SHIFT - 1), SGI_ERR_HEADER},
+        {SGI_HDR_QUANT_SHIFT, 1, (uint8_t)SGI_MIN_QUANT_SHIFT, SGI_OK},
+        {SGI_HDR_QUANT_SHIFT, 1, SGI_MAX_QUANT_SHIFT, SGI_OK},
+        {SGI_HDR_QUANT_SHIFT, 1, SGI_MAX_QUANT_SHIFT + 1, SGI_ERR_HEADER},
+        {SGI_HDR_RESERVED, 1, 1, SGI_ERR_HEADER},
+        /* the world floats, by their bits */
+        {SGI_HDR_OFFSET, 4, 0x7FC00000u, SGI_ERR_HEADER},     /* NaN */
+        {SGI_HDR_OFFSET + 4, 4, 0x7F800000u, SGI_ERR_HEADER}, /* +Inf */
+        {SGI_HDR_OFFSET + 8, 4, 0xFF800000u, SGI_ERR_HEADER}, /* -Inf */
+        {SGI_HDR_OFFSET, 4, 0x7E800000u, SGI_ERR_HEADER},     /* 2^126 */
+        {SGI_HDR_OFFSET, 4, 0xFE7FFFFFu, SGI_OK},             /* just above -2^126 */
+        {SGI_HDR_OFFSET, 4, 0x00000001u, SGI_OK},             /* subnormal */
+        {SGI_HDR_OFFSET, 4, 0x80000000u, SGI_OK},             /* -0 */
+        {SGI_HDR_SCALE, 4, 0x00000000u, SGI_ERR_HEADER},      /* 0 */
+        {SGI_HDR_SCALE, 4, 0x00000001u, SGI_ERR_HEADER},      /* subnormal */
+        {SGI_HDR_SCALE, 4, 0x00800000u, SGI_OK},              /* smallest normal */
+        {SGI_HDR_SCALE, 4, 0xBF800000u, SGI_ERR_HEADER},      /* -1 */
+        {SGI_HDR_SCALE, 4, 0x7FC00000u, SGI_ERR_HEADER},      /* NaN */
+        {SGI_HDR_SCALE, 4, 0x7F800000u, SGI_ERR_HEADER},      /* +Inf */
+        {SGI_HDR_SCALE, 4, 0x6EFFFFFFu, SGI_OK},              /* just below 2^95 */
+        {SGI_HDR_SCALE, 4, 0x6F000000u, SGI_ERR_HEADER},      /* 2^95 */
+        /* packet 0's entry: bit planes, and planes against bytes */
+        {P, 1, SGI_MAX_PLANES + 1, SGI_ERR_HEADER},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof *cases; i++) {
+        sgi_status st = header_with(s, cases[i].at, cases[i].width, cases[i].value);
+        if (st != cases[i].expect)
+            fail_msg("header byte %zu = 0x%x: status %d, want %d", cases[i].at, cases[i].value, st,
+                     cases[i].expect);
+    }
+    /* a stream whose scale is NaN no longer decodes at all */
+    header_with(s, SGI_HDR_SCALE, 4, 0x7FC00000u);
+    assert_int_equal(decode_status(s, stream_len), SGI_ERR_HEADER);
+    /* zero bit planes with bytes: packet 0 keeps its length, loses its planes */
+    memcpy(s, stream, stream_len);
+    assert_true(s[P] > 0 && s[P + 1] > 0);
+    s[P] = 0;
+    reseal(s, stream_len);
+    sgi_info info;
+    assert_int_equal(sgi_read_header(s, stream_len, &info), SGI_ERR_HEADER);
+    /* packet lengths: four LEB128 bytes hold at most 2^28 - 1, a fifth is
+     * refused (the entries after it are garbage, but the length comes first) */
+    uint8_t h[SGI_HDR_MAX_SIZE];
+    memcpy(h, stream, SGI_HDR_FIXED_SIZE);
+    h[SGI_HDR_LEVELS] = 1;
+    size_t at = SGI_HDR_FIXED_SIZE;
+    const uint8_t longest[] = {1, 0xFF, 0xFF, 0xFF, 0x7F, 1, 0x00};
+    memcpy(h + at, longest, sizeof longest);
+    at += sizeof longest;
+    memset(h + SGI_HDR_CRC, 0, 4);
+    uint32_t hc = sgi_crc32(0, h, at) & 0xFFFFu;
+    h[at] = (uint8_t)hc, h[at + 1] = (uint8_t)(hc >> 8);
+    assert_int_equal(sgi_read_header(h, at + 2, &info), SGI_OK);
+    assert_int_equal(info.packet_bytes[0], SGI_MAX_PACKET_BYTES);
+    const uint8_t too_long[] = {1, 0xFF, 0xFF, 0xFF, 0xFF, 0x01};
+    memcpy(h + SGI_HDR_FIXED_SIZE, too_long, sizeof too_long);
+    assert_int_equal(sgi_read_header(h, sizeof h, &info), SGI_ERR_HEADER);
+    free(s);
+}
+
 static void bad_headers(void **state)
 {
     (void)state;
     uint8_t *s = malloc(stream_len + 16);
-    struct {
-        size_t at;
-        uint8_t value;
-        sgi_status expect;
-    } cases[] = {
-        {0, 'X', SGI_ERR_MAGIC},
-        {SGI_HDR_VERSION, 9, SGI_ERR_VERSION},
-        {SGI_HDR_WAVELET, 7, SGI_ERR_HEADER},
-        {SGI_HDR_GRID_LOG2, 11, SGI_ERR_HEADER},
-        {SGI_HDR_GRID_LOG2, 1, SGI_ERR_HEADER},
-        {SGI_HDR_LEVELS, 0, SGI_ERR_HEADER},
-        {SGI_HDR_LEVELS, 7, SGI_ERR_HEADER}, /* >= grid_log2 */
-        {SGI_HDR_FLAGS, 1, SGI_ERR_HEADER},
-        {SGI_HDR_NORMAL_WEIGHT + 1, 0x40, SGI_ERR_HEADER},
-        {SGI_HDR_QUANT_SHIFT, 100, SGI_ERR_HEADER},
-        {SGI_HDR_FIXED_SIZE, 31, SGI_ERR_HEADER}, /* bit planes */
-    };
-    for (size_t i = 0; i < sizeof cases / sizeof *cases; i++) {
-        memcpy(s, stream, stream_len);
-        s[cases[i].at] = cases[i].value;
-        reseal(s, stream_len);
-        assert_int_equal(decode_status(s, stream_len), cases[i].expect);
-    }
-    /* a packet length that does not end: LEB128 past 4 bytes */
-    memcpy(s, stream, stream_len);
-    memset(s + SGI_HDR_FIXED_SIZE + 1, 0xFF, 5);
-    assert_int_equal(decode_status(s, stream_len), SGI_ERR_HEADER);
     /* a damaged header is caught by its own check, even in a prefix */
     memcpy(s, stream, stream_len);
     s[SGI_HDR_FIXED_SIZE + 1] ^= 1;
@@ -354,6 +428,7 @@ int main(void)
         cmocka_unit_test(coarse_levels),
         cmocka_unit_test(level_fit),
         cmocka_unit_test(memory_budget),
+        cmocka_unit_test(header_field_bounds),
         cmocka_unit_test(bad_headers),
         cmocka_unit_test(bit_flips_are_caught),
         cmocka_unit_test(garbage_payload),

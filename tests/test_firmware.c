@@ -15,7 +15,15 @@
 #include "fw_core.h"
 #include "helpers.h"
 
-#define FLASH "/tmp/sgi_test_flash.bin"
+/* the flash file, in this process's own temporary directory */
+static const char *flash_file(void)
+{
+    static char p[1024];
+    if (!p[0])
+        snprintf(p, sizeof p, "%s", th_tmp("flash.bin"));
+    return p;
+}
+#define FLASH flash_file()
 #define FLASH_SIZE (256 * 1024)
 #define SECTOR 4096
 #define RAM_BYTES (SGI_DECODER_BUFFER_SIZE(129))
@@ -199,6 +207,30 @@ static void power_cut_keeps_old_stream(void **state)
         boot(0);
         assert_int_equal(active(), 0);
         assert_int_equal(device_checksum(255), want);
+        power_off();
+    }
+    /* Inside the commit record (the transfer writes its 16-byte begin
+     * record, the stream, then the 20-byte commit record): a commit cut
+     * anywhere leaves the old stream active, a whole one makes the new
+     * stream active; either way exactly one is, and it decodes. */
+    long commit = 16 + (long)len_b;
+    for (long k = 0; k <= 20; k++) {
+        boot(0);
+        flash.write_budget = commit + k;
+        int st = flash_stream(stream_b, len_b);
+        power_off();
+        boot(0);
+        if (k < 20) {
+            assert_int_not_equal(st, FW_OK);
+            assert_int_equal(active(), 0);
+            assert_int_equal(device_checksum(255), want);
+        } else {
+            assert_int_equal(active(), 1);
+            assert_int_equal(device_checksum(255), host_checksum(stream_b, len_b, 255));
+            /* back to the old stream for the cuts that follow */
+            assert_int_equal(cmd(FW_CMD_ERASE, (const uint8_t[]){1}, 1), FW_OK);
+            assert_int_equal(active(), 0);
+        }
         power_off();
     }
     /* and the retry then succeeds */

@@ -10,6 +10,7 @@
 #include <cmocka.h>
 
 #include "helpers.h"
+#include "sgi_mesh.h"
 
 typedef struct {
     int a, b, count, forward;
@@ -88,21 +89,30 @@ static void outward_and_written(void **state)
                 a[2] * (b[0] * c[1] - b[1] * c[0])) / 6.0;
     }
     assert_true(vol > 4.0 && vol < 4.19);
-    char err[256], path[64];
-    const char *ext[] = {"ply", "obj", "off"};
+    char err[1024], path[1024];
+    const char *names[] = {"mesh.ply", "mesh.obj", "mesh.off"};
     for (int i = 0; i < 3; i++) {
-        snprintf(path, sizeof path, "/tmp/sgi_test_mesh.%s", ext[i]);
+        /* written, then read back as an input: the same vertices and faces,
+         * every index valid, a closed genus-0 surface (sgi_mesh_load checks) */
+        snprintf(path, sizeof path, "%s", th_tmp(names[i]));
         assert_int_equal(gim_mesh_write(path, &m, err, sizeof err), 0);
-        FILE *f = fopen(path, "rb");
-        char head[16] = {0};
-        assert_true(fread(head, 1, 3, f) == 3);
-        fclose(f);
+        sgi_trimesh back;
+        if (sgi_mesh_load(path, &back, NULL, err, sizeof err) != 0)
+            fail_msg("%s read back: %s", names[i], err);
+        assert_int_equal(back.nv, m.nv);
+        assert_int_equal(back.nf, m.nf);
+        for (int v = 0; v < 3 * m.nv; v++)
+            assert_true(back.v[v] == m.v[v]); /* floats written exactly */
+        for (int f = 0; f < m.nf; f++) {
+            const int *a = m.f + 3 * f, *b = back.f + 3 * f;
+            int r = b[0] == a[0] ? 0 : b[0] == a[1] ? 1 : 2; /* the same cycle */
+            for (int k = 0; k < 3; k++)
+                assert_int_equal(b[k], a[(k + r) % 3]);
+        }
+        sgi_trimesh_free(&back);
         remove(path);
-        assert_true(i != 0 || !memcmp(head, "ply", 3));
-        assert_true(i != 1 || head[0] == 'v');
-        assert_true(i != 2 || !memcmp(head, "OFF", 3));
     }
-    assert_int_equal(gim_mesh_write("/tmp/x.stl", &m, err, sizeof err), -1);
+    assert_int_equal(gim_mesh_write(th_tmp("x.stl"), &m, err, sizeof err), -1);
     assert_non_null(strstr(err, "unknown mesh format"));
     gim_mesh_free(&m);
     gim_free(&g);
@@ -113,25 +123,26 @@ static void pfm_files(void **state)
 {
     (void)state;
     gim g = th_shape(GIM_BLOB, 17), h;
-    char err[256];
-    assert_int_equal(gim_write_pfm("/tmp/sgi_test.pfm", &g, err, sizeof err), 0);
-    assert_int_equal(gim_read_pfm("/tmp/sgi_test.pfm", &h, err, sizeof err), 0);
+    char err[256], pfm[1024];
+    snprintf(pfm, sizeof pfm, "%s", th_tmp("test.pfm"));
+    assert_int_equal(gim_write_pfm(pfm, &g, err, sizeof err), 0);
+    assert_int_equal(gim_read_pfm(pfm, &h, err, sizeof err), 0);
     assert_int_equal(h.n, 17);
     assert_memory_equal(g.xyz, h.xyz, 17 * 17 * 3 * sizeof(float));
     gim_free(&h);
-    FILE *f = fopen("/tmp/sgi_test.pfm", "wb");
+    FILE *f = fopen(pfm, "wb");
     fputs("P6\n17 17\n255\n", f);
     fclose(f);
-    assert_int_equal(gim_read_pfm("/tmp/sgi_test.pfm", &h, err, sizeof err), -1);
+    assert_int_equal(gim_read_pfm(pfm, &h, err, sizeof err), -1);
     assert_non_null(strstr(err, "PFM"));
-    f = fopen("/tmp/sgi_test.pfm", "wb");
+    f = fopen(pfm, "wb");
     fputs("PF\n17 17\n-1.0\n", f);
     fwrite(g.xyz, 4, 100, f);
     fclose(f);
-    assert_int_equal(gim_read_pfm("/tmp/sgi_test.pfm", &h, err, sizeof err), -1);
+    assert_int_equal(gim_read_pfm(pfm, &h, err, sizeof err), -1);
     assert_non_null(strstr(err, "truncated"));
     assert_int_equal(gim_read_pfm("/nonexistent/x.pfm", &h, err, sizeof err), -1);
-    remove("/tmp/sgi_test.pfm");
+    remove(pfm);
     gim_free(&g);
 }
 

@@ -10,6 +10,7 @@
 
 #include <cmocka.h>
 
+#include "helpers.h"
 #include "sgi_mesh.h"
 
 static const char *meshes(void)
@@ -22,7 +23,7 @@ static char path[512];
 
 static const char *write_file(const char *name, const char *text)
 {
-    snprintf(path, sizeof path, "/tmp/sgi_test_%s", name);
+    snprintf(path, sizeof path, "%s", th_tmp(name));
     FILE *f = fopen(path, "wb");
     fputs(text, f);
     fclose(f);
@@ -56,7 +57,7 @@ static void accepted(const char *file, int nv, int nf)
 /* a binary PLY tetrahedron, with vertex 1's z replaced by `z1` */
 static const char *tetra_ply(const char *name, float z1)
 {
-    snprintf(path, sizeof path, "/tmp/sgi_test_%s", name);
+    snprintf(path, sizeof path, "%s", th_tmp(name));
     FILE *f = fopen(path, "wb");
     fputs("ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
           "property float z\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n", f);
@@ -92,12 +93,22 @@ static void good_formats(void **state)
              4, 4);
     /* binary PLY */
     accepted(tetra_ply("tetra.ply", 0), 4, 4);
+    /* a vertex no face uses is dropped, and counted */
+    sgi_trimesh m;
+    char err[1024];
+    int dropped = -1;
+    assert_int_equal(sgi_mesh_load(write_file("isolated.off", "OFF\n5 4 0\n" TETRA_V "5 5 5\n" TETRA_F), &m,
+                                   &dropped, err, sizeof err),
+                     0);
+    assert_int_equal(m.nv, 4);
+    assert_int_equal(dropped, 1);
+    sgi_trimesh_free(&m);
 }
 
 static void bad_inputs(void **state)
 {
     (void)state;
-    refused("/tmp/sgi_test_does_not_exist.off", "No such file");
+    refused(th_tmp("does_not_exist.off"), "No such file");
     refused(write_file("empty.off", ""), "empty file");
     refused(write_file("garbage.off", "this is not a mesh\n"), "cannot be read");
     refused(write_file("mesh.xyz", "1 2 3\n"), "unknown mesh format");
@@ -119,6 +130,20 @@ static void bad_inputs(void **state)
                                    "3 0 1 2\n3 0 3 1\n3 1 3 2\n3 2 3 0\n"),
             "1 zero-area faces");
     refused(tetra_ply("nan.ply", 0.0f / 0.0f), "NaN");
+    refused(tetra_ply("inf.ply", 1.0f / 0.0f), "infinite");
+    /* text coordinates that are not finite numbers, named with their vertex */
+    const char *bad_coords[] = {"inf", "-inf", "nan", "1e39", "x"};
+    for (size_t i = 0; i < sizeof bad_coords / sizeof *bad_coords; i++) {
+        char text[256], want[64];
+        snprintf(text, sizeof text, "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 %s 1\n" TETRA_F, bad_coords[i]);
+        snprintf(want, sizeof want, "vertex 3 has the coordinate '%s'", bad_coords[i]);
+        refused(write_file("coord.off", text), want);
+    }
+    refused(write_file("coord.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 inf\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"),
+            "vertex 3 has the coordinate 'inf'");
+    /* a face index past the vertex list */
+    refused(write_file("index.off", "OFF\n4 4 0\n" TETRA_V "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 9\n"),
+            "1 face refers to a vertex that does not exist");
     refused(write_file("repeat.off", "OFF\n4 4 0\n" TETRA_V "3 0 2 1\n3 0 1 3\n3 0 3 3\n3 1 2 3\n"),
             "repeated vertex");
     /* the real meshes the issue names */

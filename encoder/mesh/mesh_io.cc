@@ -187,6 +187,65 @@ extern "C" int sgi_mesh_validate(const sgi_trimesh *m, char *err, size_t errlen)
     return -1;
 }
 
+// The vertex coordinates of a text OFF or OBJ file, read as numbers: a
+// coordinate that is not one, or not a finite one within the float range
+// (inf, nan, 1e39), stops OpenMesh's reader in the middle of the vertex
+// list, so that what it reports is faces referring to vertices that do not
+// exist.  This finds the vertex and says what is wrong with it.
+std::string bad_text_coordinate(const char *path, const std::string &ext)
+{
+    FILE *f = std::fopen(path, "rb");
+    if (!f)
+        return "";
+    char line[4096];
+    long vertex = 0, declared = -1, header_lines = 0;
+    std::string found;
+    while (found.empty() && std::fgets(line, sizeof line, f)) {
+        char *p = line;
+        while (*p == ' ' || *p == '\t')
+            p++;
+        if (*p == '#' || *p == '\n' || *p == '\r' || !*p)
+            continue;
+        if (ext == "obj") {
+            if (p[0] != 'v' || (p[1] != ' ' && p[1] != '\t'))
+                continue;
+            p += 2;
+        } else {
+            if (header_lines == 0 && std::strncmp(p, "OFF", 3) == 0) { /* OFF, maybe with counts */
+                p += 3;
+                header_lines++;
+                while (*p == ' ' || *p == '\t')
+                    p++;
+                if (*p == '\n' || *p == '\r' || !*p)
+                    continue;
+            }
+            if (declared < 0) {
+                declared = std::strtol(p, nullptr, 10);
+                header_lines++;
+                continue;
+            }
+            if (vertex >= declared)
+                break;
+        }
+        for (int k = 0; k < 3; k++) {
+            while (*p == ' ' || *p == '\t')
+                p++;
+            char *end;
+            double x = std::strtod(p, &end);
+            std::string tok(p, std::strcspn(p, " \t\r\n"));
+            if (end == p || !std::isfinite(x) || std::fabs(x) > 3.4028234e38)
+                found = "vertex " + std::to_string(vertex) + " has the coordinate '" + tok +
+                        "': coordinates must be finite numbers within the float range (|x| < 3.4e38)";
+            if (!found.empty())
+                break;
+            p = end;
+        }
+        vertex++;
+    }
+    std::fclose(f);
+    return found;
+}
+
 // Read and triangulate; problems found by the reader go to `problems`.
 static int read_file(const char *path, sgi_trimesh *m, int *dropped, std::vector<std::string> &problems,
                      char *err, size_t errlen)
@@ -230,6 +289,13 @@ static int read_file(const char *path, sgi_trimesh *m, int *dropped, std::vector
     bool ok = OpenMesh::IO::read_mesh(mesh, path, opt);
     ::omerr().flush();
     std::cerr.rdbuf(saved);
+    // a coordinate OpenMesh cannot read derails it: say which, not what it saw next
+    bool troubled = !ok || count_of(log.str(), "equal vertices") || count_of(log.str(), "invalid vertex");
+    std::string coord = troubled && (ext == "off" || ext == "obj") ? bad_text_coordinate(path, ext) : "";
+    if (!coord.empty()) {
+        say(err, errlen, std::string(path) + ": " + coord);
+        return -1;
+    }
     if (!ok) {
         std::string why = log.str();
         while (!why.empty() && (why.back() == '\n' || why.back() == ' '))
@@ -242,7 +308,8 @@ static int read_file(const char *path, sgi_trimesh *m, int *dropped, std::vector
     if (repeated)
         problems.push_back(std::to_string(repeated) + " degenerate faces with a repeated vertex");
     if (bad)
-        problems.push_back(std::to_string(bad) + " faces refer to vertices that do not exist");
+        problems.push_back(bad == 1 ? "1 face refers to a vertex that does not exist"
+                                    : std::to_string(bad) + " faces refer to vertices that do not exist");
     int nonmanifold = 0;
     for (auto f : mesh.faces())
         if (mesh.status(f).fixed_nonmanifold())

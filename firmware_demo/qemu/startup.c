@@ -35,6 +35,8 @@ void reset_handler(void)
 #define SYST_CSR (*(volatile uint32_t *)0xE000E010)
 #define SYST_RVR (*(volatile uint32_t *)0xE000E014)
 #define SYST_CVR (*(volatile uint32_t *)0xE000E018)
+#define SCB_ICSR (*(volatile uint32_t *)0xE000ED04)
+#define ICSR_PENDSTSET (1u << 26) /* a SysTick interrupt is pending */
 static volatile uint32_t wraps;
 
 void systick_handler(void)
@@ -49,14 +51,18 @@ void cycles_start(void)
     SYST_CSR = 7; /* processor clock, interrupt, enable */
 }
 
+/* A wrap whose interrupt is still pending has reloaded the counter but
+ * not yet been counted: the pending bit, read on both sides of the
+ * counter, says which wraps the value read belongs to (if the two reads
+ * disagree, or the handler ran meanwhile, read again). */
 uint32_t cycles_now(void)
 {
-    uint32_t w, v;
-    do {
-        w = wraps;
-        v = SYST_CVR;
-    } while (w != wraps);
-    return (w << 24) + (0xFFFFFF - v);
+    for (;;) {
+        uint32_t w = wraps, p1 = SCB_ICSR & ICSR_PENDSTSET, v = SYST_CVR;
+        uint32_t p2 = SCB_ICSR & ICSR_PENDSTSET;
+        if (w == wraps && p1 == p2)
+            return ((w + (p1 ? 1u : 0u)) << 24) + (0xFFFFFF - v);
+    }
 }
 
 void *memset(void *d, int c, size_t n)

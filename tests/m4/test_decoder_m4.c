@@ -199,6 +199,23 @@ static void test_stream(const char *file, unsigned level, uint32_t want)
     report(file, "a trailing byte is refused", t.st == SGI_ERR_TRAILING && t.guards);
 }
 
+/* The cycle count across a SysTick wrap whose interrupt has not run yet
+ * (interrupts masked, as when a wrap lands between the two reads of
+ * cycles_now): it must not step back by 2^24. */
+#define SCB_ICSR (*(volatile uint32_t *)0xE000ED04)
+static int cycles_across_wrap(void)
+{
+    __asm volatile("cpsid i" ::: "memory");
+    uint32_t before = cycles_now(), spins = 0;
+    while (!(SCB_ICSR & (1u << 26)) && spins < 1u << 26) /* the wrap, pending */
+        spins++;
+    uint32_t during = cycles_now();
+    __asm volatile("cpsie i" ::: "memory");
+    uint32_t after = cycles_now();
+    /* a step back shows as a difference near 2^32 */
+    return spins < 1u << 26 && during - before < 1u << 25 && after - during < 1u << 24;
+}
+
 int main(void)
 {
     static char cmdline[512];
@@ -208,7 +225,8 @@ int main(void)
         semihost_puts("decoder-m4: no command line\n");
         return 1;
     }
-    int argc = split_words(cmdline, argv, 16);
+    int argc = split_words(cmdline, argv, 16), streams = 0;
+    report("command line", "arguments in threes: FILE LEVEL CHECKSUM", argc > 1 && (argc - 1) % 3 == 0);
     for (int i = 1; i + 2 < argc; i += 3) {
         uint32_t level, want;
         if (parse_u32(argv[i + 1], &level) != 0 || parse_u32(argv[i + 2], &want) != 0) {
@@ -216,10 +234,14 @@ int main(void)
             continue;
         }
         test_stream(argv[i], level, want);
+        streams++;
     }
+    report("cycle counter", "never steps back across a SysTick wrap", cycles_across_wrap());
     report("status strings", "every status has a message",
            sgi_status_str(SGI_ERR_CRC)[0] != 0 && sgi_status_str((sgi_status)-100)[0] != 0);
     char *p = put_s(line, "decoder-m4: ");
+    p = put_u(p, (uint32_t)streams);
+    p = put_s(p, " streams, ");
     p = put_u(p, (uint32_t)passed);
     p = put_s(p, " passed, ");
     p = put_u(p, (uint32_t)failed);
