@@ -44,7 +44,7 @@ TESTS := test_rc test_wavelet test_decoder test_codec test_mesh test_mesh_input 
 # keep the objects the pattern rules chain through
 .SECONDARY:
 
-.PHONY: all deps deps-bench install-debs demo device-demo test usb-test qemu-test check sanitize fuzz fuzz-replay arm bench install clean help meshes
+.PHONY: all deps deps-bench install-debs demo device-demo test usb-test qemu-test check sanitize fuzz fuzz-replay arm bench install clean help meshes mutate
 all: $(addprefix $(BIN)/,$(TOOLS)) $(LIB)/libsgidec.a
 
 help:
@@ -54,6 +54,7 @@ help:
 	@echo "make device-demo  the same stream flashed to the emulated USB device and decoded there"
 	@echo "make test      every test: unit, codec, USB device path, sanitizers, Cortex-M, fuzz replay"
 	@echo "make bench     benchmarks (results in BENCHMARKS.md)"
+	@echo "make mutate    plant each bug of tests/mutations.txt and check a test catches it"
 	@echo "make fuzz      fuzz the decoder (FUZZ_SECONDS=60)"
 	@echo "make install   PREFIX=/usr/local: tools, headers, libsgidec.a, sgidec.pc"
 	@echo "make meshes    fetch the test meshes (Debian libcgal-demo) into meshes/"
@@ -172,6 +173,11 @@ qemu-test: all | deps
 
 test: check usb-test sanitize arm qemu-test fuzz-replay
 	@echo "make test: all suites passed"
+
+# Plant every mutation of tests/mutations.txt in a scratch copy, one at a
+# time, and fail if a suite does not catch one (not part of make test).
+mutate: all | deps meshes
+	@sh tools/mutate.sh
 
 # ---- the main job -----------------------------------------------------------
 # Encode the CGAL bunny into 3,000 bytes, decode it, report size and quality.

@@ -5,13 +5,15 @@ set -u
 BIN=${BIN:-build/bin}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
+# every check below, counted: a check that is skipped fails the suite too
+PLANNED=101
 pass=0
 fail=0
 
 # expect CODE DESCRIPTION CMD... : run, check the exit status
 expect() {
     want=$1; what=$2; shift 2
-    "$@" >"$T/out" 2>"$T/err"
+    timeout 300 "$@" >"$T/out" 2>"$T/err"  # nothing here may hang the suite
     got=$?
     if [ "$got" -eq "$want" ]; then pass=$((pass + 1)); else
         fail=$((fail + 1)); echo "FAIL: $what: exit $got, want $want"; cat "$T/err"; fi
@@ -102,6 +104,16 @@ if head -c 8 "$T/cow-err.png" | od -An -c | grep -q 'P   N   G'; then pass=$((pa
 expect 2 "error map of a mesh refused" "$BIN/sgi-metric" "$MESHES/cow.off" "$T/cow.ply" --error-map "$T/x.png"
 says "must be a .pfm" "error map needs a geometry image"
 expect 2 "error map onto an input" "$BIN/sgi-metric" "$MESHES/cow.off" "$T/cow.pfm" --error-map "$T/cow.pfm"
+# a mesh against itself measures zero
+expect 0 "metric of a mesh against itself" "$BIN/sgi-metric" "$T/cow.ply" "$T/cow.ply" --samples 5000 --json
+says '"rms": 0,\|"rms": [0-9.]*e-1[0-9]' "zero distance to itself"
+# the regular octahedron and its triangle filter, end to end
+expect 0 "encode on the regular octahedron" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/octa.sgi" \
+    --size 65 --bytes 3000 --domain octa
+expect 0 "decode it" "$BIN/sgi-decode" "$T/octa.sgi" -o "$T/octa.ply"
+p=$("$BIN/sgi-metric" "$MESHES/cow.off" "$T/octa.ply" --samples 20000 2>&1 | awk '{print $(NF-1)}')
+if awk -v p="$p" 'BEGIN {exit !(p > 56.5)}'; then pass=$((pass + 1)); else  # measured 57.37 dB
+    fail=$((fail + 1)); echo "FAIL: cow on the regular octahedron at 3000 bytes: psnr '$p'"; fi
 expect 0 "render" "$BIN/sgi-render" "$T/cow.ply" "$T/cow-view.png" --size 64 --view side
 if head -c 8 "$T/cow-view.png" | od -An -c | grep -q 'P   N   G'; then pass=$((pass + 1)); else
     fail=$((fail + 1)); echo "FAIL: sgi-render wrote no PNG"; fi
@@ -117,4 +129,5 @@ expect 1 "bad size" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/x.sgi" --size 100
 says "2^k+1" "size rule named"
 
 echo "cli: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+[ "$fail" -eq 0 ] || exit 1
+[ "$pass" -eq "$PLANNED" ] || { echo "cli: $pass checks ran, $PLANNED planned"; exit 1; }

@@ -7,7 +7,7 @@ trap 'rm -rf "$T"' EXIT
 pass=0
 fail=0
 check() { if eval "$2"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $1"; fi; }
-make -s install PREFIX="$T/usr" >"$T/log" 2>&1
+timeout 600 make -s install PREFIX="$T/usr" >"$T/log" 2>&1
 check "make install" '[ $? -eq 0 ]'
 for f in bin/sgi-encode bin/sgi-decode bin/sgi-info bin/sgi-flash include/sgi/sgi_decoder.h lib/libsgidec.a \
          lib/pkgconfig/sgidec.pc; do
@@ -31,4 +31,4 @@ cc -std=c99 "$T/use.c" $flags -o "$T/use" 2>"$T/cc.log"
 check "a program builds against the installed decoder" '[ -x "$T/use" ]'
 check "and runs" '"$T/use" | grep -q "^0 integrity check failed"'
 echo "install: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+[ "$fail" -eq 0 ] && [ "$pass" -eq 11 ] # every check ran

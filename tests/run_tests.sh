@@ -7,6 +7,7 @@ for t in "$@"; do
     if "$BIN/tests/$t"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAILED: $t"; fi
 done
 if BIN="$BIN" sh tests/cli_tests.sh; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAILED: cli_tests"; fi
+if sh tests/pinned_tests.sh "$BIN"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAILED: pinned_tests"; fi
 # the install check builds the default tree, so it runs once, not under sanitizers
 if [ -z "${SKIP_INSTALL_TEST:-}" ]; then
     if sh tests/install_test.sh; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAILED: install_test"; fi

@@ -15,6 +15,15 @@
 
 static const size_t budgets[] = {1500, 3000, 12000, 48000};
 #define NB (sizeof budgets / sizeof *budgets)
+/* what this code measures (dB on the samples), per shape and budget; a
+ * result more than 0.5 dB below fails, and so does one more than 3 dB
+ * above (a measurement that flatters) until the table is updated */
+static const double measured[GIM_NSHAPES][NB] = {
+    {70.90, 78.24, 95.95, 113.74}, /* sphere */
+    {67.60, 75.35, 93.80, 108.91}, /* ellipsoid */
+    {64.95, 72.11, 90.79, 109.84}, /* blob */
+    {62.05, 70.55, 88.71, 108.74}, /* superquadric */
+};
 
 /* PSNR on the samples rises with the byte budget, and every file fits its
  * budget to within 1%. */
@@ -36,14 +45,15 @@ static void rate_distortion(void **state)
             assert_true(r.guards_intact);
             double p = gim_psnr(&ref, &r.image, 1);
             at += snprintf(line + at, sizeof line - (size_t)at, " %6zu B %6.2f dB", len, p);
+            if (!(p > measured[s][b] - 0.5 && p < measured[s][b] + 3))
+                fail_msg("%s at %zu bytes: %.2f dB, measured %.2f", gim_shape_name((gim_shape)s), budgets[b], p,
+                         measured[s][b]);
             assert_true(p > last);
             last = p;
             th_result_free(&r);
             free(st);
         }
         print_message("%s\n", line);
-        /* the floors this code reaches (regression guards, not targets) */
-        assert_true(last > 95);
         gim_free(&ref);
     }
 }
@@ -54,7 +64,18 @@ static void small_shape_fits_whole(void **state)
     (void)state;
     size_t len;
     uint8_t *st = th_encode_shape(GIM_SPHERE, 33, 1u << 22, 3, &len);
-    assert_true(len < (1u << 22));
+    /* the stream's own size: a budget of exactly that, or twice it, gives
+     * the same bytes, and one byte less gives less */
+    size_t len2, len3, len4;
+    uint8_t *again = th_encode_shape(GIM_SPHERE, 33, len, 3, &len2);
+    uint8_t *twice = th_encode_shape(GIM_SPHERE, 33, 2 * len, 3, &len3);
+    uint8_t *less = th_encode_shape(GIM_SPHERE, 33, len - 1, 3, &len4);
+    assert_int_equal(len2, len);
+    assert_int_equal(len3, len);
+    assert_memory_equal(again, st, len);
+    assert_memory_equal(twice, st, len);
+    assert_true(len4 < len);
+    free(again), free(twice), free(less);
     sgi_info info;
     assert_int_equal(sgi_read_header(st, len, &info), SGI_OK);
     assert_int_equal(info.header_bytes + info.payload_bytes, len);

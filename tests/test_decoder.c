@@ -89,8 +89,15 @@ static void prefixes_decode(void **state)
         assert_int_equal(r.status, SGI_PARTIAL);
         assert_true(r.guards_intact);
         double p = gim_psnr(&ref, &r.image, 1);
-        for (size_t i = 0; i < (size_t)r.image.n * r.image.n * 3; i++)
-            assert_true(isfinite(r.image.xyz[i]));
+        /* once the two coarsest levels are in, a lower-fidelity blob and not
+         * something else: every sample near the blob's surface (radii
+         * 0.64 .. 1.36) */
+        size_t coarse = info.header_bytes + info.packet_bytes[0] + info.packet_bytes[1];
+        for (size_t i = 0; k >= coarse && i < (size_t)r.image.n * r.image.n; i++) {
+            const float *v = r.image.xyz + 3 * i;
+            double rad = sqrt((double)v[0] * v[0] + (double)v[1] * v[1] + (double)v[2] * v[2]);
+            assert_true(rad > 0.3 && rad < 1.8);
+        }
         assert_true(p > last - 0.5);
         last = p;
         th_result_free(&r);
@@ -344,6 +351,20 @@ static void header_field_bounds(void **state)
     const uint8_t too_long[] = {1, 0xFF, 0xFF, 0xFF, 0xFF, 0x01};
     memcpy(h + SGI_HDR_FIXED_SIZE, too_long, sizeof too_long);
     assert_int_equal(sgi_read_header(h, sizeof h, &info), SGI_ERR_HEADER);
+    /* levels against the grid, each header well formed: a 9 x 9 image (k 3)
+     * takes 1 or 2 levels, not 3 */
+    for (unsigned levels = 1; levels <= 3; levels++) {
+        memcpy(h, stream, SGI_HDR_FIXED_SIZE);
+        h[SGI_HDR_GRID_LOG2] = 3;
+        h[SGI_HDR_LEVELS] = (uint8_t)levels;
+        memset(h + SGI_HDR_CRC, 0, 4);
+        at = SGI_HDR_FIXED_SIZE;
+        for (unsigned l = 0; l <= levels; l++)
+            h[at++] = 0, h[at++] = 0; /* no planes, no bytes */
+        hc = sgi_crc32(0, h, at) & 0xFFFFu;
+        h[at] = (uint8_t)hc, h[at + 1] = (uint8_t)(hc >> 8);
+        assert_int_equal(sgi_read_header(h, at + 2, &info), levels < 3 ? SGI_OK : SGI_ERR_HEADER);
+    }
     free(s);
 }
 
@@ -415,8 +436,13 @@ static void api_misuse(void **state)
     assert_int_equal(sgi_decoder_finish(&d, &img), SGI_ERR_TRUNCATED);
     assert_int_equal(sgi_decoder_feed(&d, stream, 10), SGI_ERR_TRUNCATED);
     assert_null(sgi_decoder_info(&d));
-    for (int st = -9; st <= 2; st++)
-        assert_non_null(sgi_status_str((sgi_status)st));
+    /* every status has its own message; an unknown one says so */
+    for (int a = -9; a <= 2; a++) {
+        assert_string_not_equal(sgi_status_str((sgi_status)a), "unknown status");
+        for (int b = -9; b < a; b++)
+            assert_string_not_equal(sgi_status_str((sgi_status)a), sgi_status_str((sgi_status)b));
+    }
+    assert_string_equal(sgi_status_str((sgi_status)-100), "unknown status");
 }
 
 int main(void)

@@ -167,7 +167,8 @@ static void flash_and_decode(void **state)
     (void)state;
     boot(1);
     assert_int_equal(active(), -1);
-    assert_int_equal(u32(resp + 6 + 8), fw_slot_capacity(&board));
+    /* two slots of half the flash each, less a sector of records */
+    assert_int_equal(u32(resp + 6 + 8), FLASH_SIZE / 2 - SECTOR);
     uint8_t fit = 255;
     assert_int_equal(cmd(FW_CMD_DECODE, &fit, 1), FW_E_NO_ACTIVE);
     assert_int_equal(flash_stream(stream_a, len_a), FW_OK);
@@ -258,6 +259,11 @@ static void resume_and_retry(void **state)
     memset(p, 0, 4);
     memcpy(p + 4, stream_a, 100);
     assert_int_equal(cmd(FW_CMD_WRITE, p, sizeof p), FW_OK);
+    /* a gap inside the stream: 500 bytes past what arrived */
+    assert_true(got + 500 + 100 < len_a);
+    p[0] = (uint8_t)(got + 500), p[1] = (uint8_t)((got + 500) >> 8);
+    assert_int_equal(cmd(FW_CMD_WRITE, p, sizeof p), FW_E_OFFSET);
+    /* and past the end of the stream */
     p[0] = 0x10, p[1] = 0x27; /* offset 10000 */
     assert_int_equal(cmd(FW_CMD_WRITE, p, sizeof p), FW_E_OFFSET);
     assert_int_equal(cmd(FW_CMD_ACTIVATE, NULL, 0), FW_E_INCOMPLETE);

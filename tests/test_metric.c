@@ -104,12 +104,49 @@ static void error_map_sees_between_samples(void **state)
     gim_free(&coarse);
 }
 
+/* The nearest-triangle search finds what trying every triangle finds, for
+ * points near and far: on the surface, inside, outside, beyond the box. */
+static void nearest_is_exact(void **state)
+{
+    (void)state;
+    gim g;
+    assert_int_equal(gim_make_shape(GIM_BLOB, 17, &g), 0);
+    sgi_trimesh m = mesh_of(&g);
+    enum { N = 600 };
+    double *pts = malloc(sizeof(double) * 3 * N), *d = malloc(sizeof(double) * N);
+    unsigned long long s = 42;
+    for (int i = 0; i < 3 * N; i++) {
+        s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+        double u = (double)(s >> 11) / 9007199254740992.0;
+        pts[i] = (i / 3 < N / 2 ? 3.0 : 1.4) * (2 * u - 1); /* half far, half near */
+    }
+    assert_int_equal(sgi_point_distances(&m, pts, N, d), 0);
+    for (int i = 0; i < N; i++) {
+        double best = INFINITY;
+        for (int f = 0; f < m.nf; f++) {
+            /* the distance to a triangle, the slow way: the triangle's
+             * closest point by sampling is not exact, so compare with the
+             * metric's own distance to the one triangle */
+            sgi_trimesh one = {m.nv, 1, m.v, m.f + 3 * f};
+            double df;
+            assert_int_equal(sgi_point_distances(&one, pts + 3 * i, 1, &df), 0);
+            best = fmin(best, df);
+        }
+        if (fabs(d[i] - best) > 1e-12)
+            fail_msg("point %d: search %.9g, every triangle %.9g", i, d[i], best);
+    }
+    free(pts), free(d);
+    sgi_trimesh_free(&m);
+    gim_free(&g);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(identical_meshes_measure_zero),
         cmocka_unit_test(concentric_spheres_measure_their_gap),
         cmocka_unit_test(error_map_sees_between_samples),
+        cmocka_unit_test(nearest_is_exact),
     };
     return cmocka_run_group_tests_name("surface metric and error map", tests, NULL, NULL);
 }

@@ -174,27 +174,29 @@ static result end_to_end(const char *name, size_t bytes, int n)
     return r;
 }
 
-/* Floors this code reaches, a few percent under the measured figures, to
- * catch regressions (BENCHMARKS.md has the full figures); the remesh error
- * stays nearly symmetric, the signature of a surface sampled everywhere. */
+/* Floors this code reaches, a few percent (0.5 dB when coded) under the
+ * measured figures, to catch regressions (BENCHMARKS.md has the full
+ * figures), and ceilings a few dB above, to catch a measure that flatters;
+ * the remesh error stays nearly symmetric, the signature of a surface
+ * sampled everywhere. */
 static void bunny_end_to_end(void **state)
 {
     (void)state;
     result r = end_to_end("bunny00", 3000, 513); /* measured 0.702, 93.06 dB, 66.78 dB */
-    assert_true(r.efficiency > 0.67);
-    assert_true(r.psnr > 92.3);
+    assert_true(r.efficiency > 0.67 && r.efficiency < 0.75);
+    assert_true(r.psnr > 92.55 && r.psnr < 96);
     assert_true(r.ba < 1.3 * r.ab);
-    assert_true(r.coded > 66.1);
+    assert_true(r.coded > 66.3 && r.coded < 69.8);
 }
 
 static void camel_end_to_end(void **state)
 {
     (void)state;
     result r = end_to_end("camel", 3000, 513); /* measured 0.316, 84.14 dB, 60.26 dB */
-    assert_true(r.efficiency > 0.30);
-    assert_true(r.psnr > 83.3);
+    assert_true(r.efficiency > 0.30 && r.efficiency < 0.34);
+    assert_true(r.psnr > 83.6 && r.psnr < 87);
     assert_true(r.ba < 1.3 * r.ab);
-    assert_true(r.coded > 59.6);
+    assert_true(r.coded > 59.8 && r.coded < 63.3);
 }
 
 int main(void)

@@ -10,10 +10,14 @@ set -u
 BIN=${1:-build/bin}
 T=$(mktemp -d /tmp/sgi-usb.XXXXXX)
 trap 'rm -rf "$T"' EXIT
+# every check below, counted: a check that is skipped fails the suite too
+PLANNED=70
 pass=0
 fail=0
 ok() { pass=$((pass + 1)); }
 bad() { fail=$((fail + 1)); echo "FAIL: $*"; sed 's/^/    | /' "$T/out" | tail -12; }
+# a step the checks depend on: if it fails, nothing after it means anything
+setup() { "$@" || { echo "usb: setup failed: $*" >&2; exit 1; }; }
 
 FLASH=$T/flash.bin
 # dev [EMU OPTIONS] -- SGI-FLASH ARGS: run sgi-flash on the emulated device
@@ -29,29 +33,33 @@ rc() { cat "$T/rc"; }
 expect() {
     if [ "$(rc)" -eq "$1" ] && { [ -z "$2" ] || grep -q -- "$2" "$T/out"; }; then ok; else bad "$3 (exit $(rc), want $1; want '$2')"; fi
 }
-host_sum() { # FILE LEVEL
-    "$BIN/sgi-decode" "$1" --checksum --level "$2" | awk '{print $NF}'
+host_sum() { # FILE LEVEL: the host decoder's checksum (empty if it fails)
+    "$BIN/sgi-decode" "$1" --checksum --level "$2" >"$T/host" 2>&1 && awk '{print $NF}' "$T/host"
 }
-# active_is FILE WHAT: after a restart, the device decodes FILE's stream
+# active_is FILE WHAT [EMU OPTIONS]: after a restart, the device decodes
+# FILE's stream, bit for bit as the host does at the level it reports
 active_is() {
-    dev -- decode
+    f=$1 what=$2
+    shift 2
+    dev "$@" -- decode
     lvl=$(sed -n 's/^grid .*(level \([0-9]*\))/\1/p' "$T/out")
     got=$(sed -n 's/^checksum *//p' "$T/out")
-    if [ -n "$lvl" ] && [ "$got" = "$(host_sum "$1" "$lvl")" ]; then ok; else
-        bad "$2: the device does not decode $(basename "$1") (level '$lvl', checksum '$got')"; fi
+    want=$(host_sum "$f" "$lvl")
+    if [ "$(rc)" -eq 0 ] && [ -n "$lvl" ] && [ -n "$want" ] && [ "$got" = "$want" ]; then ok; else
+        bad "$what: the device does not decode $(basename "$f") (level '$lvl', checksum '$got', host '$want')"; fi
 }
 
 # streams
-"$BIN/sgi-shape" blob -n 129 -o "$T/blob.pfm"
-"$BIN/sgi-shape" superquadric -n 129 -o "$T/sq.pfm"
-"$BIN/sgi-shape" blob -n 513 -o "$T/big.pfm"
-"$BIN/sgi-encode" "$T/blob.pfm" -o "$T/a.sgi" --bytes 6000 >/dev/null
-"$BIN/sgi-encode" "$T/sq.pfm" -o "$T/b.sgi" --bytes 9000 >/dev/null
-"$BIN/sgi-encode" "$T/big.pfm" -o "$T/c.sgi" --bytes 20000 >/dev/null
-"$BIN/sgi-encode" "$T/big.pfm" -o "$T/huge.sgi" --bytes 40000 >/dev/null
-head -c 3000 "$T/a.sgi" >"$T/cut.sgi"
-cp "$T/b.sgi" "$T/flip.sgi"
-printf '\001' | dd of="$T/flip.sgi" bs=1 seek=5000 conv=notrunc 2>/dev/null
+setup "$BIN/sgi-shape" blob -n 129 -o "$T/blob.pfm"
+setup "$BIN/sgi-shape" superquadric -n 129 -o "$T/sq.pfm"
+setup "$BIN/sgi-shape" blob -n 513 -o "$T/big.pfm"
+setup "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/a.sgi" --bytes 6000 >/dev/null
+setup "$BIN/sgi-encode" "$T/sq.pfm" -o "$T/b.sgi" --bytes 9000 >/dev/null
+setup "$BIN/sgi-encode" "$T/big.pfm" -o "$T/c.sgi" --bytes 20000 >/dev/null
+setup "$BIN/sgi-encode" "$T/big.pfm" -o "$T/huge.sgi" --bytes 40000 >/dev/null
+setup head -c 3000 "$T/a.sgi" >"$T/cut.sgi"
+setup cp "$T/b.sgi" "$T/flip.sgi"
+printf '\001' | dd of="$T/flip.sgi" bs=1 seek=5000 conv=notrunc 2>/dev/null || setup false
 
 # ---- the tool without a device --------------------------------------------
 "$BIN/sgi-flash" --help >"$T/out" 2>&1; echo $? >"$T/rc"
@@ -82,7 +90,7 @@ dev -- info
 expect 0 "slot 0       valid, 6000 bytes (active)" "info after write"
 active_is "$T/a.sgi" "write"
 dev -- decode -o "$T/dev.ply"
-"$BIN/sgi-decode" "$T/a.sgi" -o "$T/host.ply" 2>/dev/null
+setup "$BIN/sgi-decode" "$T/a.sgi" -o "$T/host.ply" 2>/dev/null
 if [ "$(rc)" -eq 0 ] && cmp -s "$T/dev.ply" "$T/host.ply"; then ok; else bad "decode -o: device mesh differs from the host's"; fi
 dev -- write "$T/c.sgi"
 expect 0 "decode at a coarser level" "a 513 stream on 256 KiB"
@@ -90,15 +98,18 @@ dev -- decode
 expect 0 "grid      129x129" "256 KiB decodes 129x129 of a 513 stream"
 active_is "$T/c.sgi" "513 stream"
 dev -- decode -o "$T/dev.pfm"
-"$BIN/sgi-decode" "$T/c.sgi" --level "$(sed -n 's/^grid .*(level \([0-9]*\))/\1/p' "$T/out")" \
+setup "$BIN/sgi-decode" "$T/c.sgi" --level "$(sed -n 's/^grid .*(level \([0-9]*\))/\1/p' "$T/out")" \
     -o "$T/host.pfm" 2>/dev/null
 if [ "$(rc)" -eq 0 ] && cmp -s "$T/dev.pfm" "$T/host.pfm"; then ok; else
     bad "decode -o .pfm: the device's geometry image differs from the host's"; fi
 dev --ram 1048576 -- decode
 expect 0 "grid      257x257" "1 MiB decodes 257x257"
+active_is "$T/c.sgi" "1 MiB, 257x257 of a 513 stream" --ram 1048576
 dev -- decode --level 2
 lvl2=$(sed -n 's/^checksum *//p' "$T/out")
-[ "$(rc)" -eq 0 ] && [ "$lvl2" = "$(host_sum "$T/c.sgi" 2)" ] && ok || bad "decode --level 2"
+want=$(host_sum "$T/c.sgi" 2)
+[ "$(rc)" -eq 0 ] && grep -q "(level 2)" "$T/out" && [ -n "$want" ] && [ "$lvl2" = "$want" ] && ok ||
+    bad "decode --level 2"
 dev -- decode --level 7
 expect 1 "needs more RAM" "a level beyond the RAM"
 dev -- erase
@@ -111,8 +122,9 @@ expect 0 "" "write a again"
 # progress: plain lines in a log, a bar on a terminal (script(1) gives one)
 dev -- write --restart "$T/b.sgi"
 expect 0 "^writing: 100% (9000 of 9000 bytes" "progress lines without a terminal"
-script -qec "'$BIN/sgi-usb-emu' --flash '$FLASH' -- '$BIN/sgi-flash' write --restart '$T/a.sgi'" /dev/null \
-    2>&1 | tr '\r' '\n' >"$T/out"
+timeout 120 script -qec "'$BIN/sgi-usb-emu' --flash '$FLASH' -- '$BIN/sgi-flash' write --restart '$T/a.sgi'" \
+    /dev/null >"$T/tty" 2>&1
+tr '\r' '\n' <"$T/tty" >"$T/out"
 grep -q '^writing \[#*\] 100% 6000/6000 bytes' "$T/out" && ok || bad "progress bar on a terminal"
 
 # ---- faults: reported, previous stream intact after a restart, then recovered
@@ -157,6 +169,13 @@ dev --fault slow=40 -- --timeout 1000 write "$T/a.sgi"
 expect 0 "verified and active" "slow device, long enough timeout"
 active_is "$T/a.sgi" "written to a slow device"
 
+# the late answer to an earlier request (its sequence number is old) is
+# skipped, not taken for the answer to the current one
+dev --fault stale=3 -- write --restart "$T/a.sgi"
+expect 0 "verified and active" "a stale answer is skipped"
+grep -q "fault: answered request 3 with the previous answer first" "$T/out" && ok || bad "no stale answer sent"
+active_is "$T/a.sgi" "after a stale answer"
+
 # a client killed with a request in flight: the next one is not confused
 timeout 60 "$BIN/sgi-usb-emu" --flash "$FLASH" --fault slow=200 -- sh -c \
     "timeout -s KILL 0.1 '$BIN/sgi-flash' info; '$BIN/sgi-flash' --timeout 1000 info" >"$T/out" 2>&1
@@ -165,6 +184,8 @@ expect 0 "firmware     1.00" "a client killed mid-request"
 
 dev --fault busy -- info
 expect 3 "device busy" "interface claimed elsewhere"
+dev -- info
+expect 0 "firmware     1.00" "the device answers once the interface is free again"
 
 # ---- bad streams: refused by the tool, and by the device (--force) ------------
 dev -- write "$T/flip.sgi"
@@ -203,4 +224,5 @@ TMPDIR=$long timeout 60 "$BIN/sgi-usb-emu" -- sh -c "'$BIN/sgi-flash' info && ec
 expect 0 "tmp=$long" "a long TMPDIR"
 
 echo "usb: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+[ "$fail" -eq 0 ] || exit 1
+[ "$pass" -eq "$PLANNED" ] || { echo "usb: $pass checks ran, $PLANNED planned"; exit 1; }

@@ -40,6 +40,8 @@ static void usage(FILE *f)
             "                      stall=K[xN]     stall the OUT endpoint on write request K\n"
             "                                      (N times in a row, default once)\n"
             "                      slow=MS         every response MS milliseconds late\n"
+            "                      stale=K         answer request K with the previous answer\n"
+            "                                      first (a late answer, old sequence number)\n"
             "                      busy            the interface is claimed by someone else\n"
             "  --plain-node      a plain-file device node (the client busy-polls)\n"
             "  -v, --verbose     log every ioctl\n"

@@ -26,7 +26,7 @@ static const char *const strings[] = {NULL, "sgi", "sgi firmware_demo (emulated)
 
 void usbdev_no_faults(usbdev_faults *f)
 {
-    f->unplug_after = f->powercut_after = f->corrupt_chunk = f->stall_chunk = -1;
+    f->unplug_after = f->powercut_after = f->corrupt_chunk = f->stall_chunk = f->stale_request = -1;
     f->stall_count = 1;
     f->slow_ms = 0;
     f->busy = 0;
@@ -53,6 +53,7 @@ int usbdev_parse_fault(usbdev_faults *f, const char *spec, char *err, size_t err
         {"corrupt=", offsetof(usbdev_faults, corrupt_chunk)},
         {"stall=", offsetof(usbdev_faults, stall_chunk)},
         {"slow=", offsetof(usbdev_faults, slow_ms)},
+        {"stale=", offsetof(usbdev_faults, stale_request)},
     };
     if (!strcmp(spec, "busy")) {
         f->busy = 1;
@@ -67,14 +68,15 @@ int usbdev_parse_fault(usbdev_faults *f, const char *spec, char *err, size_t err
         if (parse_count(spec + n, v, &end) == 0) {
             if (v == &f->stall_chunk && *end == 'x' && parse_count(end + 1, &f->stall_count, &end) != 0)
                 break;
-            if (*end == '\0' && !(v == &f->corrupt_chunk && *v == 0) && !(v == &f->stall_chunk && *v == 0))
+            int from_one = v == &f->corrupt_chunk || v == &f->stall_chunk || v == &f->stale_request;
+            if (*end == '\0' && !(from_one && *v == 0))
                 return 0;
         }
         break;
     }
     snprintf(err, errlen,
              "bad fault '%s' (unplug=BYTES, powercut=BYTES, corrupt=CHUNK, stall=CHUNK[xTIMES], "
-             "slow=MS, busy; chunks count from 1)", spec);
+             "slow=MS, stale=REQUEST, busy; chunks and requests count from 1)", spec);
     return -1;
 }
 
@@ -197,7 +199,15 @@ static void handle_request(usbdev *d, size_t len, int64_t now)
         lose_power(d, "lost power while writing its flash (fault powercut)");
         return;
     }
+    if (++d->requests == d->faults.stale_request && d->last_len) {
+        /* the late answer to an earlier request, as after a timeout */
+        queue_response(d, d->last, d->last_len, now + d->faults.slow_ms);
+        fprintf(stderr, "sgi-usb-emu: fault: answered request %ld with the previous answer first\n",
+                d->requests);
+    }
     queue_response(d, resp, n, now + d->faults.slow_ms);
+    memcpy(d->last, resp, n);
+    d->last_len = n;
 }
 
 /* the request length once its header is in */

@@ -30,6 +30,8 @@ typedef struct {
     long stall_chunk;   /* stall the OUT endpoint on this WRITE request (1 = first); -1 */
     long stall_count;   /* ... this many times in a row */
     long slow_ms;       /* every response this late */
+    long stale_request; /* before answering this request (1 = first), repeat the
+                         * previous answer, sequence number and all; -1 */
     int busy;           /* another program holds the interface */
 } usbdev_faults;
 
@@ -45,6 +47,9 @@ typedef struct {
     long out_bytes; /* bytes received on the OUT endpoint */
     long writes;    /* WRITE requests seen */
     long stalls;    /* stalls injected so far */
+    long requests;  /* requests answered */
+    uint8_t last[FW_RESP_HEADER + FW_MAX_PAYLOAD]; /* the previous answer */
+    size_t last_len;
     uint8_t rx[FW_REQ_HEADER + FW_MAX_PAYLOAD + 8];
     size_t rx_len;
     struct {
@@ -56,7 +61,8 @@ typedef struct {
 } usbdev;
 
 /* Parse one fault: unplug=BYTES, powercut=BYTES, corrupt=CHUNK,
- * stall=CHUNK[xTIMES], slow=MS, busy.  0, or -1 with a message in err. */
+ * stall=CHUNK[xTIMES], slow=MS, stale=REQUEST, busy.  0, or -1 with a
+ * message in err. */
 int usbdev_parse_fault(usbdev_faults *f, const char *spec, char *err, size_t errlen);
 void usbdev_no_faults(usbdev_faults *f);
 

@@ -1,0 +1,95 @@
+#!/bin/sh
+# mutate.sh [NAME...] - `make mutate`: plants each mutation of
+# tests/mutations.txt (or the ones named) in a scratch copy of the tree, one
+# at a time, rebuilds, runs the suites the mutation names and says which of
+# them caught it.  Fails if a mutation survives, does not apply exactly
+# once, or does not build.  Two scratch copies share the work on two cores.
+set -u
+LIST=tests/mutations.txt
+OUT=build/mutate
+JOBS=${MUTATE_JOBS:-2}
+T0=$(date +%s)
+rm -rf "$OUT"
+mkdir -p "$OUT"
+
+# the mutations as one line each: name<TAB>file<TAB>tests<TAB>find<TAB>replace<TAB>what
+awk -F': ' '
+    /^name: / {name = substr($0, 7)} /^what: / {what = substr($0, 7)}
+    /^file: / {file = substr($0, 7)} /^find: / {find = substr($0, 7)}
+    /^replace: / {rep = substr($0, 10)}
+    /^tests: / {print name "\t" file "\t" substr($0, 8) "\t" find "\t" rep "\t" what}' "$LIST" >"$OUT/all"
+if [ $# -gt 0 ]; then
+    for n in "$@"; do awk -F'\t' -v n="$n" '$1 == n' "$OUT/all"; done >"$OUT/chosen"
+else
+    cp "$OUT/all" "$OUT/chosen"
+fi
+total=$(wc -l <"$OUT/chosen")
+[ "$total" -gt 0 ] || { echo "mutate: no mutation named $*"; exit 2; }
+
+TESTS=$(sed -n 's/^TESTS := //p' Makefile)
+# a scratch copy of the tree as it is (tracked and new files, not build/)
+copy() {
+    mkdir -p "$1"
+    git ls-files -co --exclude-standard -z | grep -zv '^meshes/' | tar --null -T - -cf - | tar -xf - -C "$1"
+    ln -s "$(pwd)/meshes" "$1/meshes"
+}
+build() { # in a scratch copy
+    make -s all $(for t in $TESTS; do echo build/bin/tests/$t; done) >build.log 2>&1
+}
+suite() { # SUITE: 0 if it passes
+    case $1 in
+    unit:*) timeout 600 "build/bin/tests/${1#unit:}" ;;
+    cli) BIN=build/bin timeout 600 sh tests/cli_tests.sh ;;
+    pinned) timeout 600 sh tests/pinned_tests.sh build/bin ;;
+    usb) timeout 600 sh tests/usb_tests.sh build/bin ;;
+    qemu) timeout 900 sh tests/qemu_tests.sh build/bin ;;
+    arm) timeout 600 sh tests/check_arm.sh ;;
+    *) echo "mutate: unknown suite $1" >&2; return 0 ;;
+    esac
+}
+
+# worker K: every JOBS-th mutation from the K-th, in scratch copy K
+worker() {
+    dir=$OUT/src$1
+    copy "$dir"
+    (cd "$dir" && build) || { echo "mutate: the unmutated tree does not build" >"$OUT/result$1"; return; }
+    awk -F'\t' -v k="$1" -v j="$JOBS" 'NR % j == k % j' "$OUT/chosen" | while IFS='	' read -r name file tests find rep what; do
+        (
+            cd "$dir" || exit
+            cp "$file" "$file.orig"
+            n=$(FIND="$find" awk 'BEGIN {f = ENVIRON["FIND"]} {s = $0; while ((i = index(s, f)) > 0) {c++; s = substr(s, i + length(f))}} END {print c + 0}' "$file")
+            if [ "$n" -ne 1 ]; then
+                echo "ERROR $name: the text to replace occurs $n times in $file"
+                exit
+            fi
+            FIND="$find" REP="$rep" awk 'BEGIN {f = ENVIRON["FIND"]; r = ENVIRON["REP"]}
+                {i = index($0, f); if (i) $0 = substr($0, 1, i - 1) r substr($0, i + length(f)); print}' \
+                "$file.orig" >"$file"
+            if ! build </dev/null; then
+                echo "ERROR $name: does not build ($(grep -m1 error build.log))"
+            else
+                killers=""
+                for s in $tests; do
+                    suite "$s" >"suite.log" 2>&1 </dev/null || killers="$killers $s"
+                done
+                if [ -n "$killers" ]; then echo "KILLED $name:$killers"; else echo "SURVIVED $name ($what)"; fi
+            fi
+            cp "$file.orig" "$file"
+            rm -f "$file.orig"
+        ) | tee -a "$OUT/result$1"
+    done
+}
+echo "mutate: $total mutations, $JOBS at a time"
+k=1
+while [ "$k" -le "$JOBS" ]; do
+    worker "$k" &
+    k=$((k + 1))
+done
+wait
+cat "$OUT"/result* >"$OUT/results"
+killed=$(grep -c '^KILLED' "$OUT/results")
+survived=$(grep -c '^SURVIVED' "$OUT/results")
+errors=$(grep -vc '^KILLED\|^SURVIVED' "$OUT/results")
+echo "mutate: $total mutations: $killed killed, $survived survived, $errors errors" \
+    "($(( ($(date +%s) - T0 + 59) / 60 )) min)"
+[ "$killed" -eq "$total" ]
