@@ -82,6 +82,25 @@ static void concentric_spheres_measure_their_gap(void **state)
     gim_free(&b);
 }
 
+/* Two parallel squares h apart: every point of one is h from the other
+ * (its nearest point straight across), so the RMS is h each way. */
+static void plane_offset_measures_it(void **state)
+{
+    (void)state;
+    const double h = 0.0375;
+    double va[12] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0}, vb[12];
+    for (int i = 0; i < 12; i++)
+        vb[i] = va[i] + (i % 3 == 2 ? h : 0);
+    int f[6] = {0, 1, 2, 0, 2, 3};
+    sgi_trimesh a = {4, 2, va, f}, b = {4, 2, vb, f};
+    sgi_surface_error e;
+    assert_int_equal(sgi_surface_distance(&a, &b, 50000, 3, &e), 0);
+    assert_true(fabs(e.rms_ab - h) < 1e-12 && fabs(e.rms_ba - h) < 1e-12);
+    assert_true(fabs(e.hausdorff - h) < 1e-12);
+    assert_true(fabs(e.diagonal - sqrt(2.0)) < 1e-12);
+    assert_true(fabs(e.psnr - 20 * log10(sqrt(2.0) / h)) < 1e-9);
+}
+
 /* A coarse image of the sphere against a fine one: its samples lie on the
  * sphere, its flat triangles inside it, deepest at their centroids: the map
  * is larger between samples than the samples' own distance. */
@@ -145,6 +164,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(identical_meshes_measure_zero),
         cmocka_unit_test(concentric_spheres_measure_their_gap),
+        cmocka_unit_test(plane_offset_measures_it),
         cmocka_unit_test(error_map_sees_between_samples),
         cmocka_unit_test(nearest_is_exact),
     };
