@@ -12,13 +12,25 @@ CLANG   ?= clang
 OPT     ?= -O2
 WARN    := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wno-unused-parameter
 SAN     ?=
-CFLAGS_DEC := -std=c99 $(OPT) $(WARN) -Wpedantic -Iinclude -Idecoder $(SAN)
-HOST_INC    := -Iinclude -Idecoder -Iencoder -Iencoder/mesh -Iencoder/param -Iencoder/remesh \
-               -Itools/gim -Itools/metric -Itools/flash -Itools/usb_emu -Ifirmware_demo
-CFLAGS_HOST := -std=c11 -D_POSIX_C_SOURCE=200809L $(OPT) $(WARN) $(HOST_INC) $(SAN)
 CXX     ?= g++
-CXXFLAGS_MESH := -std=c++17 $(OPT) -Wall -Wextra -Wno-maybe-uninitialized -Iencoder/mesh $(SAN)
 LDLIBS_HOST := -lOpenMeshTools -lOpenMeshCore -lpng -lstdc++ -lm -lpthread
+
+# What each part may include (docs/DESIGN.md has the map; tests/check_layers.sh
+# refuses an include that crosses it):
+#   decoder, firmware: include/ and their own folders only
+#   encoder: include/, decoder/shared/ (what both sides share), its own
+#     folders, and host/timer.h
+#   host library: include/, the encoder's API and mesh layer, itself
+#   tools and tests: everything they need
+INC_DEC  := -Iinclude -Idecoder -Idecoder/shared
+INC_ENC  := -Iinclude -Idecoder/shared -Iencoder -Iencoder/mesh -Iencoder/param -Iencoder/remesh -Ihost
+INC_HOST := -Iinclude -Ihost -Iencoder -Iencoder/mesh -Iencoder/param -Iencoder/remesh
+INC_FW   := -Iinclude -Ifirmware_demo
+INC_TOOL := $(INC_HOST) -Itools/flash -Itools/usb_emu -Ifirmware_demo
+INC_TEST := $(INC_TOOL) -I. -Idecoder/shared
+HOST_STD := -std=c11 -D_POSIX_C_SOURCE=200809L $(OPT) $(WARN) $(SAN)
+CFLAGS_DEC := -std=c99 $(OPT) $(WARN) -Wpedantic $(INC_DEC) $(SAN)
+CXXFLAGS_MESH := -std=c++17 $(OPT) -Wall -Wextra -Wno-maybe-uninitialized -Iencoder/mesh $(SAN)
 
 # ---- Debian packages the build and the tests need ------------------------
 DEB_BUILD := build-essential pkg-config libopenmesh-dev libpng-dev libusb-1.0-0-dev \
@@ -28,14 +40,16 @@ DEB_TEST  := libcmocka-dev clang libclang-rt-14-dev gcc-arm-none-eabi libnewlib-
 DEB_BENCH := draco gnuplot-nox time meshlab xvfb xauth
 DEB_ALL   := $(DEB_BUILD) $(DEB_TEST)
 
-DEC_SRC := $(wildcard decoder/*.c)
+DEC_SRC := $(wildcard decoder/*.c decoder/shared/*.c)
 ENC_SRC := $(wildcard encoder/*.c encoder/param/*.c encoder/remesh/*.c)
 MESH_SRC := $(wildcard encoder/mesh/*.cc)
-GIM_SRC := $(wildcard tools/gim/*.c tools/metric/*.c)
-FW_HOST_SRC := firmware_demo/fw_core.c firmware_demo/board_host.c
+HOST_SRC := $(wildcard host/*.c)
+FW_SRC := $(filter-out firmware_demo/board_host.c,$(wildcard firmware_demo/*.c))
+FW_HOST_SRC := $(FW_SRC) firmware_demo/board_host.c
 DEC_OBJ := $(DEC_SRC:%.c=$(OBJ)/%.o)
 ENC_OBJ := $(ENC_SRC:%.c=$(OBJ)/%.o) $(MESH_SRC:%.cc=$(OBJ)/%.o)
-GIM_OBJ := $(GIM_SRC:%.c=$(OBJ)/%.o) $(FW_HOST_SRC:%.c=$(OBJ)/%.o)
+HOST_OBJ := $(HOST_SRC:%.c=$(OBJ)/%.o)
+FW_OBJ := $(FW_HOST_SRC:%.c=$(OBJ)/%.o)
 
 TOOLS := sgi-encode sgi-decode sgi-info sgi-shape sgi-compare sgi-metric sgi-decimate sgi-render \
          sgi-flash sgi-usb-emu
@@ -44,7 +58,7 @@ TESTS := test_rc test_wavelet test_decoder test_codec test_mesh test_mesh_input 
 # keep the objects the pattern rules chain through
 .SECONDARY:
 
-.PHONY: all deps deps-bench install-debs demo device-demo test usb-test qemu-test check sanitize fuzz fuzz-replay arm bench install clean help meshes mutate
+.PHONY: all deps deps-bench install-debs demo device-demo test usb-test qemu-test check sanitize fuzz fuzz-replay arm bench install clean help meshes mutate layers
 all: $(addprefix $(BIN)/,$(TOOLS)) $(LIB)/libsgidec.a
 
 help:
@@ -74,18 +88,30 @@ install-debs:
 	  apt-get update -qq && apt-get install -y -qq --no-install-recommends $$missing >/dev/null; \
 	fi
 
-$(OBJ)/decoder/%.o: decoder/%.c $(wildcard include/*.h decoder/*.h) | deps
+# one rule per part, each with its own include path
+ALL_H := $(wildcard include/*.h include/*.inc decoder/*.h decoder/shared/*.h encoder/*.h encoder/*/*.h \
+           host/*.h firmware_demo/*.h tools/*/*.h)
+$(OBJ)/decoder/%.o: decoder/%.c $(ALL_H) | deps
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_DEC) -c $< -o $@
-
-HOST_H := $(wildcard include/*.h decoder/*.h encoder/*.h encoder/*/*.h tools/*/*.h)
-$(OBJ)/%.o: %.c $(HOST_H) | deps
+$(OBJ)/encoder/%.o: encoder/%.c $(ALL_H) | deps
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_HOST) -c $< -o $@
-
-$(OBJ)/%.o: %.cc encoder/mesh/sgi_mesh.h encoder/mesh/om_mesh.hh | deps
+	$(CC) $(HOST_STD) $(INC_ENC) -c $< -o $@
+$(OBJ)/encoder/%.o: encoder/%.cc encoder/mesh/sgi_mesh.h encoder/mesh/om_mesh.hh | deps
 	@mkdir -p $(dir $@)
 	$(CXX) $(CXXFLAGS_MESH) -c $< -o $@
+$(OBJ)/host/%.o: host/%.c $(ALL_H) | deps
+	@mkdir -p $(dir $@)
+	$(CC) $(HOST_STD) $(INC_HOST) -c $< -o $@
+$(OBJ)/firmware_demo/%.o: firmware_demo/%.c $(ALL_H) | deps
+	@mkdir -p $(dir $@)
+	$(CC) $(HOST_STD) $(INC_FW) -c $< -o $@
+$(OBJ)/tools/%.o: tools/%.c $(ALL_H) | deps
+	@mkdir -p $(dir $@)
+	$(CC) $(HOST_STD) $(INC_TOOL) $(TOOL_CFLAGS) -c $< -o $@
+$(OBJ)/tests/%.o: tests/%.c $(ALL_H) | deps
+	@mkdir -p $(dir $@)
+	$(CC) $(HOST_STD) $(INC_TEST) -c $< -o $@
 
 $(LIB)/libsgidec.a: $(DEC_OBJ)
 	@mkdir -p $(LIB)
@@ -93,39 +119,50 @@ $(LIB)/libsgidec.a: $(DEC_OBJ)
 $(LIB)/libsgienc.a: $(ENC_OBJ)
 	@mkdir -p $(LIB)
 	$(AR) rcs $@ $^
-$(LIB)/libsgigim.a: $(GIM_OBJ)
+$(LIB)/libsgihost.a: $(HOST_OBJ)
+	@mkdir -p $(LIB)
+	$(AR) rcs $@ $^
+# the firmware core built for the host: the USB emulator's device and its tests
+$(LIB)/libsgifw.a: $(FW_OBJ)
 	@mkdir -p $(LIB)
 	$(AR) rcs $@ $^
 
-HOST_LIBS := $(LIB)/libsgienc.a $(LIB)/libsgigim.a $(LIB)/libsgidec.a
+HOST_LIBS := $(LIB)/libsgihost.a $(LIB)/libsgienc.a $(LIB)/libsgidec.a
 
 $(BIN)/sgi-%: $(OBJ)/tools/sgi_%.o $(HOST_LIBS)
 	@mkdir -p $(BIN)
 	$(CC) $(SAN) $< $(HOST_LIBS) $(LDLIBS_HOST) -o $@
 
 # The device path: the libusb flashing tool and the umockdev USB device
-# emulator.  pkg-config runs when the recipe does, after `deps`.
+# emulator, each in its folder.  pkg-config runs when the recipe does,
+# after `deps`.
 USB_CFLAGS = $(shell pkg-config --cflags libusb-1.0)
 USB_LIBS   = $(shell pkg-config --libs libusb-1.0)
 EMU_CFLAGS = $(shell pkg-config --cflags umockdev-1.0)
 EMU_LIBS   = $(shell pkg-config --libs umockdev-1.0) -lpthread
 FLASH_OBJ := $(patsubst %.c,$(OBJ)/%.o,$(wildcard tools/flash/*.c))
 EMU_OBJ   := $(patsubst %.c,$(OBJ)/%.o,$(wildcard tools/usb_emu/*.c))
-$(FLASH_OBJ) $(OBJ)/tools/sgi_flash.o: CFLAGS_HOST += $(USB_CFLAGS)
-$(EMU_OBJ): CFLAGS_HOST += $(EMU_CFLAGS)
-$(BIN)/sgi-flash: $(OBJ)/tools/sgi_flash.o $(FLASH_OBJ) $(HOST_LIBS)
+$(FLASH_OBJ): TOOL_CFLAGS = $(USB_CFLAGS)
+$(EMU_OBJ): TOOL_CFLAGS = $(EMU_CFLAGS)
+$(BIN)/sgi-flash: $(FLASH_OBJ) $(HOST_LIBS)
 	@mkdir -p $(BIN)
-	$(CC) $(SAN) $(OBJ)/tools/sgi_flash.o $(FLASH_OBJ) $(HOST_LIBS) $(USB_LIBS) $(LDLIBS_HOST) -o $@
-$(BIN)/sgi-usb-emu: $(EMU_OBJ) $(HOST_LIBS)
+	$(CC) $(SAN) $(FLASH_OBJ) $(HOST_LIBS) $(USB_LIBS) $(LDLIBS_HOST) -o $@
+$(BIN)/sgi-usb-emu: $(EMU_OBJ) $(LIB)/libsgifw.a $(HOST_LIBS)
 	@mkdir -p $(BIN)
-	$(CC) $(SAN) $(EMU_OBJ) $(HOST_LIBS) $(EMU_LIBS) $(LDLIBS_HOST) -o $@
+	$(CC) $(SAN) $(EMU_OBJ) $(LIB)/libsgifw.a $(HOST_LIBS) $(EMU_LIBS) $(LDLIBS_HOST) -o $@
 
 # ---- tests ----------------------------------------------------------------
-$(BIN)/tests/%: $(OBJ)/tests/%.o $(OBJ)/tests/helpers.o $(HOST_LIBS)
+$(BIN)/tests/%: $(OBJ)/tests/%.o $(OBJ)/tests/helpers.o $(LIB)/libsgifw.a $(HOST_LIBS)
 	@mkdir -p $(dir $@)
-	$(CC) $(SAN) $< $(OBJ)/tests/helpers.o $(HOST_LIBS) -lcmocka $(LDLIBS_HOST) -o $@
+	$(CC) $(SAN) $< $(OBJ)/tests/helpers.o $(LIB)/libsgifw.a $(HOST_LIBS) -lcmocka $(LDLIBS_HOST) -o $@
 
-check: $(addprefix $(BIN)/tests/,$(TESTS)) $(addprefix $(BIN)/,$(TOOLS)) | meshes
+# the program that computed include/sgi_step_table.inc (run_tests.sh checks
+# that it still computes it)
+$(BIN)/gen_step_table: $(OBJ)/tools/gen_step_table.o $(HOST_LIBS)
+	@mkdir -p $(BIN)
+	$(CC) $(SAN) $< $(HOST_LIBS) $(LDLIBS_HOST) -o $@
+
+check: $(addprefix $(BIN)/tests/,$(TESTS)) $(addprefix $(BIN)/,$(TOOLS)) $(BIN)/gen_step_table | meshes
 	@BIN=$(BIN) sh tests/run_tests.sh $(TESTS)
 
 # The whole suite again under AddressSanitizer and UBSan, in its own tree.
@@ -143,14 +180,14 @@ FUZZ_SECONDS ?= 60
 FUZZ_BIN := $(BUILD)/fuzz/fuzz_decoder
 $(FUZZ_BIN): tests/fuzz/fuzz_decoder.c $(DEC_SRC) | deps
 	@mkdir -p $(dir $@)
-	$(CLANG) -g -O1 -std=c99 -Iinclude -Idecoder -fsanitize=fuzzer,address,undefined \
+	$(CLANG) -g -O1 -std=c99 $(INC_DEC) -fsanitize=fuzzer,address,undefined \
 	  -fno-sanitize-recover=undefined $< $(DEC_SRC) -o $@
 # The firmware's command handler: what a USB host sends is untrusted too.
 FUZZ_FW_BIN := $(BUILD)/fuzz/fuzz_firmware
-$(FUZZ_FW_BIN): tests/fuzz/fuzz_firmware.c firmware_demo/fw_core.c $(DEC_SRC) $(wildcard firmware_demo/*.h) | deps
+$(FUZZ_FW_BIN): tests/fuzz/fuzz_firmware.c $(FW_SRC) $(DEC_SRC) $(wildcard firmware_demo/*.h) | deps
 	@mkdir -p $(dir $@)
-	$(CLANG) -g -O1 -std=c99 -Iinclude -Idecoder -Ifirmware_demo -fsanitize=fuzzer,address,undefined \
-	  -fno-sanitize-recover=undefined $< firmware_demo/fw_core.c $(DEC_SRC) -o $@
+	$(CLANG) -g -O1 -std=c99 $(INC_DEC) -Ifirmware_demo -fsanitize=fuzzer,address,undefined \
+	  -fno-sanitize-recover=undefined $< $(FW_SRC) $(DEC_SRC) -o $@
 fuzz: $(FUZZ_BIN) $(FUZZ_FW_BIN)
 	@mkdir -p $(BUILD)/fuzz/corpus $(BUILD)/fuzz/corpus_fw
 	$(FUZZ_BIN) -max_total_time=$(FUZZ_SECONDS) -max_len=4096 $(BUILD)/fuzz/corpus tests/fuzz/corpus
@@ -171,7 +208,11 @@ usb-test: all
 qemu-test: all | deps
 	@sh tests/qemu_tests.sh $(BIN)
 
-test: check usb-test sanitize arm qemu-test fuzz-replay
+# No include may cross the layers of docs/DESIGN.md.
+layers:
+	@sh tests/check_layers.sh
+
+test: layers check usb-test sanitize arm qemu-test fuzz-replay
 	@echo "make test: all suites passed"
 
 # Plant every mutation of tests/mutations.txt in a scratch copy, one at a

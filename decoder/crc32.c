@@ -1,5 +1,6 @@
-/* crc32.c - nibble-table CRC-32: small code, fast enough for kilobytes. */
-#include "crc32.h"
+/* crc32.c - nibble-table CRC-32 (small code, fast enough for kilobytes),
+ * and the stream's and the decoded image's checksums built on it. */
+#include "sgi_decoder.h"
 
 uint32_t sgi_crc32(uint32_t crc, const uint8_t *data, size_t len)
 {
@@ -14,4 +15,28 @@ uint32_t sgi_crc32(uint32_t crc, const uint8_t *data, size_t len)
         crc = (crc >> 4) ^ t[crc & 15];
     }
     return ~crc;
+}
+
+uint32_t sgi_stream_crc(uint32_t crc, const uint8_t *data, size_t len, size_t offset)
+{
+    /* the CRC field, as far as it falls in this piece, counts as zeros */
+    static const uint8_t zero[4] = {0, 0, 0, 0};
+    const size_t lo = SGI_HDR_CRC, hi = SGI_HDR_CRC + 4;
+    if (len == 0 || offset >= hi || offset + len <= lo)
+        return sgi_crc32(crc, data, len);
+    size_t a = offset < lo ? lo - offset : 0, b = hi - offset < len ? hi - offset : len;
+    crc = sgi_crc32(crc, data, a);
+    crc = sgi_crc32(crc, zero, b - a);
+    return sgi_crc32(crc, data + b, len - b);
+}
+
+uint32_t sgi_image_checksum(const sgi_image *img)
+{
+    uint32_t c = 0, count = img->grid * img->grid * 3u;
+    for (uint32_t i = 0; i < count; i++) {
+        uint8_t le[4];
+        sgi_put32(le, (uint32_t)img->samples[i]);
+        c = sgi_crc32(c, le, 4);
+    }
+    return c;
 }

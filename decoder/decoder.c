@@ -2,10 +2,9 @@
 #include "sgi_decoder.h"
 
 #include "boundary.h"
-#include "crc32.h"
 #include "frames.h"
-#include "header.h"
-#include "lift97.h"
+#include "range_coder.h"
+#include "wavelet97.h"
 #include "scan.h"
 #include "sgi_grid.h"
 
@@ -48,7 +47,7 @@ uint32_t sgi_level_grid(const sgi_info *info, unsigned level)
 {
     if (!info || level > info->levels)
         return 0;
-    return (1u << (info->grid_log2 - info->levels + level)) + 1u;
+    return sgi_format_level_grid(info->grid_log2, info->levels, level);
 }
 
 sgi_status sgi_decoder_init(sgi_decoder *d, void *buffer, size_t buffer_bytes, unsigned level)
@@ -128,10 +127,7 @@ static sgi_status header_done(state *s)
         s->stop[l].plane = (int8_t)(in->nplanes[l] - 1);
         s->stop[l].done = in->nplanes[l] == 0;
     }
-    /* the CRC covers the header with its CRC field read as zero */
-    for (unsigned i = 0; i < 4; i++)
-        s->hdr[SGI_HDR_CRC + i] = 0;
-    s->crc = sgi_crc32(0, s->hdr, in->header_bytes);
+    s->crc = sgi_stream_crc(0, s->hdr, in->header_bytes, 0);
     s->packet = 0;
     s->phase = PH_PAYLOAD;
     start_packet(s);
@@ -231,11 +227,11 @@ static void dequantize(state *s, unsigned l)
     const sgi_info *in = &s->info;
     sgi_scan_init(sc, s->buf, sgi_level_grid(in, s->target), 1u << (s->target - l),
                   sgi_level_grid(in, l), (int)l, in->nplanes[l]);
-    unsigned depth = l == 0 ? in->levels : in->levels - l + 1;
+    int depth = sgi_format_band_depth(in->levels, l);
     unsigned sh = (unsigned)(17 - in->quant_shift);
     for (unsigned t = 0; t < sc->ntrees; t++) {
         const sgi_tree *tr = &sc->tree[t];
-        uint64_t step = sgi_step_q16((int)depth, tr->band);
+        uint64_t step = sgi_step_q16(depth, tr->band);
         if (tr->cls)
             step = sgi_step_normal_q16((uint32_t)step, in->normal_weight_q8);
         uint32_t du = tr->f * sc->stride * 3u; /* next u in the buffer */
@@ -275,7 +271,7 @@ static void reconstruct(state *s)
         dequantize(s, l);
         sgi_frames_to_xyz(s->buf, n, st, m);
         sgi_boundary_fill_copies(s->buf, n, st, m);
-        sgi_lift97_inverse_level(s->buf, n, st, m);
+        sgi97_inverse_fixed(s->buf, n, st, m);
         sgi_boundary_average(s->buf, n, st, m);
     }
 }

@@ -5,8 +5,8 @@
  * coarse level around them; this turns them back into x, y, z.  Unit
  * vectors are Q14; normalisation is an integer square root and divisions.
  */
-#ifndef SGI_FRAMES_H
-#define SGI_FRAMES_H
+#ifndef SGI_DEC_FRAMES_H
+#define SGI_DEC_FRAMES_H
 
 #include <stdint.h>
 

@@ -1,7 +1,6 @@
 /* header.c - the header parser: every field checked before it is used. */
-#include "header.h"
+#include "sgi_decoder.h"
 
-#include "crc32.h"
 
 static sgi_status parse_fixed(const uint8_t *p, sgi_info *info)
 {
@@ -77,10 +76,7 @@ sgi_status sgi_read_header(const uint8_t *p, size_t len, sgi_info *info)
     if (len < pos + SGI_HDR_CHECK_SIZE)
         return SGI_NEED_MORE;
     /* the check covers the header with the file CRC field read as zero */
-    static const uint8_t zero[4] = {0, 0, 0, 0};
-    uint32_t c = sgi_crc32(0, p, SGI_HDR_CRC);
-    c = sgi_crc32(c, zero, 4);
-    c = sgi_crc32(c, p + SGI_HDR_FIXED_SIZE, pos - SGI_HDR_FIXED_SIZE);
+    uint32_t c = sgi_stream_crc(0, p, pos, 0);
     if ((c & 0xFFFFu) != (uint32_t)(p[pos] | p[pos + 1] << 8))
         return SGI_ERR_CRC;
     info->header_bytes = (uint32_t)(pos + SGI_HDR_CHECK_SIZE);

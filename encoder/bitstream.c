@@ -4,21 +4,34 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "crc32.h"
+#include "sgi_decoder.h"
 #include "rate.h"
 #include "sgi_format.h"
 
-static void put32(uint8_t *p, uint32_t v)
-{
-    for (int i = 0; i < 4; i++)
-        p[i] = (uint8_t)(v >> (8 * i));
-}
 
 static uint32_t float_bits(float f)
 {
     uint32_t u;
     memcpy(&u, &f, sizeof u);
     return u;
+}
+
+static size_t leb_bytes(size_t v)
+{
+    size_t n = 1;
+    while (v >= 0x80) {
+        v >>= 7;
+        n++;
+    }
+    return n;
+}
+
+size_t sgi_header_bytes(int npackets, const size_t *len)
+{
+    size_t h = SGI_HDR_FIXED_SIZE + SGI_HDR_CHECK_SIZE;
+    for (int p = 0; p < npackets; p++)
+        h += 1 + leb_bytes(len[p]);
+    return h;
 }
 
 uint8_t *sgi_write_stream(const sgi_stream_params *sp, const sgi_packet *pk, const size_t *keep,
@@ -42,8 +55,8 @@ uint8_t *sgi_write_stream(const sgi_stream_params *sp, const sgi_packet *pk, con
     out[SGI_HDR_NORMAL_WEIGHT + 1] = (uint8_t)(sp->normal_weight_q8 >> 8);
     out[SGI_HDR_QUANT_SHIFT] = (uint8_t)(int8_t)sp->quant_shift;
     for (int k = 0; k < 3; k++)
-        put32(out + SGI_HDR_OFFSET + 4 * k, float_bits(sp->offset[k]));
-    put32(out + SGI_HDR_SCALE, float_bits(sp->scale));
+        sgi_put32(out + SGI_HDR_OFFSET + 4 * k, float_bits(sp->offset[k]));
+    sgi_put32(out + SGI_HDR_SCALE, float_bits(sp->scale));
     size_t pos = SGI_HDR_FIXED_SIZE;
     for (int p = 0; p < np; p++) {
         out[pos++] = (uint8_t)(keep[p] ? pk[p].nplanes : 0);
@@ -62,7 +75,7 @@ uint8_t *sgi_write_stream(const sgi_stream_params *sp, const sgi_packet *pk, con
         memcpy(out + pos, pk[p].bytes, keep[p]);
         pos += keep[p];
     }
-    put32(out + SGI_HDR_CRC, sgi_crc32(0, out, total));
+    sgi_put32(out + SGI_HDR_CRC, sgi_crc32(0, out, total));
     *len = total;
     return out;
 }

@@ -18,6 +18,10 @@ typedef struct {
     float scale;
 } sgi_stream_params;
 
+/* Bytes of the header for these packet lengths (each packet entry: its
+ * bit planes, and its length as LEB128). */
+size_t sgi_header_bytes(int npackets, const size_t *len);
+
 /* Assemble the stream from the first keep[p] bytes of each packet.
  * Returns a malloc'd buffer (length in *len), or NULL when out of memory. */
 uint8_t *sgi_write_stream(const sgi_stream_params *sp, const sgi_packet *pk, const size_t *keep,

@@ -9,7 +9,7 @@
 #include "timer.h"
 
 #include "bitstream.h"
-#include "local_frames.h"
+#include "frames.h"
 #include "packet_coder.h"
 #include "rate.h"
 #include "sgi_grid.h"
@@ -20,7 +20,6 @@ void sgi_encode_defaults(sgi_encode_params *p)
     p->max_bytes = 12000;
     p->levels = 0;
     p->normal_weight = 3.0;
-    p->verbose = 0;
 }
 
 static int fail(char *err, size_t len, const char *fmt, ...)
@@ -123,7 +122,8 @@ int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint
         return fail(err, errlen, "normal weight %g outside %.2f..%.0f", prm->normal_weight,
                     SGI_MIN_NORMAL_WEIGHT / 256.0, SGI_MAX_NORMAL_WEIGHT / 256.0);
     sgi_stream_params sp = {k, levels, wq8, 0, {0, 0, 0}, 1};
-    size_t min_bytes = SGI_HDR_FIXED_SIZE + SGI_HDR_CHECK_SIZE + 2 * (size_t)(levels + 1);
+    size_t none[SGI_MAX_LEVELS + 1] = {0};
+    size_t min_bytes = sgi_header_bytes(levels + 1, none);
     if (prm->max_bytes < min_bytes)
         return fail(err, errlen, "a budget of %zu bytes is below the %zu-byte header",
                     prm->max_bytes, min_bytes);
@@ -168,9 +168,6 @@ int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint
             fail(err, errlen, "out of memory coding level %d", l);
             goto done;
         }
-        if (prm->verbose)
-            fprintf(stderr, "sgi-encode: level %d: %d planes, %zu bytes coded\n", l,
-                    pk[l].nplanes, pk[l].len);
     }
     double t2 = sgi_seconds();
     size_t keep[SGI_MAX_LEVELS + 1];

@@ -11,7 +11,6 @@ void sgi_gim_defaults(sgi_gim_options *o)
     o->size = 513;
     sgi_octa_defaults(&o->octa);
     sgi_param_defaults(&o->param);
-    o->verbose = 0;
 }
 
 int sgi_mesh_to_gim(const sgi_trimesh *m, const sgi_gim_options *o, float *xyz, double *sphere,
@@ -31,13 +30,10 @@ int sgi_mesh_to_gim(const sgi_trimesh *m, const sgi_gim_options *o, float *xyz, 
         snprintf(err, errlen, "out of memory");
         return -1;
     }
-    sgi_param_options po = o->param;
-    po.verbose = o->verbose;
-    int rc = sgi_sphere_parametrize(m, &po, s, &stats->param, err, errlen);
+    int rc = sgi_sphere_parametrize(m, &o->param, s, &stats->param, err, errlen);
     if (rc == 0) {
-        if (o->verbose)
-            fprintf(stderr, "sgi-encode: remeshing onto %dx%d (%s octahedron)\n", n, n,
-                    o->octa.domain == SGI_DOMAIN_FLAT ? "flat" : "regular");
+        if (o->param.progress)
+            o->param.progress(o->param.progress_ctx, "remeshing", 0, 1);
         double t0 = sgi_seconds();
         rc = sgi_remesh(m, s, n, &o->octa, xyz, &stats->remesh, err, errlen);
         stats->seconds_remesh = sgi_seconds() - t0;

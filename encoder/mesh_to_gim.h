@@ -15,8 +15,7 @@
 typedef struct {
     int size;              /* samples per side, 2^k+1 from 65 to 1025 (default 513) */
     sgi_octa_options octa; /* domain and grid-to-sphere map */
-    sgi_param_options param;
-    int verbose;
+    sgi_param_options param; /* its progress callback reports both stages */
 } sgi_gim_options;
 
 typedef struct {

@@ -5,20 +5,19 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "rc_encode.h"
+#include "range_coder.h"
 #include "scan.h"
 #include "sgi_format.h"
 #include "sgi_grid.h"
 
 static uint32_t level_grid(const sgi_coef_image *ci, int level)
 {
-    return (1u << (ci->grid_log2 - ci->levels + level)) + 1u;
+    return sgi_format_level_grid((unsigned)ci->grid_log2, (unsigned)ci->levels, (unsigned)level);
 }
 
 double sgi_tree_step(const sgi_coef_image *ci, int level, int band, int normal)
 {
-    int depth = level == 0 ? ci->levels : ci->levels - level + 1;
-    uint32_t s = sgi_step_q16(depth, band);
+    uint32_t s = sgi_step_q16(sgi_format_band_depth((unsigned)ci->levels, (unsigned)level), band);
     if (normal)
         s = sgi_step_normal_q16(s, ci->normal_weight_q8);
     return ldexp((double)s, ci->quant_shift - 16);

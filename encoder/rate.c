@@ -1,27 +1,11 @@
 /* rate.c - Lagrangian truncation of the packets, then greedy filling. */
 #include "rate.h"
 
+#include "bitstream.h"
+
 #include <stdlib.h>
 
 #include "sgi_format.h"
-
-static size_t leb_bytes(size_t v)
-{
-    size_t n = 1;
-    while (v >= 0x80) {
-        v >>= 7;
-        n++;
-    }
-    return n;
-}
-
-size_t sgi_header_bytes(int npackets, const size_t *len)
-{
-    size_t h = SGI_HDR_FIXED_SIZE + SGI_HDR_CHECK_SIZE;
-    for (int p = 0; p < npackets; p++)
-        h += 1 + leb_bytes(len[p]);
-    return h;
-}
 
 static size_t file_bytes(int np, const size_t *keep)
 {

@@ -13,9 +13,6 @@
 
 #include "packet_coder.h"
 
-/* Bytes of the header for these packet lengths. */
-size_t sgi_header_bytes(int npackets, const size_t *len);
-
 /* Choose keep[p] <= pk[p].len so that header + sum(keep) <= budget.
  * Returns the file size, or 0 when even the empty header does not fit. */
 size_t sgi_rate_allocate(const sgi_packet *pk, int npackets, size_t budget, size_t *keep);

@@ -19,7 +19,6 @@ typedef struct {
     int levels;           /* wavelet levels, 1..grid_log2-1; 0 (default): down
                            * to the 5x5 level, i.e. 7 levels for 513x513 */
     double normal_weight; /* weight of the normal component (default 3) */
-    int verbose;          /* per-stage timing on stderr */
 } sgi_encode_params;
 
 typedef struct {

@@ -7,8 +7,8 @@
  * level is itself a geometry image in the same units), the high band is
  * scaled by K/2; the decoder's fixed-point inverse uses the same convention.
  */
-#ifndef SGI_WAVELET97_H
-#define SGI_WAVELET97_H
+#ifndef SGI_ENC_WAVELET97_H
+#define SGI_ENC_WAVELET97_H
 
 /* One 1D lifting pass over a line of odd length m, samples `step` doubles
  * apart; `partner` is the line the boundary rules continue into (equal to

@@ -1,151 +1,9 @@
-/* fw_core.c - A/B slots, commit records and the command handler. */
+/* fw_core.c - the command handler (the slots it keeps streams in are
+ * fw_slots.c). */
 #include "fw_core.h"
 
-#include "crc32.h"
-
-/* The first sector of a slot holds its records: the commit record at 0
- * (written last, it makes the slot valid) and the begin record at
- * BEGIN_AT (written when a transfer starts, so that a transfer cut by a
- * power loss can resume after the restart). */
-#define RECORD_MAGIC 0x53494753u /* "SGIS" */
-#define RECORD_SIZE 20
-#define BEGIN_MAGIC 0x42494753u /* "SGIB" */
-#define BEGIN_AT 32
-#define BEGIN_SIZE 16
-#define CHUNK 256
-
-static void put16(uint8_t *p, uint32_t v)
-{
-    p[0] = (uint8_t)v;
-    p[1] = (uint8_t)(v >> 8);
-}
-
-static void put32(uint8_t *p, uint32_t v)
-{
-    for (int i = 0; i < 4; i++)
-        p[i] = (uint8_t)(v >> (8 * i));
-}
-
-static uint32_t get32(const uint8_t *p)
-{
-    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
-}
-
-static uint32_t slot_base(const fw_board *b, int i)
-{
-    uint32_t half = (b->flash_size / 2) & ~(b->sector_size - 1);
-    return (uint32_t)i * half;
-}
-
-static uint32_t slot_data(const fw_board *b, int i)
-{
-    return slot_base(b, i) + b->sector_size;
-}
-
-uint32_t fw_slot_capacity(const fw_board *b)
-{
-    return slot_base(b, 1) - b->sector_size;
-}
-
-/* CRC-32 of len bytes of flash at addr; with `own`, also the stream's
- * own CRC (its CRC field read as zero, as the format defines it).  -1 on
- * a read error. */
-static int flash_crc(const fw_board *b, uint32_t addr, uint32_t len, uint32_t *crc, uint32_t *own)
-{
-    uint8_t buf[CHUNK];
-    uint32_t c = 0, o = 0;
-    for (uint32_t off = 0; off < len; off += CHUNK) {
-        uint32_t n = len - off < CHUNK ? len - off : CHUNK;
-        if (b->flash_read(b->ctx, addr + off, buf, n) != 0)
-            return -1;
-        c = sgi_crc32(c, buf, n);
-        if (own) {
-            for (uint32_t i = SGI_HDR_CRC; off == 0 && i < SGI_HDR_CRC + 4 && i < n; i++)
-                buf[i] = 0;
-            o = sgi_crc32(o, buf, n);
-        }
-    }
-    *crc = c;
-    if (own)
-        *own = o;
-    return 0;
-}
-
-/* a slot is valid when its commit record checks and its data still
- * matches the CRC the record holds */
-static void load_slot(fw_state *fw, int i)
-{
-    const fw_board *b = fw->board;
-    uint8_t r[RECORD_SIZE];
-    fw_slot *s = &fw->slot[i];
-    s->state = 0;
-    s->seq = s->length = s->crc = 0;
-    if (b->flash_read(b->ctx, slot_base(b, i), r, RECORD_SIZE) != 0)
-        return;
-    if (get32(r) != RECORD_MAGIC || get32(r + 16) != sgi_crc32(0, r, 16))
-        return;
-    uint32_t length = get32(r + 8), crc = get32(r + 12), data;
-    if (length > fw_slot_capacity(b) ||
-        flash_crc(b, slot_data(b, i), length, &data, NULL) != 0 || data != crc)
-        return;
-    s->state = 2;
-    s->seq = get32(r + 4);
-    s->length = length;
-    s->crc = crc;
-}
-
-static void pick_active(fw_state *fw)
-{
-    fw->active = -1;
-    for (int i = 0; i < 2; i++)
-        if (fw->slot[i].state == 2 && (fw->active < 0 || fw->slot[i].seq > fw->slot[fw->active].seq))
-            fw->active = i;
-}
-
-/* the slot a new transfer goes to: never the active one */
-static int inactive_slot(const fw_state *fw)
-{
-    return fw->active == 0 ? 1 : 0;
-}
-
-/* Bytes of a cut transfer that are surely in flash: up to (not
- * including) the last programmed byte, which a power cut may have left
- * half written.  Writing the same data again is harmless on NOR flash. */
-static int written_prefix(const fw_board *b, uint32_t addr, uint32_t len, uint32_t *out)
-{
-    uint8_t buf[CHUNK];
-    uint32_t last = 0;
-    for (uint32_t off = 0; off < len; off += CHUNK) {
-        uint32_t n = len - off < CHUNK ? len - off : CHUNK;
-        if (b->flash_read(b->ctx, addr + off, buf, n) != 0)
-            return -1;
-        for (uint32_t i = 0; i < n; i++)
-            if (buf[i] != 0xFF)
-                last = off + i;
-    }
-    *out = last;
-    return 0;
-}
-
-/* After a restart: a begin record without a commit in the slot a new
- * transfer would use is a transfer to resume. */
-static void recover_transfer(fw_state *fw)
-{
-    const fw_board *b = fw->board;
-    int t = inactive_slot(fw);
-    uint8_t r[BEGIN_SIZE];
-    if (fw->slot[t].state == 2 || b->flash_read(b->ctx, slot_base(b, t) + BEGIN_AT, r, BEGIN_SIZE) != 0)
-        return;
-    uint32_t length = get32(r + 4), crc = get32(r + 8), got;
-    if (get32(r) != BEGIN_MAGIC || get32(r + 12) != sgi_crc32(0, r, 12) ||
-        length > fw_slot_capacity(b) || written_prefix(b, slot_data(b, t), length, &got) != 0)
-        return;
-    fw->slot[t].state = 1;
-    fw->target = t;
-    fw->want_length = length;
-    fw->want_crc = crc;
-    fw->received = got;
-}
+#include "fw_slots.h"
+#include "sgi_decoder.h"
 
 void fw_init(fw_state *fw, const fw_board *board, int32_t *ram, uint32_t ram_bytes)
 {
@@ -157,16 +15,9 @@ void fw_init(fw_state *fw, const fw_board *board, int32_t *ram, uint32_t ram_byt
     fw->decoded = 0;
     fw->image_bytes = 0;
     for (int i = 0; i < 2; i++)
-        load_slot(fw, i);
-    pick_active(fw);
-    recover_transfer(fw);
-}
-
-static int erase_slot(fw_state *fw, int i, uint32_t data_bytes)
-{
-    const fw_board *b = fw->board;
-    uint32_t span = b->sector_size + ((data_bytes + b->sector_size - 1) & ~(b->sector_size - 1));
-    return b->flash_erase(b->ctx, slot_base(b, i), span);
+        fw_slot_load(fw, i);
+    fw_slots_pick_active(fw);
+    fw_slot_recover(fw);
 }
 
 static uint16_t largest_grid(uint32_t ram)
@@ -182,19 +33,19 @@ static uint16_t largest_grid(uint32_t ram)
 
 static int cmd_info(fw_state *fw, uint8_t *out, uint32_t *len)
 {
-    put16(out, FW_VERSION);
+    sgi_put16(out, FW_VERSION);
     out[2] = (uint8_t)(fw->active < 0 ? 255 : fw->active);
     out[3] = fw->slot[0].state;
     out[4] = fw->slot[1].state;
     out[5] = 0;
-    put16(out + 6, largest_grid(fw->ram_bytes));
-    put32(out + 8, fw_slot_capacity(fw->board));
-    put32(out + 12, fw->slot[0].length);
-    put32(out + 16, fw->slot[1].length);
-    put32(out + 20, fw->ram_bytes);
-    put32(out + 24, fw->target >= 0 ? fw->received : 0);
-    put32(out + 28, fw->target >= 0 ? fw->want_length : 0);
-    put32(out + 32, fw->target >= 0 ? fw->want_crc : 0);
+    sgi_put16(out + 6, largest_grid(fw->ram_bytes));
+    sgi_put32(out + 8, fw_slot_capacity(fw->board));
+    sgi_put32(out + 12, fw->slot[0].length);
+    sgi_put32(out + 16, fw->slot[1].length);
+    sgi_put32(out + 20, fw->ram_bytes);
+    sgi_put32(out + 24, fw->target >= 0 ? fw->received : 0);
+    sgi_put32(out + 28, fw->target >= 0 ? fw->want_length : 0);
+    sgi_put32(out + 32, fw->target >= 0 ? fw->want_crc : 0);
     *len = FW_INFO_SIZE;
     return FW_OK;
 }
@@ -203,24 +54,19 @@ static int cmd_begin(fw_state *fw, const uint8_t *p, uint32_t n)
 {
     if (n != 8)
         return FW_E_LENGTH;
-    uint32_t length = get32(p), crc = get32(p + 4);
+    uint32_t length = sgi_get32(p), crc = sgi_get32(p + 4);
     if (length == 0)
         return FW_E_STREAM;
     if (length > fw_slot_capacity(fw->board))
         return FW_E_TOO_LARGE;
     const fw_board *b = fw->board;
-    int t = inactive_slot(fw);
+    int t = fw_slot_inactive(fw);
     fw->slot[t].state = 1;
     fw->slot[t].length = 0;
     fw->target = -1;
-    if (erase_slot(fw, t, length) != 0)
+    if (fw_slot_erase(fw, t, length) != 0)
         return FW_E_FLASH;
-    uint8_t r[BEGIN_SIZE];
-    put32(r, BEGIN_MAGIC);
-    put32(r + 4, length);
-    put32(r + 8, crc);
-    put32(r + 12, sgi_crc32(0, r, 12));
-    if (b->flash_write(b->ctx, slot_base(b, t) + BEGIN_AT, r, BEGIN_SIZE) != 0)
+    if (fw_slot_write_begin(b, t, length, crc) != 0)
         return FW_E_FLASH;
     fw->target = t;
     fw->want_length = length;
@@ -235,12 +81,12 @@ static int cmd_write(fw_state *fw, const uint8_t *p, uint32_t n)
         return FW_E_LENGTH;
     if (fw->target < 0)
         return FW_E_STATE;
-    uint32_t off = get32(p), len = n - 4;
+    uint32_t off = sgi_get32(p), len = n - 4;
     /* in order, or again over what already arrived (a retried chunk) */
     if (off > fw->received || len > fw->want_length || off > fw->want_length - len)
         return FW_E_OFFSET;
     const fw_board *b = fw->board;
-    if (b->flash_write(b->ctx, slot_data(b, fw->target) + off, p + 4, len) != 0)
+    if (b->flash_write(b->ctx, fw_slot_data(b, fw->target) + off, p + 4, len) != 0)
         return FW_E_FLASH;
     if (off + len > fw->received)
         fw->received = off + len;
@@ -270,8 +116,8 @@ static int cmd_activate(fw_state *fw)
         return FW_E_INCOMPLETE;
     const fw_board *b = fw->board;
     int t = fw->target;
-    uint32_t data = slot_data(b, t), crc, own;
-    if (flash_crc(b, data, fw->want_length, &crc, &own) != 0)
+    uint32_t data = fw_slot_data(b, t), crc, own;
+    if (fw_flash_crc(b, data, fw->want_length, &crc, &own) != 0)
         return FW_E_FLASH;
     int st = crc != fw->want_crc ? FW_E_CRC : check_stream(b, data, fw->want_length, own);
     if (st != FW_OK) {
@@ -279,30 +125,16 @@ static int cmd_activate(fw_state *fw)
          * cleared so that a restart does not bring it back; should that
          * fail, a restart offers the transfer again and it fails the same
          * checks again, so the reason stays the answer) */
-        static const uint8_t zero[4] = {0, 0, 0, 0};
         fw->target = -1;
         fw->slot[t].state = 0;
-        (void)b->flash_write(b->ctx, slot_base(b, t) + BEGIN_AT, zero, 4);
+        fw_slot_forget_begin(b, t);
         return st;
     }
-    uint32_t seq = 1;
-    for (int i = 0; i < 2; i++)
-        if (fw->slot[i].state == 2 && fw->slot[i].seq >= seq)
-            seq = fw->slot[i].seq + 1;
-    uint8_t r[RECORD_SIZE];
-    put32(r, RECORD_MAGIC);
-    put32(r + 4, seq);
-    put32(r + 8, fw->want_length);
-    put32(r + 12, crc);
-    put32(r + 16, sgi_crc32(0, r, 16));
-    if (b->flash_write(b->ctx, slot_base(b, t), r, RECORD_SIZE) != 0)
-        return FW_E_FLASH;
-    load_slot(fw, t); /* read back: the commit counts only if it reads true */
-    if (fw->slot[t].state != 2)
+    if (fw_slot_commit(fw, t, fw->want_length, crc) != 0)
         return FW_E_FLASH;
     fw->target = -1;
     fw->decoded = 0;
-    pick_active(fw);
+    fw_slots_pick_active(fw);
     return FW_OK;
 }
 
@@ -314,13 +146,13 @@ static int cmd_decode(fw_state *fw, const uint8_t *p, uint32_t n, uint8_t *out, 
         return FW_E_NO_ACTIVE;
     const fw_board *b = fw->board;
     unsigned level = p[0] == 255 ? SGI_LEVEL_FIT : p[0];
-    uint32_t addr = slot_data(b, fw->active), length = fw->slot[fw->active].length;
+    uint32_t addr = fw_slot_data(b, fw->active), length = fw->slot[fw->active].length;
     uint32_t t0 = b->cycles(b->ctx);
     fw->decoded = 0;
     sgi_status st = sgi_decoder_init(&fw->dec, fw->ram, fw->ram_bytes, level);
-    uint8_t buf[CHUNK];
-    for (uint32_t off = 0; st >= 0 && off < length; off += CHUNK) {
-        uint32_t c = length - off < CHUNK ? length - off : CHUNK;
+    uint8_t buf[256];
+    for (uint32_t off = 0; st >= 0 && off < length; off += sizeof buf) {
+        uint32_t c = length - off < sizeof buf ? length - off : (uint32_t)sizeof buf;
         if (b->flash_read(b->ctx, addr + off, buf, c) != 0)
             return FW_E_FLASH;
         st = sgi_decoder_feed(&fw->dec, buf, c);
@@ -337,31 +169,28 @@ static int cmd_decode(fw_state *fw, const uint8_t *p, uint32_t n, uint8_t *out, 
         return st == SGI_ERR_BUFFER || st == SGI_ERR_ARG ? FW_E_MEMORY : FW_E_DECODE;
     uint32_t count = img.grid * img.grid * 3u;
     int32_t lo[3], hi[3];
-    uint32_t crc = 0;
+    uint32_t crc = sgi_image_checksum(&img);
     for (int k = 0; k < 3; k++)
         lo[k] = hi[k] = img.samples[k];
     for (uint32_t i = 0; i < count; i++) {
         int32_t v = img.samples[i];
-        uint8_t le[4];
-        put32(le, (uint32_t)v);
-        crc = sgi_crc32(crc, le, 4);
         if (v < lo[i % 3])
             lo[i % 3] = v;
         if (v > hi[i % 3])
             hi[i % 3] = v;
     }
-    put16(out, img.grid);
+    sgi_put16(out, img.grid);
     out[2] = img.level;
     for (int k = 0; k < 3; k++) {
-        put32(out + 4 + 4 * k, (uint32_t)lo[k]);
-        put32(out + 16 + 4 * k, (uint32_t)hi[k]);
+        sgi_put32(out + 4 + 4 * k, (uint32_t)lo[k]);
+        sgi_put32(out + 16 + 4 * k, (uint32_t)hi[k]);
     }
-    put32(out + 28, crc);
-    put32(out + 32, cycles);
-    put32(out + 36, count * 4u);
+    sgi_put32(out + 28, crc);
+    sgi_put32(out + 32, cycles);
+    sgi_put32(out + 36, count * 4u);
     for (int k = 0; k < 3; k++)
-        put32(out + 40 + 4 * k, img.info->offset_bits[k]);
-    put32(out + 52, img.info->scale_bits);
+        sgi_put32(out + 40 + 4 * k, img.info->offset_bits[k]);
+    sgi_put32(out + 52, img.info->scale_bits);
     *len = FW_DECODE_SIZE;
     fw->decoded = 1;
     fw->image_bytes = count * 4u;
@@ -374,7 +203,7 @@ static int cmd_read(fw_state *fw, const uint8_t *p, uint32_t n, uint8_t *out, ui
         return FW_E_LENGTH;
     if (!fw->decoded)
         return FW_E_STATE;
-    uint32_t off = get32(p), want = (uint32_t)p[4] | (uint32_t)p[5] << 8;
+    uint32_t off = sgi_get32(p), want = (uint32_t)p[4] | (uint32_t)p[5] << 8;
     if (want > FW_MAX_PAYLOAD || off > fw->image_bytes || want > fw->image_bytes - off)
         return FW_E_OFFSET;
     for (uint32_t i = 0; i < want; i++) {
@@ -392,7 +221,7 @@ static int cmd_erase(fw_state *fw, const uint8_t *p, uint32_t n)
     for (int i = 0; i < 2; i++) {
         if (p[0] != 255 && p[0] != i)
             continue;
-        if (erase_slot(fw, i, fw_slot_capacity(fw->board)) != 0)
+        if (fw_slot_erase(fw, i, fw_slot_capacity(fw->board)) != 0)
             return FW_E_FLASH;
         fw->slot[i].state = 0;
         fw->slot[i].length = 0;
@@ -400,7 +229,7 @@ static int cmd_erase(fw_state *fw, const uint8_t *p, uint32_t n)
             fw->target = -1;
     }
     fw->decoded = 0;
-    pick_active(fw);
+    fw_slots_pick_active(fw);
     return FW_OK;
 }
 
@@ -435,6 +264,6 @@ size_t fw_handle(fw_state *fw, const uint8_t *req, size_t len, uint8_t *resp, si
     resp[1] = len > 1 ? req[1] : 0;
     resp[2] = (uint8_t)st;
     resp[3] = 0;
-    put16(resp + 4, out_len);
+    sgi_put16(resp + 4, out_len);
     return FW_RESP_HEADER + out_len;
 }

@@ -120,6 +120,22 @@ sgi_status sgi_decoder_finish(sgi_decoder *d, sgi_image *out);
 /* One-line English description of a status. */
 const char *sgi_status_str(sgi_status s);
 
+/* ---- checksums ------------------------------------------------------------ */
+
+/* CRC-32 (IEEE 802.3, reflected, as zlib), incremental: start with crc = 0,
+ * feed the pieces in order; the result is the CRC. */
+uint32_t sgi_crc32(uint32_t crc, const uint8_t *data, size_t len);
+
+/* The stream's own CRC-32, as its header holds it: the CRC of the file with
+ * the header's CRC field read as zero.  Incremental like sgi_crc32;
+ * `offset` is where data[0] lies in the file. */
+uint32_t sgi_stream_crc(uint32_t crc, const uint8_t *data, size_t len, size_t offset);
+
+/* The checksum of a decoded image (what sgi-decode --checksum prints and a
+ * device reports): the CRC-32 of its samples, row by row, each coordinate
+ * an int32 in little-endian order. */
+uint32_t sgi_image_checksum(const sgi_image *img);
+
 #ifdef __cplusplus
 }
 #endif

@@ -10,6 +10,31 @@
 
 #include <stdint.h>
 
+/* ---- byte order -------------------------------------------------------- */
+/* Every multi-byte field of the format (and of the device protocol) is
+ * little-endian. */
+static inline uint32_t sgi_get16(const uint8_t *p)
+{
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8;
+}
+
+static inline uint32_t sgi_get32(const uint8_t *p)
+{
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+}
+
+static inline void sgi_put16(uint8_t *p, uint32_t v)
+{
+    p[0] = (uint8_t)v;
+    p[1] = (uint8_t)(v >> 8);
+}
+
+static inline void sgi_put32(uint8_t *p, uint32_t v)
+{
+    for (int i = 0; i < 4; i++)
+        p[i] = (uint8_t)(v >> (8 * i));
+}
+
 /* ---- file header ------------------------------------------------------ */
 #define SGI_MAGIC0 'S'
 #define SGI_MAGIC1 'G'
@@ -65,6 +90,21 @@ static inline int sgi_world_floats_valid(const uint32_t offset_bits[3], uint32_t
         if (((offset_bits[k] >> 23) & 0xFFu) > SGI_OFFSET_MAX_EXPONENT)
             return 0;
     return 1;
+}
+
+/* ---- levels ------------------------------------------------------------- */
+/* Samples per side of level l (0 = the coarsest) of a (2^k + 1)^2 image
+ * coded with L wavelet levels. */
+static inline uint32_t sgi_format_level_grid(unsigned k, unsigned L, unsigned l)
+{
+    return (1u << (k - L + l)) + 1u;
+}
+
+/* The depth of level l's bands in the step table: level 0's low band sits
+ * at depth L, level l's detail bands at L - l + 1 (depth 1 the finest). */
+static inline int sgi_format_band_depth(unsigned L, unsigned l)
+{
+    return l == 0 ? (int)L : (int)(L - l + 1);
 }
 
 /* ---- fixed-point scales ------------------------------------------------ */

@@ -18,31 +18,49 @@ bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
 # a step the checks depend on: if it fails, nothing after it means anything
 setup() { "$@" || { echo "qemu: setup failed: $*" >&2; exit 1; }; }
 
-CFLAGS="-std=c99 -Wall -Wextra -Werror -mcpu=cortex-m4 -mthumb -mfloat-abi=soft -O2 -ffreestanding \
- -ffunction-sections -fstack-usage -Iinclude -Idecoder -Ifirmware_demo -Ifirmware_demo/qemu"
-SRC="firmware_demo/qemu/main_qemu.c firmware_demo/qemu/startup.c firmware_demo/qemu/semihost.c \
- firmware_demo/qemu/fmt.c firmware_demo/fw_core.c decoder/*.c"
-# build RAM_BYTES [LINK_RAM] [EXTRA_SOURCE]: the firmware image
+ARCH="-std=c99 -Wall -Wextra -Werror -mcpu=cortex-m4 -mthumb -mfloat-abi=soft -O2 -ffreestanding \
+ -ffunction-sections -fstack-usage"
+# each part with its own include path (docs/DESIGN.md): the decoder sees its
+# folder, the firmware its own; both see include/
+DEC_INC="-Iinclude -Idecoder -Idecoder/shared"
+FW_INC="-Iinclude -Ifirmware_demo -Ifirmware_demo/qemu"
+DEC_SRC="$(ls decoder/*.c decoder/shared/*.c)"
+FW_SRC="$(ls firmware_demo/qemu/*.c firmware_demo/fw_*.c)"
+# objects DIR SOURCES INCLUDES [FLAGS]: one object per source in DIR
+objects() {
+    mkdir -p "$1"
+    for f in $2; do
+        arm-none-eabi-gcc $ARCH $3 ${4:-} -c "$f" -o "$1/$(basename "$f" .c).o" 2>>"$T/build.log" || return 1
+    done
+}
+: >"$T/build.log"
+setup objects "$OUT/dec" "$DEC_SRC" "$DEC_INC"
+# build RAM_BYTES LINK_RAM EXTRA_SOURCE OUT [LINK_FLAGS]: the firmware image
 build() {
-    arm-none-eabi-gcc $CFLAGS -DRAM_SIZE="$1"u $SRC ${3:-} -nostdlib -lgcc -Wl,--gc-sections \
-        -Wl,--defsym=RAM_SIZE="${2:-$1}" -Wl,--defsym=STACK_MIN=4096 -T firmware_demo/qemu/link.ld \
-        -o "$4" 2>"$T/build.log"
+    : >"$T/build.log"
+    objects "$T/fw-obj" "$FW_SRC $3" "$FW_INC" "-DRAM_SIZE=$1u" &&
+        arm-none-eabi-gcc $ARCH "$T"/fw-obj/*.o "$OUT"/dec/*.o ${5:-} -nostdlib -lgcc -Wl,--gc-sections \
+            -Wl,--defsym=RAM_SIZE="$2" -Wl,--defsym=STACK_MIN=4096 -T firmware_demo/qemu/link.ld \
+            -o "$4" 2>>"$T/build.log"
+    st=$?
+    rm -rf "$T/fw-obj"
+    return $st
 }
 mkdir -p "$OUT"
 for ram in 262144 1048576; do
     if build $ram $ram "" "$OUT/fw-$ram.elf"; then ok; else bad "firmware build for $ram bytes"; cat "$T/build.log"; fi
 done
 printf '#include <stdlib.h>\nvoid *grab(void) { return malloc(16); }\n' >"$T/alloc.c"
-if build 262144 262144 "$T/alloc.c -Wl,-u,grab" "$T/x.elf"; then bad "a build that calls malloc links"; else
+if build 262144 262144 "$T/alloc.c" "$T/x.elf" -Wl,-u,grab; then bad "a build that calls malloc links"; else
     grep -q "undefined reference to .malloc" "$T/build.log" && ok || { bad "malloc not named"; cat "$T/build.log"; }; fi
 if build 262144 131072 "" "$T/x.elf"; then bad "a RAM overflow links"; else
     grep -q "RAM' overflowed\|RAM overflow" "$T/build.log" && ok || { bad "overflow not named"; cat "$T/build.log"; }; fi
 
 # worst-case stack by static analysis of the call graph (function
 # pointers: the decoder's symbol source and the board's callbacks)
-mkdir -p "$T/ci"
-(cd "$T/ci" && arm-none-eabi-gcc $(echo "$CFLAGS" | sed "s|-I|-I$OLDPWD/|g") -DRAM_SIZE=262144u \
-    -fcallgraph-info=su -c $(for f in $SRC; do echo "$OLDPWD/$f"; done)) 2>"$T/build.log"
+: >"$T/build.log"
+objects "$T/ci" "$DEC_SRC" "$DEC_INC" "-DRAM_SIZE=262144u -fcallgraph-info=su -dumpdir $T/ci/" &&
+    objects "$T/ci" "$FW_SRC" "$FW_INC" "-DRAM_SIZE=262144u -fcallgraph-info=su -dumpdir $T/ci/"
 stack=$(awk -v root=reset_handler -v indirect="decode_symbol f_read f_write f_erase cyc lg" \
     -v irq="systick_handler" -f tools/stack_usage.awk "$T"/ci/*.ci)
 if [ $? -eq 0 ] && [ "$(echo "$stack" | awk 'NR == 1 {print $3}')" -lt 4096 ]; then ok; else
@@ -106,9 +124,11 @@ done
 
 # the decoder's own unit tests on the Cortex-M4, in fixed memory with guards
 M4SRC="tests/m4/test_decoder_m4.c firmware_demo/qemu/startup.c firmware_demo/qemu/semihost.c \
- firmware_demo/qemu/fmt.c decoder/*.c"
-if arm-none-eabi-gcc $CFLAGS $M4SRC -nostdlib -lgcc -Wl,--gc-sections -Wl,--defsym=RAM_SIZE=1048576 \
-    -Wl,--defsym=STACK_MIN=4096 -T firmware_demo/qemu/link.ld -o "$OUT/test-decoder-m4.elf" 2>"$T/build.log"; then
+ firmware_demo/qemu/fmt.c"
+: >"$T/build.log"
+if objects "$T/m4-obj" "$M4SRC" "$FW_INC" && arm-none-eabi-gcc $ARCH "$T"/m4-obj/*.o "$OUT"/dec/*.o \
+    -nostdlib -lgcc -Wl,--gc-sections -Wl,--defsym=RAM_SIZE=1048576 -Wl,--defsym=STACK_MIN=4096 \
+    -T firmware_demo/qemu/link.ld -o "$OUT/test-decoder-m4.elf" 2>>"$T/build.log"; then
     ok
     m4args=""
     for spec in "s3.sgi" "s2.sgi" "s1.sgi --level 5"; do # 129, 257, and 129 of a 513 stream

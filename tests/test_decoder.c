@@ -11,7 +11,6 @@
 
 #include <cmocka.h>
 
-#include "crc32.h"
 #include "helpers.h"
 #include "sgi_decoder.h"
 

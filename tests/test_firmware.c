@@ -11,7 +11,7 @@
 #include <cmocka.h>
 
 #include "board_host.h"
-#include "crc32.h"
+#include "sgi_decoder.h"
 #include "fw_core.h"
 #include "helpers.h"
 
@@ -64,10 +64,6 @@ static int cmd(uint8_t c, const void *payload, uint16_t n)
     return resp[2];
 }
 
-static uint32_t u32(const uint8_t *p)
-{
-    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
-}
 
 static int begin(uint32_t len, uint32_t crc)
 {
@@ -139,7 +135,7 @@ static int active(void)
 static uint32_t device_checksum(uint8_t level)
 {
     assert_int_equal(cmd(FW_CMD_DECODE, &level, 1), FW_OK);
-    return u32(resp + 6 + 28);
+    return sgi_get32(resp + 6 + 28);
 }
 
 static uint8_t *stream_a, *stream_b;
@@ -168,7 +164,7 @@ static void flash_and_decode(void **state)
     boot(1);
     assert_int_equal(active(), -1);
     /* two slots of half the flash each, less a sector of records */
-    assert_int_equal(u32(resp + 6 + 8), FLASH_SIZE / 2 - SECTOR);
+    assert_int_equal(sgi_get32(resp + 6 + 8), FLASH_SIZE / 2 - SECTOR);
     uint8_t fit = 255;
     assert_int_equal(cmd(FW_CMD_DECODE, &fit, 1), FW_E_NO_ACTIVE);
     assert_int_equal(flash_stream(stream_a, len_a), FW_OK);
@@ -252,7 +248,7 @@ static void resume_and_retry(void **state)
     assert_int_equal(begin((uint32_t)len_a, sgi_crc32(0, stream_a, len_a)), FW_OK);
     assert_int_equal(write_stream(stream_a, 2100), FW_OK);
     assert_int_equal(cmd(FW_CMD_INFO, NULL, 0), FW_OK);
-    uint32_t got = u32(resp + 6 + 24);
+    uint32_t got = sgi_get32(resp + 6 + 24);
     assert_int_equal(got, 2100);
     /* a chunk sent twice is harmless; a gap is refused */
     uint8_t p[4 + 100];
@@ -292,10 +288,10 @@ static void resume_after_power_cut(void **state)
         power_off();
         boot(0);
         assert_int_equal(cmd(FW_CMD_INFO, NULL, 0), FW_OK);
-        uint32_t got = u32(resp + 6 + 24);
+        uint32_t got = sgi_get32(resp + 6 + 24);
         assert_true(got > 0 && got < (uint32_t)(cuts[i] - 16));
-        assert_int_equal(u32(resp + 6 + 28), len_b);
-        assert_int_equal(u32(resp + 6 + 32), crc);
+        assert_int_equal(sgi_get32(resp + 6 + 28), len_b);
+        assert_int_equal(sgi_get32(resp + 6 + 32), crc);
         assert_int_equal(resp[6 + 2], 0); /* the old stream is still the active one */
         assert_int_equal(write_from(stream_b, len_b, got), FW_OK);
         assert_int_equal(cmd(FW_CMD_ACTIVATE, NULL, 0), FW_OK);
@@ -314,7 +310,7 @@ static void resume_after_power_cut(void **state)
     power_off();
     boot(0);
     assert_int_equal(cmd(FW_CMD_INFO, NULL, 0), FW_OK);
-    assert_int_equal(u32(resp + 6 + 28), 0);
+    assert_int_equal(sgi_get32(resp + 6 + 28), 0);
     assert_int_equal(cmd(FW_CMD_ACTIVATE, NULL, 0), FW_E_STATE);
     power_off();
 }

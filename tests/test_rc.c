@@ -7,8 +7,8 @@
 
 #include <cmocka.h>
 
-#include "rc_encode.h"
-#include "rc_model.h"
+#include "encoder/range_coder.h"
+#include "decoder/range_coder.h"
 
 #define NSYM 20000
 #define NCTX 8

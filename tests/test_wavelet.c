@@ -10,11 +10,11 @@
 
 #include "gim.h"
 #include "helpers.h"
-#include "lift97.h"
+#include "decoder/wavelet97.h"
 #include "sgi_grid.h"
-#include "wavelet97.h"
-#include "frames.h"
-#include "local_frames.h"
+#include "encoder/wavelet97.h"
+#include "decoder/frames.h"
+#include "encoder/frames.h"
 
 #define UNITS (1 << 19)
 
@@ -151,7 +151,7 @@ static void fixed_point_inverse(void **state)
     for (int l = 1; l <= L; l++) {
         uint32_t s = 1u << (L - l), m = (uint32_t)(n - 1) / s + 1;
         sgi_frames_to_xyz(q, (uint32_t)n, s, m);
-        sgi_lift97_inverse_level(q, (uint32_t)n, s, m);
+        sgi97_inverse_fixed(q, (uint32_t)n, s, m);
     }
     double e = 0, mx = 0;
     for (int i = 0; i < n * n * 3; i++) {

@@ -4,7 +4,6 @@
 #include <string.h>
 
 #include "cli.h"
-#include "crc32.h"
 #include "gim.h"
 #include "sgi_decoder.h"
 
@@ -18,17 +17,6 @@ static void usage(FILE *f)
                "  --checksum  print the CRC-32 of the decoded samples (int32 little-endian),\n"
                "              as a device reports it; -o is then optional\n"
                "exit status: 0 ok, 1 failure (corrupt or unreadable stream), 2 usage error\n");
-}
-
-static uint32_t checksum(const int32_t *v, size_t count)
-{
-    uint32_t c = 0;
-    for (size_t i = 0; i < count; i++) {
-        uint8_t le[4] = {(uint8_t)v[i], (uint8_t)(v[i] >> 8), (uint8_t)(v[i] >> 16),
-                         (uint8_t)(v[i] >> 24)};
-        c = sgi_crc32(c, le, 4);
-    }
-    return c;
 }
 
 static int print_checksum;
@@ -71,7 +59,7 @@ static int decode(const uint8_t *s, size_t len, unsigned level, gim *g, int *par
     *partial = st == SGI_PARTIAL;
     if (print_checksum)
         printf("grid %u level %u checksum %08x\n", img.grid, img.level,
-               checksum(img.samples, (size_t)img.grid * img.grid * 3));
+               sgi_image_checksum(&img));
     int rc = gim_from_decoded(img.samples, (int)img.grid, info.offset_bits, info.scale_bits, g);
     free(buf);
     if (rc < 0)

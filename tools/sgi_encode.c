@@ -1,16 +1,18 @@
-/* sgi-encode - compresses a geometry image into an .sgi stream. */
+/* sgi-encode - compresses a closed genus-0 mesh, or a geometry image, into
+ * an .sgi stream. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include <sys/resource.h>
-#include "timer.h"
 
 #include "cli.h"
 #include "gim.h"
 #include "gim_stretch.h"
 #include "mesh_to_gim.h"
+#include "progress.h"
 #include "sgi_encoder.h"
+#include "timer.h"
 
 static void usage(FILE *f)
 {
@@ -47,40 +49,74 @@ static long peak_rss_mb(void)
     return ru.ru_maxrss / 1024;
 }
 
+typedef struct {
+    const char *in, *out, *write_gim, *write_sphere, *write_png;
+    int verbose;
+    sgi_encode_params code;
+    sgi_gim_options gim;
+} options;
+
+/* the long stages, on stderr: the parametrization's vertices as they reach
+ * the sphere, then the start of the remeshing */
+typedef struct {
+    progress bar;
+    const sgi_gim_options *gim;
+    int started;
+} stage_progress;
+
+static void on_progress(void *ctx, const char *stage, long done, long total)
+{
+    stage_progress *sp = ctx;
+    if (!strcmp(stage, "parametrization")) {
+        if (!sp->started) {
+            progress_start(&sp->bar, "sgi-encode: parametrization", "vertices", 0);
+            sp->started = 1;
+        }
+        progress_show(&sp->bar, (uint64_t)done, (uint64_t)total);
+    } else {
+        fprintf(stderr, "sgi-encode: %s onto %dx%d (%s octahedron)\n", stage, sp->gim->size,
+                sp->gim->size, sp->gim->octa.domain == SGI_DOMAIN_FLAT ? "flat" : "regular");
+    }
+}
+
 /* mesh -> geometry image, writing the spherical parametrization on request */
-static int from_mesh(const char *in, const sgi_gim_options *go, gim *g, const char *write_sphere,
-                     int verbose, char *err, size_t errlen)
+static int from_mesh(const options *o, gim *g, char *err, size_t errlen)
 {
     sgi_trimesh m;
     int dropped = 0;
     double t0 = sgi_seconds();
-    if (sgi_mesh_load(in, &m, &dropped, err, errlen) < 0)
+    if (sgi_mesh_load(o->in, &m, &dropped, err, errlen) < 0)
         return -1;
     if (dropped)
-        fprintf(stderr, "sgi-encode: %s: note: %d vertices used by no face were dropped\n", in, dropped);
+        fprintf(stderr, "sgi-encode: %s: note: %d vertices used by no face were dropped\n", o->in,
+                dropped);
     double t1 = sgi_seconds();
-    fprintf(stderr, "sgi-encode: %s: %d vertices, %d faces; simplifying to a tetrahedron\n", in,
+    fprintf(stderr, "sgi-encode: %s: %d vertices, %d faces; simplifying to a tetrahedron\n", o->in,
             m.nv, m.nf);
-    g->n = go->size;
-    g->xyz = malloc(sizeof(float) * 3 * (size_t)go->size * (size_t)go->size);
+    sgi_gim_options go = o->gim;
+    stage_progress sp = {.gim = &o->gim};
+    go.param.progress = on_progress;
+    go.param.progress_ctx = &sp;
+    g->n = go.size;
+    g->xyz = malloc(sizeof(float) * 3 * (size_t)go.size * (size_t)go.size);
     double *sphere = malloc(sizeof(double) * 3 * (size_t)m.nv);
     sgi_gim_stats st;
     int rc = -1;
     if (!g->xyz || !sphere)
         snprintf(err, errlen, "out of memory");
-    else if (sgi_mesh_to_gim(&m, go, g->xyz, sphere, &st, err, errlen) == 0)
+    else if (sgi_mesh_to_gim(&m, &go, g->xyz, sphere, &st, err, errlen) == 0)
         rc = 0;
-    if (rc == 0 && verbose) {
+    if (rc == 0 && o->verbose) {
         fprintf(stderr, "sgi-encode: read %.2f s, simplify %.2f s, parametrize %.2f s (sphere "
                         "stretch efficiency %.3f), remesh %.2f s (grid-to-sphere efficiency %.3f",
                 t1 - t0, st.param.seconds_simplify, st.param.seconds_embed,
                 st.param.stretch_efficiency, st.seconds_remesh, st.remesh.octa_efficiency);
-        if (go->octa.orient)
+        if (go.octa.orient)
             fprintf(stderr, "; turning the sphere took the 129x129 image from %.3f to %.3f in %.2f s",
                     st.remesh.orient_before, st.remesh.orient_after, st.remesh.seconds_orient);
         fprintf(stderr, "); peak memory %ld MB\n", peak_rss_mb());
     }
-    if (rc == 0 && write_sphere) {
+    if (rc == 0 && o->write_sphere) {
         /* as sampled: turned the way the remesher turned it */
         gim_mesh sm = {m.nv, m.nf, malloc(sizeof(float) * 3 * (size_t)m.nv), m.f};
         const double *R = st.remesh.rotation;
@@ -89,7 +125,7 @@ static int from_mesh(const char *in, const sgi_gim_options *go, gim *g, const ch
             for (int k = 0; k < 3; k++)
                 sm.v[3 * i + k] = (float)(R[3 * k] * p[0] + R[3 * k + 1] * p[1] + R[3 * k + 2] * p[2]);
         }
-        rc = sm.v ? gim_mesh_write(write_sphere, &sm, err, errlen) : -1;
+        rc = sm.v ? gim_mesh_write(o->write_sphere, &sm, err, errlen) : -1;
         free(sm.v);
     }
     free(sphere);
@@ -99,138 +135,162 @@ static int from_mesh(const char *in, const sgi_gim_options *go, gim *g, const ch
     return rc;
 }
 
-int main(int argc, char **argv)
+/* one of the words a choice option takes: its index, or -1 after saying so */
+static int choice(const char *opt, const char *v, const char *a, const char *b)
 {
-    const char *in = NULL, *out = NULL, *write_gim = NULL, *write_sphere = NULL, *write_png = NULL;
-    sgi_encode_params p;
-    sgi_encode_defaults(&p);
-    sgi_gim_options go;
-    sgi_gim_defaults(&go);
+    if (!strcmp(v, a))
+        return 0;
+    if (!strcmp(v, b))
+        return 1;
+    fprintf(stderr, "sgi-encode: %s is %s or %s, not '%s'\n", opt, a, b, v);
+    return -1;
+}
+
+/* a number option: 0, or -1 after saying so */
+static int number(const char *opt, const char *v, double lo, double hi, double *out)
+{
+    char *end;
+    double x = strtod(v, &end);
+    if (*end || !*v || !(x >= lo && x <= hi)) {
+        fprintf(stderr, "sgi-encode: %s takes a number from %g to %g, not '%s'\n", opt, lo, hi, v);
+        return -1;
+    }
+    *out = x;
+    return 0;
+}
+
+/* The command line into o: CLI_OK to go on, CLI_USAGE (said why), or -1
+ * for --help (printed). */
+static int parse_args(int argc, char **argv, options *o)
+{
+    memset(o, 0, sizeof *o);
+    sgi_encode_defaults(&o->code);
+    sgi_gim_defaults(&o->gim);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        int c;
+        double x;
         if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
             usage(stdout);
-            return CLI_OK;
+            return -1;
         } else if (!strcmp(a, "-v")) {
-            p.verbose = 1;
+            o->verbose = 1;
         } else if (!strcmp(a, "-o") && v) {
-            out = argv[++i];
+            o->out = argv[++i];
         } else if (!strcmp(a, "--bytes") && v) {
             long b = cli_parse_count(argv[++i], 1L << 30);
             if (b < 0) {
                 fprintf(stderr, "sgi-encode: --bytes takes a byte count, not '%s'\n", v);
                 return CLI_USAGE;
             }
-            p.max_bytes = (size_t)b;
+            o->code.max_bytes = (size_t)b;
         } else if (!strcmp(a, "--size") && v) {
-            go.size = (int)cli_parse_count(argv[++i], 4096);
+            o->gim.size = (int)cli_parse_count(argv[++i], 4096);
         } else if (!strcmp(a, "--domain") && v) {
-            i++;
-            if (strcmp(v, "flat") && strcmp(v, "octa")) {
-                fprintf(stderr, "sgi-encode: --domain is flat or octa, not '%s'\n", v);
+            if ((c = choice(a, argv[++i], "flat", "octa")) < 0)
                 return CLI_USAGE;
-            }
-            go.octa.domain = strcmp(v, "flat") ? SGI_DOMAIN_OCTA : SGI_DOMAIN_FLAT;
+            o->gim.octa.domain = c ? SGI_DOMAIN_OCTA : SGI_DOMAIN_FLAT;
         } else if (!strcmp(a, "--octa-map") && v) {
-            i++;
-            if (strcmp(v, "optimized") && strcmp(v, "fixed")) {
-                fprintf(stderr, "sgi-encode: --octa-map is optimized or fixed, not '%s'\n", v);
+            if ((c = choice(a, argv[++i], "optimized", "fixed")) < 0)
                 return CLI_USAGE;
-            }
-            go.octa.optimize = !strcmp(v, "optimized");
+            o->gim.octa.optimize = !c;
         } else if (!strcmp(a, "--orient") && v) {
-            i++;
-            if (strcmp(v, "on") && strcmp(v, "off")) {
-                fprintf(stderr, "sgi-encode: --orient is on or off, not '%s'\n", v);
+            if ((c = choice(a, argv[++i], "on", "off")) < 0)
                 return CLI_USAGE;
-            }
-            go.octa.orient = !strcmp(v, "on");
+            o->gim.octa.orient = !c;
         } else if (!strcmp(a, "--barrier") && v) {
-            char *end;
-            go.param.barrier = strtod(argv[++i], &end);
-            if (*end || !(go.param.barrier >= 0 && go.param.barrier < 1)) {
-                fprintf(stderr, "sgi-encode: --barrier takes a weight from 0 to 1, not '%s'\n", v);
+            if (number(a, argv[++i], 0, 1, &o->gim.param.barrier) < 0)
                 return CLI_USAGE;
-            }
         } else if (!strcmp(a, "--write-gim") && v) {
-            write_gim = argv[++i];
+            o->write_gim = argv[++i];
         } else if (!strcmp(a, "--write-sphere") && v) {
-            write_sphere = argv[++i];
+            o->write_sphere = argv[++i];
         } else if (!strcmp(a, "--write-png") && v) {
-            write_png = argv[++i];
+            o->write_png = argv[++i];
         } else if (!strcmp(a, "--levels") && v) {
-            p.levels = (int)cli_parse_count(argv[++i], 99);
+            o->code.levels = (int)cli_parse_count(argv[++i], 99);
         } else if (!strcmp(a, "--normal-weight") && v) {
-            char *end;
-            p.normal_weight = strtod(argv[++i], &end);
-            if (*end) {
-                fprintf(stderr, "sgi-encode: --normal-weight takes a number, not '%s'\n", v);
+            if (number(a, argv[++i], -1e9, 1e9, &x) < 0)
                 return CLI_USAGE;
-            }
-        } else if (a[0] != '-' && !in) {
-            in = a;
+            o->code.normal_weight = x;
+        } else if (a[0] != '-' && !o->in) {
+            o->in = a;
         } else {
             fprintf(stderr, "sgi-encode: unexpected argument '%s'\n", a);
             usage(stderr);
             return CLI_USAGE;
         }
     }
-    if (!in || !out) {
+    if (!o->in || !o->out) {
         fprintf(stderr, "sgi-encode: need an input and -o OUTPUT\n");
         usage(stderr);
         return CLI_USAGE;
     }
-    if (cli_refuse_overwrite("sgi-encode", in, out))
-        return CLI_USAGE;
-    const char *outs[] = {write_gim, write_sphere, write_png};
-    for (int k = 0; k < 3; k++)
-        if (cli_refuse_overwrite("sgi-encode", in, outs[k]))
+    const char *outs[] = {o->out, o->write_gim, o->write_sphere, o->write_png};
+    for (int k = 0; k < 4; k++)
+        if (cli_refuse_overwrite("sgi-encode", o->in, outs[k]))
             return CLI_USAGE;
+    return CLI_OK;
+}
+
+/* what -v says after the coding */
+static void print_coding(const sgi_encode_stats *st)
+{
+    for (int l = 0; l <= st->levels; l++)
+        fprintf(stderr, "sgi-encode: level %d: %d planes, %zu bytes coded\n", l, st->nplanes[l],
+                st->packet_coded[l]);
+    fprintf(stderr, "sgi-encode: transform %.3f s, coding %.3f s, rate allocation %.3f s; "
+                    "peak memory %ld MB\n",
+            st->seconds_transform, st->seconds_coding, st->seconds_rate, peak_rss_mb());
+    fprintf(stderr, "sgi-encode: header %zu bytes; packets kept/coded:", st->header_bytes);
+    for (int l = 0; l <= st->levels; l++)
+        fprintf(stderr, " %zu/%zu", st->packet_bytes[l], st->packet_coded[l]);
+    fprintf(stderr, "\n");
+}
+
+int main(int argc, char **argv)
+{
+    options o;
+    int rc = parse_args(argc, argv, &o);
+    if (rc != CLI_OK)
+        return rc < 0 ? CLI_OK : rc;
     char err[1024];
     gim g;
-    go.verbose = 1; /* progress lines for the long stages */
-    if (strcmp(cli_ext(in), "pfm") == 0) {
-        if (gim_read_pfm(in, &g, err, sizeof err) < 0) {
+    if (strcmp(cli_ext(o.in), "pfm") == 0) {
+        if (gim_read_pfm(o.in, &g, err, sizeof err) < 0) {
             fprintf(stderr, "sgi-encode: %s\n", err);
             return CLI_FAIL;
         }
-    } else if (from_mesh(in, &go, &g, write_sphere, p.verbose, err, sizeof err) < 0) {
+    } else if (from_mesh(&o, &g, err, sizeof err) < 0) {
         fprintf(stderr, "sgi-encode: %s\n", err);
         return CLI_FAIL;
     }
-    if ((write_gim && gim_write_pfm(write_gim, &g, err, sizeof err) < 0) ||
-        (write_png && gim_write_png(write_png, &g, err, sizeof err) < 0)) {
+    if ((o.write_gim && gim_write_pfm(o.write_gim, &g, err, sizeof err) < 0) ||
+        (o.write_png && gim_write_png(o.write_png, &g, err, sizeof err) < 0)) {
         fprintf(stderr, "sgi-encode: %s\n", err);
         gim_free(&g);
         return CLI_FAIL;
     }
-    if (p.verbose)
+    if (o.verbose)
         fprintf(stderr, "sgi-encode: geometry image %dx%d, stretch efficiency %.3f\n", g.n, g.n,
                 sgi_gim_stretch_efficiency(g.xyz, g.n));
     uint8_t *s = NULL;
     size_t len = 0;
     sgi_encode_stats st;
-    int rc = sgi_encode_image(g.xyz, g.n, &p, &s, &len, &st, err, sizeof err);
+    rc = sgi_encode_image(g.xyz, g.n, &o.code, &s, &len, &st, err, sizeof err);
     gim_free(&g);
     if (rc < 0) {
-        fprintf(stderr, "sgi-encode: %s: %s\n", in, err);
+        fprintf(stderr, "sgi-encode: %s: %s\n", o.in, err);
         return CLI_FAIL;
     }
-    if (cli_write_file(out, s, len, err, sizeof err) < 0) {
+    if (cli_write_file(o.out, s, len, err, sizeof err) < 0) {
         fprintf(stderr, "sgi-encode: %s\n", err);
         free(s);
         return CLI_FAIL;
     }
     free(s);
-    if (p.verbose) {
-        fprintf(stderr, "sgi-encode: transform %.3f s, coding %.3f s, rate allocation %.3f s; "
-                        "peak memory %ld MB\n",
-                st.seconds_transform, st.seconds_coding, st.seconds_rate, peak_rss_mb());
-        fprintf(stderr, "sgi-encode: header %zu bytes; packets kept/coded:", st.header_bytes);
-        for (int l = 0; l <= st.levels; l++)
-            fprintf(stderr, " %zu/%zu", st.packet_bytes[l], st.packet_coded[l]);
-        fprintf(stderr, "\n");
-    }
-    printf("%s: %zu bytes\n", out, len);
+    if (o.verbose)
+        print_coding(&st);
+    printf("%s: %zu bytes\n", o.out, len);
     return CLI_OK;
 }

@@ -151,13 +151,12 @@ int main(int argc, char **argv)
         } else if (!strcmp(argv[i], "--error-render") && i + 1 < argc) {
             render = argv[++i];
         } else if (!strcmp(argv[i], "--view") && i + 1 < argc) {
-            const char *v = argv[++i];
-            if (!strcmp(v, "front") || !strcmp(v, "side") || !strcmp(v, "top")) {
-                view = !strcmp(v, "front") ? GIM_VIEW_FRONT : !strcmp(v, "side") ? GIM_VIEW_SIDE : GIM_VIEW_TOP;
-            } else {
-                fprintf(stderr, "sgi-metric: --view is front, side or top\n");
+            int v = gim_view_from_name(argv[++i]);
+            if (v < 0) {
+                fprintf(stderr, "sgi-metric: --view is front, side or top, not '%s'\n", argv[i]);
                 return CLI_USAGE;
             }
+            view = (gim_view)v;
         } else if (!strcmp(argv[i], "--samples") && i + 1 < argc) {
             if ((samples = cli_parse_count(argv[++i], 1L << 30)) < 1) {
                 fprintf(stderr, "sgi-metric: --samples takes a positive count\n");

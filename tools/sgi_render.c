@@ -30,13 +30,12 @@ int main(int argc, char **argv)
                 return CLI_USAGE;
             }
         } else if (!strcmp(argv[i], "--view") && i + 1 < argc) {
-            const char *v = argv[++i];
-            if (!strcmp(v, "front") || !strcmp(v, "side") || !strcmp(v, "top")) {
-                view = !strcmp(v, "front") ? GIM_VIEW_FRONT : !strcmp(v, "side") ? GIM_VIEW_SIDE : GIM_VIEW_TOP;
-            } else {
-                fprintf(stderr, "sgi-render: --view is front, side or top\n");
+            int v = gim_view_from_name(argv[++i]);
+            if (v < 0) {
+                fprintf(stderr, "sgi-render: --view is front, side or top, not '%s'\n", argv[i]);
                 return CLI_USAGE;
             }
+            view = (gim_view)v;
         } else if (cli_two_paths(argv[i], &in, &out)) {
             continue;
         } else {

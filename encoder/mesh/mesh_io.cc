@@ -34,46 +34,55 @@ int count_of(const std::string &log, const char *what)
     return n;
 }
 
-// The checks on a triangle mesh held as arrays; appends problems to out.
-void check_arrays(const sgi_trimesh *m, std::vector<std::string> &out)
+// ---- the checks, one per kind of problem; each appends what it finds --
+
+typedef std::vector<std::string> problems;
+
+bool empty(const sgi_trimesh *m, problems &out)
 {
-    if (m->nv == 0 || m->nf == 0) {
+    if (m->nv == 0 || m->nf == 0)
         out.push_back("the mesh is empty (" + std::to_string(m->nv) + " vertices, " +
                       std::to_string(m->nf) + " faces)");
-        return;
-    }
+    return m->nv == 0 || m->nf == 0;
+}
+
+bool not_finite(const sgi_trimesh *m, problems &out)
+{
     for (int i = 0; i < m->nv * 3; i++)
         if (!std::isfinite(m->v[i])) {
             out.push_back("vertex " + std::to_string(i / 3) + " has a NaN or infinite coordinate");
-            return;
+            return true;
         }
-    // connectivity through OpenMesh, so that non-manifold faces show
-    Tri t;
-    t.request_vertex_status();
-    t.request_face_status();
-    t.request_edge_status();
+    return false;
+}
+
+bool bad_index(const sgi_trimesh *m, problems &out)
+{
+    for (int f = 0; f < m->nf; f++)
+        for (int k = 0; k < 3; k++)
+            if (m->f[3 * f + k] < 0 || m->f[3 * f + k] >= m->nv) {
+                out.push_back("face " + std::to_string(f) + " refers to a vertex that does not exist");
+                return true;
+            }
+    return false;
+}
+
+// The faces into OpenMesh: a face with a repeated vertex is left out and
+// counted, and so is one that cannot join the surface as a 2-manifold.
+bool not_manifold(const sgi_trimesh *m, Tri &t, problems &out)
+{
     std::vector<Tri::VertexHandle> vh(m->nv);
     for (int i = 0; i < m->nv; i++)
         vh[i] = t.add_vertex(Tri::Point(m->v[3 * i], m->v[3 * i + 1], m->v[3 * i + 2]));
     int nonmanifold = 0, first_nm = -1, repeated = 0, first_rep = -1;
-    std::ostringstream sink;
     ::omerr().disable();
     for (int f = 0; f < m->nf; f++) {
         int a = m->f[3 * f], b = m->f[3 * f + 1], c = m->f[3 * f + 2];
-        if (a < 0 || b < 0 || c < 0 || a >= m->nv || b >= m->nv || c >= m->nv) {
-            ::omerr().enable();
-            out.push_back("face " + std::to_string(f) + " refers to a vertex that does not exist");
-            return;
-        }
         if (a == b || b == c || a == c) {
-            repeated++;
-            if (first_rep < 0)
+            if (!repeated++)
                 first_rep = f;
-            continue;
-        }
-        if (!t.add_face(vh[a], vh[b], vh[c]).is_valid()) {
-            nonmanifold++;
-            if (first_nm < 0)
+        } else if (!t.add_face(vh[a], vh[b], vh[c]).is_valid()) {
+            if (!nonmanifold++)
                 first_nm = f;
         }
     }
@@ -85,16 +94,23 @@ void check_arrays(const sgi_trimesh *m, std::vector<std::string> &out)
         out.push_back("non-manifold edges or vertices: " + std::to_string(nonmanifold) +
                       " faces cannot join the surface as a 2-manifold (e.g. face " +
                       std::to_string(first_nm) + ")");
-    if (repeated || nonmanifold)
-        return;
-    // isolated vertices are not part of any surface
+    return repeated || nonmanifold;
+}
+
+// isolated vertices are not part of any surface
+int isolated_vertices(const Tri &t, problems &out)
+{
     int isolated = 0;
     for (auto v : t.vertices())
         if (t.is_isolated(v))
             isolated++;
     if (isolated)
         out.push_back(std::to_string(isolated) + " vertices belong to no face");
-    // connected components (over faces)
+    return isolated;
+}
+
+int components(const Tri &t, problems &out)
+{
     std::vector<int> comp(t.n_faces(), -1);
     int ncomp = 0;
     for (auto f0 : t.faces()) {
@@ -115,7 +131,11 @@ void check_arrays(const sgi_trimesh *m, std::vector<std::string> &out)
     }
     if (ncomp > 1)
         out.push_back(std::to_string(ncomp) + " connected components (the method needs one)");
-    // boundary loops
+    return ncomp;
+}
+
+int boundary_loops(const Tri &t, problems &out)
+{
     std::vector<char> seen(t.n_halfedges(), 0);
     int loops = 0;
     for (auto h : t.halfedges()) {
@@ -128,14 +148,21 @@ void check_arrays(const sgi_trimesh *m, std::vector<std::string> &out)
     if (loops)
         out.push_back(std::to_string(loops) + " boundary loop" + (loops > 1 ? "s" : "") +
                       " (the surface must be closed)");
-    if (ncomp == 1 && !loops && !isolated) {
-        long chi = (long)t.n_vertices() - (long)t.n_edges() + (long)t.n_faces();
-        if (chi != 2)
-            out.push_back("genus " + std::to_string((2 - chi) / 2) +
-                          " (Euler characteristic " + std::to_string(chi) +
-                          "; the method needs genus 0)");
-    }
-    // zero-area faces, relative to the bounding box
+    return loops;
+}
+
+// of one closed, connected surface
+void genus(const Tri &t, problems &out)
+{
+    long chi = (long)t.n_vertices() - (long)t.n_edges() + (long)t.n_faces();
+    if (chi != 2)
+        out.push_back("genus " + std::to_string((2 - chi) / 2) + " (Euler characteristic " +
+                      std::to_string(chi) + "; the method needs genus 0)");
+}
+
+// zero-area faces, relative to the bounding box
+void zero_area(const sgi_trimesh *m, problems &out)
+{
     double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
     for (int i = 0; i < m->nv; i++)
         for (int k = 0; k < 3; k++) {
@@ -156,15 +183,30 @@ void check_arrays(const sgi_trimesh *m, std::vector<std::string> &out)
         }
         double x = u[1] * w[2] - u[2] * w[1], y = u[2] * w[0] - u[0] * w[2],
                z = u[0] * w[1] - u[1] * w[0];
-        if (std::sqrt(x * x + y * y + z * z) <= 1e-14 * d2) {
-            zero++;
-            if (first_zero < 0)
-                first_zero = f;
-        }
+        if (std::sqrt(x * x + y * y + z * z) <= 1e-14 * d2 && !zero++)
+            first_zero = f;
     }
     if (zero)
         out.push_back(std::to_string(zero) + " zero-area faces (e.g. face " +
                       std::to_string(first_zero) + ")");
+}
+
+// Every check on a triangle mesh held as arrays, in an order where each
+// one can rely on the ones before.
+void check_arrays(const sgi_trimesh *m, problems &out)
+{
+    if (empty(m, out) || not_finite(m, out) || bad_index(m, out))
+        return;
+    Tri t; // connectivity through OpenMesh, so that non-manifold faces show
+    t.request_vertex_status();
+    t.request_face_status();
+    t.request_edge_status();
+    if (not_manifold(m, t, out))
+        return;
+    int isolated = isolated_vertices(t, out), ncomp = components(t, out), loops = boundary_loops(t, out);
+    if (ncomp == 1 && !loops && !isolated)
+        genus(t, out);
+    zero_area(m, out);
 }
 
 std::string join(const std::vector<std::string> &v)

@@ -6,7 +6,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "spherical.h"
 #include "sphere_stretch.h"
@@ -32,7 +31,8 @@ void sgi_param_defaults(sgi_param_options *o)
     o->max_sweeps = 20;
     o->final_sweeps = 3;
     o->barrier = 5e-6;
-    o->verbose = 0;
+    o->progress = NULL;
+    o->progress_ctx = NULL;
 }
 
 /* a face is usable while it is positively oriented, relative to its size
@@ -255,17 +255,10 @@ static int place(embed *e, const sgi_vsplit *s)
     return -1;
 }
 
-/* progress on stderr: a running count on a terminal, quarters otherwise */
-static void progress(const sgi_param_options *o, int done, int total, int *quarter)
+static void progress(const sgi_param_options *o, int done, int total)
 {
-    if (!o->verbose)
-        return;
-    if (isatty(2)) {
-        fprintf(stderr, "\rsgi-encode: parametrization %d/%d vertices", done, total);
-    } else if (4L * done >= (long)(*quarter + 1) * total && *quarter < 3) {
-        *quarter = (int)(4L * done / total);
-        fprintf(stderr, "sgi-encode: parametrization %d/%d vertices\n", done, total);
-    }
+    if (o->progress)
+        o->progress(o->progress_ctx, "parametrization", done, total);
 }
 
 /* the energy of the current mesh */
@@ -328,7 +321,7 @@ static void place_base(embed *e)
 static int embed_all(embed *e, char *err, size_t errlen)
 {
     const sgi_param_options *o = e->o;
-    int next_global = 6, ns = sgi_pm_num_splits(e->pm), quarter = 0;
+    int next_global = 6, ns = sgi_pm_num_splits(e->pm);
     place_base(e);
     global_passes(e, o->max_sweeps);
     for (int i; (i = sgi_pm_refine(e->pm)) >= 0;) {
@@ -350,13 +343,11 @@ static int embed_all(embed *e, char *err, size_t errlen)
         if (e->count >= next_global) {
             global_passes(e, o->max_sweeps);
             next_global = (int)(e->count * o->growth) + 1;
-            progress(o, e->count, e->m->nv, &quarter);
+            progress(o, e->count, e->m->nv);
         }
     }
     global_passes(e, o->final_sweeps);
-    if (o->verbose)
-        fprintf(stderr, "%ssgi-encode: parametrization %d/%d vertices, done\n",
-                isatty(2) ? "\r" : "", e->count, e->m->nv);
+    progress(o, e->count, e->m->nv);
     if (e->count != e->m->nv) {
         snprintf(err, errlen, "%d of %d vertices reached the sphere", e->count, e->m->nv);
         return -1;

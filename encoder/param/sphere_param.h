@@ -19,6 +19,11 @@
 
 #include "sgi_mesh.h"
 
+/* Progress of a long stage: `done` of `total` units of `stage` (the
+ * parametrization counts the vertices on the sphere; the remesher calls
+ * once, with 0 of 1, as it starts). */
+typedef void (*sgi_progress_fn)(void *ctx, const char *stage, long done, long total);
+
 typedef struct {
     double growth;    /* a global optimisation each time the vertex count has
                        * grown by this factor (default 1.5) */
@@ -28,7 +33,8 @@ typedef struct {
     int final_sweeps; /* and after the last insertion (default 3) */
     double barrier;   /* weight of the barrier against extreme compression
                        * (sphere_stretch.h; default 5e-6, 0: none) */
-    int verbose;      /* progress on stderr */
+    sgi_progress_fn progress; /* NULL: none */
+    void *progress_ctx;
 } sgi_param_options;
 
 typedef struct {

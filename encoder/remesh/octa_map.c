@@ -17,9 +17,7 @@ void sgi_octa_defaults(sgi_octa_options *o)
     o->orient = 1;
 }
 
-/* the point of the unfolded octahedron |x|+|y|+|z| = 1 for grid (gx, gy),
- * coordinates in [0, n-1] (not necessarily integers) */
-static void octahedron_point(double n1, double gx, double gy, double p[3])
+void sgi_octahedron_point(double n1, double gx, double gy, double p[3])
 {
     double u = 2.0 * gx / n1 - 1.0, v = 2.0 * gy / n1 - 1.0;
     double z = 1.0 - fabs(u) - fabs(v);
@@ -64,7 +62,7 @@ static void domain_point(sgi_domain d, int n, int x, int y, double p[3])
         p[1] = 2.0 * y / (n - 1);
         p[2] = 0;
     } else {
-        octahedron_point(n - 1, x, y, p);
+        sgi_octahedron_point(n - 1, x, y, p);
     }
 }
 
@@ -92,7 +90,7 @@ static int grid_build(grid_mesh *g, int n, sgi_domain dom)
         for (int x = 0; x < n; x++)
             if (!sgi_grid_is_copy(n, x, y)) {
                 double *s = g->s + 3 * g->nv;
-                octahedron_point(n - 1, x, y, s);
+                sgi_octahedron_point(n - 1, x, y, s);
                 sg_normalize(s);
                 g->id[y * n + x] = g->nv++;
             }

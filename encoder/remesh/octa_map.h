@@ -26,6 +26,13 @@ typedef struct {
 
 void sgi_octa_defaults(sgi_octa_options *o);
 
+/* The point of the unfolded octahedron |x| + |y| + |z| = 1 that grid point
+ * (gx, gy) of an image with n1 + 1 samples per side stands for (gx, gy in
+ * [0, n1]): the square's centre at the +z pole, its corners at -z, the
+ * midpoints of its sides on the equator; normalised, the sample's
+ * direction on the sphere before any optimisation. */
+void sgi_octahedron_point(double n1, double gx, double gy, double p[3]);
+
 /* Sphere point of every sample of an n x n grid: dir[3 (y n + x) ..].
  * Boundary twins get identical points.  Returns 0, -1 out of memory.
  * *efficiency (if not NULL) receives the stretch efficiency of the

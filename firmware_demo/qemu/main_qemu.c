@@ -10,14 +10,12 @@
  */
 #include <stdint.h>
 
-#include "board.h"
-#include "crc32.h"
+#include "board_qemu.h"
+#include "sgi_decoder.h"
 #include "fmt.h"
 #include "fw_core.h"
 #include "semihost.h"
 
-#define FLASH_SIZE (256u * 1024u)
-#define SECTOR 4096u
 #ifndef RAM_SIZE
 #define RAM_SIZE (256u * 1024u)
 #endif
@@ -25,59 +23,11 @@
 #define RESERVE (24u * 1024u)
 #define RAM_BYTES (RAM_SIZE - RESERVE)
 
-void cycles_start(void);
-uint32_t cycles_now(void);
-
-__attribute__((section(".flash"))) static uint8_t flash[FLASH_SIZE];
 static int32_t ram[RAM_BYTES / 4];
 static fw_state fw;
 static uint8_t req[FW_REQ_HEADER + FW_MAX_PAYLOAD + 8], resp[FW_RESP_HEADER + FW_MAX_PAYLOAD];
 
-/* ---- the board: NOR flash in memory ---- */
-static int f_read(void *c, uint32_t a, void *b, uint32_t n)
-{
-    (void)c;
-    if (a > FLASH_SIZE || n > FLASH_SIZE - a)
-        return -1;
-    for (uint32_t i = 0; i < n; i++)
-        ((uint8_t *)b)[i] = flash[a + i];
-    return 0;
-}
-static int f_write(void *c, uint32_t a, const void *b, uint32_t n)
-{
-    (void)c;
-    if (a > FLASH_SIZE || n > FLASH_SIZE - a)
-        return -1;
-    for (uint32_t i = 0; i < n; i++)
-        flash[a + i] &= ((const uint8_t *)b)[i];
-    return 0;
-}
-static int f_erase(void *c, uint32_t a, uint32_t n)
-{
-    (void)c;
-    if (a > FLASH_SIZE || n > FLASH_SIZE - a)
-        return -1;
-    for (uint32_t i = 0; i < n; i++)
-        flash[a + i] = 0xFF;
-    return 0;
-}
-static uint32_t cyc(void *c)
-{
-    (void)c;
-    return cycles_now();
-}
-static void lg(void *c, const char *m)
-{
-    (void)c;
-    semihost_puts(m);
-    semihost_puts("\n");
-}
-static const fw_board board = {0, FLASH_SIZE, SECTOR, f_read, f_write, f_erase, cyc, lg};
 
-static uint32_t u32(const uint8_t *p)
-{
-    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
-}
 
 static int command(uint8_t c, uint16_t n)
 {
@@ -89,11 +39,6 @@ static int command(uint8_t c, uint16_t n)
     return resp[2];
 }
 
-static void put32(uint8_t *p, uint32_t v)
-{
-    for (int i = 0; i < 4; i++)
-        p[i] = (uint8_t)(v >> (8 * i));
-}
 
 /* send a host file to the device as a USB host would */
 static int flash_file(const char *path)
@@ -111,15 +56,15 @@ static int flash_file(const char *path)
         crc = sgi_crc32(crc, chunk, n);
     }
     semihost_close(fd);
-    put32(req + FW_REQ_HEADER, (uint32_t)len);
-    put32(req + FW_REQ_HEADER + 4, crc);
+    sgi_put32(req + FW_REQ_HEADER, (uint32_t)len);
+    sgi_put32(req + FW_REQ_HEADER + 4, crc);
     int st = command(FW_CMD_BEGIN, 8);
     fd = semihost_open(path, 0);
     for (long off = 0; !st && off < len; off += FW_MAX_PAYLOAD) {
         uint32_t n = (uint32_t)(len - off < FW_MAX_PAYLOAD ? len - off : FW_MAX_PAYLOAD);
         if (semihost_read(fd, chunk, n) != (int)n)
             return -1;
-        put32(req + FW_REQ_HEADER, (uint32_t)off);
+        sgi_put32(req + FW_REQ_HEADER, (uint32_t)off);
         st = command(FW_CMD_WRITE, (uint16_t)(4 + n));
     }
     semihost_close(fd);
@@ -131,7 +76,7 @@ int main(void)
     static char cmdline[512], line[200];
     char *argv[16];
     cycles_start();
-    fw_init(&fw, &board, ram, RAM_BYTES);
+    fw_init(&fw, board_qemu(), ram, RAM_BYTES);
     if (semihost_cmdline(cmdline, sizeof cmdline) != 0) {
         semihost_puts("firmware: no command line\n");
         return 2;
@@ -170,12 +115,12 @@ int main(void)
             p = put_s(p, " bbox");
             for (int k = 0; k < 6; k++) {
                 *p++ = ' ';
-                p = put_i(p, (int32_t)u32(r + 4 + 4 * k));
+                p = put_i(p, (int32_t)sgi_get32(r + 4 + 4 * k));
             }
             p = put_s(p, " checksum ");
-            p = put_x(p, u32(r + 28));
+            p = put_x(p, sgi_get32(r + 28));
             p = put_s(p, " cycles ");
-            p = put_u(p, u32(r + 32));
+            p = put_u(p, sgi_get32(r + 32));
         }
         put_s(p, "\n")[0] = 0;
         semihost_puts(line);

@@ -3,6 +3,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "board_qemu.h"
+
 extern uint32_t _etext, _sdata, _edata, _sbss, _ebss, _estack;
 int main(void);
 void reset_handler(void);

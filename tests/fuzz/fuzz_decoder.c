@@ -13,7 +13,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "crc32.h"
 #include "sgi_decoder.h"
 
 #define GRID 65

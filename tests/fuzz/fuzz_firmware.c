@@ -16,7 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "crc32.h"
+#include "sgi_decoder.h"
 #include "fw_core.h"
 
 #define FLASH_SIZE (64u * 1024u)
@@ -111,18 +111,13 @@ static int command(uint8_t cmd, const uint8_t *payload, size_t n)
     return request(req, FW_REQ_HEADER + n);
 }
 
-static void put32(uint8_t *p, uint32_t v)
-{
-    for (int i = 0; i < 4; i++)
-        p[i] = (uint8_t)(v >> (8 * i));
-}
 
 static void write_at(uint32_t off, const uint8_t *d, size_t n)
 {
     static uint8_t p[4 + FW_MAX_PAYLOAD];
     for (size_t done = 0; done < n; done += FW_MAX_PAYLOAD) {
         size_t c = n - done < FW_MAX_PAYLOAD ? n - done : FW_MAX_PAYLOAD;
-        put32(p, off + (uint32_t)done);
+        sgi_put32(p, off + (uint32_t)done);
         memcpy(p + 4, d + done, c);
         if (command(FW_CMD_WRITE, p, 4 + c) != FW_OK)
             return;
@@ -132,8 +127,8 @@ static void write_at(uint32_t off, const uint8_t *d, size_t n)
 static void flash_stream(const uint8_t *d, size_t n)
 {
     uint8_t p[8];
-    put32(p, (uint32_t)n);
-    put32(p + 4, sgi_crc32(0, d, n));
+    sgi_put32(p, (uint32_t)n);
+    sgi_put32(p + 4, sgi_crc32(0, d, n));
     if (command(FW_CMD_BEGIN, p, 8) != FW_OK)
         return;
     write_at(0, d, n);

@@ -10,7 +10,6 @@
  */
 #include <stdint.h>
 
-#include "crc32.h"
 #include "fmt.h"
 #include "sgi_decoder.h"
 #include "semihost.h"

@@ -3,23 +3,11 @@
 
 #include <string.h>
 
+#include "sgi_format.h"
+
 #define STALE_MAX 8 /* answers to earlier, timed-out requests we skip */
 
-static uint32_t get32(const uint8_t *p)
-{
-    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
-}
 
-static unsigned get16(const uint8_t *p)
-{
-    return (unsigned)p[0] | (unsigned)p[1] << 8;
-}
-
-static void put32(uint8_t *p, uint32_t v)
-{
-    for (int i = 0; i < 4; i++)
-        p[i] = (uint8_t)(v >> (8 * i));
-}
 
 static int call_once(fw_client *c, uint8_t cmd, const void *payload, size_t n, uint8_t *out,
                      size_t cap, size_t *out_len, unsigned timeout_ms)
@@ -45,7 +33,7 @@ static int call_once(fw_client *c, uint8_t cmd, const void *payload, size_t n, u
             return FWC_E_PROTOCOL;
         if (resp[1] != seq)
             continue; /* the late answer to a request that timed out */
-        size_t len = get16(resp + 4);
+        size_t len = sgi_get16(resp + 4);
         if (resp[0] != (cmd | 0x80) || len != (size_t)r - FW_RESP_HEADER)
             return FWC_E_PROTOCOL;
         if (out) {
@@ -82,26 +70,26 @@ int fw_get_info(fw_client *c, fw_info *info)
         return st;
     if (n < FW_INFO_SIZE)
         return FWC_E_PROTOCOL;
-    info->version = get16(p);
+    info->version = sgi_get16(p);
     info->active = p[2];
     info->state[0] = p[3];
     info->state[1] = p[4];
-    info->largest_grid = get16(p + 6);
-    info->capacity = get32(p + 8);
-    info->length[0] = get32(p + 12);
-    info->length[1] = get32(p + 16);
-    info->ram = get32(p + 20);
-    info->received = get32(p + 24);
-    info->transfer_length = get32(p + 28);
-    info->transfer_crc = get32(p + 32);
+    info->largest_grid = sgi_get16(p + 6);
+    info->capacity = sgi_get32(p + 8);
+    info->length[0] = sgi_get32(p + 12);
+    info->length[1] = sgi_get32(p + 16);
+    info->ram = sgi_get32(p + 20);
+    info->received = sgi_get32(p + 24);
+    info->transfer_length = sgi_get32(p + 28);
+    info->transfer_crc = sgi_get32(p + 32);
     return FW_OK;
 }
 
 int fw_begin(fw_client *c, uint32_t length, uint32_t crc)
 {
     uint8_t p[8];
-    put32(p, length);
-    put32(p + 4, crc);
+    sgi_put32(p, length);
+    sgi_put32(p + 4, crc);
     return fw_call(c, FW_CMD_BEGIN, p, 8, NULL, 0, NULL, 0);
 }
 
@@ -110,7 +98,7 @@ int fw_write(fw_client *c, uint32_t offset, const uint8_t *data, size_t len)
     uint8_t p[4 + FW_MAX_PAYLOAD];
     if (len > FW_MAX_PAYLOAD)
         return FWC_E_PROTOCOL;
-    put32(p, offset);
+    sgi_put32(p, offset);
     memcpy(p + 4, data, len);
     return fw_call(c, FW_CMD_WRITE, p, 4 + len, NULL, 0, NULL, 0);
 }
@@ -135,17 +123,17 @@ int fw_decode(fw_client *c, unsigned level, fw_decoded *r)
         return st;
     if (n < FW_DECODE_SIZE)
         return FWC_E_PROTOCOL;
-    r->grid = get16(p);
+    r->grid = sgi_get16(p);
     r->level = p[2];
     for (int k = 0; k < 3; k++) {
-        r->lo[k] = (int32_t)get32(p + 4 + 4 * k);
-        r->hi[k] = (int32_t)get32(p + 16 + 4 * k);
-        r->offset_bits[k] = get32(p + 40 + 4 * k);
+        r->lo[k] = (int32_t)sgi_get32(p + 4 + 4 * k);
+        r->hi[k] = (int32_t)sgi_get32(p + 16 + 4 * k);
+        r->offset_bits[k] = sgi_get32(p + 40 + 4 * k);
     }
-    r->checksum = get32(p + 28);
-    r->cycles = get32(p + 32);
-    r->image_bytes = get32(p + 36);
-    r->scale_bits = get32(p + 52);
+    r->checksum = sgi_get32(p + 28);
+    r->cycles = sgi_get32(p + 32);
+    r->image_bytes = sgi_get32(p + 36);
+    r->scale_bits = sgi_get32(p + 52);
     return FW_OK;
 }
 
@@ -155,7 +143,7 @@ int fw_read(fw_client *c, uint32_t offset, uint8_t *out, size_t len)
     size_t n;
     if (len > FW_MAX_PAYLOAD)
         return FWC_E_PROTOCOL;
-    put32(p, offset);
+    sgi_put32(p, offset);
     p[4] = (uint8_t)len;
     p[5] = (uint8_t)(len >> 8);
     int st = fw_call(c, FW_CMD_READ, p, 6, out, len, &n, 0);

@@ -4,7 +4,7 @@
  * (one request per OUT transfer, one response per IN transfer), the
  * host build of the firmware behind them, and injected faults.
  *
- * Independent of umockdev: sgi_usb_emu.c maps usbdevfs URBs onto these
+ * Independent of umockdev: usbfs_server.c maps usbdevfs URBs onto these
  * calls.  Not thread-safe; one caller at a time.
  */
 #ifndef SGI_USB_DEVICE_H

@@ -2,20 +2,16 @@
 #include "progress.h"
 
 #include <stdio.h>
-#include <time.h>
+#include <string.h>
 #include <unistd.h>
 
-double progress_seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
+#include "timer.h"
 
-void progress_start(progress *p, const char *what, int quiet)
+void progress_start(progress *p, const char *what, const char *unit, int quiet)
 {
     p->what = what;
-    p->t0 = progress_seconds();
+    p->unit = unit;
+    p->t0 = sgi_seconds();
     p->tty = isatty(2);
     p->last = -1;
     p->quiet = quiet;
@@ -30,7 +26,10 @@ void progress_show(progress *p, uint64_t done, uint64_t total)
     if (p->base == (uint64_t)-1)
         p->base = done;
     int pct = (int)(done * 100 / total);
-    double rate = (done - p->base) / 1024.0 / (progress_seconds() - p->t0 + 1e-9);
+    char rate[48] = "";
+    if (!strcmp(p->unit, "bytes"))
+        snprintf(rate, sizeof rate, ", %.1f KiB/s",
+                 (done - p->base) / 1024.0 / (sgi_seconds() - p->t0 + 1e-9));
     if (p->tty) {
         if (pct == p->last && done != total)
             return;
@@ -39,13 +38,13 @@ void progress_show(progress *p, uint64_t done, uint64_t total)
         for (int i = 0; i < 30; i++)
             bar[i] = i < fill ? '#' : '.';
         bar[30] = 0;
-        fprintf(stderr, "\r%s [%s] %3d%% %llu/%llu bytes %.1f KiB/s", p->what, bar, pct,
-                (unsigned long long)done, (unsigned long long)total, rate);
+        fprintf(stderr, "\r%s [%s] %3d%% %llu/%llu %s%s", p->what, bar, pct, (unsigned long long)done,
+                (unsigned long long)total, p->unit, rate + (rate[0] ? 1 : 0));
         if (done == total)
             fputc('\n', stderr);
     } else if (p->last < 0 || pct / 25 != p->last / 25 || (done == total && p->last != 100)) {
-        fprintf(stderr, "%s: %d%% (%llu of %llu bytes, %.1f KiB/s)\n", p->what, pct,
-                (unsigned long long)done, (unsigned long long)total, rate);
+        fprintf(stderr, "%s: %d%% (%llu of %llu %s%s)\n", p->what, pct, (unsigned long long)done,
+                (unsigned long long)total, p->unit, rate);
     }
     p->last = pct;
 }

@@ -7,7 +7,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "crc32.h"
+#include "sgi_decoder.h"
 
 int cli_same_file(const char *a, const char *b)
 {
@@ -148,10 +148,7 @@ int cli_check_stream(const uint8_t *s, size_t len, sgi_info *info, char *err, si
                  len < want ? "truncated" : "trailing bytes", (unsigned long long)want, len);
         return -1;
     }
-    static const uint8_t zero[4];
-    uint32_t crc = sgi_crc32(0, s, SGI_HDR_CRC);
-    crc = sgi_crc32(crc, zero, 4);
-    crc = sgi_crc32(crc, s + SGI_HDR_CRC + 4, len - SGI_HDR_CRC - 4);
+    uint32_t crc = sgi_stream_crc(0, s, len, 0);
     if (crc != info->crc) {
         snprintf(err, errlen, "CRC-32 mismatch (header %08x, data %08x): the file is corrupt",
                  info->crc, crc);

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "gim.h"
+#include "octa_map.h"
 
 static const char *const names[GIM_NSHAPES] = {"sphere", "ellipsoid", "blob", "superquadric"};
 
@@ -22,17 +23,10 @@ int gim_shape_from_name(const char *name)
 
 void gim_octahedral_dir(int n, int x, int y, double d[3])
 {
-    double u = 2.0 * x / (n - 1) - 1.0, v = 2.0 * y / (n - 1) - 1.0;
-    double z = 1.0 - fabs(u) - fabs(v);
-    if (z < 0) {
-        double a = (1.0 - fabs(v)) * (u < 0 ? -1 : 1), b = (1.0 - fabs(u)) * (v < 0 ? -1 : 1);
-        u = a;
-        v = b;
-    }
-    double l = sqrt(u * u + v * v + z * z);
-    d[0] = u / l;
-    d[1] = v / l;
-    d[2] = z / l;
+    sgi_octahedron_point(n - 1, x, y, d);
+    double l = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    for (int k = 0; k < 3; k++)
+        d[k] /= l;
 }
 
 /* radius of a star-shaped surface along unit direction d */

@@ -7,10 +7,11 @@
 #include <string.h>
 
 #include "cli.h"
-#include "crc32.h"
+#include "sgi_decoder.h"
 #include "fw_client.h"
 #include "gim.h"
 #include "progress.h"
+#include "timer.h"
 #include "usb_link.h"
 
 /* exit codes */
@@ -207,9 +208,9 @@ static int cmd_write(fw_client *c, const options *o, const char *path)
         return fail("begin", st);
     }
     progress p;
-    progress_start(&p, "writing", o->quiet);
+    progress_start(&p, "writing", "bytes", o->quiet);
     current_progress = &p;
-    double t0 = progress_seconds();
+    double t0 = sgi_seconds();
     uint32_t first = off;
     for (; off < len; off += FW_MAX_PAYLOAD) {
         size_t n = len - off < FW_MAX_PAYLOAD ? len - off : FW_MAX_PAYLOAD;
@@ -231,7 +232,7 @@ static int cmd_write(fw_client *c, const options *o, const char *path)
     }
     progress_show(&p, len, len);
     current_progress = NULL;
-    double dt = progress_seconds() - t0;
+    double dt = sgi_seconds() - t0;
     if (!o->quiet)
         fprintf(stderr, "sgi-flash: sent %u bytes in %.3f s (%.1f KiB/s)\n", (unsigned)(len - first),
                 dt, (len - first) / 1024.0 / (dt + 1e-9));
@@ -277,7 +278,7 @@ static int read_back(fw_client *c, const options *o, const fw_decoded *r)
         goto out;
     }
     progress p;
-    progress_start(&p, "reading", o->quiet);
+    progress_start(&p, "reading", "bytes", o->quiet);
     for (uint32_t off = 0; off < r->image_bytes; off += FW_MAX_PAYLOAD) {
         size_t n = r->image_bytes - off < FW_MAX_PAYLOAD ? r->image_bytes - off : FW_MAX_PAYLOAD;
         progress_show(&p, off, r->image_bytes);
@@ -308,6 +309,20 @@ out:
     return rc;
 }
 
+/* what the device says of its decode: grid, level, the bounding box in
+ * world units, the checksum, the time */
+static void print_decoded(const fw_decoded *r)
+{
+    float scale = f32(r->scale_bits);
+    printf("grid      %ux%u (level %u)\n", r->grid, r->grid, r->level);
+    printf("bbox      %.6g %.6g %.6g .. %.6g %.6g %.6g\n",
+           f32(r->offset_bits[0]) + r->lo[0] * scale, f32(r->offset_bits[1]) + r->lo[1] * scale,
+           f32(r->offset_bits[2]) + r->lo[2] * scale, f32(r->offset_bits[0]) + r->hi[0] * scale,
+           f32(r->offset_bits[1]) + r->hi[1] * scale, f32(r->offset_bits[2]) + r->hi[2] * scale);
+    printf("checksum  %08x\n", r->checksum);
+    printf("time      %u device clock ticks\n", r->cycles);
+}
+
 static int cmd_decode(fw_client *c, const options *o)
 {
     fw_decoded r;
@@ -319,14 +334,7 @@ static int cmd_decode(fw_client *c, const options *o)
                     sgi_status_str((sgi_status)r.decoder_status));
         return rc;
     }
-    float scale = f32(r.scale_bits);
-    printf("grid      %ux%u (level %u)\n", r.grid, r.grid, r.level);
-    printf("bbox      %.6g %.6g %.6g .. %.6g %.6g %.6g\n",
-           f32(r.offset_bits[0]) + r.lo[0] * scale, f32(r.offset_bits[1]) + r.lo[1] * scale,
-           f32(r.offset_bits[2]) + r.lo[2] * scale, f32(r.offset_bits[0]) + r.hi[0] * scale,
-           f32(r.offset_bits[1]) + r.hi[1] * scale, f32(r.offset_bits[2]) + r.hi[2] * scale);
-    printf("checksum  %08x\n", r.checksum);
-    printf("time      %u device clock ticks\n", r.cycles);
+    print_decoded(&r);
     return o->out ? read_back(c, o, &r) : EX_OK;
 }
 
@@ -365,66 +373,71 @@ static int bad_usage(const char *fmt, const char *arg)
     return EX_USAGE;
 }
 
-int main(int argc, char **argv)
+static const char *const commands[] = {"list", "info", "write", "activate", "decode", "erase"};
+enum { C_LIST, C_INFO, C_WRITE, C_ACTIVATE, C_DECODE, C_ERASE };
+
+/* The command line into o, *cmd (an index of commands) and *file: EX_OK to
+ * go on, EX_USAGE (said why), or -1 for --help (printed). */
+static int parse_args(int argc, char **argv, options *o, int *cmd, const char **file)
 {
-    options o = {.vid = 0x1209, .pid = 0x0001, .timeout_ms = 2000, .retries = 3, .level = -1,
-                 .slot = 255};
-    const char *command = NULL, *file = NULL;
+    *o = (options){.vid = 0x1209, .pid = 0x0001, .timeout_ms = 2000, .retries = 3, .level = -1,
+                   .slot = 255};
+    const char *command = NULL;
+    *file = NULL;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         int more = i + 1 < argc;
         long v;
         if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
             usage(stdout);
-            return EX_OK;
+            return -1;
         } else if (!strcmp(a, "--device") && more) {
-            if (parse_ids(argv[++i], &o.vid, &o.pid) != 0)
+            if (parse_ids(argv[++i], &o->vid, &o->pid) != 0)
                 return bad_usage("--device takes VID:PID in hex, e.g. 1209:0001, not '%s'", argv[i]);
         } else if (!strcmp(a, "--serial") && more) {
-            o.serial = argv[++i];
+            o->serial = argv[++i];
         } else if (!strcmp(a, "--timeout") && more) {
             if ((v = cli_parse_count(argv[++i], 600000)) <= 0)
                 return bad_usage("--timeout takes milliseconds (1 .. 600000), not '%s'", argv[i]);
-            o.timeout_ms = (unsigned)v;
+            o->timeout_ms = (unsigned)v;
         } else if (!strcmp(a, "--retries") && more) {
             if ((v = cli_parse_count(argv[++i], 100)) < 0)
                 return bad_usage("--retries takes 0 .. 100, not '%s'", argv[i]);
-            o.retries = (int)v;
+            o->retries = (int)v;
         } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
-            o.quiet = 1;
+            o->quiet = 1;
         } else if (!strcmp(a, "--no-activate")) {
-            o.no_activate = 1;
+            o->no_activate = 1;
         } else if (!strcmp(a, "--force")) {
-            o.force = 1;
+            o->force = 1;
         } else if (!strcmp(a, "--restart")) {
-            o.restart = 1;
+            o->restart = 1;
         } else if (!strcmp(a, "--level") && more) {
-            if ((o.level = cli_parse_count(argv[++i], SGI_MAX_LEVELS)) < 0)
+            if ((o->level = cli_parse_count(argv[++i], SGI_MAX_LEVELS)) < 0)
                 return bad_usage("--level takes a wavelet level (0 .. 12), not '%s'", argv[i]);
         } else if (!strcmp(a, "-o") && more) {
-            o.out = argv[++i];
+            o->out = argv[++i];
         } else if (!strcmp(a, "--slot") && more) {
             const char *sl = argv[++i];
             if (!strcmp(sl, "all"))
-                o.slot = 255;
+                o->slot = 255;
             else if (!strcmp(sl, "0") || !strcmp(sl, "1"))
-                o.slot = (unsigned)(sl[0] - '0');
+                o->slot = (unsigned)(sl[0] - '0');
             else
                 return bad_usage("--slot takes 0, 1 or all, not '%s'", sl);
         } else if (a[0] == '-') {
             return bad_usage("unknown option '%s'", a);
         } else if (!command) {
             command = a;
-        } else if (!file && !strcmp(command, "write")) {
-            file = a;
+        } else if (!*file && !strcmp(command, "write")) {
+            *file = a;
         } else {
             return bad_usage("unexpected argument '%s'", a);
         }
     }
-    static const char *const known[] = {"list", "info", "write", "activate", "decode", "erase"};
     int k = -1;
     for (int i = 0; command && i < 6; i++)
-        if (!strcmp(command, known[i]))
+        if (!strcmp(command, commands[i]))
             k = i;
     if (k < 0) {
         if (!command) {
@@ -433,14 +446,26 @@ int main(int argc, char **argv)
         }
         return bad_usage("unknown command '%s'", command);
     }
-    if (k == 2 && !file)
+    if (k == C_WRITE && !*file)
         return bad_usage("%swrite needs a FILE.sgi", "");
-    if (o.out) {
-        const char *ext = cli_ext(o.out);
+    if (o->out) {
+        const char *ext = cli_ext(o->out);
         if (strcmp(ext, "ply") && strcmp(ext, "obj") && strcmp(ext, "off") && strcmp(ext, "pfm"))
-            return bad_usage("-o %s: the output must be .ply, .obj, .off or .pfm", o.out);
+            return bad_usage("-o %s: the output must be .ply, .obj, .off or .pfm", o->out);
     }
-    if (k == 0)
+    *cmd = k;
+    return EX_OK;
+}
+
+int main(int argc, char **argv)
+{
+    options o;
+    const char *file;
+    int k = -1, st = parse_args(argc, argv, &o, &k, &file);
+    if (st != EX_OK)
+        return st < 0 ? EX_OK : st;
+
+    if (k == C_LIST)
         return cmd_list(&o);
 
     usb_link link;
@@ -451,14 +476,14 @@ int main(int argc, char **argv)
         return EX_NODEV;
     }
     fw_client c = {.io = &link, .send = usb_link_send, .recv = usb_link_recv,
-                   .timeout_ms = o.timeout_ms, .seq = (uint8_t)(progress_seconds() * 1000),
+                   .timeout_ms = o.timeout_ms, .seq = (uint8_t)(sgi_seconds() * 1000),
                    .retries = o.retries, .retryable = usb_link_retryable, .on_retry = on_retry};
     int rc;
     switch (k) {
-    case 1: rc = cmd_info(&c, &link); break;
-    case 2: rc = cmd_write(&c, &o, file); break;
-    case 3: rc = cmd_activate(&c, &o); break;
-    case 4: rc = cmd_decode(&c, &o); break;
+    case C_INFO: rc = cmd_info(&c, &link); break;
+    case C_WRITE: rc = cmd_write(&c, &o, file); break;
+    case C_ACTIVATE: rc = cmd_activate(&c, &o); break;
+    case C_DECODE: rc = cmd_decode(&c, &o); break;
     default: rc = cmd_erase(&c, &o); break;
     }
     usb_link_close(&link);

@@ -1,5 +1,5 @@
-/* rc_encode.c - LZMA-style range encoder with carry cache. */
-#include "rc_encode.h"
+/* range_coder.c - LZMA-style range encoder with carry cache. */
+#include "range_coder.h"
 
 #include <stdlib.h>
 

@@ -1,17 +1,18 @@
 /*
- * rc_encode.h - the range encoder matching decoder/rc_model.h.
+ * range_coder.h - the range encoder (the decoder is decoder/range_coder.h;
+ * the context model both share is decoder/shared/contexts.h).
  *
  * It counts its byte shifts, so the encoder knows exactly how many bytes a
  * decoder must have read to decode each symbol: the basis of truncating a
  * packet at any byte and of rate allocation without re-encoding.
  */
-#ifndef SGI_RC_ENCODE_H
-#define SGI_RC_ENCODE_H
+#ifndef SGI_ENC_RANGE_CODER_H
+#define SGI_ENC_RANGE_CODER_H
 
 #include <stddef.h>
 #include <stdint.h>
 
-#include "rc_model.h"
+#include "contexts.h"
 
 typedef struct {
     uint64_t low;

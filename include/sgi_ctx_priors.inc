@@ -1,3 +1,20 @@
+/*
+ * sgi_ctx_priors.inc - the initial probabilities of the coder's contexts:
+ * part of format version 1, next to the step table (sgi_step_table.inc).
+ *
+ * Each entry is P(bit = 0) in units of 2^-15 for one context (the layout
+ * of decoder/shared/scan.h: 22 node contexts, 36 significance, 18 sign, 8
+ * refinement), one table for the low-band packet and one for the detail
+ * packets; a context starts from its entry with a count of 4, so that it
+ * still adapts quickly (docs/FORMAT.md, 4.1).  16384 is "no prior".
+ *
+ * Where they come from: they were trained on coded streams when the
+ * format was made (commit f231dc6, "trained context priors"); neither the
+ * training program nor its data were kept in the repository, so nothing
+ * here can say more of them.  The table is fixed by the format now: a
+ * change to the contexts retrains it with a program committed beside it,
+ * and bumps the format version.
+ */
 /* [low band packet][context] */
 {
     16384, 16384, 14275, 16384, 23345, 16384, 6242, 16384, 16384, 16384, 16384, 16384,

@@ -22,7 +22,7 @@
 
 #include <stdint.h>
 
-#include "rc_model.h"
+#include "contexts.h"
 
 #define SGI_SM_SIGN 0x80000000u
 #define SGI_SM_FLAG 0x40000000u
@@ -115,18 +115,6 @@ static inline uint32_t sgi_morton_compact(uint32_t x)
     x = (x | (x >> 4)) & 0x00FF00FFu;
     x = (x | (x >> 8)) & 0x0000FFFFu;
     return x;
-}
-
-/* Lowest bit plane decoded for a coefficient at (tree t, Morton i) when the
- * scan stopped at its cursor: the coefficient was visited in the current
- * plane if the cursor has passed it. */
-static inline int sgi_scan_lowest_plane(const sgi_scan *sc, unsigned t, uint32_t i)
-{
-    if (sc->done)
-        return 0;
-    if (t < sc->t || (t == sc->t && i < sc->morton))
-        return sc->plane;
-    return sc->plane + 1;
 }
 
 #endif

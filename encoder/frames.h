@@ -1,13 +1,13 @@
 /*
- * local_frames.h - local tangential frames in double precision (encoder side).
+ * frames.h - local tangential frames in double precision (encoder side).
  *
  * The same frames as decoder/frames.c, computed from the coarse level the
  * forward transform just produced: detail vectors go from x, y, z into
  * (X, Y, N) components so that the normal one can be weighted and coded
  * apart from the tangential ones.
  */
-#ifndef SGI_LOCAL_FRAMES_H
-#define SGI_LOCAL_FRAMES_H
+#ifndef SGI_ENC_FRAMES_H
+#define SGI_ENC_FRAMES_H
 
 /* Rotate every detail sample of the m x m level grid at `stride` in an
  * n x n image of xyz doubles into its local frame. */

@@ -1,5 +1,5 @@
 /* frames.c - double-precision local frames for the forward transform. */
-#include "local_frames.h"
+#include "frames.h"
 
 #include <math.h>
 

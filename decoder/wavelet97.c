@@ -1,5 +1,5 @@
-/* lift97.c - fixed-point inverse 9/7 lifting with the boundary rules. */
-#include "lift97.h"
+/* wavelet97.c - fixed-point inverse 9/7 lifting with the boundary rules. */
+#include "wavelet97.h"
 
 /* Q30 lifting constants of the CDF 9/7 (see encoder/wavelet97.c).  Low-band
  * samples are as large as the coordinates (2^20), so the constants need far
@@ -164,7 +164,7 @@ static void columns_step(int32_t *img, uint32_t m, uint32_t col_step, uint32_t r
     }
 }
 
-void sgi_lift97_inverse_level(int32_t *img, uint32_t n, uint32_t stride, uint32_t m)
+void sgi97_inverse_fixed(int32_t *img, uint32_t n, uint32_t stride, uint32_t m)
 {
     uint32_t col_step = stride * n * 3, row_step = stride * 3;
     /* the same steps as lines_inverse, in the same order per sample */

@@ -49,10 +49,10 @@ void sgi_scan_init(sgi_scan *sc, int32_t *buf, uint32_t n, uint32_t stride, uint
         for (unsigned t = 0; t < 9; t++)
             tree_init(&sc->tree[t], SGI_BAND_HL + (int)(t / 3), order[t % 3], m);
     }
-    /* contexts start from trained estimates (decoder/ctx_init.inc), trusted
+    /* contexts start from trained estimates (include/sgi_ctx_priors.inc), trusted
      * like a few symbols' worth of evidence */
     static const uint16_t prior[2][SGI_NCTX] = {
-#include "ctx_init.inc"
+#include "sgi_ctx_priors.inc"
     };
     for (unsigned i = 0; i < SGI_NCTX; i++) {
         sc->ctx[i].p = prior[level > 0][i];

@@ -32,6 +32,8 @@ int gim_write_rgb_png(const char *path, const unsigned char *rgb, int w, int h, 
  * vertices' colours (vcolor: nv * 3 bytes, NULL for a plain grey-blue).
  * Returns 0, or -1 when out of memory. */
 typedef enum { GIM_VIEW_FRONT, GIM_VIEW_SIDE, GIM_VIEW_TOP } gim_view;
+/* "front", "side" or "top"; -1 for anything else */
+int gim_view_from_name(const char *name);
 int gim_render(const double *v, int nv, const int *f, int nf, const unsigned char *vcolor,
                gim_view view, int W, unsigned char *img);
 

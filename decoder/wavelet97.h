@@ -1,5 +1,6 @@
 /*
- * lift97.h - inverse CDF 9/7 lifting in fixed point, in place.
+ * wavelet97.h - inverse CDF 9/7 lifting in fixed point, in place (the
+ * forward transform is encoder/wavelet97.c).
  *
  * The same lines-and-partners structure as the encoder's forward transform
  * (encoder/wavelet97.c): a row continues, past either end, into the row it
@@ -7,13 +8,13 @@
  * is exact on the sphere.  Products are 64-bit and every result saturates,
  * so no input overflows.
  */
-#ifndef SGI_LIFT97_H
-#define SGI_LIFT97_H
+#ifndef SGI_DEC_WAVELET97_H
+#define SGI_DEC_WAVELET97_H
 
 #include <stdint.h>
 
 /* Undo one 2D level on the m x m level grid at `stride` in an n x n image
  * of xyz int32 triples: columns first, then rows. */
-void sgi_lift97_inverse_level(int32_t *img, uint32_t n, uint32_t stride, uint32_t m);
+void sgi97_inverse_fixed(int32_t *img, uint32_t n, uint32_t stride, uint32_t m);
 
 #endif

@@ -5,6 +5,15 @@
 
 #include "gim.h"
 
+int gim_view_from_name(const char *name)
+{
+    static const char *const names[] = {"front", "side", "top"};
+    for (int i = 0; i < 3; i++)
+        if (!strcmp(name, names[i]))
+            return i;
+    return -1;
+}
+
 /* rotate so that the view axis becomes z */
 static void view_point(gim_view view, const double *p, double q[3])
 {

@@ -1,0 +1,58 @@
+/*
+ * range_coder.h - the range decoder (the encoder's side is
+ * encoder/range_coder.c).  It normalises *before* each symbol, so that it
+ * can stop, and resume, exactly between two symbols when its input runs
+ * out: a packet cut anywhere decodes every symbol whose bytes it holds.
+ */
+#ifndef SGI_DEC_RANGE_CODER_H
+#define SGI_DEC_RANGE_CODER_H
+
+#include <stdint.h>
+
+#include "contexts.h"
+
+typedef struct {
+    uint32_t range;
+    uint32_t code;
+    uint8_t init_left; /* bytes still to read before the first symbol */
+} sgi_rc_dec;
+
+static inline void sgi_rc_dec_init(sgi_rc_dec *rc)
+{
+    rc->range = 0xFFFFFFFFu;
+    rc->code = 0;
+    rc->init_left = SGI_RC_INIT_BYTES;
+}
+
+/* Decode one bit from *in (up to end): 0 or 1, or -1 when a byte is needed
+ * and none is left; the state then stays valid for a later call. */
+static inline int sgi_rc_dec_bit(sgi_rc_dec *rc, sgi_ctx *c, const uint8_t **in,
+                                 const uint8_t *end)
+{
+    while (rc->init_left) {
+        if (*in == end)
+            return -1;
+        rc->code = (rc->code << 8) | *(*in)++;
+        rc->init_left--;
+    }
+    while (rc->range < SGI_RC_TOP) {
+        if (*in == end)
+            return -1;
+        rc->code = (rc->code << 8) | *(*in)++;
+        rc->range <<= 8;
+    }
+    uint32_t bound = (rc->range >> SGI_PROB_BITS) * c->p;
+    int bit;
+    if (rc->code < bound) {
+        rc->range = bound;
+        bit = 0;
+    } else {
+        rc->code -= bound;
+        rc->range -= bound;
+        bit = 1;
+    }
+    sgi_ctx_update(c, bit);
+    return bit;
+}
+
+#endif
