@@ -1,4 +1,5 @@
-/* decoder.c - the streaming decoder: header, packets, reconstruction. */
+/* decoder.c - the streaming decoder: header, layers of level pieces,
+ * reconstruction. */
 #include "sgi_decoder.h"
 
 #include "boundary.h"
@@ -8,14 +9,15 @@
 #include "scan.h"
 #include "sgi_grid.h"
 
-enum { PH_INIT = 0, PH_HEADER, PH_PAYLOAD, PH_DONE, PH_FINISHED, PH_ERROR };
+enum { PH_INIT = 0, PH_HEADER, PH_TABLE, PH_PIECE, PH_DONE, PH_FINISHED, PH_ERROR };
 
+#define NO_LEVEL 0xFFu
+
+/* what a level's packet needs between its pieces */
 typedef struct {
-    int8_t plane;
-    uint8_t t;
-    uint8_t done;
-    uint32_t morton;
-} stop_point;
+    sgi_rc_dec rc;
+    sgi_scan_saved scan;
+} level_state;
 
 typedef struct {
     int32_t *buf;
@@ -23,16 +25,20 @@ typedef struct {
     uint8_t want_level;
     uint8_t phase;
     uint8_t target;   /* level being decoded */
-    uint8_t packet;   /* current packet = level */
     int8_t error;     /* status of PH_ERROR */
-    uint8_t hdr_len;
+    uint8_t layer;    /* current layer */
+    uint8_t level;    /* level of the current piece */
+    uint8_t active;   /* level whose scan is loaded, or NO_LEVEL */
+    uint8_t got;      /* bytes of hdr[] (header, then a layer table) */
     uint8_t hdr[SGI_HDR_MAX_SIZE];
+    uint8_t tab[SGI_LAYER_MAX_TABLE];
     sgi_info info;
+    sgi_layer lay;        /* the current layer's table */
     uint32_t crc;         /* running CRC of what came */
-    uint32_t packet_used; /* bytes of the current packet taken */
-    sgi_rc_dec rc;
+    uint32_t left;        /* payload bytes still to come */
+    uint32_t piece_left;  /* bytes of the current piece still to come */
     sgi_scan scan;
-    stop_point stop[SGI_MAX_LEVELS + 1];
+    level_state lv[SGI_MAX_LEVELS + 1];
 } state;
 
 /* the public state must hold the private one */
@@ -74,7 +80,7 @@ sgi_status sgi_decoder_init(sgi_decoder *d, void *buffer, size_t buffer_bytes, u
 const sgi_info *sgi_decoder_info(const sgi_decoder *d)
 {
     const state *s = (const state *)(const void *)d;
-    return (d && s->phase >= PH_PAYLOAD && s->phase != PH_ERROR) ? &s->info : 0;
+    return (d && s->phase >= PH_TABLE && s->phase != PH_ERROR) ? &s->info : 0;
 }
 
 static sgi_status fail(state *s, sgi_status e)
@@ -84,24 +90,31 @@ static sgi_status fail(state *s, sgi_status e)
     return e;
 }
 
-static void start_packet(state *s)
+/* Point the scan at level l's grid in the buffer (cursor at the start). */
+static void scan_level(state *s, unsigned l)
 {
-    unsigned p = s->packet, t = s->target;
-    s->packet_used = 0;
-    if (p > t)
-        return;
-    sgi_scan_init(&s->scan, s->buf, sgi_level_grid(&s->info, t), 1u << (t - p),
-                  sgi_level_grid(&s->info, p), (int)p, s->info.nplanes[p]);
-    sgi_rc_dec_init(&s->rc);
+    const sgi_info *in = &s->info;
+    sgi_scan_init(&s->scan, s->buf, sgi_level_grid(in, s->target), 1u << (s->target - l),
+                  sgi_level_grid(in, l), (int)l, in->nplanes[l]);
 }
 
-static void save_stop(state *s)
+/* Park the loaded scan in its level's state. */
+static void park(state *s)
 {
-    stop_point *sp = &s->stop[s->packet];
-    sp->plane = s->scan.plane;
-    sp->t = s->scan.t;
-    sp->done = s->scan.done;
-    sp->morton = s->scan.morton;
+    if (s->active != NO_LEVEL)
+        sgi_scan_save(&s->scan, &s->lv[s->active].scan);
+    s->active = NO_LEVEL;
+}
+
+/* Load level l's scan where its last piece left it. */
+static void load(state *s, unsigned l)
+{
+    if (s->active == l)
+        return;
+    park(s);
+    scan_level(s, l);
+    sgi_scan_resume(&s->scan, &s->lv[l].scan);
+    s->active = (uint8_t)l;
 }
 
 static sgi_status header_done(state *s)
@@ -123,14 +136,50 @@ static sgi_status header_done(state *s)
     s->target = (uint8_t)t;
     for (uint32_t i = 0; i < n * n * 3u; i++)
         s->buf[i] = 0;
-    for (unsigned l = 0; l <= in->levels; l++) {
-        s->stop[l].plane = (int8_t)(in->nplanes[l] - 1);
-        s->stop[l].done = in->nplanes[l] == 0;
+    for (unsigned l = 0; l <= t; l++) {
+        scan_level(s, l);
+        sgi_scan_save(&s->scan, &s->lv[l].scan);
+        sgi_rc_dec_init(&s->lv[l].rc);
     }
+    s->active = NO_LEVEL;
     s->crc = sgi_stream_crc(0, s->hdr, in->header_bytes, 0);
-    s->packet = 0;
-    s->phase = PH_PAYLOAD;
-    start_packet(s);
+    s->left = in->payload_bytes;
+    s->layer = 0;
+    s->got = 0;
+    s->phase = PH_TABLE;
+    return SGI_OK;
+}
+
+/* Move past empty pieces: to the next piece with bytes, the next layer's
+ * table, or the end of the stream. */
+static void next_piece(state *s)
+{
+    while (s->phase == PH_PIECE && s->piece_left == 0) {
+        if (s->level < s->lay.last) {
+            s->level++;
+            s->piece_left = s->lay.piece_bytes[s->level];
+        } else if (++s->layer < s->info.layers) {
+            s->got = 0;
+            s->phase = PH_TABLE;
+        } else {
+            s->phase = PH_DONE;
+        }
+    }
+}
+
+/* Take one byte of a layer table. */
+static sgi_status table_byte(state *s, uint8_t b)
+{
+    s->tab[s->got++] = b;
+    sgi_status st = sgi_read_layer(s->tab, s->got, &s->info, s->layer, s->left, &s->lay);
+    if (st != SGI_OK)
+        return st; /* a table holds at most SGI_LAYER_MAX_TABLE bytes */
+    s->crc = sgi_crc32(s->crc, s->tab, s->got);
+    s->left -= s->got;
+    s->level = s->lay.first;
+    s->piece_left = s->lay.piece_bytes[s->level];
+    s->phase = PH_PIECE;
+    next_piece(s);
     return SGI_OK;
 }
 
@@ -146,31 +195,20 @@ static int decode_symbol(void *io, sgi_ctx *ctx, const sgi_question *q)
     return sgi_rc_dec_bit(b->rc, ctx, &b->in, b->end);
 }
 
-static void end_packet(state *s)
+/* Take up to len bytes of the current piece; returns how many. */
+static size_t piece_bytes(state *s, const uint8_t *data, size_t len)
 {
-    if (s->packet <= s->target)
-        save_stop(s);
-    s->packet++;
-    if (s->packet > s->info.levels) {
-        s->phase = PH_DONE;
-        return;
-    }
-    start_packet(s);
-}
-
-/* Take up to len bytes of the current packet; returns how many. */
-static size_t packet_bytes(state *s, const uint8_t *data, size_t len)
-{
-    uint32_t left = s->info.packet_bytes[s->packet] - s->packet_used;
-    size_t take = len < left ? len : left;
+    size_t take = len < s->piece_left ? len : s->piece_left;
+    unsigned l = s->level;
     s->crc = sgi_crc32(s->crc, data, take);
-    if (s->packet <= s->target && !s->scan.done) {
-        byte_source b = {&s->rc, data, data + take};
+    if (l <= s->target && !s->lv[l].scan.done) {
+        load(s, l);
+        byte_source b = {&s->lv[l].rc, data, data + take};
         sgi_scan_run(&s->scan, decode_symbol, &b);
     }
-    s->packet_used += (uint32_t)take;
-    if (s->packet_used == s->info.packet_bytes[s->packet])
-        end_packet(s);
+    s->piece_left -= (uint32_t)take;
+    s->left -= (uint32_t)take;
+    next_piece(s);
     return take;
 }
 
@@ -183,34 +221,39 @@ sgi_status sgi_decoder_feed(sgi_decoder *d, const uint8_t *data, size_t len)
         return (sgi_status)s->error;
     if (s->phase < PH_HEADER || s->phase > PH_DONE || (!data && len))
         return fail(s, SGI_ERR_STATE);
-    while (len || (s->phase == PH_PAYLOAD && s->info.packet_bytes[s->packet] == s->packet_used)) {
+    while (len) {
+        sgi_status st = SGI_OK;
         if (s->phase == PH_HEADER) {
-            s->hdr[s->hdr_len++] = *data++;
+            s->hdr[s->got++] = *data++;
             len--;
-            sgi_status st = sgi_read_header(s->hdr, s->hdr_len, &s->info);
+            st = sgi_read_header(s->hdr, s->got, &s->info);
             if (st == SGI_OK)
                 st = header_done(s);
-            if (st < 0)
-                return fail(s, st);
-            if (st == SGI_NEED_MORE && s->hdr_len == SGI_HDR_MAX_SIZE)
-                return fail(s, SGI_ERR_HEADER);
-        } else if (s->phase == PH_PAYLOAD) {
-            size_t took = packet_bytes(s, data, len);
+            else if (st == SGI_NEED_MORE && s->got == SGI_HDR_MAX_SIZE)
+                st = SGI_ERR_HEADER;
+        } else if (s->phase == PH_TABLE) {
+            st = table_byte(s, *data++);
+            len--;
+        } else if (s->phase == PH_PIECE) {
+            size_t took = piece_bytes(s, data, len);
             data += took;
             len -= took;
-            /* verify as soon as the stream is complete, whatever follows */
-            if (s->phase == PH_DONE && s->crc != s->info.crc)
-                return fail(s, SGI_ERR_CRC);
         } else {
-            return fail(s, SGI_ERR_TRAILING);
+            st = SGI_ERR_TRAILING;
         }
+        if (st < 0)
+            return fail(s, st);
+        /* verify as soon as the stream is complete, whatever follows */
+        if (s->phase == PH_DONE && s->crc != s->info.crc)
+            return fail(s, SGI_ERR_CRC);
     }
     return s->phase == PH_DONE ? SGI_OK : SGI_NEED_MORE;
 }
 
 /* ---- reconstruction --------------------------------------------------- */
 
-static int lowest_plane(const stop_point *sp, unsigned t, uint32_t morton)
+/* The lowest bit plane the scan reached for coefficient (t, morton). */
+static int lowest_plane(const sgi_scan_saved *sp, unsigned t, uint32_t morton)
 {
     if (sp->done)
         return 0;
@@ -225,10 +268,9 @@ static void dequantize(state *s, unsigned l)
 {
     sgi_scan *sc = &s->scan;
     const sgi_info *in = &s->info;
-    sgi_scan_init(sc, s->buf, sgi_level_grid(in, s->target), 1u << (s->target - l),
-                  sgi_level_grid(in, l), (int)l, in->nplanes[l]);
+    scan_level(s, l);
     int depth = sgi_format_band_depth(in->levels, l);
-    unsigned sh = (unsigned)(17 - in->quant_shift);
+    unsigned sh = (unsigned)(20 - in->quant_shift); /* value in 1/16 steps */
     for (unsigned t = 0; t < sc->ntrees; t++) {
         const sgi_tree *tr = &sc->tree[t];
         uint64_t step = sgi_step_q16(depth, tr->band);
@@ -245,9 +287,9 @@ static void dequantize(state *s, unsigned l)
                 if (mag && !sgi_grid_is_copy((int)sc->m, (int)(tr->ox + tr->f * u),
                                              (int)(tr->oy + tr->f * v))) {
                     uint32_t mo = sgi_morton_part(u) | sgi_morton_part(v) << 1;
-                    int pb = lowest_plane(&s->stop[l], t, mo);
-                    uint64_t r2 = 2u * (uint64_t)mag + (1u << pb);
-                    uint64_t a = (r2 * step + (1ull << (sh - 1))) >> sh;
+                    int pb = lowest_plane(&s->lv[l].scan, t, mo);
+                    uint64_t r16 = 16u * (uint64_t)mag + ((uint64_t)in->recon_q4 << pb);
+                    uint64_t a = (r16 * step + (1ull << (sh - 1))) >> sh;
                     if (a > 0x3FFFFFFF)
                         a = 0x3FFFFFFF;
                     val = (c & SGI_SM_SIGN) ? -(int32_t)a : (int32_t)a;
@@ -285,14 +327,10 @@ sgi_status sgi_decoder_finish(sgi_decoder *d, sgi_image *out)
         return (sgi_status)s->error;
     if (s->phase == PH_HEADER)
         return fail(s, SGI_ERR_TRUNCATED);
-    if (s->phase != PH_PAYLOAD && s->phase != PH_DONE)
+    if (s->phase < PH_TABLE || s->phase > PH_DONE)
         return fail(s, SGI_ERR_STATE);
-    sgi_status result = SGI_OK;
-    if (s->phase == PH_PAYLOAD) {
-        if (s->packet <= s->target)
-            save_stop(s);
-        result = SGI_PARTIAL;
-    }
+    sgi_status result = s->phase == PH_DONE ? SGI_OK : SGI_PARTIAL;
+    park(s);
     reconstruct(s);
     s->phase = PH_FINISHED;
     out->samples = s->buf;
@@ -317,6 +355,7 @@ const char *sgi_status_str(sgi_status st)
     case SGI_ERR_TRAILING: return "extra bytes after the end of the stream";
     case SGI_ERR_TRUNCATED: return "stream ends inside its header";
     case SGI_ERR_STATE: return "decoder call out of order";
+    case SGI_ERR_LAYER: return "corrupt layer table (a piece out of range)";
     }
     return "unknown status";
 }

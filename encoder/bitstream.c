@@ -5,9 +5,6 @@
 #include <string.h>
 
 #include "sgi_decoder.h"
-#include "rate.h"
-#include "sgi_format.h"
-
 
 static uint32_t float_bits(float f)
 {
@@ -26,24 +23,71 @@ static size_t leb_bytes(size_t v)
     return n;
 }
 
-size_t sgi_header_bytes(int npackets, const size_t *len)
+static uint8_t *put_leb(uint8_t *out, size_t v)
 {
-    size_t h = SGI_HDR_FIXED_SIZE + SGI_HDR_CHECK_SIZE;
-    for (int p = 0; p < npackets; p++)
-        h += 1 + leb_bytes(len[p]);
-    return h;
+    do {
+        uint8_t b = v & 0x7F;
+        v >>= 7;
+        *out++ = (uint8_t)(b | (v ? 0x80 : 0));
+    } while (v);
+    return out;
 }
 
-uint8_t *sgi_write_stream(const sgi_stream_params *sp, const sgi_packet *pk, const size_t *keep,
-                          size_t *len)
+size_t sgi_header_bytes(int npackets, size_t payload)
 {
-    int np = sp->levels + 1;
-    size_t hdr = sgi_header_bytes(np, keep), total = hdr;
+    return SGI_HDR_FIXED_SIZE + (size_t)npackets + leb_bytes(payload) + SGI_HDR_CHECK_SIZE;
+}
+
+/* the levels with bytes in a layer: first .. last (0 .. 0 when none) */
+static void layer_span(int np, const size_t *from, const size_t *to, int *first, int *last)
+{
+    *first = -1;
+    *last = 0;
     for (int p = 0; p < np; p++)
-        total += keep[p];
-    uint8_t *out = calloc(total, 1);
-    if (!out)
-        return NULL;
+        if (to[p] > from[p]) {
+            if (*first < 0)
+                *first = p;
+            *last = p;
+        }
+    if (*first < 0)
+        *first = 0;
+}
+
+size_t sgi_layer_table_bytes(int np, const size_t *from, const size_t *to)
+{
+    int first, last;
+    layer_span(np, from, to, &first, &last);
+    size_t n = 1;
+    for (int p = first; p <= last; p++)
+        n += leb_bytes(to[p] - from[p]);
+    return n;
+}
+
+static const size_t *cut_before(const sgi_layout *lo, int j)
+{
+    static const size_t none[SGI_MAX_LEVELS + 1];
+    return j ? lo->cut[j - 1] : none;
+}
+
+size_t sgi_layers_bytes(const sgi_layout *lo, int layers)
+{
+    size_t n = 0;
+    for (int j = 0; j < layers; j++)
+        n += sgi_layer_table_bytes(lo->npackets, cut_before(lo, j), lo->cut[j]);
+    for (int p = 0; layers && p < lo->npackets; p++)
+        n += lo->cut[layers - 1][p];
+    return n;
+}
+
+size_t sgi_stream_bytes(const sgi_layout *lo)
+{
+    size_t payload = sgi_layers_bytes(lo, lo->nlayers);
+    return sgi_header_bytes(lo->npackets, payload) + payload;
+}
+
+static uint8_t *put_header(uint8_t *out, const sgi_stream_params *sp, const sgi_packet *pk,
+                           const sgi_layout *lo, size_t payload)
+{
     out[0] = SGI_MAGIC0;
     out[1] = SGI_MAGIC1;
     out[2] = SGI_MAGIC2;
@@ -51,30 +95,50 @@ uint8_t *sgi_write_stream(const sgi_stream_params *sp, const sgi_packet *pk, con
     out[SGI_HDR_WAVELET] = SGI_WAVELET_CDF97_FLAT;
     out[SGI_HDR_GRID_LOG2] = (uint8_t)sp->grid_log2;
     out[SGI_HDR_LEVELS] = (uint8_t)sp->levels;
-    out[SGI_HDR_NORMAL_WEIGHT] = (uint8_t)sp->normal_weight_q8;
-    out[SGI_HDR_NORMAL_WEIGHT + 1] = (uint8_t)(sp->normal_weight_q8 >> 8);
+    out[SGI_HDR_LAYERS] = (uint8_t)lo->nlayers;
+    sgi_put16(out + SGI_HDR_NORMAL_WEIGHT, sp->normal_weight_q8);
     out[SGI_HDR_QUANT_SHIFT] = (uint8_t)(int8_t)sp->quant_shift;
+    out[SGI_HDR_RECON] = (uint8_t)sp->recon_q4;
     for (int k = 0; k < 3; k++)
         sgi_put32(out + SGI_HDR_OFFSET + 4 * k, float_bits(sp->offset[k]));
     sgi_put32(out + SGI_HDR_SCALE, float_bits(sp->scale));
-    size_t pos = SGI_HDR_FIXED_SIZE;
-    for (int p = 0; p < np; p++) {
-        out[pos++] = (uint8_t)(keep[p] ? pk[p].nplanes : 0);
-        size_t v = keep[p];
-        do {
-            uint8_t b = v & 0x7F;
-            v >>= 7;
-            out[pos++] = (uint8_t)(b | (v ? 0x80 : 0));
-        } while (v);
-    }
+    uint8_t *w = out + SGI_HDR_FIXED_SIZE;
+    const size_t *all = lo->cut[lo->nlayers - 1];
+    for (int p = 0; p < lo->npackets; p++)
+        *w++ = (uint8_t)(all[p] ? pk[p].nplanes : 0);
+    w = put_leb(w, payload);
     /* header check: low half of the CRC of the header so far (CRC field 0) */
-    uint32_t hc = sgi_crc32(0, out, pos) & 0xFFFFu;
-    out[pos++] = (uint8_t)hc;
-    out[pos++] = (uint8_t)(hc >> 8);
-    for (int p = 0; p < np; p++) {
-        memcpy(out + pos, pk[p].bytes, keep[p]);
-        pos += keep[p];
+    uint32_t hc = sgi_crc32(0, out, (size_t)(w - out)) & 0xFFFFu;
+    sgi_put16(w, hc);
+    return w + SGI_HDR_CHECK_SIZE;
+}
+
+static uint8_t *put_layer(uint8_t *w, const sgi_packet *pk, const sgi_layout *lo, int j)
+{
+    const size_t *from = cut_before(lo, j), *to = lo->cut[j];
+    int first, last;
+    layer_span(lo->npackets, from, to, &first, &last);
+    *w++ = (uint8_t)(first << 4 | last);
+    for (int p = first; p <= last; p++)
+        w = put_leb(w, to[p] - from[p]);
+    for (int p = first; p <= last; p++) {
+        memcpy(w, pk[p].bytes + from[p], to[p] - from[p]);
+        w += to[p] - from[p];
     }
+    return w;
+}
+
+uint8_t *sgi_write_stream(const sgi_stream_params *sp, const sgi_packet *pk, const sgi_layout *lo,
+                          size_t *len)
+{
+    size_t payload = sgi_layers_bytes(lo, lo->nlayers);
+    size_t total = sgi_header_bytes(lo->npackets, payload) + payload;
+    uint8_t *out = calloc(total, 1);
+    if (!out)
+        return NULL;
+    uint8_t *w = put_header(out, sp, pk, lo, payload);
+    for (int j = 0; j < lo->nlayers; j++)
+        w = put_layer(w, pk, lo, j);
     sgi_put32(out + SGI_HDR_CRC, sgi_crc32(0, out, total));
     *len = total;
     return out;

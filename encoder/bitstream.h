@@ -1,5 +1,6 @@
 /*
- * bitstream.h - writes a .sgi file: header, packet table, packets, CRC.
+ * bitstream.h - writes a .sgi file: header, then the quality layers, each a
+ * table and one piece of every level's packet (docs/FORMAT.md).
  */
 #ifndef SGI_BITSTREAM_H
 #define SGI_BITSTREAM_H
@@ -8,23 +9,40 @@
 #include <stdint.h>
 
 #include "packet_coder.h"
+#include "sgi_format.h"
 
 typedef struct {
     int grid_log2;
     int levels;
     unsigned normal_weight_q8;
     int quant_shift;
+    unsigned recon_q4;
     float offset[3];
     float scale;
 } sgi_stream_params;
 
-/* Bytes of the header for these packet lengths (each packet entry: its
- * bit planes, and its length as LEB128). */
-size_t sgi_header_bytes(int npackets, const size_t *len);
+/* Where the packets are cut: layers 0 .. j hold the first cut[j][p] bytes
+ * of packet p (non-decreasing in j). */
+typedef struct {
+    int npackets; /* levels + 1 */
+    int nlayers;
+    size_t cut[SGI_MAX_LAYERS][SGI_MAX_LEVELS + 1];
+} sgi_layout;
 
-/* Assemble the stream from the first keep[p] bytes of each packet.
- * Returns a malloc'd buffer (length in *len), or NULL when out of memory. */
-uint8_t *sgi_write_stream(const sgi_stream_params *sp, const sgi_packet *pk, const size_t *keep,
+/* Bytes of the header of a stream with this payload. */
+size_t sgi_header_bytes(int npackets, size_t payload);
+
+/* Bytes of the table of a layer that takes packet p from from[p] to to[p]
+ * bytes. */
+size_t sgi_layer_table_bytes(int npackets, const size_t *from, const size_t *to);
+
+/* Bytes of the first `layers` layers (tables and pieces), and of the file. */
+size_t sgi_layers_bytes(const sgi_layout *lo, int layers);
+size_t sgi_stream_bytes(const sgi_layout *lo);
+
+/* Assemble the stream.  Returns a malloc'd buffer (length in *len), or NULL
+ * when out of memory. */
+uint8_t *sgi_write_stream(const sgi_stream_params *sp, const sgi_packet *pk, const sgi_layout *lo,
                           size_t *len);
 
 #endif

@@ -20,7 +20,12 @@ void sgi_encode_defaults(sgi_encode_params *p)
     p->max_bytes = 12000;
     p->levels = 0;
     p->normal_weight = 3.0;
+    p->layers = 0;
 }
+
+/* reconstruction point in an interval, 1/16ths: above the middle measured
+ * better on the surface metric (+0.1 to +0.3 dB, BENCHMARKS.md) */
+#define RECON_Q4 10
 
 static int fail(char *err, size_t len, const char *fmt, ...)
 {
@@ -121,9 +126,11 @@ int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint
     if (!(prm->normal_weight > 0) || wq8 < SGI_MIN_NORMAL_WEIGHT || wq8 > SGI_MAX_NORMAL_WEIGHT)
         return fail(err, errlen, "normal weight %g outside %.2f..%.0f", prm->normal_weight,
                     SGI_MIN_NORMAL_WEIGHT / 256.0, SGI_MAX_NORMAL_WEIGHT / 256.0);
-    sgi_stream_params sp = {k, levels, wq8, 0, {0, 0, 0}, 1};
-    size_t none[SGI_MAX_LEVELS + 1] = {0};
-    size_t min_bytes = sgi_header_bytes(levels + 1, none);
+    if (prm->layers < 0 || prm->layers > SGI_MAX_LAYERS)
+        return fail(err, errlen, "%d layers: a stream holds 1 to %d (0 chooses)", prm->layers,
+                    SGI_MAX_LAYERS);
+    sgi_stream_params sp = {k, levels, wq8, 0, RECON_Q4, {0, 0, 0}, 1};
+    size_t min_bytes = sgi_header_bytes(levels + 1, 2) + 2; /* one empty layer */
     if (prm->max_bytes < min_bytes)
         return fail(err, errlen, "a budget of %zu bytes is below the %zu-byte header",
                     prm->max_bytes, min_bytes);
@@ -151,7 +158,7 @@ int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint
         img[i] = ((double)xyz[i] - sp.offset[i % 3]) / sp.scale;
     analyse(img, n, levels);
 
-    sgi_coef_image ci = {img, n, k, levels, wq8, 0};
+    sgi_coef_image ci = {img, n, k, levels, wq8, 0, RECON_Q4};
     double mq = sgi_max_quantized(&ci);
     while (mq >= (double)(1u << 28) && ci.quant_shift < SGI_MAX_QUANT_SHIFT) {
         ci.quant_shift++;
@@ -170,12 +177,14 @@ int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint
         }
     }
     double t2 = sgi_seconds();
-    size_t keep[SGI_MAX_LEVELS + 1];
-    if (!sgi_rate_allocate(pk, np, prm->max_bytes, keep)) {
+    size_t sizes[SGI_MAX_LAYERS];
+    int nl = sgi_rate_layer_sizes(prm->max_bytes, prm->layers, sizes);
+    sgi_layout lo;
+    if (!sgi_rate_allocate(pk, np, sizes, nl, &lo)) {
         fail(err, errlen, "a budget of %zu bytes is too small", prm->max_bytes);
         goto done;
     }
-    *out = sgi_write_stream(&sp, pk, keep, out_len);
+    *out = sgi_write_stream(&sp, pk, &lo, out_len);
     if (!*out) {
         fail(err, errlen, "out of memory");
         goto done;
@@ -186,9 +195,12 @@ int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint
     stats->seconds_rate = t3 - t2;
     stats->levels = levels;
     stats->bytes = *out_len;
-    stats->header_bytes = sgi_header_bytes(np, keep);
+    stats->header_bytes = *out_len - sgi_layers_bytes(&lo, lo.nlayers);
+    stats->layers = lo.nlayers;
+    for (int j = 0; j < lo.nlayers; j++)
+        stats->layer_end[j] = stats->header_bytes + sgi_layers_bytes(&lo, j + 1);
     for (int l = 0; l < np; l++) {
-        stats->packet_bytes[l] = keep[l];
+        stats->packet_bytes[l] = lo.cut[lo.nlayers - 1][l];
         stats->packet_coded[l] = pk[l].len;
         stats->nplanes[l] = pk[l].nplanes;
     }

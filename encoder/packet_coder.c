@@ -63,14 +63,16 @@ typedef struct {
     const int32_t *partial;
     uint32_t *pyr[SGI_MAX_TREES][12]; /* per tree, per node level: max magnitude */
     double cum;
+    double at; /* reconstruction point, a fraction of the interval */
     double *gain_at; /* indexed by bytes needed */
     uint64_t cap;
     uint64_t symbols;
 } enc_io;
 
-static double recon(uint32_t mag, int lowest)
+/* what the decoder reconstructs (docs/FORMAT.md 4.3) */
+static double recon(uint32_t mag, int lowest, double at)
 {
-    return mag ? mag + ldexp(1.0, lowest) * 0.5 : 0.0;
+    return mag ? mag + ldexp(at, lowest) : 0.0;
 }
 
 static int encode_symbol(void *iop, sgi_ctx *ctx, const sgi_question *q)
@@ -90,12 +92,12 @@ static int encode_symbol(void *iop, sgi_ctx *ctx, const sgi_question *q)
         uint32_t pm = (uint32_t)io->partial[q->index] & SGI_SM_MAG;
         if (q->kind == SGI_Q_SIGN) {
             bit = (tv & SGI_SM_SIGN) != 0;
-            double r = recon(1u << b, b);
+            double r = recon(1u << b, b, io->at);
             gain = x * x - (x - r) * (x - r);
         } else {
             bit = (tmag >> b) & 1;
             if (q->kind == SGI_Q_REFINE) {
-                double r0 = recon(pm, b + 1), r1 = recon(pm | ((uint32_t)bit << b), b);
+                double r0 = recon(pm, b + 1, io->at), r1 = recon(pm | ((uint32_t)bit << b), b, io->at);
                 gain = (x - r0) * (x - r0) - (x - r1) * (x - r1);
             }
         }
@@ -174,6 +176,7 @@ int sgi_code_packet(const sgi_coef_image *ci, int level, size_t cap, sgi_packet 
     io.real = real;
     io.partial = partial;
     io.cap = cap;
+    io.at = ci->recon_q4 / 16.0;
     io.gain_at = calloc(cap + 1, sizeof(double));
     for (size_t i = 0; io.gain_at && i <= cap; i++)
         io.gain_at[i] = -1;

@@ -29,6 +29,7 @@ typedef struct {
     int levels;
     unsigned normal_weight_q8;
     int quant_shift;
+    unsigned recon_q4;  /* where the decoder reconstructs in an interval */
 } sgi_coef_image;
 
 /* Quantiser step (coordinate units) of a tree of `level`. */

@@ -1,26 +1,68 @@
-/* rate.c - Lagrangian truncation of the packets, then greedy filling. */
+/* rate.c - nested Lagrangian truncation of the packets, then greedy
+ * filling, one layer after another. */
 #include "rate.h"
 
-#include "bitstream.h"
-
-#include <stdlib.h>
+#include <math.h>
 
 #include "sgi_format.h"
 
-static size_t file_bytes(int np, const size_t *keep)
+int sgi_rate_layer_sizes(size_t budget, int nlayers, size_t *sizes)
 {
-    size_t s = sgi_header_bytes(np, keep);
-    for (int p = 0; p < np; p++)
+    if (nlayers > 0) {
+        /* as many as asked, geometric from the first size to the budget */
+        if (nlayers > SGI_MAX_LAYERS)
+            nlayers = SGI_MAX_LAYERS;
+        double first = budget > SGI_RATE_FIRST_LAYER ? SGI_RATE_FIRST_LAYER : (double)budget;
+        for (int j = 0; j < nlayers; j++) {
+            double f = nlayers > 1 ? (double)(nlayers - 1 - j) / (nlayers - 1) : 0;
+            sizes[j] = (size_t)((double)budget * pow(first / (double)budget, f));
+        }
+        sizes[nlayers - 1] = budget;
+        return nlayers;
+    }
+    /* a fixed ladder of sizes below the budget, then the budget: files of
+     * any budget share their first layers, and every budget above what the
+     * image needs gives the same file */
+    int n = 0;
+    for (double s = SGI_RATE_FIRST_LAYER; s < (double)budget && n + 1 < SGI_MAX_LAYERS;
+         s *= SGI_RATE_LAYER_RATIO)
+        sizes[n++] = (size_t)s;
+    sizes[n++] = budget; /* beyond the ladder's top (650 KB): one last layer */
+    return n;
+}
+
+/* One cut being chosen: each packet's cut lies in lower .. upper, and the
+ * prefix it ends counts `fixed` bytes (header, other tables) before its own
+ * table (exact from `table_from` when given, else estimated). */
+typedef struct {
+    const sgi_packet *pk;
+    int np;
+    const size_t *lower, *upper, *table_from;
+    size_t fixed;
+} layer_job;
+
+/* about what a layer's table costs: its span byte and a byte a level */
+static size_t table_estimate(int np)
+{
+    return 1 + (size_t)np;
+}
+
+static size_t prefix_bytes(const layer_job *jb, const size_t *keep)
+{
+    size_t s = jb->fixed;
+    s += jb->table_from ? sgi_layer_table_bytes(jb->np, jb->table_from, keep)
+                        : table_estimate(jb->np);
+    for (int p = 0; p < jb->np; p++)
         s += keep[p];
     return s;
 }
 
 /* the truncation of one packet that maximises gain - lambda * bytes */
-static size_t best_cut(const sgi_packet *pk, double lambda)
+static size_t best_cut(const sgi_packet *pk, size_t from, size_t to, double lambda)
 {
-    size_t best = 0;
-    double bv = 0;
-    for (size_t t = 1; t <= pk->len; t++) {
+    size_t best = from;
+    double bv = pk->gain[from] - lambda * (double)from;
+    for (size_t t = from + 1; t <= to; t++) {
         double v = pk->gain[t] - lambda * (double)t;
         if (v > bv) {
             bv = v;
@@ -30,33 +72,34 @@ static size_t best_cut(const sgi_packet *pk, double lambda)
     return best;
 }
 
-static void cuts(const sgi_packet *pk, int np, double lambda, size_t *keep)
+static void cuts(const layer_job *jb, double lambda, size_t *keep)
 {
-    for (int p = 0; p < np; p++)
-        keep[p] = best_cut(&pk[p], lambda);
+    for (int p = 0; p < jb->np; p++)
+        keep[p] = best_cut(&jb->pk[p], jb->lower[p], jb->upper[p], lambda);
 }
 
 /* spend what the Lagrangian solution leaves, where it removes most error */
-static void fill(const sgi_packet *pk, int np, size_t budget, size_t *keep)
+static void fill(const layer_job *jb, size_t size, size_t *keep)
 {
     for (;;) {
-        size_t used = file_bytes(np, keep);
+        size_t used = prefix_bytes(jb, keep);
         int bp = -1;
         size_t bt = 0;
         double bg = 0;
-        if (used >= budget)
+        if (used >= size)
             return;
-        for (int p = 0; p < np; p++) {
+        for (int p = 0; p < jb->np; p++) {
+            const sgi_packet *pk = &jb->pk[p];
             size_t old = keep[p];
             /* growing a packet by k bytes grows the file by at least k */
-            size_t last = old + (budget - used);
-            if (last > pk[p].len)
-                last = pk[p].len;
+            size_t last = old + (size - used);
+            if (last > jb->upper[p])
+                last = jb->upper[p];
             for (size_t t = old + 1; t <= last; t++) {
                 keep[p] = t;
-                if (file_bytes(np, keep) > budget)
+                if (prefix_bytes(jb, keep) > size)
                     break;
-                double g = pk[p].gain[t] - pk[p].gain[old];
+                double g = pk->gain[t] - pk->gain[old];
                 if (g > bg) {
                     bg = g;
                     bp = p;
@@ -71,29 +114,127 @@ static void fill(const sgi_packet *pk, int np, size_t budget, size_t *keep)
     }
 }
 
-size_t sgi_rate_allocate(const sgi_packet *pk, int np, size_t budget, size_t *keep)
+/* the best cut within the bounds whose prefix fits `size`; all at the
+ * lower bounds when none does */
+static void allocate_layer(const layer_job *jb, size_t size, size_t *keep)
 {
-    for (int p = 0; p < np; p++)
-        keep[p] = pk[p].len;
-    if (file_bytes(np, keep) <= budget)
-        return file_bytes(np, keep);
+    for (int p = 0; p < jb->np; p++)
+        keep[p] = jb->upper[p];
+    if (prefix_bytes(jb, keep) <= size)
+        return;
     double lo = 0, hi = 1;
-    cuts(pk, np, hi, keep);
-    while (file_bytes(np, keep) > budget && hi < 1e300) {
+    cuts(jb, hi, keep);
+    while (prefix_bytes(jb, keep) > size && hi < 1e300) {
         hi *= 16;
-        cuts(pk, np, hi, keep);
+        cuts(jb, hi, keep);
     }
     for (int it = 0; it < 100; it++) {
         double mid = 0.5 * (lo + hi);
-        cuts(pk, np, mid, keep);
-        if (file_bytes(np, keep) > budget)
+        cuts(jb, mid, keep);
+        if (prefix_bytes(jb, keep) > size)
             lo = mid;
         else
             hi = mid;
     }
-    cuts(pk, np, hi, keep);
-    if (file_bytes(np, keep) > budget)
+    cuts(jb, hi, keep);
+    if (prefix_bytes(jb, keep) <= size)
+        fill(jb, size, keep);
+}
+
+/* drop layers that add nothing to the one before (the first stays) */
+static void drop_empty(sgi_layout *lo)
+{
+    int n = 1;
+    for (int j = 1; j < lo->nlayers; j++) {
+        int grew = 0;
+        for (int p = 0; p < lo->npackets; p++)
+            grew |= lo->cut[j][p] > lo->cut[n - 1][p];
+        if (grew) {
+            for (int p = 0; p < lo->npackets; p++)
+                lo->cut[n][p] = lo->cut[j][p];
+            n++;
+        }
+    }
+    lo->nlayers = n;
+}
+
+/* The cuts from the last layer down: the whole file gets the best cut for
+ * its budget, and each layer below it the best cut inside the one above.
+ * Returns the last layer's size as estimated. */
+static size_t top_down(const sgi_packet *pk, int np, const size_t *sizes, int nlayers,
+                     size_t header, size_t last_size, sgi_layout *lo)
+{
+    static const size_t none[SGI_MAX_LEVELS + 1];
+    size_t whole[SGI_MAX_LEVELS + 1];
+    for (int p = 0; p < np; p++)
+        whole[p] = pk[p].len;
+    lo->npackets = np;
+    lo->nlayers = nlayers;
+    size_t estimate = 0;
+    for (int j = nlayers - 1; j >= 0; j--) {
+        const size_t *upper = j == nlayers - 1 ? whole : lo->cut[j + 1];
+        layer_job jb = {pk, np, none, upper, NULL, header + (size_t)j * table_estimate(np)};
+        allocate_layer(&jb, j == nlayers - 1 ? last_size : sizes[j], lo->cut[j]);
+        if (j == nlayers - 1)
+            estimate = prefix_bytes(&jb, lo->cut[j]);
+    }
+    drop_empty(lo);
+    return estimate;
+}
+
+/* the layers, with a header of `header` bytes, in at most budget bytes */
+static size_t allocate(const sgi_packet *pk, int np, const size_t *sizes, int nlayers,
+                       size_t header, sgi_layout *lo)
+{
+    size_t budget = sizes[nlayers - 1], last = budget;
+    for (int it = 0;; it++) {
+        size_t estimate = top_down(pk, np, sizes, nlayers, header, last, lo);
+        size_t bytes = header + sgi_layers_bytes(lo, lo->nlayers);
+        if (bytes <= budget)
+            break;
+        if (bytes - budget >= estimate || it == 64)
+            return 0;
+        last = estimate - (bytes - budget); /* the tables came to more than estimated */
+    }
+    /* the last layer takes what is left, its table counted exactly */
+    int q = lo->nlayers;
+    static const size_t none[SGI_MAX_LEVELS + 1];
+    size_t whole[SGI_MAX_LEVELS + 1];
+    for (int p = 0; p < np; p++)
+        whole[p] = pk[p].len;
+    const size_t *below = q > 1 ? lo->cut[q - 2] : none;
+    size_t tables = sgi_layers_bytes(lo, q - 1); /* the tables before, and their cuts */
+    for (int p = 0; p < np; p++)
+        tables -= below[p];
+    layer_job jb = {pk, np, below, whole, below, header + tables};
+    if (prefix_bytes(&jb, lo->cut[q - 1]) > budget)
         return 0;
-    fill(pk, np, budget, keep);
-    return file_bytes(np, keep);
+    allocate_layer(&jb, budget, lo->cut[q - 1]);
+    return header + sgi_layers_bytes(lo, q);
+}
+
+size_t sgi_rate_allocate(const sgi_packet *pk, int np, const size_t *sizes, int nlayers,
+                         sgi_layout *lo)
+{
+    /* the header holds the payload's length: size it for the most the
+     * payload can be, then again for what it came to (which may free a
+     * byte or two); so the file does not depend on how far the budget
+     * exceeds what the image needs */
+    size_t most = (size_t)nlayers * SGI_LAYER_MAX_TABLE, budget = sizes[nlayers - 1];
+    for (int p = 0; p < np; p++)
+        most += pk[p].len;
+    size_t header = sgi_header_bytes(np, most < budget ? most : budget);
+    size_t bytes = allocate(pk, np, sizes, nlayers, header, lo);
+    if (!bytes)
+        return 0;
+    size_t actual = sgi_header_bytes(np, sgi_layers_bytes(lo, lo->nlayers));
+    if (actual < header) {
+        sgi_layout again;
+        size_t b2 = allocate(pk, np, sizes, nlayers, actual, &again);
+        if (b2 && sgi_header_bytes(np, sgi_layers_bytes(&again, again.nlayers)) == actual) {
+            *lo = again;
+            bytes = b2;
+        }
+    }
+    return bytes;
 }

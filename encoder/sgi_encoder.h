@@ -19,6 +19,9 @@ typedef struct {
     int levels;           /* wavelet levels, 1..grid_log2-1; 0 (default): down
                            * to the 5x5 level, i.e. 7 levels for 513x513 */
     double normal_weight; /* weight of the normal component (default 3) */
+    int layers;           /* quality layers, 1..SGI_MAX_LAYERS, geometric from
+                           * 800 bytes to the budget; 0 (default): at 800
+                           * bytes and each 1.25 times the one before */
 } sgi_encode_params;
 
 typedef struct {
@@ -26,6 +29,8 @@ typedef struct {
     int levels; /* as used */
     size_t bytes;
     size_t header_bytes;
+    int layers;
+    size_t layer_end[SGI_MAX_LAYERS];          /* file bytes up to each layer's end */
     size_t packet_bytes[SGI_MAX_LEVELS + 1];   /* kept */
     size_t packet_coded[SGI_MAX_LEVELS + 1];   /* coded before truncation */
     int nplanes[SGI_MAX_LEVELS + 1];

@@ -2,7 +2,7 @@
  * sgi_decoder.h - the sgi geometry-image decoder.
  *
  * C99, integer only, no allocation, no global state.  The caller owns all
- * memory: a decoder state (struct sgi_decoder, a few hundred bytes; declare
+ * memory: a decoder state (struct sgi_decoder, SGI_DECODER_STATE_BYTES; declare
  * it anywhere) and one coefficient buffer in which the geometry image is
  * reconstructed in place.  For an n x n image that buffer is
  * SGI_DECODER_BUFFER_SIZE(n) bytes (n*n*3 int32); nothing else is needed
@@ -18,8 +18,9 @@
  *     // img.samples[(y * img.grid + x) * 3 + c], world = offset + v * scale
  *
  * Bytes may arrive in chunks of any size.  A stream cut short still
- * decodes: the coarse levels it holds give a lower-fidelity shape
- * (finish returns SGI_PARTIAL).  Hostile bytes never make the decoder read
+ * decodes: its quality layers make every prefix about the best file of its
+ * size (finish returns SGI_PARTIAL).  A decoder asked for a coarser level
+ * skips the finer levels' pieces of every layer.  Hostile bytes never make the decoder read
  * or write outside the memory it was given.
  */
 #ifndef SGI_DECODER_H
@@ -56,7 +57,8 @@ typedef enum {
     SGI_ERR_CRC = -6,       /* integrity check failed: the stream is corrupt */
     SGI_ERR_TRAILING = -7,  /* bytes after the end of the stream */
     SGI_ERR_TRUNCATED = -8, /* the stream ended inside its header */
-    SGI_ERR_STATE = -9      /* call out of order (e.g. feed after finish) */
+    SGI_ERR_STATE = -9,     /* call out of order (e.g. feed after finish) */
+    SGI_ERR_LAYER = -10     /* a layer table out of range */
 } sgi_status;
 
 /* Header fields, valid once sgi_decoder_info() returns non-NULL. */
@@ -65,16 +67,24 @@ typedef struct {
     uint8_t wavelet;   /* SGI_WAVELET_* */
     uint8_t grid_log2; /* full grid: 2^grid_log2 + 1 samples per side */
     uint8_t levels;    /* wavelet levels; level 0 is the coarsest grid */
+    uint8_t layers;    /* quality layers */
     uint16_t normal_weight_q8;
     int8_t quant_shift;
+    uint8_t recon_q4;  /* reconstruction point inside an interval, 1/16ths */
     uint32_t offset_bits[3]; /* IEEE-754 binary32 bit patterns */
     uint32_t scale_bits;
     uint32_t crc;
     uint32_t header_bytes;
-    uint32_t payload_bytes;
+    uint32_t payload_bytes; /* the file is header_bytes + payload_bytes long */
     uint8_t nplanes[SGI_MAX_LEVELS + 1];
-    uint32_t packet_bytes[SGI_MAX_LEVELS + 1];
 } sgi_info;
+
+/* One quality layer's table: the bytes of each level's piece. */
+typedef struct {
+    uint8_t first, last;  /* the levels with a piece in this layer */
+    uint32_t table_bytes; /* the table itself; the pieces follow it */
+    uint32_t piece_bytes[SGI_MAX_LEVELS + 1]; /* 0 outside first .. last */
+} sgi_layer;
 
 /* The reconstruction, in the caller's buffer. */
 typedef struct {
@@ -87,7 +97,7 @@ typedef struct {
 /* Decoder state: allocate it yourself (static, stack or a struct member);
  * its contents are private.  decoder/decoder.c checks that it is large
  * enough for the state it holds. */
-#define SGI_DECODER_STATE_BYTES 1024u
+#define SGI_DECODER_STATE_BYTES 4096u
 typedef union sgi_decoder {
     uint64_t align_;
     unsigned char bytes_[SGI_DECODER_STATE_BYTES];
@@ -108,6 +118,13 @@ const sgi_info *sgi_decoder_info(const sgi_decoder *d);
  * SGI_OK, SGI_NEED_MORE (too few bytes) or the error.  Lets a caller size
  * the buffer before decoding. */
 sgi_status sgi_read_header(const uint8_t *data, size_t len, sgi_info *info);
+
+/* Parse the table of layer `index` from the first len bytes at data,
+ * `left` payload bytes before the end of the stream: SGI_OK,
+ * SGI_NEED_MORE or SGI_ERR_LAYER.  With sgi_read_header it walks a stream's
+ * layout (sgi-info does). */
+sgi_status sgi_read_layer(const uint8_t *data, size_t len, const sgi_info *info, unsigned index,
+                          uint32_t left, sgi_layer *layer);
 
 /* Grid size (samples per side) of `level` of the stream, or 0. */
 uint32_t sgi_level_grid(const sgi_info *info, unsigned level);

@@ -39,7 +39,7 @@ static inline void sgi_put32(uint8_t *p, uint32_t v)
 #define SGI_MAGIC0 'S'
 #define SGI_MAGIC1 'G'
 #define SGI_MAGIC2 'I'
-#define SGI_VERSION 1 /* format version this code writes and reads */
+#define SGI_VERSION 2 /* format version this code writes and reads */
 
 #define SGI_WAVELET_CDF97_FLAT 1 /* 9/7 image wavelet on the flat octahedron */
 /* 2 is reserved for lifted Butterfly spherical wavelets on the octahedron */
@@ -50,19 +50,28 @@ static inline void sgi_put32(uint8_t *p, uint32_t v)
 #define SGI_HDR_WAVELET 4       /* u8  SGI_WAVELET_* */
 #define SGI_HDR_GRID_LOG2 5     /* u8  k: the image is (2^k+1)^2 */
 #define SGI_HDR_LEVELS 6        /* u8  L: wavelet levels, 1 .. k-1 */
-#define SGI_HDR_FLAGS 7         /* u8  must be 0 in version 1 */
+#define SGI_HDR_LAYERS 7        /* u8  Q: quality layers, 1 .. SGI_MAX_LAYERS */
 #define SGI_HDR_NORMAL_WEIGHT 8 /* u16 normal weight, Q8 (768 = 3.0) */
 #define SGI_HDR_QUANT_SHIFT 10  /* i8  base step = 2^q coordinate units */
-#define SGI_HDR_RESERVED 11     /* u8  must be 0 */
+#define SGI_HDR_RECON 11        /* u8  reconstruction point in an interval, Q4 */
 #define SGI_HDR_OFFSET 12       /* 3 x IEEE-754 binary32: world offset */
 #define SGI_HDR_SCALE 24        /* IEEE-754 binary32: world units per unit */
 #define SGI_HDR_CRC 28          /* u32 CRC-32 of the file, this field zeroed */
-#define SGI_HDR_FIXED_SIZE 32   /* then L+1 packet entries, then the check */
-/* packet entry: u8 bit planes, then length as LEB128 (at most 4 bytes) */
-/* header check: u16, the low half of the CRC-32 of the header before it
- * (CRC field zeroed), so that a damaged header is caught even in a prefix */
+#define SGI_HDR_FIXED_SIZE 32   /* then L+1 plane counts, the payload length, the check */
+/* plane counts: u8 per level; payload length: LEB128 (at most 4 bytes), the
+ * bytes after the header.  Header check: u16, the low half of the CRC-32 of
+ * the header before it (CRC field zeroed), so that a damaged header is
+ * caught even in a prefix. */
 #define SGI_HDR_CHECK_SIZE 2
-#define SGI_HDR_MAX_SIZE (SGI_HDR_FIXED_SIZE + (SGI_MAX_LEVELS + 1) * 5 + SGI_HDR_CHECK_SIZE)
+#define SGI_LEB_MAX_BYTES 4
+#define SGI_HDR_MAX_SIZE (SGI_HDR_FIXED_SIZE + SGI_MAX_LEVELS + 1 + SGI_LEB_MAX_BYTES + SGI_HDR_CHECK_SIZE)
+
+/* The payload is Q layers.  Each starts with its table: one byte
+ * (first level << 4 | last level), then the length of that layer's piece of
+ * every level first .. last as LEB128; the pieces follow in level order.
+ * The pieces of one level, layer after layer, are that level's packet: one
+ * embedded range-coded stream. */
+#define SGI_LAYER_MAX_TABLE (1 + (SGI_MAX_LEVELS + 1) * SGI_LEB_MAX_BYTES)
 
 /* ---- limits ------------------------------------------------------------ */
 #define SGI_MIN_GRID_LOG2 2   /* 5 x 5 */
@@ -70,6 +79,10 @@ static inline void sgi_put32(uint8_t *p, uint32_t v)
 #define SGI_MAX_LEVELS 9      /* at most k-1 levels, down to 3 x 3 */
 #define SGI_MAX_PLANES 30     /* coefficient magnitudes stay below 2^30 */
 #define SGI_MAX_PACKET_BYTES ((1u << 28) - 1) /* what 4 LEB128 bytes hold */
+#define SGI_MAX_PAYLOAD_BYTES SGI_MAX_PACKET_BYTES
+#define SGI_MAX_LAYERS 32
+#define SGI_MIN_RECON 1  /* the reconstruction point lies inside the interval */
+#define SGI_MAX_RECON 15
 #define SGI_MIN_QUANT_SHIFT (-8)
 #define SGI_MAX_QUANT_SHIFT 8
 #define SGI_MIN_NORMAL_WEIGHT 64    /* 0.25 */

@@ -126,7 +126,7 @@ done
 M4SRC="tests/m4/test_decoder_m4.c firmware_demo/qemu/startup.c firmware_demo/qemu/semihost.c \
  firmware_demo/qemu/fmt.c"
 : >"$T/build.log"
-if objects "$T/m4-obj" "$M4SRC" "$FW_INC" && arm-none-eabi-gcc $ARCH "$T"/m4-obj/*.o "$OUT"/dec/*.o \
+if objects "$T/m4-obj" "$M4SRC" "$FW_INC -Itests" && arm-none-eabi-gcc $ARCH "$T"/m4-obj/*.o "$OUT"/dec/*.o \
     -nostdlib -lgcc -Wl,--gc-sections -Wl,--defsym=RAM_SIZE=1048576 -Wl,--defsym=STACK_MIN=4096 \
     -T firmware_demo/qemu/link.ld -o "$OUT/test-decoder-m4.elf" 2>>"$T/build.log"; then
     ok

@@ -19,10 +19,13 @@ static const size_t budgets[] = {1500, 3000, 12000, 48000};
  * result more than 0.5 dB below fails, and so does one more than 3 dB
  * above (a measurement that flatters) until the table is updated */
 static const double measured[GIM_NSHAPES][NB] = {
-    {70.90, 78.24, 95.95, 113.74}, /* sphere */
-    {67.60, 75.35, 93.80, 108.91}, /* ellipsoid */
-    {64.95, 72.11, 90.79, 109.84}, /* blob */
-    {62.05, 70.55, 88.71, 108.74}, /* superquadric */
+    /* format 2: on these samples the reconstruction point above the middle
+     * costs about 0.15 dB and the layer tables 0.1 to 0.4 dB (both pay on
+     * the surface metric of real meshes, BENCHMARKS.md) */
+    {70.56, 77.72, 95.69, 113.73}, /* sphere */
+    {67.45, 75.42, 93.71, 109.04}, /* ellipsoid */
+    {64.64, 71.81, 90.33, 109.91}, /* blob */
+    {61.87, 70.38, 88.46, 108.51}, /* superquadric */
 };
 
 /* PSNR on the samples rises with the byte budget, and every file fits its
@@ -56,6 +59,55 @@ static void rate_distortion(void **state)
         print_message("%s\n", line);
         gim_free(&ref);
     }
+}
+
+/* Quality layers: a stream cut where a layer ends decodes about as well as
+ * a file encoded at that size, and better than the cut at the layer before;
+ * a cut inside a layer lies between the two. */
+static void prefixes_are_good_files(void **state)
+{
+    (void)state;
+    gim ref = th_shape(GIM_BLOB, 513);
+    sgi_encode_params p;
+    sgi_encode_defaults(&p);
+    p.max_bytes = 12000;
+    sgi_encode_stats st;
+    uint8_t *full;
+    size_t len;
+    char err[256];
+    assert_int_equal(sgi_encode_image(ref.xyz, ref.n, &p, &full, &len, &st, err, sizeof err), 0);
+    assert_true(st.layers >= 10 && st.layer_end[st.layers - 1] == len);
+    double last = 0;
+    for (int j = 1; j < st.layers; j++) {
+        size_t cut = st.layer_end[j];
+        assert_true(cut > st.layer_end[j - 1]);
+        th_decode_result r = th_decode(full, cut, SGI_LEVEL_FINEST, 0, 0);
+        assert_int_equal(r.status, j + 1 < st.layers ? SGI_PARTIAL : SGI_OK);
+        double pre = gim_psnr(&ref, &r.image, 1);
+        th_result_free(&r);
+        size_t flen;
+        uint8_t *file = th_encode_shape(GIM_BLOB, 513, cut, 0, &flen);
+        r = th_decode(file, flen, SGI_LEVEL_FINEST, 0, 0);
+        double whole = gim_psnr(&ref, &r.image, 1);
+        th_result_free(&r);
+        free(file);
+        /* halfway into the next layer */
+        double mid = 0;
+        if (j + 1 < st.layers) {
+            r = th_decode(full, (cut + st.layer_end[j + 1]) / 2, SGI_LEVEL_FINEST, 0, 0);
+            mid = gim_psnr(&ref, &r.image, 1);
+            th_result_free(&r);
+        }
+        print_message("cut at %5zu bytes: %.2f dB, a file of that size %.2f dB; halfway to the "
+                      "next layer %.2f dB\n", cut, pre, whole, mid);
+        assert_true(pre > whole - 0.5);
+        assert_true(pre > last);
+        if (j + 1 < st.layers)
+            assert_true(mid > pre && mid > last);
+        last = pre;
+    }
+    free(full);
+    gim_free(&ref);
 }
 
 /* A budget larger than the whole stream gives the whole stream. */
@@ -149,6 +201,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(rate_distortion),
+        cmocka_unit_test(prefixes_are_good_files),
         cmocka_unit_test(small_shape_fits_whole),
         cmocka_unit_test(parameters_recorded),
         cmocka_unit_test(bad_images_refused),

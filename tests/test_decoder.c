@@ -12,6 +12,7 @@
 #include <cmocka.h>
 
 #include "helpers.h"
+#include "stream_layout.h"
 #include "sgi_decoder.h"
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -88,10 +89,12 @@ static void prefixes_decode(void **state)
         assert_int_equal(r.status, SGI_PARTIAL);
         assert_true(r.guards_intact);
         double p = gim_psnr(&ref, &r.image, 1);
-        /* once the two coarsest levels are in, a lower-fidelity blob and not
+        /* once the first layer is in, a lower-fidelity blob and not
          * something else: every sample near the blob's surface (radii
          * 0.64 .. 1.36) */
-        size_t coarse = info.header_bytes + info.packet_bytes[0] + info.packet_bytes[1];
+        uint32_t end[SGI_MAX_LAYERS];
+        assert_true(th_layout(stream, (uint32_t)stream_len, end, NULL) == info.layers);
+        size_t coarse = end[0];
         for (size_t i = 0; k >= coarse && i < (size_t)r.image.n * r.image.n; i++) {
             const float *v = r.image.xyz + 3 * i;
             double rad = sqrt((double)v[0] * v[0] + (double)v[1] * v[1] + (double)v[2] * v[2]);
@@ -231,22 +234,18 @@ static sgi_status decode_status(const uint8_t *s, size_t len)
 static void reseal(uint8_t *s, size_t len)
 {
     memset(s + SGI_HDR_CRC, 0, 4);
-    sgi_info info;
     size_t h = SGI_HDR_FIXED_SIZE;
     if (s[SGI_HDR_LEVELS] <= SGI_MAX_LEVELS) {
-        for (unsigned l = 0; l <= s[SGI_HDR_LEVELS]; l++) {
+        h += s[SGI_HDR_LEVELS] + 1u; /* plane counts */
+        while (h < len && (s[h] & 0x80))
             h++;
-            while (h < len && (s[h] & 0x80))
-                h++;
-            h++;
-        }
+        h++; /* payload length */
         if (h + 2 <= len) {
             uint32_t hc = sgi_crc32(0, s, h) & 0xFFFFu;
             s[h] = (uint8_t)hc;
             s[h + 1] = (uint8_t)(hc >> 8);
         }
     }
-    (void)info;
     uint32_t c = sgi_crc32(0, s, len);
     for (int i = 0; i < 4; i++)
         s[SGI_HDR_CRC + i] = (uint8_t)(c >> (8 * i));
@@ -270,7 +269,7 @@ static void header_field_bounds(void **state)
 {
     (void)state;
     uint8_t *s = malloc(stream_len + 16);
-    const size_t P = SGI_HDR_FIXED_SIZE; /* packet 0's entry */
+    const size_t P = SGI_HDR_FIXED_SIZE; /* level 0's plane count */
     struct {
         size_t at;
         int width;
@@ -279,7 +278,8 @@ static void header_field_bounds(void **state)
     } cases[] = {
         {SGI_HDR_MAGIC, 1, 'X', SGI_ERR_MAGIC},
         {SGI_HDR_VERSION, 1, 0, SGI_ERR_VERSION},
-        {SGI_HDR_VERSION, 1, 2, SGI_ERR_VERSION},
+        {SGI_HDR_VERSION, 1, 1, SGI_ERR_VERSION}, /* single-packet streams, before layers */
+        {SGI_HDR_VERSION, 1, 3, SGI_ERR_VERSION},
         {SGI_HDR_WAVELET, 1, 0, SGI_ERR_HEADER},
         {SGI_HDR_WAVELET, 1, 2, SGI_ERR_HEADER}, /* reserved for Butterfly wavelets */
         {SGI_HDR_GRID_LOG2, 1, 1, SGI_ERR_HEADER},
@@ -287,8 +287,10 @@ static void header_field_bounds(void **state)
         {SGI_HDR_GRID_LOG2, 1, 11, SGI_ERR_HEADER},
         {SGI_HDR_LEVELS, 1, 0, SGI_ERR_HEADER},
         {SGI_HDR_LEVELS, 1, 7, SGI_ERR_HEADER}, /* = grid_log2 of the 129 x 129 stream */
-        {SGI_HDR_FLAGS, 1, 1, SGI_ERR_HEADER},
-        {SGI_HDR_FLAGS, 1, 0x80, SGI_ERR_HEADER},
+        {SGI_HDR_LAYERS, 1, 0, SGI_ERR_HEADER},
+        {SGI_HDR_LAYERS, 1, 1, SGI_OK}, /* the header alone: the layer tables disagree later */
+        {SGI_HDR_LAYERS, 1, SGI_MAX_LAYERS, SGI_OK},
+        {SGI_HDR_LAYERS, 1, SGI_MAX_LAYERS + 1, SGI_ERR_HEADER},
         {SGI_HDR_NORMAL_WEIGHT, 2, SGI_MIN_NORMAL_WEIGHT - 1, SGI_ERR_HEADER},
         {SGI_HDR_NORMAL_WEIGHT, 2, SGI_MIN_NORMAL_WEIGHT, SGI_OK},
         {SGI_HDR_NORMAL_WEIGHT, 2, SGI_MAX_NORMAL_WEIGHT, SGI_OK},
@@ -297,7 +299,10 @@ static void header_field_bounds(void **state)
         {SGI_HDR_QUANT_SHIFT, 1, (uint8_t)SGI_MIN_QUANT_SHIFT, SGI_OK},
         {SGI_HDR_QUANT_SHIFT, 1, SGI_MAX_QUANT_SHIFT, SGI_OK},
         {SGI_HDR_QUANT_SHIFT, 1, SGI_MAX_QUANT_SHIFT + 1, SGI_ERR_HEADER},
-        {SGI_HDR_RESERVED, 1, 1, SGI_ERR_HEADER},
+        {SGI_HDR_RECON, 1, SGI_MIN_RECON - 1, SGI_ERR_HEADER},
+        {SGI_HDR_RECON, 1, SGI_MIN_RECON, SGI_OK},
+        {SGI_HDR_RECON, 1, SGI_MAX_RECON, SGI_OK},
+        {SGI_HDR_RECON, 1, SGI_MAX_RECON + 1, SGI_ERR_HEADER},
         /* the world floats, by their bits */
         {SGI_HDR_OFFSET, 4, 0x7FC00000u, SGI_ERR_HEADER},     /* NaN */
         {SGI_HDR_OFFSET + 4, 4, 0x7F800000u, SGI_ERR_HEADER}, /* +Inf */
@@ -314,7 +319,8 @@ static void header_field_bounds(void **state)
         {SGI_HDR_SCALE, 4, 0x7F800000u, SGI_ERR_HEADER},      /* +Inf */
         {SGI_HDR_SCALE, 4, 0x6EFFFFFFu, SGI_OK},              /* just below 2^95 */
         {SGI_HDR_SCALE, 4, 0x6F000000u, SGI_ERR_HEADER},      /* 2^95 */
-        /* packet 0's entry: bit planes, and planes against bytes */
+        /* level 0's bit planes */
+        {P, 1, SGI_MAX_PLANES, SGI_OK},
         {P, 1, SGI_MAX_PLANES + 1, SGI_ERR_HEADER},
     };
     for (size_t i = 0; i < sizeof cases / sizeof *cases; i++) {
@@ -326,28 +332,29 @@ static void header_field_bounds(void **state)
     /* a stream whose scale is NaN no longer decodes at all */
     header_with(s, SGI_HDR_SCALE, 4, 0x7FC00000u);
     assert_int_equal(decode_status(s, stream_len), SGI_ERR_HEADER);
-    /* zero bit planes with bytes: packet 0 keeps its length, loses its planes */
+    /* zero bit planes with bytes: level 0 keeps its pieces, loses its planes */
     memcpy(s, stream, stream_len);
-    assert_true(s[P] > 0 && s[P + 1] > 0);
+    assert_true(s[P] > 0);
     s[P] = 0;
     reseal(s, stream_len);
     sgi_info info;
-    assert_int_equal(sgi_read_header(s, stream_len, &info), SGI_ERR_HEADER);
-    /* packet lengths: four LEB128 bytes hold at most 2^28 - 1, a fifth is
-     * refused (the entries after it are garbage, but the length comes first) */
-    uint8_t h[SGI_HDR_MAX_SIZE];
+    assert_int_equal(sgi_read_header(s, stream_len, &info), SGI_OK);
+    assert_int_equal(decode_status(s, stream_len), SGI_ERR_LAYER);
+    /* the payload length: four LEB128 bytes hold at most 2^28 - 1, a fifth
+     * is refused */
+    uint8_t h[SGI_HDR_MAX_SIZE + 8];
     memcpy(h, stream, SGI_HDR_FIXED_SIZE);
     h[SGI_HDR_LEVELS] = 1;
     size_t at = SGI_HDR_FIXED_SIZE;
-    const uint8_t longest[] = {1, 0xFF, 0xFF, 0xFF, 0x7F, 1, 0x00};
+    const uint8_t longest[] = {1, 1, 0xFF, 0xFF, 0xFF, 0x7F};
     memcpy(h + at, longest, sizeof longest);
     at += sizeof longest;
     memset(h + SGI_HDR_CRC, 0, 4);
     uint32_t hc = sgi_crc32(0, h, at) & 0xFFFFu;
     h[at] = (uint8_t)hc, h[at + 1] = (uint8_t)(hc >> 8);
     assert_int_equal(sgi_read_header(h, at + 2, &info), SGI_OK);
-    assert_int_equal(info.packet_bytes[0], SGI_MAX_PACKET_BYTES);
-    const uint8_t too_long[] = {1, 0xFF, 0xFF, 0xFF, 0xFF, 0x01};
+    assert_int_equal(info.payload_bytes, SGI_MAX_PAYLOAD_BYTES);
+    const uint8_t too_long[] = {1, 1, 0xFF, 0xFF, 0xFF, 0xFF, 0x01};
     memcpy(h + SGI_HDR_FIXED_SIZE, too_long, sizeof too_long);
     assert_int_equal(sgi_read_header(h, sizeof h, &info), SGI_ERR_HEADER);
     /* levels against the grid, each header well formed: a 9 x 9 image (k 3)
@@ -359,7 +366,8 @@ static void header_field_bounds(void **state)
         memset(h + SGI_HDR_CRC, 0, 4);
         at = SGI_HDR_FIXED_SIZE;
         for (unsigned l = 0; l <= levels; l++)
-            h[at++] = 0, h[at++] = 0; /* no planes, no bytes */
+            h[at++] = 0; /* no planes */
+        h[at++] = 0;     /* no payload */
         hc = sgi_crc32(0, h, at) & 0xFFFFu;
         h[at] = (uint8_t)hc, h[at + 1] = (uint8_t)(hc >> 8);
         assert_int_equal(sgi_read_header(h, at + 2, &info), levels < 3 ? SGI_OK : SGI_ERR_HEADER);
@@ -402,22 +410,81 @@ static void bit_flips_are_caught(void **state)
 static void garbage_payload(void **state)
 {
     (void)state;
-    sgi_info info;
-    sgi_read_header(stream, stream_len, &info);
-    uint8_t *s = malloc(stream_len);
-    uint32_t seed = 99;
+    uint8_t *s = malloc(stream_len), *piece = malloc(stream_len);
+    uint32_t end[SGI_MAX_LAYERS], seed = 99;
+    unsigned layers = th_layout(stream, (uint32_t)stream_len, end, piece);
+    assert_true(layers > 1 && end[layers - 1] == stream_len);
     for (int round = 0; round < 20; round++) {
         memcpy(s, stream, stream_len);
-        for (size_t i = info.header_bytes; i < stream_len; i++) {
+        /* garbage pieces under intact tables decode; garbage tables are
+         * refused (a table holds little room for chance) */
+        int tables_too = round >= 16;
+        for (size_t i = end[0] - 1; i < stream_len; i++) {
             seed = seed * 1664525u + 1013904223u;
-            s[i] = (uint8_t)(seed >> 24);
+            if (piece[i] || tables_too)
+                s[i] = (uint8_t)(seed >> 24);
         }
         reseal(s, stream_len);
         th_decode_result r = th_decode(s, stream_len, SGI_LEVEL_FINEST, 129, 0);
-        assert_int_equal(r.status, SGI_OK);
+        if (tables_too)
+            assert_true(r.status == SGI_OK || r.status == SGI_ERR_LAYER);
+        else
+            assert_int_equal(r.status, SGI_OK);
         assert_true(r.guards_intact);
         th_result_free(&r);
     }
+    free(s);
+    free(piece);
+}
+
+/* Every field of a layer table at its bounds, through sgi_read_layer, and
+ * a damaged table in a stream refused with its status, even in a prefix. */
+static void layer_tables(void **state)
+{
+    (void)state;
+    sgi_info in;
+    assert_int_equal(sgi_read_header(stream, stream_len, &in), SGI_OK);
+    assert_true(in.levels == 4 && in.nplanes[0] > 0);
+    in.nplanes[4] = 0; /* level 4 codes nothing in this table test */
+    sgi_layer ly;
+    struct {
+        uint8_t bytes[8];
+        unsigned n, index;
+        uint32_t left;
+        sgi_status expect;
+    } cases[] = {
+        {{0x00, 5}, 2, 0, 100, SGI_OK},             /* level 0 only, 5 bytes */
+        {{0x02, 5, 0, 7}, 4, 0, 100, SGI_OK},        /* levels 0 .. 2 */
+        {{0x02, 5, 0}, 3, 0, 100, SGI_NEED_MORE},    /* cut inside the table */
+        {{0x10, 5}, 2, 0, 100, SGI_ERR_LAYER},      /* first above last */
+        {{0x05, 1, 1, 1, 1, 0, 0}, 7, 0, 100, SGI_ERR_LAYER}, /* last above the levels */
+        {{0x44, 1}, 2, 0, 100, SGI_ERR_LAYER},      /* bytes for a level without planes */
+        {{0x44, 0}, 2, 0, 100, SGI_OK},             /* ... none is fine */
+        {{0x00, 98}, 2, 0, 100, SGI_ERR_LAYER},     /* ends the payload: no room for the next */
+        {{0x00, 99}, 2, 0, 100, SGI_ERR_LAYER},     /* past the payload */
+        {{0x00, 98}, 2, in.layers - 1, 100, SGI_OK}, /* the last layer ends it exactly */
+        {{0x00, 97}, 2, in.layers - 1, 100, SGI_ERR_LAYER}, /* ... and no earlier */
+        {{0x00, 0xFF, 0xFF, 0xFF, 0x7F}, 5, 0, 1u << 29, SGI_OK},      /* 2^28 - 1 */
+        {{0x00, 0xFF, 0xFF, 0xFF, 0xFF, 1}, 6, 0, 1u << 29, SGI_ERR_LAYER}, /* 5 bytes */
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof *cases; i++) {
+        sgi_status st = sgi_read_layer(cases[i].bytes, cases[i].n, &in, cases[i].index,
+                                       cases[i].left, &ly);
+        if (st != cases[i].expect)
+            fail_msg("layer case %zu: status %d, want %d", i, st, cases[i].expect);
+    }
+    assert_int_equal(sgi_read_layer(cases[1].bytes, 4, &in, in.layers, 100, &ly), SGI_ERR_ARG);
+    /* in a stream: layer 1's table names a level past the stream's */
+    uint8_t *s = malloc(stream_len);
+    uint32_t end[SGI_MAX_LAYERS];
+    th_layout(stream, (uint32_t)stream_len, end, NULL);
+    memcpy(s, stream, stream_len);
+    s[end[0]] = 0x0F;
+    reseal(s, stream_len);
+    assert_int_equal(decode_status(s, stream_len), SGI_ERR_LAYER);
+    assert_int_equal(decode_status(s, end[0] + 1), SGI_ERR_LAYER);
+    /* a prefix cut inside a table decodes what came before it */
+    assert_int_equal(decode_status(stream, end[0] + 1), SGI_PARTIAL);
     free(s);
 }
 
@@ -436,9 +503,9 @@ static void api_misuse(void **state)
     assert_int_equal(sgi_decoder_feed(&d, stream, 10), SGI_ERR_TRUNCATED);
     assert_null(sgi_decoder_info(&d));
     /* every status has its own message; an unknown one says so */
-    for (int a = -9; a <= 2; a++) {
+    for (int a = -10; a <= 2; a++) {
         assert_string_not_equal(sgi_status_str((sgi_status)a), "unknown status");
-        for (int b = -9; b < a; b++)
+        for (int b = -10; b < a; b++)
             assert_string_not_equal(sgi_status_str((sgi_status)a), sgi_status_str((sgi_status)b));
     }
     assert_string_equal(sgi_status_str((sgi_status)-100), "unknown status");
@@ -457,6 +524,7 @@ int main(void)
         cmocka_unit_test(bad_headers),
         cmocka_unit_test(bit_flips_are_caught),
         cmocka_unit_test(garbage_payload),
+        cmocka_unit_test(layer_tables),
         cmocka_unit_test(api_misuse),
     };
     return cmocka_run_group_tests_name("decoder", tests, setup, teardown);

@@ -21,6 +21,10 @@ CACHE=build/bench
 mkdir -p "$CACHE"
 BUDGETS="1500 3000 12000"
 PLOT_BUDGETS="1000 2000 4500 6500 9000 18000 24000"
+# prefixes of a 12,000-byte stream against files of the same size, on
+# sizes between the layer ends (800 * 1.25^j)
+PREFIX_MESHES=${PREFIX_MESHES:-bunny00 camel armadillo}
+PREFIX_SIZES="1100 1400 1800 2200 2800 3500 4400 5500 6900 8700 10800"
 
 metric() { "$BIN/sgi-metric" "$1" "$2" --samples "${3:-1000000}"; }
 psnr() { awk '{print $(NF-1)}'; }
@@ -48,11 +52,38 @@ best() {
         END { if (!f) printf "-" }' "$2"
 }
 
+# prefixes MESH SRC GIM: a row of the prefix table, and the single-layer
+# files (--layers 1) at the three budgets
+prefixes() {
+    "$BIN/sgi-encode" "$3" -o "$T/full.sgi" --bytes 12000 >/dev/null
+    row="| $1 |"
+    for b in $PREFIX_SIZES; do
+        "$BIN/sgi-decode" "$T/full.sgi" --bytes "$b" -o "$T/p.ply" 2>/dev/null
+        "$BIN/sgi-encode" "$3" -o "$T/f.sgi" --bytes "$b" >/dev/null
+        "$BIN/sgi-decode" "$T/f.sgi" -o "$T/f.ply" 2>/dev/null
+        a=$(metric "$2" "$T/p.ply" 300000 | psnr)
+        f=$(metric "$2" "$T/f.ply" 300000 | psnr)
+        echo "$1 $b $a $f" >>"$OUT/prefix.dat"
+        row="$row $(awk -v a="$a" -v f="$f" 'BEGIN {printf "%.2f", a - f}') |"
+    done
+    echo "$row" >>"$T/prefix"
+    one="| $1 |"
+    for b in $BUDGETS; do
+        "$BIN/sgi-encode" "$3" -o "$T/f.sgi" --bytes "$b" --layers 1 >/dev/null
+        "$BIN/sgi-decode" "$T/f.sgi" -o "$T/f.ply" 2>/dev/null
+        one="$one $(metric "$2" "$T/f.ply" | psnr) |"
+    done
+    echo "$one" >>"$T/onelayer"
+}
+
 echo "### Remeshing (513x513, flat octahedron)"
 echo
 echo "| mesh | vertices | encode (s): read+simplify / parametrize / remesh / code (total) | peak MB | stretch efficiency: sphere / image | remesh alone | RMS mesh to remesh / remesh to mesh |"
 echo "|---|---|---|---|---|---|---|"
 : >"$T/rd"
+: >"$T/prefix"
+: >"$T/onelayer"
+: >"$OUT/prefix.dat"
 for m in "$@"; do
     src="$MESHES/$m.off"
     log="$T/$m.log"
@@ -82,6 +113,7 @@ for m in "$@"; do
         esac
         echo "sgi $(size "$T/o.sgi") $p" >>"$OUT/rd-$m.dat"
     done
+    case " $PREFIX_MESHES " in *" $m "*) prefixes "$m" "$src" "$T/$m.pfm" ;; esac
     peer "$m" meshlab >"$T/meshlab"
     peer "$m" openmesh >"$T/openmesh"
     awk '$1 == "point" {print "meshlab", $2, $3}' "$T/meshlab" >>"$OUT/rd-$m.dat"
@@ -113,3 +145,20 @@ echo
 echo "| mesh | sgi at 1500 / 3000 / 12000 B | MeshLab quadric edge collapse + Draco, best at or under each budget | sgi − MeshLab+Draco (dB) | OpenMesh decimation + Draco (second row) |"
 echo "|---|---|---|---|---|"
 cat "$T/rd"
+echo
+echo "### Prefixes of a 12,000-byte stream"
+echo
+echo "PSNR of the stream cut at each size minus that of a file encoded at that size (dB; 300,000 samples each way; every point in docs/prefix.dat)."
+echo
+printf '| mesh |'
+for b in $PREFIX_SIZES; do printf ' %s B |' "$b"; done
+printf '\n|---|'
+for b in $PREFIX_SIZES; do printf -- '---|'; done
+printf '\n'
+cat "$T/prefix"
+echo
+echo "### One layer (--layers 1) at 1500 / 3000 / 12000 B"
+echo
+echo "| mesh | 1500 B | 3000 B | 12000 B |"
+echo "|---|---|---|---|"
+cat "$T/onelayer"

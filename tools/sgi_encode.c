@@ -38,6 +38,9 @@ static void usage(FILE *f)
             "                      most N bytes, within 1%% of N unless the shape needs less\n"
             "  --levels L          wavelet levels (default: down to 5x5, 7 for 513x513)\n"
             "  --normal-weight W   weight of the normal over the tangential components (default 3)\n"
+            "  --layers Q          quality layers, 1 to 32 (default: at 800 bytes and each\n"
+            "                      1.25 times the one before): any prefix of the file decodes\n"
+            "                      to about the best file of its size\n"
             "  -v                  per-stage time, memory and packet sizes on stderr\n"
             "exit status: 0 ok, 1 failure, 2 usage error\n");
 }
@@ -209,6 +212,14 @@ static int parse_args(int argc, char **argv, options *o)
             o->write_png = argv[++i];
         } else if (!strcmp(a, "--levels") && v) {
             o->code.levels = (int)cli_parse_count(argv[++i], 99);
+        } else if (!strcmp(a, "--layers") && v) {
+            long q = cli_parse_count(argv[++i], 99);
+            if (q < 1) {
+                fprintf(stderr, "sgi-encode: --layers takes a count from 1 to %d, not '%s'\n",
+                        SGI_MAX_LAYERS, v);
+                return CLI_USAGE;
+            }
+            o->code.layers = (int)q;
         } else if (!strcmp(a, "--normal-weight") && v) {
             if (number(a, argv[++i], -1e9, 1e9, &x) < 0)
                 return CLI_USAGE;
@@ -245,6 +256,9 @@ static void print_coding(const sgi_encode_stats *st)
     fprintf(stderr, "sgi-encode: header %zu bytes; packets kept/coded:", st->header_bytes);
     for (int l = 0; l <= st->levels; l++)
         fprintf(stderr, " %zu/%zu", st->packet_bytes[l], st->packet_coded[l]);
+    fprintf(stderr, "\nsgi-encode: %d layers, ending at bytes", st->layers);
+    for (int j = 0; j < st->layers; j++)
+        fprintf(stderr, " %zu", st->layer_end[j]);
     fprintf(stderr, "\n");
 }
 

@@ -20,6 +20,36 @@ static void usage(FILE *f)
                "exit status: 0 intact, 1 corrupt, truncated or unreadable, 2 usage error\n");
 }
 
+/* Print each layer's table; add its pieces to packet[].  0 on a bad table. */
+static int walk_layers(const uint8_t *s, size_t len, const sgi_info *in, uint32_t *packet)
+{
+    size_t pos = in->header_bytes;
+    uint32_t left = in->payload_bytes;
+    for (unsigned j = 0; j < in->layers; j++) {
+        sgi_layer ly;
+        sgi_status st = pos <= len ? sgi_read_layer(s + pos, len - pos, in, j, left, &ly)
+                                   : SGI_NEED_MORE;
+        if (st != SGI_OK) {
+            printf("layer %-7u %s\n", j, st == SGI_NEED_MORE ? "missing: the file ends before it"
+                                                             : sgi_status_str(st));
+            return st == SGI_NEED_MORE;
+        }
+        uint32_t bytes = ly.table_bytes;
+        for (unsigned l = ly.first; l <= ly.last; l++) {
+            bytes += ly.piece_bytes[l];
+            packet[l] += ly.piece_bytes[l];
+        }
+        printf("layer %-7u bytes %zu..%zu, levels %u..%u:", j, pos, pos + bytes, ly.first,
+               ly.last);
+        for (unsigned l = ly.first; l <= ly.last; l++)
+            printf(" %u", ly.piece_bytes[l]);
+        printf("\n");
+        pos += bytes;
+        left -= bytes;
+    }
+    return 1;
+}
+
 int main(int argc, char **argv)
 {
     if (argc == 2 && (!strcmp(argv[1], "-h") || !strcmp(argv[1], "--help"))) {
@@ -56,13 +86,16 @@ int main(int argc, char **argv)
     printf("offset        %.9g %.9g %.9g\n", f32(in.offset_bits[0]), f32(in.offset_bits[1]),
            f32(in.offset_bits[2]));
     printf("scale         %.9g per unit\n", f32(in.scale_bits));
-    printf("header        %u bytes, payload %u bytes\n", in.header_bytes, in.payload_bytes);
+    printf("header        %u bytes, payload %u bytes, %u layers, reconstruction at %u/16\n",
+           in.header_bytes, in.payload_bytes, in.layers, in.recon_q4);
+    uint32_t packet[SGI_MAX_LEVELS + 1] = {0};
+    int layout_ok = walk_layers(s, len, &in, packet);
     for (unsigned l = 0; l <= in.levels; l++) {
         uint32_t g = sgi_level_grid(&in, l);
         printf("packet %u      level %u (%ux%u): %u bytes, %u bit planes\n", l, l, g, g,
-               in.packet_bytes[l], in.nplanes[l]);
+               packet[l], in.nplanes[l]);
     }
-    int rc = CLI_OK;
+    int rc = layout_ok ? CLI_OK : CLI_FAIL;
     if (cli_check_stream(s, len, &in, err, sizeof err) != 0) {
         printf("integrity     %s\n", err);
         rc = CLI_FAIL;

@@ -66,6 +66,34 @@ void sgi_scan_init(sgi_scan *sc, int32_t *buf, uint32_t n, uint32_t stride, uint
     sc->done = nplanes <= 0;
 }
 
+void sgi_scan_save(const sgi_scan *sc, sgi_scan_saved *out)
+{
+    out->morton = sc->morton;
+    out->plane = sc->plane;
+    out->t = sc->t;
+    out->s = sc->s;
+    out->pending_sign = sc->pending_sign;
+    out->done = sc->done;
+    for (unsigned i = 0; i < SGI_NCTX; i++) {
+        out->p[i] = sc->ctx[i].p;
+        out->n[i] = sc->ctx[i].n;
+    }
+}
+
+void sgi_scan_resume(sgi_scan *sc, const sgi_scan_saved *in)
+{
+    sc->morton = in->morton;
+    sc->plane = in->plane;
+    sc->t = in->t;
+    sc->s = in->s;
+    sc->pending_sign = in->pending_sign;
+    sc->done = in->done;
+    for (unsigned i = 0; i < SGI_NCTX; i++) {
+        sc->ctx[i].p = in->p[i];
+        sc->ctx[i].n = in->n[i];
+    }
+}
+
 /* Move past the subtree at (morton, s) to the next node in pre-order. */
 static void skip_subtree(sgi_scan *sc, const sgi_tree *tr)
 {

@@ -80,6 +80,20 @@ typedef struct {
     sgi_ctx ctx[SGI_NCTX];
 } sgi_scan;
 
+/* A paused scan, packed: the cursor and the contexts, all a scan of the
+ * same level needs to resume after sgi_scan_init (the decoder keeps one per
+ * level while the layers interleave the levels). */
+typedef struct {
+    uint32_t morton;
+    int8_t plane;
+    uint8_t t, s, pending_sign, done;
+    uint8_t n[SGI_NCTX];
+    uint16_t p[SGI_NCTX];
+} sgi_scan_saved;
+
+void sgi_scan_save(const sgi_scan *sc, sgi_scan_saved *out);
+void sgi_scan_resume(sgi_scan *sc, const sgi_scan_saved *in);
+
 /* Set up the scan of level `level` (0 = low band) whose grid is m x m at
  * `stride` in an n x n buffer, coded with nplanes bit planes. */
 void sgi_scan_init(sgi_scan *sc, int32_t *buf, uint32_t n, uint32_t stride, uint32_t m,

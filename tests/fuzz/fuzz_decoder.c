@@ -54,12 +54,10 @@ static const uint8_t *reseal(const uint8_t *data, size_t size)
     memset(sealed + SGI_HDR_CRC, 0, 4);
     size_t h = SGI_HDR_FIXED_SIZE;
     unsigned levels = sealed[SGI_HDR_LEVELS] <= SGI_MAX_LEVELS ? sealed[SGI_HDR_LEVELS] : 0;
-    for (unsigned l = 0; l <= levels && h < size; l++) {
+    h += levels + 1u; /* plane counts, then the payload length */
+    while (h < size && (sealed[h] & 0x80))
         h++;
-        while (h < size && (sealed[h] & 0x80))
-            h++;
-        h++;
-    }
+    h++;
     if (h + 2 <= size) {
         uint32_t hc = sgi_crc32(0, sealed, h) & 0xFFFFu;
         sealed[h] = (uint8_t)hc;

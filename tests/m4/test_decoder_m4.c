@@ -13,6 +13,7 @@
 #include "fmt.h"
 #include "sgi_decoder.h"
 #include "semihost.h"
+#include "stream_layout.h"
 
 uint32_t cycles_now(void);
 void cycles_start(void);
@@ -22,7 +23,7 @@ void cycles_start(void);
 #define GUARD 64u /* words each side */
 #define CANARY 0xA5C3E1F7u
 
-static uint8_t stream[MAX_STREAM], work[MAX_STREAM + 1];
+static uint8_t stream[MAX_STREAM], work[MAX_STREAM + 1], piece[MAX_STREAM];
 static int32_t arena[MAX_GRID * MAX_GRID * 3u + 2u * GUARD];
 static int passed, failed;
 static char line[160];
@@ -179,13 +180,16 @@ static void test_stream(const char *file, unsigned level, uint32_t want)
         result b = decode(work, len, level, bytes, len);
         report(file, "a flipped bit is caught", b.st < 0 && b.guards);
     }
-    /* garbage payloads that pass the CRC: the decoder stays in its memory */
-    uint32_t seed = 7;
+    /* garbage pieces under intact layer tables that pass the CRC: the
+     * decoder stays in its memory */
+    uint32_t seed = 7, end[SGI_MAX_LAYERS];
+    report(file, "the layer tables are whole", th_layout(stream, len, end, piece) == info.layers);
     for (int round = 0; round < 4; round++) {
         copy(work, stream, len);
         for (uint32_t i = info.header_bytes; i < len; i++) {
             seed = seed * 1664525u + 1013904223u;
-            work[i] = (uint8_t)(seed >> 24);
+            if (piece[i])
+                work[i] = (uint8_t)(seed >> 24);
         }
         reseal(work, len);
         result b = decode(work, len, level, bytes, 512);
