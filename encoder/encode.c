@@ -14,6 +14,7 @@
 #include "rate.h"
 #include "sgi_grid.h"
 #include "wavelet97.h"
+#include "closed_loop.h"
 
 void sgi_encode_defaults(sgi_encode_params *p)
 {
@@ -21,6 +22,7 @@ void sgi_encode_defaults(sgi_encode_params *p)
     p->levels = 0;
     p->normal_weight = 3.0;
     p->layers = 0;
+    p->search = 1;
 }
 
 /* reconstruction point in an interval, 1/16ths: above the middle measured
@@ -97,14 +99,103 @@ static double frame_coords(const float *xyz, int n, float offset[3], float *scal
     return sqrt(d2);
 }
 
-/* forward transform, coarse levels in place, details in local frames */
-static void analyse(double *img, int n, int levels)
+/* forward transform, coarse levels in place, details in local frames (or,
+ * with frames 0, in x, y, z) */
+static void analyse(double *img, int n, int levels, int frames)
 {
     for (int l = levels; l >= 1; l--) {
         int stride = 1 << (levels - l), m = (n - 1) / stride + 1;
         sgi97_forward_level(img, n, stride, m);
-        sgi_frames_from_xyz(img, n, stride, m);
+        if (frames)
+            sgi_frames_from_xyz(img, n, stride, m);
     }
+}
+
+/* Code every level, cut the packets into layers, write the stream (time
+ * spent added to the stats). */
+static int code_stream(const sgi_coef_image *ci, const sgi_stream_params *sp,
+                       const sgi_encode_params *prm, sgi_packet *pk, sgi_layout *lo,
+                       uint8_t **out, size_t *out_len, sgi_encode_stats *st, char *err,
+                       size_t errlen)
+{
+    int np = ci->levels + 1;
+    double t0 = sgi_seconds();
+    for (int l = 0; l < np; l++) {
+        sgi_packet_free(&pk[l]);
+        if (sgi_code_packet(ci, l, prm->max_bytes, &pk[l]) < 0)
+            return fail(err, errlen, "out of memory coding level %d", l);
+    }
+    double t1 = sgi_seconds();
+    st->seconds_coding += t1 - t0;
+    size_t sizes[SGI_MAX_LAYERS];
+    int nl = sgi_rate_layer_sizes(prm->max_bytes, prm->layers, sizes);
+    if (!sgi_rate_allocate(pk, np, sizes, nl, lo))
+        return fail(err, errlen, "a budget of %zu bytes is too small", prm->max_bytes);
+    free(*out);
+    *out = sgi_write_stream(sp, pk, lo, out_len);
+    st->seconds_rate += sgi_seconds() - t1;
+    return *out ? 0 : fail(err, errlen, "out of memory");
+}
+
+/* the quantiser's base step: the largest coefficient under 2^28 steps */
+static int quant_shift_for(sgi_coef_image *ci)
+{
+    double mq = sgi_max_quantized(ci);
+    int q = 0;
+    while (mq >= (double)(1u << 28) && q < SGI_MAX_QUANT_SHIFT) {
+        q++;
+        mq *= 0.5;
+    }
+    return q;
+}
+
+/* what -v reports of the stream kept */
+static void record(sgi_encode_stats *st, const sgi_packet *pk, const sgi_layout *lo, size_t len,
+                   int levels)
+{
+    st->levels = levels;
+    st->bytes = len;
+    st->header_bytes = len - sgi_layers_bytes(lo, lo->nlayers);
+    st->layers = lo->nlayers;
+    for (int j = 0; j < lo->nlayers; j++)
+        st->layer_end[j] = st->header_bytes + sgi_layers_bytes(lo, j + 1);
+    for (int l = 0; l <= levels; l++) {
+        st->packet_bytes[l] = lo->cut[lo->nlayers - 1][l];
+        st->packet_coded[l] = pk[l].len;
+        st->nplanes[l] = pk[l].nplanes;
+    }
+}
+
+/* The candidates of a search: weights around the asked one, each coded
+ * with open- and closed-loop frames. */
+typedef struct {
+    const double *orig; /* the image in coordinate units */
+    double diag;        /* its bounding-box diagonal, in the same units */
+    double best_error;
+    uint8_t *best;
+    size_t best_len;
+} search;
+
+/* Keep the stream if it is the first or its estimated error the least. */
+static int consider(search *se, uint8_t **cand, size_t len, sgi_encode_stats *st,
+                    const sgi_packet *pk, const sgi_layout *lo, int levels, int n,
+                    unsigned wq8, int closed)
+{
+    double e = se->orig ? sgi_surface_error(se->orig, *cand, len, n) : 0;
+    if (e < 0)
+        return -1;
+    if (se->best && !(e < se->best_error))
+        return 0;
+    free(se->best);
+    se->best = *cand;
+    se->best_len = len;
+    se->best_error = e;
+    *cand = NULL;
+    record(st, pk, lo, len, levels);
+    st->normal_weight = wq8 / 256.0;
+    st->closed_loop = closed;
+    st->estimated_psnr = e > 0 ? 20 * log10(se->diag / e) : 0;
+    return 0;
 }
 
 int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint8_t **out,
@@ -151,63 +242,82 @@ int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint
 
     double t0 = sgi_seconds();
     size_t cells = (size_t)n * n * 3;
-    double *img = malloc(cells * sizeof *img);
-    if (!img)
-        return fail(err, errlen, "out of memory");
-    for (size_t i = 0; i < cells; i++)
-        img[i] = ((double)xyz[i] - sp.offset[i % 3]) / sp.scale;
-    analyse(img, n, levels);
-
-    sgi_coef_image ci = {img, n, k, levels, wq8, 0, RECON_Q4};
-    double mq = sgi_max_quantized(&ci);
-    while (mq >= (double)(1u << 28) && ci.quant_shift < SGI_MAX_QUANT_SHIFT) {
-        ci.quant_shift++;
-        mq *= 0.5;
-    }
-    sp.quant_shift = ci.quant_shift;
-    double t1 = sgi_seconds();
-
+    double *orig = malloc(cells * sizeof *orig), *open = malloc(cells * sizeof *open);
+    double *wave = prm->search ? malloc(cells * sizeof *wave) : NULL;
+    double *img = prm->search ? malloc(cells * sizeof *img) : NULL;
+    uint8_t *cand = NULL;
     sgi_packet pk[SGI_MAX_LEVELS + 1];
     memset(pk, 0, sizeof pk);
     int np = levels + 1, rc = -1;
-    for (int l = 0; l < np; l++) {
-        if (sgi_code_packet(&ci, l, prm->max_bytes, &pk[l]) < 0) {
-            fail(err, errlen, "out of memory coding level %d", l);
-            goto done;
-        }
-    }
-    double t2 = sgi_seconds();
-    size_t sizes[SGI_MAX_LAYERS];
-    int nl = sgi_rate_layer_sizes(prm->max_bytes, prm->layers, sizes);
-    sgi_layout lo;
-    if (!sgi_rate_allocate(pk, np, sizes, nl, &lo)) {
-        fail(err, errlen, "a budget of %zu bytes is too small", prm->max_bytes);
-        goto done;
-    }
-    *out = sgi_write_stream(&sp, pk, &lo, out_len);
-    if (!*out) {
+    search se = {prm->search ? orig : NULL, diag / sp.scale, 0, NULL, 0};
+    if (!orig || !open || (prm->search && (!wave || !img))) {
         fail(err, errlen, "out of memory");
         goto done;
     }
-    double t3 = sgi_seconds();
-    stats->seconds_transform = t1 - t0;
-    stats->seconds_coding = t2 - t1;
-    stats->seconds_rate = t3 - t2;
-    stats->levels = levels;
-    stats->bytes = *out_len;
-    stats->header_bytes = *out_len - sgi_layers_bytes(&lo, lo.nlayers);
-    stats->layers = lo.nlayers;
-    for (int j = 0; j < lo.nlayers; j++)
-        stats->layer_end[j] = stats->header_bytes + sgi_layers_bytes(&lo, j + 1);
-    for (int l = 0; l < np; l++) {
-        stats->packet_bytes[l] = lo.cut[lo.nlayers - 1][l];
-        stats->packet_coded[l] = pk[l].len;
-        stats->nplanes[l] = pk[l].nplanes;
+    for (size_t i = 0; i < cells; i++)
+        orig[i] = ((double)xyz[i] - sp.offset[i % 3]) / sp.scale;
+    memcpy(open, orig, cells * sizeof *open);
+    analyse(open, n, levels, 1);
+    if (wave) {
+        memcpy(wave, orig, cells * sizeof *wave);
+        analyse(wave, n, levels, 0);
     }
+    stats->seconds_transform = sgi_seconds() - t0;
+
+    /* the normal weight asked, and with a search two thirds and four
+     * thirds of it (2 and 4 around the default 3), each open and closed loop */
+    unsigned weights[3] = {wq8, wq8 * 2 / 3, wq8 * 4 / 3};
+    int nw = prm->search ? 3 : 1;
+    for (int w = 0; w < nw; w++) {
+        if (weights[w] < SGI_MIN_NORMAL_WEIGHT || weights[w] > SGI_MAX_NORMAL_WEIGHT)
+            continue;
+        sgi_layout lo;
+        size_t len;
+        sgi_coef_image ci = {open, n, k, levels, weights[w], 0, RECON_Q4};
+        ci.quant_shift = quant_shift_for(&ci);
+        sp.normal_weight_q8 = weights[w];
+        sp.quant_shift = ci.quant_shift;
+        if (code_stream(&ci, &sp, prm, pk, &lo, &cand, &len, stats, err, errlen) < 0)
+            goto done;
+        if (prm->search) {
+            /* closed loop: the frames a decoder of this stream computes */
+            double t1 = sgi_seconds();
+            if (sgi_decoder_frames(img, wave, cand, len, n, levels) < 0) {
+                fail(err, errlen, "out of memory");
+                goto done;
+            }
+            stats->seconds_search += sgi_seconds() - t1;
+        }
+        double t2 = sgi_seconds();
+        if (consider(&se, &cand, len, stats, pk, &lo, levels, n, weights[w], 0) < 0) {
+            fail(err, errlen, "out of memory");
+            goto done;
+        }
+        stats->seconds_search += sgi_seconds() - t2;
+        if (!prm->search)
+            continue;
+        ci.coef = img;
+        if (code_stream(&ci, &sp, prm, pk, &lo, &cand, &len, stats, err, errlen) < 0)
+            goto done;
+        t2 = sgi_seconds();
+        if (consider(&se, &cand, len, stats, pk, &lo, levels, n, weights[w], 1) < 0) {
+            fail(err, errlen, "out of memory");
+            goto done;
+        }
+        stats->seconds_search += sgi_seconds() - t2;
+    }
+    *out = se.best;
+    *out_len = se.best_len;
+    se.best = NULL;
     rc = 0;
 done:
     for (int l = 0; l < np; l++)
         sgi_packet_free(&pk[l]);
+    free(se.best);
+    free(cand);
+    free(orig);
+    free(open);
+    free(wave);
     free(img);
     return rc;
 }

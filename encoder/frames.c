@@ -60,13 +60,13 @@ static void frame(const double *img, int n, int stride, int m, int x, int y,
             f[i][k] = i == k;
 }
 
-void sgi_frames_from_xyz(double *img, int n, int stride, int m)
+void sgi_frames_from_coarse(double *img, const double *coarse, int n, int stride, int m)
 {
     for (int y = 0; y < m; y++) {
         for (int x = (y & 1) ? 0 : 1; x < m; x += (y & 1) ? 1 : 2) {
             int band = (x & 1) ? ((y & 1) ? 3 : 1) : 2;
             double f[3][3];
-            frame(img, n, stride, m, x, y, &sgi_frame_stencils[band - 1], f);
+            frame(coarse, n, stride, m, x, y, &sgi_frame_stencils[band - 1], f);
             double *p = img + ((long)y * stride * n + (long)x * stride) * 3, d[3];
             for (int k = 0; k < 3; k++)
                 d[k] = p[k];
@@ -74,4 +74,9 @@ void sgi_frames_from_xyz(double *img, int n, int stride, int m)
                 p[i] = f[i][0] * d[0] + f[i][1] * d[1] + f[i][2] * d[2];
         }
     }
+}
+
+void sgi_frames_from_xyz(double *img, int n, int stride, int m)
+{
+    sgi_frames_from_coarse(img, img, n, stride, m);
 }

@@ -13,4 +13,9 @@
  * n x n image of xyz doubles into its local frame. */
 void sgi_frames_from_xyz(double *img, int n, int stride, int m);
 
+/* The same, with the frames taken from the coarse samples (even positions
+ * of the level grid) of another image: the coarse level a decoder will
+ * have, for closed-loop coding. */
+void sgi_frames_from_coarse(double *img, const double *coarse, int n, int stride, int m);
+
 #endif

@@ -22,10 +22,21 @@ typedef struct {
     int layers;           /* quality layers, 1..SGI_MAX_LAYERS, geometric from
                            * 800 bytes to the budget; 0 (default): at 800
                            * bytes and each 1.25 times the one before */
+    int search;           /* 1 (default): also try the normal weight times 2/3
+                           * and 4/3, and closed-loop frames (the details in
+                           * the frames the decoder computes from the coarse
+                           * levels it decodes), and keep the stream whose
+                           * estimated surface error is least; 0: the weight
+                           * as given, open loop */
 } sgi_encode_params;
 
 typedef struct {
-    double seconds_transform, seconds_coding, seconds_rate;
+    double seconds_transform, seconds_coding, seconds_rate, seconds_search;
+    double normal_weight; /* of the stream kept */
+    int closed_loop;      /* 1 when its frames are the decoder's */
+    double estimated_psnr; /* dB against the bounding-box diagonal, from the
+                            * encoder's estimate of its surface error (with
+                            * search; 0 without) */
     int levels; /* as used */
     size_t bytes;
     size_t header_bytes;

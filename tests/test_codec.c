@@ -12,6 +12,7 @@
 
 #include "helpers.h"
 #include "sgi_encoder.h"
+#include "sgi_grid.h"
 
 static const size_t budgets[] = {1500, 3000, 12000, 48000};
 #define NB (sizeof budgets / sizeof *budgets)
@@ -20,12 +21,13 @@ static const size_t budgets[] = {1500, 3000, 12000, 48000};
  * above (a measurement that flatters) until the table is updated */
 static const double measured[GIM_NSHAPES][NB] = {
     /* format 2: on these samples the reconstruction point above the middle
-     * costs about 0.15 dB and the layer tables 0.1 to 0.4 dB (both pay on
-     * the surface metric of real meshes, BENCHMARKS.md) */
-    {70.56, 77.72, 95.69, 113.73}, /* sphere */
-    {67.45, 75.42, 93.71, 109.04}, /* ellipsoid */
-    {64.64, 71.81, 90.33, 109.91}, /* blob */
-    {61.87, 70.38, 88.46, 108.51}, /* superquadric */
+     * costs about 0.15 dB, the layer tables 0.1 to 0.4 dB, and the search,
+     * which keeps the stream of least estimated surface error, up to 1 dB
+     * (all three pay on the surface metric of real meshes, BENCHMARKS.md) */
+    {70.04, 77.43, 95.64, 113.73}, /* sphere */
+    {66.59, 74.91, 93.33, 109.24}, /* ellipsoid */
+    {64.69, 71.41, 89.81, 109.91}, /* blob */
+    {61.51, 69.43, 87.69, 108.96}, /* superquadric */
 };
 
 /* PSNR on the samples rises with the byte budget, and every file fits its
@@ -61,21 +63,30 @@ static void rate_distortion(void **state)
     }
 }
 
-/* Quality layers: a stream cut where a layer ends decodes about as well as
- * a file encoded at that size, and better than the cut at the layer before;
- * a cut inside a layer lies between the two. */
+/* blob at 513, search off (fixed weight, open loop), into *len bytes */
+static uint8_t *blob_fixed(const gim *g, size_t bytes, size_t *len, sgi_encode_stats *st)
+{
+    sgi_encode_params p;
+    sgi_encode_defaults(&p);
+    p.max_bytes = bytes;
+    p.search = 0;
+    uint8_t *out;
+    char err[256];
+    assert_int_equal(sgi_encode_image(g->xyz, g->n, &p, &out, len, st, err, sizeof err), 0);
+    return out;
+}
+
+/* Quality layers: a stream cut where a layer ends decodes to the same
+ * samples as a file encoded at that size with the same settings, and
+ * better than the cut at the layer before; a cut inside a layer lies
+ * between the two. */
 static void prefixes_are_good_files(void **state)
 {
     (void)state;
     gim ref = th_shape(GIM_BLOB, 513);
-    sgi_encode_params p;
-    sgi_encode_defaults(&p);
-    p.max_bytes = 12000;
     sgi_encode_stats st;
-    uint8_t *full;
     size_t len;
-    char err[256];
-    assert_int_equal(sgi_encode_image(ref.xyz, ref.n, &p, &full, &len, &st, err, sizeof err), 0);
+    uint8_t *full = blob_fixed(&ref, 12000, &len, &st);
     assert_true(st.layers >= 10 && st.layer_end[st.layers - 1] == len);
     double last = 0;
     for (int j = 1; j < st.layers; j++) {
@@ -83,13 +94,14 @@ static void prefixes_are_good_files(void **state)
         assert_true(cut > st.layer_end[j - 1]);
         th_decode_result r = th_decode(full, cut, SGI_LEVEL_FINEST, 0, 0);
         assert_int_equal(r.status, j + 1 < st.layers ? SGI_PARTIAL : SGI_OK);
-        double pre = gim_psnr(&ref, &r.image, 1);
-        th_result_free(&r);
         size_t flen;
-        uint8_t *file = th_encode_shape(GIM_BLOB, 513, cut, 0, &flen);
-        r = th_decode(file, flen, SGI_LEVEL_FINEST, 0, 0);
-        double whole = gim_psnr(&ref, &r.image, 1);
+        uint8_t *file = blob_fixed(&ref, cut, &flen, NULL);
+        th_decode_result f = th_decode(file, flen, SGI_LEVEL_FINEST, 0, 0);
+        double pre = gim_psnr(&ref, &r.image, 1), whole = gim_psnr(&ref, &f.image, 1);
+        assert_int_equal(flen, cut);
+        assert_memory_equal(r.image.xyz, f.image.xyz, sizeof(float) * 3 * 513 * 513);
         th_result_free(&r);
+        th_result_free(&f);
         free(file);
         /* halfway into the next layer */
         double mid = 0;
@@ -100,14 +112,63 @@ static void prefixes_are_good_files(void **state)
         }
         print_message("cut at %5zu bytes: %.2f dB, a file of that size %.2f dB; halfway to the "
                       "next layer %.2f dB\n", cut, pre, whole, mid);
-        assert_true(pre > whole - 0.5);
         assert_true(pre > last);
         if (j + 1 < st.layers)
-            assert_true(mid > pre && mid > last);
+            assert_true(mid > pre);
         last = pre;
     }
     free(full);
     gim_free(&ref);
+}
+
+/* The encoder's estimate of the surface error, on a sphere where the true
+ * one is known (each decoded point's distance to the sphere is | |p| - R |):
+ * within 0.3 dB, at a low and a high rate. */
+static void surface_estimate(void **state)
+{
+    (void)state;
+    gim g = th_shape(GIM_SPHERE, 129);
+    double r0 = 0;
+    for (int i = 0; i < g.n * g.n; i++)
+        r0 += sqrt((double)g.xyz[3 * i] * g.xyz[3 * i] + (double)g.xyz[3 * i + 1] * g.xyz[3 * i + 1] +
+                   (double)g.xyz[3 * i + 2] * g.xyz[3 * i + 2]);
+    r0 /= (double)g.n * g.n;
+    size_t bytes[2] = {600, 4000};
+    for (int b = 0; b < 2; b++) {
+        sgi_encode_params p;
+        sgi_encode_defaults(&p);
+        p.max_bytes = bytes[b];
+        uint8_t *out;
+        size_t len;
+        char err[256];
+        sgi_encode_stats st;
+        assert_int_equal(sgi_encode_image(g.xyz, g.n, &p, &out, &len, &st, err, sizeof err), 0);
+        th_decode_result r = th_decode(out, len, SGI_LEVEL_FINEST, 0, 0);
+        double sum = 0, lo[3] = {1e30, 1e30, 1e30}, hi[3] = {-1e30, -1e30, -1e30};
+        long count = 0;
+        for (int y = 0; y < g.n; y++)
+            for (int x = 0; x < g.n; x++) {
+                const float *q = r.image.xyz + 3 * (y * g.n + x), *o = g.xyz + 3 * (y * g.n + x);
+                for (int c = 0; c < 3; c++) {
+                    lo[c] = o[c] < lo[c] ? o[c] : lo[c];
+                    hi[c] = o[c] > hi[c] ? o[c] : hi[c];
+                }
+                if (sgi_grid_is_copy(g.n, x, y))
+                    continue;
+                double d = sqrt((double)q[0] * q[0] + (double)q[1] * q[1] + (double)q[2] * q[2]) - r0;
+                sum += d * d;
+                count++;
+            }
+        double diag = sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                           (hi[2] - lo[2]) * (hi[2] - lo[2]));
+        double truth = 20 * log10(diag / sqrt(sum / (double)count));
+        print_message("sphere 129 at %zu bytes: estimated %.2f dB, radial error %.2f dB\n",
+                      bytes[b], st.estimated_psnr, truth);
+        assert_true(fabs(st.estimated_psnr - truth) < 0.3); /* 3.5 % in RMS */
+        th_result_free(&r);
+        free(out);
+    }
+    gim_free(&g);
 }
 
 /* A budget larger than the whole stream gives the whole stream. */
@@ -202,6 +263,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(rate_distortion),
         cmocka_unit_test(prefixes_are_good_files),
+        cmocka_unit_test(surface_estimate),
         cmocka_unit_test(small_shape_fits_whole),
         cmocka_unit_test(parameters_recorded),
         cmocka_unit_test(bad_images_refused),

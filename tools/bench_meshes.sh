@@ -96,7 +96,7 @@ for m in "$@"; do
     stages=$(grep 'parametrize' "$log" | sed 's/.*read \([0-9.]*\) s, simplify \([0-9.]*\) s, parametrize \([0-9.]*\) s.*remesh \([0-9.]*\) s.*/\1 \2 \3 \4/')
     seff=$(grep -o 'sphere stretch efficiency [0-9.]*' "$log" | awk '{print $4}')
     geff=$(grep -o 'geometry image [0-9x]*, stretch efficiency [0-9.]*' "$log" | awk '{print $NF}')
-    code=$(grep 'transform' "$log" | sed 's/.*transform \([0-9.]*\) s, coding \([0-9.]*\) s, rate allocation \([0-9.]*\) s.*/\1 \2 \3/' | awk '{printf "%.2f", $1 + $2 + $3}')
+    code=$(grep 'transform' "$log" | sed 's/.*transform \([0-9.]*\) s, coding \([0-9.]*\) s, rate allocation \([0-9.]*\) s, search \([0-9.]*\) s.*/\1 \2 \3 \4/' | awk '{printf "%.2f", $1 + $2 + $3 + $4}')
     metric "$src" "$T/$m.pfm" >"$T/rem"
     rem=$(psnr <"$T/rem")
     dirs=$(sed 's/.*A->B \([0-9.e+-]*\), B->A \([0-9.e+-]*\)).*/\1 \2/' "$T/rem" | awk '{printf "%.3g / %.3g (%.2fx)", $1, $2, $2 / $1}')

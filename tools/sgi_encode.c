@@ -38,6 +38,9 @@ static void usage(FILE *f)
             "                      most N bytes, within 1%% of N unless the shape needs less\n"
             "  --levels L          wavelet levels (default: down to 5x5, 7 for 513x513)\n"
             "  --normal-weight W   weight of the normal over the tangential components (default 3)\n"
+            "  --search on|off     also code with 2/3 and 4/3 of that weight and with the\n"
+            "                      decoder's own frames (closed loop), keep the stream whose\n"
+            "                      estimated surface error is least (default on: about 1 s)\n"
             "  --layers Q          quality layers, 1 to 32 (default: at 800 bytes and each\n"
             "                      1.25 times the one before): any prefix of the file decodes\n"
             "                      to about the best file of its size\n"
@@ -212,6 +215,10 @@ static int parse_args(int argc, char **argv, options *o)
             o->write_png = argv[++i];
         } else if (!strcmp(a, "--levels") && v) {
             o->code.levels = (int)cli_parse_count(argv[++i], 99);
+        } else if (!strcmp(a, "--search") && v) {
+            if ((c = choice(a, argv[++i], "on", "off")) < 0)
+                return CLI_USAGE;
+            o->code.search = !c;
         } else if (!strcmp(a, "--layers") && v) {
             long q = cli_parse_count(argv[++i], 99);
             if (q < 1) {
@@ -250,9 +257,15 @@ static void print_coding(const sgi_encode_stats *st)
     for (int l = 0; l <= st->levels; l++)
         fprintf(stderr, "sgi-encode: level %d: %d planes, %zu bytes coded\n", l, st->nplanes[l],
                 st->packet_coded[l]);
-    fprintf(stderr, "sgi-encode: transform %.3f s, coding %.3f s, rate allocation %.3f s; "
-                    "peak memory %ld MB\n",
-            st->seconds_transform, st->seconds_coding, st->seconds_rate, peak_rss_mb());
+    fprintf(stderr, "sgi-encode: transform %.3f s, coding %.3f s, rate allocation %.3f s, "
+                    "search %.3f s; peak memory %ld MB\n",
+            st->seconds_transform, st->seconds_coding, st->seconds_rate, st->seconds_search,
+            peak_rss_mb());
+    fprintf(stderr, "sgi-encode: kept normal weight %.3f, %s-loop frames", st->normal_weight,
+            st->closed_loop ? "closed" : "open");
+    if (st->estimated_psnr > 0)
+        fprintf(stderr, ", estimated surface PSNR %.2f dB", st->estimated_psnr);
+    fprintf(stderr, "\n");
     fprintf(stderr, "sgi-encode: header %zu bytes; packets kept/coded:", st->header_bytes);
     for (int l = 0; l <= st->levels; l++)
         fprintf(stderr, " %zu/%zu", st->packet_bytes[l], st->packet_coded[l]);
