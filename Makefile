@@ -115,17 +115,17 @@ $(OBJ)/tests/%.o: tests/%.c $(ALL_H) | deps
 
 $(LIB)/libsgidec.a: $(DEC_OBJ)
 	@mkdir -p $(LIB)
-	$(AR) rcs $@ $^
+	rm -f $@ && $(AR) rcs $@ $^
 $(LIB)/libsgienc.a: $(ENC_OBJ)
 	@mkdir -p $(LIB)
-	$(AR) rcs $@ $^
+	rm -f $@ && $(AR) rcs $@ $^
 $(LIB)/libsgihost.a: $(HOST_OBJ)
 	@mkdir -p $(LIB)
-	$(AR) rcs $@ $^
+	rm -f $@ && $(AR) rcs $@ $^
 # the firmware core built for the host: the USB emulator's device and its tests
 $(LIB)/libsgifw.a: $(FW_OBJ)
 	@mkdir -p $(LIB)
-	$(AR) rcs $@ $^
+	rm -f $@ && $(AR) rcs $@ $^
 
 HOST_LIBS := $(LIB)/libsgihost.a $(LIB)/libsgienc.a $(LIB)/libsgidec.a
 
