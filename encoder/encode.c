@@ -218,7 +218,7 @@ int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint
         return fail(err, errlen, "normal weight %g outside %.2f..%.0f", prm->normal_weight,
                     SGI_MIN_NORMAL_WEIGHT / 256.0, SGI_MAX_NORMAL_WEIGHT / 256.0);
     if (prm->layers < 0 || prm->layers > SGI_MAX_LAYERS)
-        return fail(err, errlen, "%d layers: a stream holds 1 to %d (0 chooses)", prm->layers,
+        return fail(err, errlen, "%d layers: a stream holds 1 to %d (0: the default ladder)", prm->layers,
                     SGI_MAX_LAYERS);
     sgi_stream_params sp = {k, levels, wq8, 0, RECON_Q4, {0, 0, 0}, 1};
     size_t min_bytes = sgi_header_bytes(levels + 1, 2) + 2; /* one empty layer */

@@ -6,7 +6,7 @@ BIN=${BIN:-build/bin}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 # every check below, counted: a check that is skipped fails the suite too
-PLANNED=101
+PLANNED=110
 pass=0
 fail=0
 
@@ -45,6 +45,15 @@ expect 0 "input intact after refusal" "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/aga
 expect 2 "bad --bytes" "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/x.sgi" --bytes lots
 expect 1 "too many levels" "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/x.sgi" --levels 9
 says "levels" "levels message"
+expect 2 "too many layers" "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/x.sgi" --layers 33
+says "from 1 to 32" "layer range named"
+expect 0 "one layer, no search" "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/one.sgi" --layers 1 --search off -v
+says "open-loop frames" "the stream kept, named"
+expect 0 "info of a one-layer stream" "$BIN/sgi-info" "$T/one.sgi"
+says ", 1 layers," "one layer in the header"
+expect 0 "info of the default stream" "$BIN/sgi-info" "$T/blob.sgi"
+says "^layer 3 " "the default 2500-byte stream has layers at 800, 1000, 1250, 1562, 1953 B"
+expect 2 "bad --search" "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/x.sgi" --search maybe
 expect 1 "missing input" "$BIN/sgi-encode" "$T/none.pfm" -o "$T/x.sgi"
 says "no such file" "missing input message"
 

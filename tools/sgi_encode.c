@@ -220,7 +220,7 @@ static int parse_args(int argc, char **argv, options *o)
                 return CLI_USAGE;
             o->code.search = !c;
         } else if (!strcmp(a, "--layers") && v) {
-            long q = cli_parse_count(argv[++i], 99);
+            long q = cli_parse_count(argv[++i], SGI_MAX_LAYERS);
             if (q < 1) {
                 fprintf(stderr, "sgi-encode: --layers takes a count from 1 to %d, not '%s'\n",
                         SGI_MAX_LAYERS, v);
