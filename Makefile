@@ -22,7 +22,7 @@ LDLIBS_HOST := -lOpenMeshTools -lOpenMeshCore -lpng -lstdc++ -lm -lpthread
 #     folders, and host/timer.h
 #   host library: include/, the encoder's API and mesh layer, itself
 #   tools and tests: everything they need
-INC_DEC  := -Iinclude -Idecoder -Idecoder/shared
+INC_DEC  := -Iinclude
 INC_ENC  := -Iinclude -Idecoder/shared -Iencoder -Iencoder/mesh -Iencoder/param -Iencoder/remesh -Ihost
 INC_HOST := -Iinclude -Ihost -Iencoder -Iencoder/mesh -Iencoder/param -Iencoder/remesh
 INC_FW   := -Iinclude -Ifirmware_demo

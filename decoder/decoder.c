@@ -6,7 +6,7 @@
 #include "frames.h"
 #include "range_coder.h"
 #include "wavelet97.h"
-#include "scan.h"
+#include "shared/scan.h"
 #include "sgi_grid.h"
 
 enum { PH_INIT = 0, PH_HEADER, PH_TABLE, PH_PIECE, PH_DONE, PH_FINISHED, PH_ERROR };

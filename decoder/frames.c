@@ -1,7 +1,7 @@
 /* frames.c - integer local frames from the reconstructed coarse level. */
 #include "frames.h"
 
-#include "frame_stencil.h"
+#include "shared/frame_stencil.h"
 #include "sgi_grid.h"
 
 #define Q 14

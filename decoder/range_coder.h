@@ -9,7 +9,7 @@
 
 #include <stdint.h>
 
-#include "contexts.h"
+#include "shared/contexts.h"
 
 typedef struct {
     uint32_t range;

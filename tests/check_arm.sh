@@ -15,7 +15,7 @@ __aeabi_uldivmod __aeabi_llsl __aeabi_llsr __aeabi_lasr __aeabi_lmul __aeabi_lcm
 for c in decoder/*.c decoder/shared/*.c; do
     o="$out/$(basename "$c" .c).o"
     arm-none-eabi-gcc -std=c99 -Wall -Wextra -Wpedantic -Werror -mcpu=cortex-m4 -mthumb \
-        -mfloat-abi=soft -Os -ffreestanding -fstack-usage -Iinclude -Idecoder -Idecoder/shared -c "$c" -o "$o"
+        -mfloat-abi=soft -Os -ffreestanding -fstack-usage -Iinclude -c "$c" -o "$o"
 done
 objs=$(ls "$out"/*.o)
 arm-none-eabi-ld -r -o "$out/../decoder-linked.o" $objs

@@ -10,6 +10,8 @@
 #   tests/            anything
 # A header is looked for next to the file first, then in the part's folders,
 # in that order; an include found only outside them, or not at all, fails.
+# A path is allowed only downward into one of the part's own folders (the
+# decoder includes "shared/scan.h", so that it builds with -Iinclude alone).
 set -u
 bad=0
 n=0
@@ -34,7 +36,14 @@ for f in $(git ls-files -co --exclude-standard 'decoder/*' 'encoder/*' 'host/*' 
     for h in $(sed -n 's/^[[:space:]]*#[[:space:]]*include[[:space:]]*"\([^"]*\)".*/\1/p' "$f"); do
         n=$((n + 1))
         case $h in
-        */* | ..*) echo "check_layers: $f includes \"$h\": include by name, not by path"; bad=1; continue ;;
+        *..*) echo "check_layers: $f includes \"$h\": include by name, not by path"; bad=1; continue ;;
+        */*) # a path down into a folder of the file's own part, so that the
+             # part builds with -Iinclude alone (the decoder: shared/scan.h)
+            sub="$(dirname "$f")/$(dirname "$h")"
+            if [ -f "$(dirname "$f")/$h" ] && case " $dirs " in *" $sub "*) true ;; *) false ;; esac; then
+                continue
+            fi
+            echo "check_layers: $f includes \"$h\": a path only into its own part's folders"; bad=1; continue ;;
         esac
         [ -f "$(dirname "$f")/$h" ] && continue
         found=""

@@ -22,7 +22,7 @@ ARCH="-std=c99 -Wall -Wextra -Werror -mcpu=cortex-m4 -mthumb -mfloat-abi=soft -O
  -ffunction-sections -fstack-usage"
 # each part with its own include path (docs/DESIGN.md): the decoder sees its
 # folder, the firmware its own; both see include/
-DEC_INC="-Iinclude -Idecoder -Idecoder/shared"
+DEC_INC="-Iinclude"
 FW_INC="-Iinclude -Ifirmware_demo -Ifirmware_demo/qemu"
 DEC_SRC="$(ls decoder/*.c decoder/shared/*.c)"
 FW_SRC="$(ls firmware_demo/qemu/*.c firmware_demo/fw_*.c)"
