@@ -16,7 +16,7 @@ enum { PH_INIT = 0, PH_HEADER, PH_TABLE, PH_PIECE, PH_DONE, PH_FINISHED, PH_ERRO
 /* what a level's packet needs between its pieces */
 typedef struct {
     sgi_rc_dec rc;
-    sgi_scan_saved scan;
+    sgi_scan_cursor cur;
 } level_state;
 
 typedef struct {
@@ -28,7 +28,7 @@ typedef struct {
     int8_t error;     /* status of PH_ERROR */
     uint8_t layer;    /* current layer */
     uint8_t level;    /* level of the current piece */
-    uint8_t active;   /* level whose scan is loaded, or NO_LEVEL */
+    uint8_t active;   /* level whose geometry the scan holds, or NO_LEVEL */
     uint8_t got;      /* bytes of hdr[] (header, then a layer table) */
     uint8_t hdr[SGI_HDR_MAX_SIZE];
     uint8_t tab[SGI_LAYER_MAX_TABLE];
@@ -90,30 +90,14 @@ static sgi_status fail(state *s, sgi_status e)
     return e;
 }
 
-/* Point the scan at level l's grid in the buffer (cursor at the start). */
-static void scan_level(state *s, unsigned l)
-{
-    const sgi_info *in = &s->info;
-    sgi_scan_init(&s->scan, s->buf, sgi_level_grid(in, s->target), 1u << (s->target - l),
-                  sgi_level_grid(in, l), (int)l, in->nplanes[l]);
-}
-
-/* Park the loaded scan in its level's state. */
-static void park(state *s)
-{
-    if (s->active != NO_LEVEL)
-        sgi_scan_save(&s->scan, &s->lv[s->active].scan);
-    s->active = NO_LEVEL;
-}
-
-/* Load level l's scan where its last piece left it. */
+/* Point the scan at level l's grid in the buffer and at its cursor. */
 static void load(state *s, unsigned l)
 {
+    const sgi_info *in = &s->info;
     if (s->active == l)
         return;
-    park(s);
-    scan_level(s, l);
-    sgi_scan_resume(&s->scan, &s->lv[l].scan);
+    sgi_scan_init(&s->scan, s->buf, sgi_level_grid(in, s->target), 1u << (s->target - l),
+                  sgi_level_grid(in, l), (int)l, in->nplanes[l], &s->lv[l].cur);
     s->active = (uint8_t)l;
 }
 
@@ -136,12 +120,12 @@ static sgi_status header_done(state *s)
     s->target = (uint8_t)t;
     for (uint32_t i = 0; i < n * n * 3u; i++)
         s->buf[i] = 0;
+    s->active = NO_LEVEL;
     for (unsigned l = 0; l <= t; l++) {
-        scan_level(s, l);
-        sgi_scan_save(&s->scan, &s->lv[l].scan);
+        load(s, l);
+        sgi_scan_start(&s->scan);
         sgi_rc_dec_init(&s->lv[l].rc);
     }
-    s->active = NO_LEVEL;
     s->crc = sgi_stream_crc(0, s->hdr, in->header_bytes, 0);
     s->left = in->payload_bytes;
     s->layer = 0;
@@ -201,7 +185,7 @@ static size_t piece_bytes(state *s, const uint8_t *data, size_t len)
     size_t take = len < s->piece_left ? len : s->piece_left;
     unsigned l = s->level;
     s->crc = sgi_crc32(s->crc, data, take);
-    if (l <= s->target && !s->lv[l].scan.done) {
+    if (l <= s->target && !s->lv[l].cur.done) {
         load(s, l);
         byte_source b = {&s->lv[l].rc, data, data + take};
         sgi_scan_run(&s->scan, decode_symbol, &b);
@@ -253,7 +237,7 @@ sgi_status sgi_decoder_feed(sgi_decoder *d, const uint8_t *data, size_t len)
 /* ---- reconstruction --------------------------------------------------- */
 
 /* The lowest bit plane the scan reached for coefficient (t, morton). */
-static int lowest_plane(const sgi_scan_saved *sp, unsigned t, uint32_t morton)
+static int lowest_plane(const sgi_scan_cursor *sp, unsigned t, uint32_t morton)
 {
     if (sp->done)
         return 0;
@@ -268,7 +252,7 @@ static void dequantize(state *s, unsigned l)
 {
     sgi_scan *sc = &s->scan;
     const sgi_info *in = &s->info;
-    scan_level(s, l);
+    load(s, l);
     int depth = sgi_format_band_depth(in->levels, l);
     unsigned sh = (unsigned)(20 - in->quant_shift); /* value in 1/16 steps */
     for (unsigned t = 0; t < sc->ntrees; t++) {
@@ -287,7 +271,7 @@ static void dequantize(state *s, unsigned l)
                 if (mag && !sgi_grid_is_copy((int)sc->m, (int)(tr->ox + tr->f * u),
                                              (int)(tr->oy + tr->f * v))) {
                     uint32_t mo = sgi_morton_part(u) | sgi_morton_part(v) << 1;
-                    int pb = lowest_plane(&s->lv[l].scan, t, mo);
+                    int pb = lowest_plane(&s->lv[l].cur, t, mo);
                     uint64_t r16 = 16u * (uint64_t)mag + ((uint64_t)in->recon_q4 << pb);
                     uint64_t a = (r16 * step + (1ull << (sh - 1))) >> sh;
                     if (a > 0x3FFFFFFF)
@@ -330,7 +314,6 @@ sgi_status sgi_decoder_finish(sgi_decoder *d, sgi_image *out)
     if (s->phase < PH_TABLE || s->phase > PH_DONE)
         return fail(s, SGI_ERR_STATE);
     sgi_status result = s->phase == PH_DONE ? SGI_OK : SGI_PARTIAL;
-    park(s);
     reconstruct(s);
     s->phase = PH_FINISHED;
     out->samples = s->buf;

@@ -25,10 +25,10 @@ double sgi_tree_step(const sgi_coef_image *ci, int level, int band, int normal)
 
 /* the scan of one level over the full-resolution layout */
 static void level_scan(const sgi_coef_image *ci, int level, int32_t *buf, int nplanes,
-                       sgi_scan *sc)
+                       sgi_scan *sc, sgi_scan_cursor *cur)
 {
     sgi_scan_init(sc, buf, (uint32_t)ci->n, 1u << (ci->levels - level), level_grid(ci, level),
-                  level, nplanes);
+                  level, nplanes, cur);
 }
 
 static int is_copy(const sgi_scan *sc, const sgi_tree *tr, uint32_t u, uint32_t v)
@@ -41,7 +41,7 @@ double sgi_max_quantized(const sgi_coef_image *ci)
     double mx = 0;
     sgi_scan sc;
     for (int l = 0; l <= ci->levels; l++) {
-        level_scan(ci, l, NULL, 1, &sc);
+        level_scan(ci, l, NULL, 1, &sc, NULL);
         for (unsigned t = 0; t < sc.ntrees; t++) {
             const sgi_tree *tr = &sc.tree[t];
             double step = sgi_tree_step(ci, l, tr->band, tr->cls);
@@ -161,17 +161,19 @@ int sgi_code_packet(const sgi_coef_image *ci, int level, size_t cap, sgi_packet 
     memset(out, 0, sizeof *out);
     int rc = -1;
     sgi_scan sc;
+    sgi_scan_cursor cur;
     uint32_t maxmag = 0;
     if (!partial || !truth || !real)
         goto done;
-    level_scan(ci, level, partial, 0, &sc);
+    level_scan(ci, level, partial, 0, &sc, NULL);
     if (prepare(ci, level, &sc, truth, real, &io, &out->total, &maxmag) < 0)
         goto done;
     int nplanes = 0;
     while (nplanes < SGI_MAX_PLANES && (maxmag >> nplanes))
         nplanes++;
     out->nplanes = nplanes;
-    level_scan(ci, level, partial, nplanes, &sc);
+    level_scan(ci, level, partial, nplanes, &sc, &cur);
+    sgi_scan_start(&sc);
     io.truth = truth;
     io.real = real;
     io.partial = partial;

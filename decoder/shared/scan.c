@@ -31,7 +31,7 @@ static void tree_init(sgi_tree *tr, int band, unsigned comp, unsigned m)
 }
 
 void sgi_scan_init(sgi_scan *sc, int32_t *buf, uint32_t n, uint32_t stride, uint32_t m,
-                   int level, int nplanes)
+                   int level, int nplanes, sgi_scan_cursor *cur)
 {
     /* details: the normal component (2) first, it carries the shape */
     static const uint8_t order[3] = {2, 0, 1};
@@ -40,6 +40,7 @@ void sgi_scan_init(sgi_scan *sc, int32_t *buf, uint32_t n, uint32_t stride, uint
     sc->stride = stride;
     sc->m = m;
     sc->nplanes = (uint8_t)nplanes;
+    sc->cur = cur;
     if (level == 0) {
         sc->ntrees = 3;
         for (unsigned c = 0; c < 3; c++)
@@ -49,74 +50,51 @@ void sgi_scan_init(sgi_scan *sc, int32_t *buf, uint32_t n, uint32_t stride, uint
         for (unsigned t = 0; t < 9; t++)
             tree_init(&sc->tree[t], SGI_BAND_HL + (int)(t / 3), order[t % 3], m);
     }
+}
+
+void sgi_scan_start(sgi_scan *sc)
+{
     /* contexts start from trained estimates (include/sgi_ctx_priors.inc), trusted
      * like a few symbols' worth of evidence */
     static const uint16_t prior[2][SGI_NCTX] = {
 #include "sgi_ctx_priors.inc"
     };
+    sgi_scan_cursor *c = sc->cur;
     for (unsigned i = 0; i < SGI_NCTX; i++) {
-        sc->ctx[i].p = prior[level > 0][i];
-        sc->ctx[i].n = PRIOR_COUNT;
+        c->ctx[i].p = prior[sc->ntrees > 3][i];
+        c->ctx[i].n = PRIOR_COUNT;
     }
-    sc->plane = (int8_t)(nplanes - 1);
-    sc->t = 0;
-    sc->s = sc->tree[0].root;
-    sc->morton = 0;
-    sc->pending_sign = 0;
-    sc->done = nplanes <= 0;
-}
-
-void sgi_scan_save(const sgi_scan *sc, sgi_scan_saved *out)
-{
-    out->morton = sc->morton;
-    out->plane = sc->plane;
-    out->t = sc->t;
-    out->s = sc->s;
-    out->pending_sign = sc->pending_sign;
-    out->done = sc->done;
-    for (unsigned i = 0; i < SGI_NCTX; i++) {
-        out->p[i] = sc->ctx[i].p;
-        out->n[i] = sc->ctx[i].n;
-    }
-}
-
-void sgi_scan_resume(sgi_scan *sc, const sgi_scan_saved *in)
-{
-    sc->morton = in->morton;
-    sc->plane = in->plane;
-    sc->t = in->t;
-    sc->s = in->s;
-    sc->pending_sign = in->pending_sign;
-    sc->done = in->done;
-    for (unsigned i = 0; i < SGI_NCTX; i++) {
-        sc->ctx[i].p = in->p[i];
-        sc->ctx[i].n = in->n[i];
-    }
+    c->plane = (int8_t)(sc->nplanes - 1);
+    c->t = 0;
+    c->s = sc->tree[0].root;
+    c->morton = 0;
+    c->pending_sign = 0;
+    c->done = sc->nplanes == 0;
 }
 
 /* Move past the subtree at (morton, s) to the next node in pre-order. */
 static void skip_subtree(sgi_scan *sc, const sgi_tree *tr)
 {
-    uint32_t i = sc->morton + (1u << (2u * sc->s));
+    uint32_t i = sc->cur->morton + (1u << (2u * sc->cur->s));
     unsigned s = 0;
     while (s < tr->root && (i & ((1u << (2u * (s + 1))) - 1u)) == 0)
         s++;
-    sc->morton = i;
-    sc->s = (uint8_t)s;
+    sc->cur->morton = i;
+    sc->cur->s = (uint8_t)s;
 }
 
 /* Next tree, or next plane after the last tree. */
 static void next_tree(sgi_scan *sc)
 {
-    if (++sc->t == sc->ntrees) {
-        sc->t = 0;
-        if (--sc->plane < 0) {
-            sc->done = 1;
+    if (++sc->cur->t == sc->ntrees) {
+        sc->cur->t = 0;
+        if (--sc->cur->plane < 0) {
+            sc->cur->done = 1;
             return;
         }
     }
-    sc->morton = 0;
-    sc->s = sc->tree[sc->t].root;
+    sc->cur->morton = 0;
+    sc->cur->s = sc->tree[sc->cur->t].root;
 }
 
 /* A node keeps its flag in its top-right child's first coefficient, else
@@ -216,31 +194,31 @@ static int leaf(sgi_scan *sc, const sgi_tree *tr, uint32_t u, uint32_t v, sgi_qu
     uint32_t idx = sgi_scan_index(sc, tr, u, v);
     uint32_t c = (uint32_t)sc->buf[idx];
     uint32_t mag = c & SGI_SM_MAG;
-    int b = sc->plane, bit;
+    int b = sc->cur->plane, bit;
     q->index = idx;
     if (mag) {
         q->kind = SGI_Q_REFINE;
-        bit = fn(io, &sc->ctx[refine_context(sc, tr, u, v, idx, mag, b)], q);
+        bit = fn(io, &sc->cur->ctx[refine_context(sc, tr, u, v, idx, mag, b)], q);
         if (bit < 0)
             return bit;
         if (bit)
             sc->buf[idx] = (int32_t)(c | (1u << b));
-    } else if (!sc->pending_sign) {
+    } else if (!sc->cur->pending_sign) {
         q->kind = SGI_Q_SIG;
-        bit = fn(io, &sc->ctx[sig_context(sc, tr, u, v, idx)], q);
+        bit = fn(io, &sc->cur->ctx[sig_context(sc, tr, u, v, idx)], q);
         if (bit < 0)
             return bit;
         if (bit) {
-            sc->pending_sign = 1;
+            sc->cur->pending_sign = 1;
             return 1; /* same leaf again, for its sign */
         }
     } else {
         q->kind = SGI_Q_SIGN;
-        bit = fn(io, &sc->ctx[sign_context(sc, tr, u, v)], q);
+        bit = fn(io, &sc->cur->ctx[sign_context(sc, tr, u, v)], q);
         if (bit < 0)
             return bit;
         sc->buf[idx] = (int32_t)((c & SGI_SM_FLAG) | (bit ? SGI_SM_SIGN : 0) | (1u << b));
-        sc->pending_sign = 0;
+        sc->cur->pending_sign = 0;
     }
     skip_subtree(sc, tr);
     return 0;
@@ -249,23 +227,23 @@ static int leaf(sgi_scan *sc, const sgi_tree *tr, uint32_t u, uint32_t v, sgi_qu
 int sgi_scan_run(sgi_scan *sc, sgi_symbol_fn fn, void *io)
 {
     sgi_question q;
-    while (!sc->done) {
-        const sgi_tree *tr = &sc->tree[sc->t];
-        if (sc->morton >> (2u * tr->root)) {
+    while (!sc->cur->done) {
+        const sgi_tree *tr = &sc->tree[sc->cur->t];
+        if (sc->cur->morton >> (2u * tr->root)) {
             next_tree(sc);
             continue;
         }
-        uint32_t u0 = sgi_morton_compact(sc->morton);
-        uint32_t v0 = sgi_morton_compact(sc->morton >> 1);
+        uint32_t u0 = sgi_morton_compact(sc->cur->morton);
+        uint32_t v0 = sgi_morton_compact(sc->cur->morton >> 1);
         if (u0 >= tr->w || v0 >= tr->h) {
             skip_subtree(sc, tr);
             continue;
         }
-        q.tree = sc->t;
-        q.s = sc->s;
-        q.plane = sc->plane;
-        q.morton = sc->morton;
-        if (sc->s == 0) {
+        q.tree = sc->cur->t;
+        q.s = sc->cur->s;
+        q.plane = sc->cur->plane;
+        q.morton = sc->cur->morton;
+        if (sc->cur->s == 0) {
             uint32_t x = tr->ox + tr->f * u0, y = tr->oy + tr->f * v0;
             if (sgi_grid_is_copy((int)sc->m, (int)x, (int)y)) {
                 skip_subtree(sc, tr);
@@ -276,19 +254,19 @@ int sgi_scan_run(sgi_scan *sc, sgi_symbol_fn fn, void *io)
             continue;
         }
         uint32_t fi;
-        if (!node_flag_index(sc, tr, u0, v0, sc->s, &fi) ||
+        if (!node_flag_index(sc, tr, u0, v0, sc->cur->s, &fi) ||
             ((uint32_t)sc->buf[fi] & SGI_SM_FLAG)) {
-            sc->s--; /* known significant (or flagless): enter */
+            sc->cur->s--; /* known significant (or flagless): enter */
             continue;
         }
         q.kind = SGI_Q_NODE;
         q.index = fi;
-        int bit = fn(io, &sc->ctx[SGI_CTX_NODE + (sc->s > 10 ? 10 : sc->s) * 2 + tr->cls], &q);
+        int bit = fn(io, &sc->cur->ctx[SGI_CTX_NODE + (sc->cur->s > 10 ? 10 : sc->cur->s) * 2 + tr->cls], &q);
         if (bit < 0)
             return 0;
         if (bit) {
             sc->buf[fi] = (int32_t)((uint32_t)sc->buf[fi] | SGI_SM_FLAG);
-            sc->s--;
+            sc->cur->s--;
         } else {
             skip_subtree(sc, tr);
         }

@@ -14,8 +14,9 @@
  * keep its flag in), bits 0..29 the magnitude known so far.  The scan asks a
  * caller-supplied symbol function for every bit, so the same code walks the
  * stream in the encoder (which answers from the true values and codes them)
- * and in the decoder (which answers from the range decoder).  The cursor is
- * all the state: the scan stops between any two symbols and resumes.
+ * and in the decoder (which answers from the range decoder).  The cursor
+ * (sgi_scan_cursor) is all the state: the scan stops between any two
+ * symbols and resumes.
  */
 #ifndef SGI_SCAN_H
 #define SGI_SCAN_H
@@ -61,6 +62,19 @@ typedef struct {
     uint8_t band;      /* SGI_BAND_* */
 } sgi_tree;
 
+/* Where a scan stands: all the state of a scan between two symbols, kept
+ * apart from its geometry, so that a paused scan resumes from it alone (the
+ * decoder keeps one per level while the layers interleave the levels). */
+typedef struct {
+    int8_t plane;
+    uint8_t t;
+    uint8_t s;
+    uint8_t pending_sign;
+    uint8_t done;
+    uint32_t morton;
+    sgi_ctx ctx[SGI_NCTX];
+} sgi_scan_cursor;
+
 typedef struct {
     /* where the packet's level grid lies in the buffer */
     int32_t *buf;
@@ -70,34 +84,17 @@ typedef struct {
     uint8_t ntrees;
     uint8_t nplanes;
     sgi_tree tree[SGI_MAX_TREES];
-    /* cursor */
-    int8_t plane;
-    uint8_t t;
-    uint8_t s;
-    uint8_t pending_sign;
-    uint8_t done;
-    uint32_t morton;
-    sgi_ctx ctx[SGI_NCTX];
+    sgi_scan_cursor *cur; /* the caller's */
 } sgi_scan;
 
-/* A paused scan, packed: the cursor and the contexts, all a scan of the
- * same level needs to resume after sgi_scan_init (the decoder keeps one per
- * level while the layers interleave the levels). */
-typedef struct {
-    uint32_t morton;
-    int8_t plane;
-    uint8_t t, s, pending_sign, done;
-    uint8_t n[SGI_NCTX];
-    uint16_t p[SGI_NCTX];
-} sgi_scan_saved;
-
-void sgi_scan_save(const sgi_scan *sc, sgi_scan_saved *out);
-void sgi_scan_resume(sgi_scan *sc, const sgi_scan_saved *in);
-
-/* Set up the scan of level `level` (0 = low band) whose grid is m x m at
- * `stride` in an n x n buffer, coded with nplanes bit planes. */
+/* Set up the geometry of the scan of level `level` (0 = low band) whose grid
+ * is m x m at `stride` in an n x n buffer, coded with nplanes bit planes,
+ * walking with the cursor cur (NULL for the geometry alone). */
 void sgi_scan_init(sgi_scan *sc, int32_t *buf, uint32_t n, uint32_t stride, uint32_t m,
-                   int level, int nplanes);
+                   int level, int nplanes, sgi_scan_cursor *cur);
+
+/* Put the cursor at the first symbol, the contexts at their priors. */
+void sgi_scan_start(sgi_scan *sc);
 
 /* Walk until the stream ends (returns 1) or the symbol function stops (0). */
 int sgi_scan_run(sgi_scan *sc, sgi_symbol_fn fn, void *io);
