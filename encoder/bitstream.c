@@ -63,19 +63,26 @@ size_t sgi_layer_table_bytes(int np, const size_t *from, const size_t *to)
     return n;
 }
 
-static const size_t *cut_before(const sgi_layout *lo, int j)
+const size_t *sgi_layout_below(const sgi_layout *lo, int j)
 {
     static const size_t none[SGI_MAX_LEVELS + 1];
     return j ? lo->cut[j - 1] : none;
 }
 
-size_t sgi_layers_bytes(const sgi_layout *lo, int layers)
+size_t sgi_tables_bytes(const sgi_layout *lo, int layers)
 {
     size_t n = 0;
     for (int j = 0; j < layers; j++)
-        n += sgi_layer_table_bytes(lo->npackets, cut_before(lo, j), lo->cut[j]);
-    for (int p = 0; layers && p < lo->npackets; p++)
-        n += lo->cut[layers - 1][p];
+        n += sgi_layer_table_bytes(lo->npackets, sgi_layout_below(lo, j), lo->cut[j]);
+    return n;
+}
+
+size_t sgi_layers_bytes(const sgi_layout *lo, int layers)
+{
+    size_t n = sgi_tables_bytes(lo, layers);
+    const size_t *cut = sgi_layout_below(lo, layers);
+    for (int p = 0; p < lo->npackets; p++)
+        n += cut[p];
     return n;
 }
 
@@ -115,7 +122,7 @@ static uint8_t *put_header(uint8_t *out, const sgi_stream_params *sp, const sgi_
 
 static uint8_t *put_layer(uint8_t *w, const sgi_packet *pk, const sgi_layout *lo, int j)
 {
-    const size_t *from = cut_before(lo, j), *to = lo->cut[j];
+    const size_t *from = sgi_layout_below(lo, j), *to = lo->cut[j];
     int first, last;
     layer_span(lo->npackets, from, to, &first, &last);
     *w++ = (uint8_t)(first << 4 | last);

@@ -36,7 +36,12 @@ size_t sgi_header_bytes(int npackets, size_t payload);
  * bytes. */
 size_t sgi_layer_table_bytes(int npackets, const size_t *from, const size_t *to);
 
-/* Bytes of the first `layers` layers (tables and pieces), and of the file. */
+/* What the layers below layer j hold of each packet (zeros for layer 0). */
+const size_t *sgi_layout_below(const sgi_layout *lo, int j);
+
+/* Bytes of the tables of the first `layers` layers; of those layers, tables
+ * and pieces; and of the file. */
+size_t sgi_tables_bytes(const sgi_layout *lo, int layers);
 size_t sgi_layers_bytes(const sgi_layout *lo, int layers);
 size_t sgi_stream_bytes(const sgi_layout *lo);
 

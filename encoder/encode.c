@@ -176,21 +176,27 @@ typedef struct {
     size_t best_len;
 } search;
 
-/* Keep the stream if it is the first or its estimated error the least. */
-static int consider(search *se, uint8_t **cand, size_t len, sgi_encode_stats *st,
+/* Keep a copy of the stream if it is the first or its estimated error the
+ * least (the time it takes counted as the search's). */
+static int consider(search *se, const uint8_t *cand, size_t len, sgi_encode_stats *st,
                     const sgi_packet *pk, const sgi_layout *lo, int levels, int n,
                     unsigned wq8, int closed)
 {
-    double e = se->orig ? sgi_surface_error(se->orig, *cand, len, n) : 0;
+    double t0 = sgi_seconds();
+    double e = se->orig ? sgi_surface_error(se->orig, cand, len, n) : 0;
+    st->seconds_search += sgi_seconds() - t0;
     if (e < 0)
         return -1;
     if (se->best && !(e < se->best_error))
         return 0;
+    uint8_t *keep = malloc(len);
+    if (!keep)
+        return -1;
+    memcpy(keep, cand, len);
     free(se->best);
-    se->best = *cand;
+    se->best = keep;
     se->best_len = len;
     se->best_error = e;
-    *cand = NULL;
     record(st, pk, lo, len, levels);
     st->normal_weight = wq8 / 256.0;
     st->closed_loop = closed;
@@ -272,39 +278,29 @@ int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint
         if (weights[w] < SGI_MIN_NORMAL_WEIGHT || weights[w] > SGI_MAX_NORMAL_WEIGHT)
             continue;
         sgi_layout lo;
-        size_t len;
+        size_t len = 0;
         sgi_coef_image ci = {open, n, k, levels, weights[w], 0, RECON_Q4};
         ci.quant_shift = quant_shift_for(&ci);
         sp.normal_weight_q8 = weights[w];
         sp.quant_shift = ci.quant_shift;
-        if (code_stream(&ci, &sp, prm, pk, &lo, &cand, &len, stats, err, errlen) < 0)
-            goto done;
-        if (prm->search) {
-            /* closed loop: the frames a decoder of this stream computes */
-            double t1 = sgi_seconds();
-            if (sgi_decoder_frames(img, wave, cand, len, n, levels) < 0) {
+        for (int closed = 0; closed <= (prm->search != 0); closed++) {
+            if (closed) {
+                /* the frames a decoder of the open-loop stream computes */
+                double t1 = sgi_seconds();
+                if (sgi_decoder_frames(img, wave, cand, len, n, levels) < 0) {
+                    fail(err, errlen, "out of memory");
+                    goto done;
+                }
+                stats->seconds_search += sgi_seconds() - t1;
+            }
+            ci.coef = closed ? img : open;
+            if (code_stream(&ci, &sp, prm, pk, &lo, &cand, &len, stats, err, errlen) < 0)
+                goto done;
+            if (consider(&se, cand, len, stats, pk, &lo, levels, n, weights[w], closed) < 0) {
                 fail(err, errlen, "out of memory");
                 goto done;
             }
-            stats->seconds_search += sgi_seconds() - t1;
         }
-        double t2 = sgi_seconds();
-        if (consider(&se, &cand, len, stats, pk, &lo, levels, n, weights[w], 0) < 0) {
-            fail(err, errlen, "out of memory");
-            goto done;
-        }
-        stats->seconds_search += sgi_seconds() - t2;
-        if (!prm->search)
-            continue;
-        ci.coef = img;
-        if (code_stream(&ci, &sp, prm, pk, &lo, &cand, &len, stats, err, errlen) < 0)
-            goto done;
-        t2 = sgi_seconds();
-        if (consider(&se, &cand, len, stats, pk, &lo, levels, n, weights[w], 1) < 0) {
-            fail(err, errlen, "out of memory");
-            goto done;
-        }
-        stats->seconds_search += sgi_seconds() - t2;
     }
     *out = se.best;
     *out_len = se.best_len;

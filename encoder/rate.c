@@ -158,16 +158,15 @@ static void drop_empty(sgi_layout *lo)
     lo->nlayers = n;
 }
 
+/* no lower bound: the cuts of the top-down pass */
+static const size_t none[SGI_MAX_LEVELS + 1];
+
 /* The cuts from the last layer down: the whole file gets the best cut for
  * its budget, and each layer below it the best cut inside the one above.
- * Returns the last layer's size as estimated. */
-static size_t top_down(const sgi_packet *pk, int np, const size_t *sizes, int nlayers,
-                     size_t header, size_t last_size, sgi_layout *lo)
+ * whole[p] = pk[p].len.  Returns the last layer's size as estimated. */
+static size_t top_down(const sgi_packet *pk, int np, const size_t *whole, const size_t *sizes,
+                       int nlayers, size_t header, size_t last_size, sgi_layout *lo)
 {
-    static const size_t none[SGI_MAX_LEVELS + 1];
-    size_t whole[SGI_MAX_LEVELS + 1];
-    for (int p = 0; p < np; p++)
-        whole[p] = pk[p].len;
     lo->npackets = np;
     lo->nlayers = nlayers;
     size_t estimate = 0;
@@ -183,12 +182,12 @@ static size_t top_down(const sgi_packet *pk, int np, const size_t *sizes, int nl
 }
 
 /* the layers, with a header of `header` bytes, in at most budget bytes */
-static size_t allocate(const sgi_packet *pk, int np, const size_t *sizes, int nlayers,
-                       size_t header, sgi_layout *lo)
+static size_t allocate(const sgi_packet *pk, int np, const size_t *whole, const size_t *sizes,
+                       int nlayers, size_t header, sgi_layout *lo)
 {
     size_t budget = sizes[nlayers - 1], last = budget;
     for (int it = 0;; it++) {
-        size_t estimate = top_down(pk, np, sizes, nlayers, header, last, lo);
+        size_t estimate = top_down(pk, np, whole, sizes, nlayers, header, last, lo);
         size_t bytes = header + sgi_layers_bytes(lo, lo->nlayers);
         if (bytes <= budget)
             break;
@@ -198,15 +197,8 @@ static size_t allocate(const sgi_packet *pk, int np, const size_t *sizes, int nl
     }
     /* the last layer takes what is left, its table counted exactly */
     int q = lo->nlayers;
-    static const size_t none[SGI_MAX_LEVELS + 1];
-    size_t whole[SGI_MAX_LEVELS + 1];
-    for (int p = 0; p < np; p++)
-        whole[p] = pk[p].len;
-    const size_t *below = q > 1 ? lo->cut[q - 2] : none;
-    size_t tables = sgi_layers_bytes(lo, q - 1); /* the tables before, and their cuts */
-    for (int p = 0; p < np; p++)
-        tables -= below[p];
-    layer_job jb = {pk, np, below, whole, below, header + tables};
+    const size_t *below = sgi_layout_below(lo, q - 1);
+    layer_job jb = {pk, np, below, whole, below, header + sgi_tables_bytes(lo, q - 1)};
     if (prefix_bytes(&jb, lo->cut[q - 1]) > budget)
         return 0;
     allocate_layer(&jb, budget, lo->cut[q - 1]);
@@ -220,17 +212,20 @@ size_t sgi_rate_allocate(const sgi_packet *pk, int np, const size_t *sizes, int 
      * payload can be, then again for what it came to (which may free a
      * byte or two); so the file does not depend on how far the budget
      * exceeds what the image needs */
+    size_t whole[SGI_MAX_LEVELS + 1];
     size_t most = (size_t)nlayers * SGI_LAYER_MAX_TABLE, budget = sizes[nlayers - 1];
-    for (int p = 0; p < np; p++)
+    for (int p = 0; p < np; p++) {
+        whole[p] = pk[p].len;
         most += pk[p].len;
+    }
     size_t header = sgi_header_bytes(np, most < budget ? most : budget);
-    size_t bytes = allocate(pk, np, sizes, nlayers, header, lo);
+    size_t bytes = allocate(pk, np, whole, sizes, nlayers, header, lo);
     if (!bytes)
         return 0;
     size_t actual = sgi_header_bytes(np, sgi_layers_bytes(lo, lo->nlayers));
     if (actual < header) {
         sgi_layout again;
-        size_t b2 = allocate(pk, np, sizes, nlayers, actual, &again);
+        size_t b2 = allocate(pk, np, whole, sizes, nlayers, actual, &again);
         if (b2 && sgi_header_bytes(np, sgi_layers_bytes(&again, again.nlayers)) == actual) {
             *lo = again;
             bytes = b2;
