@@ -121,6 +121,7 @@ sgi_status sgi_read_layer(const uint8_t *p, size_t len, const sgi_info *info, un
         sum += v; /* at most 10 * 2^28: no overflow */
     }
     layer->table_bytes = (uint32_t)pos;
+    layer->bytes = (uint32_t)pos + sum; /* checked below to lie in the payload */
     /* the layer lies inside the payload, and the last one ends it */
     if (sum > left || pos > left - sum)
         return SGI_ERR_LAYER;

@@ -83,6 +83,7 @@ typedef struct {
 typedef struct {
     uint8_t first, last;  /* the levels with a piece in this layer */
     uint32_t table_bytes; /* the table itself; the pieces follow it */
+    uint32_t bytes;       /* the table and its pieces */
     uint32_t piece_bytes[SGI_MAX_LEVELS + 1]; /* 0 outside first .. last */
 } sgi_layer;
 

@@ -21,15 +21,12 @@ static inline unsigned th_layout(const uint8_t *s, uint32_t len, uint32_t *end, 
         sgi_layer ly;
         if (pos > len || sgi_read_layer(s + pos, len - pos, &in, j, left, &ly) != SGI_OK)
             break;
-        uint32_t bytes = ly.table_bytes;
-        for (unsigned l = ly.first; l <= ly.last; l++)
-            bytes += ly.piece_bytes[l];
-        if (bytes > len - pos)
+        if (ly.bytes > len - pos)
             break;
-        for (uint32_t i = pos + ly.table_bytes; piece && i < pos + bytes; i++)
+        for (uint32_t i = pos + ly.table_bytes; piece && i < pos + ly.bytes; i++)
             piece[i] = 1;
-        pos += bytes;
-        left -= bytes;
+        pos += ly.bytes;
+        left -= ly.bytes;
         end[j] = pos;
     }
     return j;

@@ -473,6 +473,10 @@ static void layer_tables(void **state)
         if (st != cases[i].expect)
             fail_msg("layer case %zu: status %d, want %d", i, st, cases[i].expect);
     }
+    assert_int_equal(sgi_read_layer(cases[1].bytes, 4, &in, 0, 100, &ly), SGI_OK);
+    assert_int_equal(ly.table_bytes, 4);
+    assert_int_equal(ly.bytes, 4 + 5 + 0 + 7);
+    assert_int_equal(ly.piece_bytes[2], 7);
     assert_int_equal(sgi_read_layer(cases[1].bytes, 4, &in, in.layers, 100, &ly), SGI_ERR_ARG);
     /* in a stream: layer 1's table names a level past the stream's */
     uint8_t *s = malloc(stream_len);

@@ -34,18 +34,15 @@ static int walk_layers(const uint8_t *s, size_t len, const sgi_info *in, uint32_
                                                              : sgi_status_str(st));
             return st == SGI_NEED_MORE;
         }
-        uint32_t bytes = ly.table_bytes;
+        printf("layer %-7u bytes %zu..%zu, levels %u..%u:", j, pos, pos + ly.bytes, ly.first,
+               ly.last);
         for (unsigned l = ly.first; l <= ly.last; l++) {
-            bytes += ly.piece_bytes[l];
+            printf(" %u", ly.piece_bytes[l]);
             packet[l] += ly.piece_bytes[l];
         }
-        printf("layer %-7u bytes %zu..%zu, levels %u..%u:", j, pos, pos + bytes, ly.first,
-               ly.last);
-        for (unsigned l = ly.first; l <= ly.last; l++)
-            printf(" %u", ly.piece_bytes[l]);
         printf("\n");
-        pos += bytes;
-        left -= bytes;
+        pos += ly.bytes;
+        left -= ly.bytes;
     }
     return 1;
 }
