@@ -26,7 +26,7 @@ INC_DEC  := -Iinclude
 INC_ENC  := -Iinclude -Idecoder/shared -Iencoder -Iencoder/mesh -Iencoder/param -Iencoder/remesh -Ihost
 INC_HOST := -Iinclude -Ihost -Iencoder -Iencoder/mesh -Iencoder/param -Iencoder/remesh
 INC_FW   := -Iinclude -Ifirmware_demo
-INC_TOOL := $(INC_HOST) -Itools/flash -Itools/usb_emu -Ifirmware_demo
+INC_TOOL := $(INC_HOST) -Idecoder/shared -Itools/flash -Itools/usb_emu -Ifirmware_demo
 INC_TEST := $(INC_TOOL) -I. -Idecoder/shared
 HOST_STD := -std=c11 -D_POSIX_C_SOURCE=200809L $(OPT) $(WARN) $(SAN)
 CFLAGS_DEC := -std=c99 $(OPT) $(WARN) -Wpedantic $(INC_DEC) $(SAN)

@@ -6,6 +6,7 @@
 #include "frames.h"
 #include "range_coder.h"
 #include "wavelet97.h"
+#include "shared/butterfly.h"
 #include "shared/scan.h"
 #include "sgi_grid.h"
 
@@ -257,7 +258,7 @@ static void dequantize(state *s, unsigned l)
     unsigned sh = (unsigned)(20 - in->quant_shift); /* value in 1/16 steps */
     for (unsigned t = 0; t < sc->ntrees; t++) {
         const sgi_tree *tr = &sc->tree[t];
-        uint64_t step = sgi_step_q16(depth, tr->band);
+        uint64_t step = sgi_step_q16(in->wavelet, depth, tr->band);
         if (tr->cls)
             step = sgi_step_normal_q16((uint32_t)step, in->normal_weight_q8);
         uint32_t du = tr->f * sc->stride * 3u; /* next u in the buffer */
@@ -295,9 +296,12 @@ static void reconstruct(state *s)
     for (unsigned l = 1; l <= s->target; l++) {
         uint32_t st = 1u << (s->target - l), m = sgi_level_grid(in, l);
         dequantize(s, l);
-        sgi_frames_to_xyz(s->buf, n, st, m);
+        sgi_frames_to_xyz(s->buf, n, st, m, in->wavelet);
         sgi_boundary_fill_copies(s->buf, n, st, m);
-        sgi97_inverse_fixed(s->buf, n, st, m);
+        if (in->wavelet == SGI_WAVELET_BUTTERFLY)
+            sgi_bfly_inverse(s->buf, n, st, m);
+        else
+            sgi97_inverse_fixed(s->buf, n, st, m);
         sgi_boundary_average(s->buf, n, st, m);
     }
 }

@@ -11,7 +11,8 @@
 #include <stdint.h>
 
 /* Rotate every detail sample of the m x m level grid (odd positions; the
- * even ones hold the coarse level) from its local frame to x, y, z. */
-void sgi_frames_to_xyz(int32_t *img, uint32_t n, uint32_t stride, uint32_t m);
+ * even ones hold the coarse level) from its local frame to x, y, z, with
+ * the frames of the stream's wavelet (SGI_WAVELET_*). */
+void sgi_frames_to_xyz(int32_t *img, uint32_t n, uint32_t stride, uint32_t m, unsigned wavelet);
 
 #endif

@@ -20,7 +20,7 @@ static sgi_status parse_fixed(const uint8_t *p, sgi_info *info)
         info->offset_bits[k] = sgi_get32(p + SGI_HDR_OFFSET + 4 * k);
     info->scale_bits = sgi_get32(p + SGI_HDR_SCALE);
     info->crc = sgi_get32(p + SGI_HDR_CRC);
-    if (info->wavelet != SGI_WAVELET_CDF97_FLAT)
+    if (info->wavelet != SGI_WAVELET_CDF97_FLAT && info->wavelet != SGI_WAVELET_BUTTERFLY)
         return SGI_ERR_HEADER;
     if (info->grid_log2 < SGI_MIN_GRID_LOG2 || info->grid_log2 > SGI_MAX_GRID_LOG2)
         return SGI_ERR_HEADER;

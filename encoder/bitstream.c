@@ -99,7 +99,7 @@ static uint8_t *put_header(uint8_t *out, const sgi_stream_params *sp, const sgi_
     out[1] = SGI_MAGIC1;
     out[2] = SGI_MAGIC2;
     out[SGI_HDR_VERSION] = SGI_VERSION;
-    out[SGI_HDR_WAVELET] = SGI_WAVELET_CDF97_FLAT;
+    out[SGI_HDR_WAVELET] = (uint8_t)sp->wavelet;
     out[SGI_HDR_GRID_LOG2] = (uint8_t)sp->grid_log2;
     out[SGI_HDR_LEVELS] = (uint8_t)sp->levels;
     out[SGI_HDR_LAYERS] = (uint8_t)lo->nlayers;

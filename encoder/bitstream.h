@@ -19,6 +19,7 @@ typedef struct {
     unsigned recon_q4;
     float offset[3];
     float scale;
+    unsigned wavelet; /* SGI_WAVELET_* */
 } sgi_stream_params;
 
 /* Where the packets are cut: layers 0 .. j hold the first cut[j][p] bytes

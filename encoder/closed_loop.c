@@ -60,15 +60,19 @@ double sgi_surface_error(const double *orig, const uint8_t *stream, size_t len, 
 }
 
 int sgi_decoder_frames(double *img, const double *wave, const uint8_t *stream, size_t len, int n,
-                       int levels)
+                       int levels, unsigned wavelet)
 {
     size_t cells = (size_t)n * n * 3;
     uint32_t g = (uint32_t)(n - 1) / 2 + 1; /* the finest coarse level */
     int32_t *buf = malloc(SGI_DECODER_BUFFER_SIZE(g));
-    double *coarse = calloc(cells, sizeof *coarse);
-    if (!buf || !coarse) {
+    /* the decoded coarse level in the image's layout (the Butterfly's frames
+     * are the decoder's integer ones) */
+    double *coarse = wavelet == SGI_WAVELET_BUTTERFLY ? NULL : calloc(cells, sizeof *coarse);
+    int32_t *icoarse = wavelet == SGI_WAVELET_BUTTERFLY ? calloc(cells, sizeof *icoarse) : NULL;
+    if (!buf || (!coarse && !icoarse)) {
         free(buf);
         free(coarse);
+        free(icoarse);
         return -1;
     }
     memcpy(img, wave, cells * sizeof *img);
@@ -81,14 +85,22 @@ int sgi_decoder_frames(double *img, const double *wave, const uint8_t *stream, s
         size_t cs = (size_t)1 << (levels - l + 1); /* level l-1's spacing */
         for (size_t y = 0; y < im.grid; y++)
             for (size_t x = 0; x < im.grid; x++)
-                for (int c = 0; c < 3; c++)
-                    coarse[(y * cs * (size_t)n + x * cs) * 3 + (size_t)c] =
-                        im.samples[(y * im.grid + x) * 3 + (size_t)c];
+                for (int c = 0; c < 3; c++) {
+                    size_t i = (y * cs * (size_t)n + x * cs) * 3 + (size_t)c;
+                    int32_t v = im.samples[(y * im.grid + x) * 3 + (size_t)c];
+                    if (icoarse)
+                        icoarse[i] = v;
+                    else
+                        coarse[i] = v;
+                }
         int stride = 1 << (levels - l), m = (n - 1) / stride + 1;
-        sgi_frames_from_coarse(img, coarse, n, stride, m);
+        if (icoarse)
+            sgi_frames_bfly_from_coarse(img, icoarse, n, stride, m);
+        else
+            sgi_frames_from_coarse(img, coarse, n, stride, m);
     }
     free(buf);
     free(coarse);
+    free(icoarse);
     return 0;
 }
-

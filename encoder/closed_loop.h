@@ -23,8 +23,9 @@ double sgi_surface_error(const double *orig, const uint8_t *stream, size_t len, 
 /* Closed-loop frames: img = wave (the transform with its details in x, y,
  * z) with every detail put into the frame a decoder of `stream` computes
  * from the coarse level it decodes, instead of the exact coarse level's
- * frame.  0, or -1 when out of memory. */
+ * frame (the frames of `wavelet`, SGI_WAVELET_*).  0, or -1 when out of
+ * memory. */
 int sgi_decoder_frames(double *img, const double *wave, const uint8_t *stream, size_t len, int n,
-                       int levels);
+                       int levels, unsigned wavelet);
 
 #endif

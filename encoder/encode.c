@@ -14,6 +14,7 @@
 #include "rate.h"
 #include "sgi_grid.h"
 #include "wavelet97.h"
+#include "butterfly.h"
 #include "closed_loop.h"
 
 void sgi_encode_defaults(sgi_encode_params *p)
@@ -23,6 +24,7 @@ void sgi_encode_defaults(sgi_encode_params *p)
     p->normal_weight = 3.0;
     p->layers = 0;
     p->search = 1;
+    p->wavelet = SGI_WAVELET_CDF97_FLAT;
 }
 
 /* reconstruction point in an interval, 1/16ths: above the middle measured
@@ -99,16 +101,56 @@ static double frame_coords(const float *xyz, int n, float offset[3], float *scal
     return sqrt(d2);
 }
 
+/* The Butterfly's forward transform is the decoder's integer lifting, on
+ * the image rounded to coordinate units with every boundary copy equal to
+ * its twin (then the levels keep the twins equal). */
+static int analyse_bfly(double *img, int n, int levels, int frames)
+{
+    size_t cells = (size_t)n * n * 3;
+    int32_t *iw = malloc(cells * sizeof *iw);
+    if (!iw)
+        return -1;
+    for (int y = 0; y < n; y++)
+        for (int x = 0; x < n; x++) {
+            int cx = x, cy = y;
+            sgi_grid_canonical(n, &cx, &cy);
+            for (int k = 0; k < 3; k++)
+                iw[((size_t)y * n + x) * 3 + k] = (int32_t)lround(img[((size_t)cy * n + cx) * 3 + k]);
+        }
+    for (int l = levels; l >= 1; l--) {
+        int stride = 1 << (levels - l), m = (n - 1) / stride + 1;
+        sgi_bfly_forward(iw, (uint32_t)n, (uint32_t)stride, (uint32_t)m);
+        for (int y = 0; y < m; y++)
+            for (int x = (y & 1) ? 0 : 1; x < m; x += (y & 1) ? 1 : 2)
+                for (int k = 0; k < 3; k++) {
+                    size_t i = ((size_t)y * stride * n + (size_t)x * stride) * 3 + k;
+                    img[i] = iw[i];
+                }
+        if (frames)
+            sgi_frames_bfly_from_coarse(img, iw, n, stride, m);
+    }
+    int s0 = 1 << levels;
+    for (int y = 0; y < n; y += s0)
+        for (int x = 0; x < n; x += s0)
+            for (int k = 0; k < 3; k++)
+                img[((size_t)y * n + x) * 3 + k] = iw[((size_t)y * n + x) * 3 + k];
+    free(iw);
+    return 0;
+}
+
 /* forward transform, coarse levels in place, details in local frames (or,
  * with frames 0, in x, y, z) */
-static void analyse(double *img, int n, int levels, int frames)
+static int analyse(double *img, int n, int levels, int frames, unsigned wavelet)
 {
+    if (wavelet == SGI_WAVELET_BUTTERFLY)
+        return analyse_bfly(img, n, levels, frames);
     for (int l = levels; l >= 1; l--) {
         int stride = 1 << (levels - l), m = (n - 1) / stride + 1;
         sgi97_forward_level(img, n, stride, m);
         if (frames)
             sgi_frames_from_xyz(img, n, stride, m);
     }
+    return 0;
 }
 
 /* Code every level, cut the packets into layers, write the stream (time
@@ -180,7 +222,7 @@ typedef struct {
  * least (the time it takes counted as the search's). */
 static int consider(search *se, const uint8_t *cand, size_t len, sgi_encode_stats *st,
                     const sgi_packet *pk, const sgi_layout *lo, int levels, int n,
-                    unsigned wq8, int closed)
+                    unsigned wq8, int closed, unsigned wavelet)
 {
     double t0 = sgi_seconds();
     double e = se->orig ? sgi_surface_error(se->orig, cand, len, n) : 0;
@@ -200,7 +242,68 @@ static int consider(search *se, const uint8_t *cand, size_t len, sgi_encode_stat
     record(st, pk, lo, len, levels);
     st->normal_weight = wq8 / 256.0;
     st->closed_loop = closed;
+    st->wavelet = (int)wavelet;
     st->estimated_psnr = e > 0 ? 20 * log10(se->diag / e) : 0;
+    return 0;
+}
+
+/* What the candidates of one image share: its buffers and parameters. */
+typedef struct {
+    const double *orig; /* the image in coordinate units */
+    double *open, *wave, *img; /* coefficients in open-loop frames, in x y z, in closed-loop frames */
+    uint8_t *cand;      /* the last stream coded */
+    sgi_packet *pk;
+    sgi_stream_params *sp;
+    const sgi_encode_params *prm;
+    int n, k, levels;
+    sgi_encode_stats *stats;
+    char *err;
+    size_t errlen;
+} coding;
+
+/* Transform with one wavelet and code the candidates: the normal weight
+ * asked, and with a search two thirds and four thirds of it (2 and 4
+ * around the default 3), each open and closed loop. */
+static int code_wavelet(coding *cd, unsigned wavelet, unsigned wq8, search *se)
+{
+    size_t cells = (size_t)cd->n * cd->n * 3;
+    double t0 = sgi_seconds();
+    memcpy(cd->open, cd->orig, cells * sizeof *cd->open);
+    if (cd->wave)
+        memcpy(cd->wave, cd->orig, cells * sizeof *cd->wave);
+    if (analyse(cd->open, cd->n, cd->levels, 1, wavelet) < 0 ||
+        (cd->wave && analyse(cd->wave, cd->n, cd->levels, 0, wavelet) < 0))
+        return fail(cd->err, cd->errlen, "out of memory");
+    cd->stats->seconds_transform += sgi_seconds() - t0;
+    cd->sp->wavelet = wavelet;
+    unsigned weights[3] = {wq8, wq8 * 2 / 3, wq8 * 4 / 3};
+    int searching = cd->prm->search != 0, nw = searching ? 3 : 1;
+    for (int w = 0; w < nw; w++) {
+        if (weights[w] < SGI_MIN_NORMAL_WEIGHT || weights[w] > SGI_MAX_NORMAL_WEIGHT)
+            continue;
+        sgi_layout lo;
+        size_t len = 0;
+        sgi_coef_image ci = {cd->open, cd->n, cd->k, cd->levels, weights[w], 0, RECON_Q4, wavelet};
+        ci.quant_shift = quant_shift_for(&ci);
+        cd->sp->normal_weight_q8 = weights[w];
+        cd->sp->quant_shift = ci.quant_shift;
+        for (int closed = 0; closed <= searching; closed++) {
+            if (closed) {
+                /* the frames a decoder of the open-loop stream computes */
+                double t1 = sgi_seconds();
+                if (sgi_decoder_frames(cd->img, cd->wave, cd->cand, len, cd->n, cd->levels, wavelet) < 0)
+                    return fail(cd->err, cd->errlen, "out of memory");
+                cd->stats->seconds_search += sgi_seconds() - t1;
+            }
+            ci.coef = closed ? cd->img : cd->open;
+            if (code_stream(&ci, cd->sp, cd->prm, cd->pk, &lo, &cd->cand, &len, cd->stats, cd->err,
+                            cd->errlen) < 0)
+                return -1;
+            if (consider(se, cd->cand, len, cd->stats, cd->pk, &lo, cd->levels, cd->n, weights[w],
+                         closed, wavelet) < 0)
+                return fail(cd->err, cd->errlen, "out of memory");
+        }
+    }
     return 0;
 }
 
@@ -223,10 +326,14 @@ int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint
     if (!(prm->normal_weight > 0) || wq8 < SGI_MIN_NORMAL_WEIGHT || wq8 > SGI_MAX_NORMAL_WEIGHT)
         return fail(err, errlen, "normal weight %g outside %.2f..%.0f", prm->normal_weight,
                     SGI_MIN_NORMAL_WEIGHT / 256.0, SGI_MAX_NORMAL_WEIGHT / 256.0);
+    if (prm->wavelet != 0 && prm->wavelet != SGI_WAVELET_CDF97_FLAT &&
+        prm->wavelet != SGI_WAVELET_BUTTERFLY)
+        return fail(err, errlen, "wavelet %u: 1 (9/7), 2 (Butterfly) or 0 (both, the better kept)",
+                    prm->wavelet);
     if (prm->layers < 0 || prm->layers > SGI_MAX_LAYERS)
         return fail(err, errlen, "%d layers: a stream holds 1 to %d (0: the default ladder)", prm->layers,
                     SGI_MAX_LAYERS);
-    sgi_stream_params sp = {k, levels, wq8, 0, RECON_Q4, {0, 0, 0}, 1};
+    sgi_stream_params sp = {k, levels, wq8, 0, RECON_Q4, {0, 0, 0}, 1, SGI_WAVELET_CDF97_FLAT};
     size_t min_bytes = sgi_header_bytes(levels + 1, 2) + 2; /* one empty layer */
     if (prm->max_bytes < min_bytes)
         return fail(err, errlen, "a budget of %zu bytes is below the %zu-byte header",
@@ -246,62 +353,26 @@ int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint
     if (check_twins(xyz, n, diag, err, errlen) < 0)
         return -1;
 
-    double t0 = sgi_seconds();
     size_t cells = (size_t)n * n * 3;
+    int autow = prm->wavelet == 0, np = levels + 1, rc = -1;
     double *orig = malloc(cells * sizeof *orig), *open = malloc(cells * sizeof *open);
     double *wave = prm->search ? malloc(cells * sizeof *wave) : NULL;
     double *img = prm->search ? malloc(cells * sizeof *img) : NULL;
-    uint8_t *cand = NULL;
     sgi_packet pk[SGI_MAX_LEVELS + 1];
     memset(pk, 0, sizeof pk);
-    int np = levels + 1, rc = -1;
-    search se = {prm->search ? orig : NULL, diag / sp.scale, 0, NULL, 0};
+    /* the error estimate chooses among candidates, when there are any */
+    search se = {prm->search || autow ? orig : NULL, diag / sp.scale, 0, NULL, 0};
+    coding cd = {orig, open, wave, img, NULL, pk, &sp, prm, n, k, levels, stats, err, errlen};
     if (!orig || !open || (prm->search && (!wave || !img))) {
         fail(err, errlen, "out of memory");
         goto done;
     }
     for (size_t i = 0; i < cells; i++)
         orig[i] = ((double)xyz[i] - sp.offset[i % 3]) / sp.scale;
-    memcpy(open, orig, cells * sizeof *open);
-    analyse(open, n, levels, 1);
-    if (wave) {
-        memcpy(wave, orig, cells * sizeof *wave);
-        analyse(wave, n, levels, 0);
-    }
-    stats->seconds_transform = sgi_seconds() - t0;
-
-    /* the normal weight asked, and with a search two thirds and four
-     * thirds of it (2 and 4 around the default 3), each open and closed loop */
-    unsigned weights[3] = {wq8, wq8 * 2 / 3, wq8 * 4 / 3};
-    int nw = prm->search ? 3 : 1;
-    for (int w = 0; w < nw; w++) {
-        if (weights[w] < SGI_MIN_NORMAL_WEIGHT || weights[w] > SGI_MAX_NORMAL_WEIGHT)
-            continue;
-        sgi_layout lo;
-        size_t len = 0;
-        sgi_coef_image ci = {open, n, k, levels, weights[w], 0, RECON_Q4};
-        ci.quant_shift = quant_shift_for(&ci);
-        sp.normal_weight_q8 = weights[w];
-        sp.quant_shift = ci.quant_shift;
-        for (int closed = 0; closed <= (prm->search != 0); closed++) {
-            if (closed) {
-                /* the frames a decoder of the open-loop stream computes */
-                double t1 = sgi_seconds();
-                if (sgi_decoder_frames(img, wave, cand, len, n, levels) < 0) {
-                    fail(err, errlen, "out of memory");
-                    goto done;
-                }
-                stats->seconds_search += sgi_seconds() - t1;
-            }
-            ci.coef = closed ? img : open;
-            if (code_stream(&ci, &sp, prm, pk, &lo, &cand, &len, stats, err, errlen) < 0)
-                goto done;
-            if (consider(&se, cand, len, stats, pk, &lo, levels, n, weights[w], closed) < 0) {
-                fail(err, errlen, "out of memory");
-                goto done;
-            }
-        }
-    }
+    static const unsigned both[2] = {SGI_WAVELET_CDF97_FLAT, SGI_WAVELET_BUTTERFLY};
+    for (int w = 0; w < 2; w++)
+        if ((autow || prm->wavelet == both[w]) && code_wavelet(&cd, both[w], wq8, &se) < 0)
+            goto done;
     *out = se.best;
     *out_len = se.best_len;
     se.best = NULL;
@@ -310,7 +381,7 @@ done:
     for (int l = 0; l < np; l++)
         sgi_packet_free(&pk[l]);
     free(se.best);
-    free(cand);
+    free(cd.cand);
     free(orig);
     free(open);
     free(wave);

@@ -3,6 +3,7 @@
 
 #include <math.h>
 
+#include "butterfly.h"
 #include "frame_stencil.h"
 #include "sgi_grid.h"
 
@@ -79,4 +80,21 @@ void sgi_frames_from_coarse(double *img, const double *coarse, int n, int stride
 void sgi_frames_from_xyz(double *img, int n, int stride, int m)
 {
     sgi_frames_from_coarse(img, img, n, stride, m);
+}
+
+void sgi_frames_bfly_from_coarse(double *img, const int32_t *coarse, int n, int stride, int m)
+{
+    for (int y = 0; y < m; y++) {
+        for (int x = (y & 1) ? 0 : 1; x < m; x += (y & 1) ? 1 : 2) {
+            sgi_ivec f[3];
+            sgi_bfly_frame(coarse, (uint32_t)n, (uint32_t)stride, (uint32_t)m, x, y, f);
+            double *p = img + ((long)y * stride * n + (long)x * stride) * 3, d[3];
+            for (int k = 0; k < 3; k++)
+                d[k] = p[k];
+            for (int i = 0; i < 3; i++)
+                p[i] = ldexp((double)f[i].v[0] * d[0] + (double)f[i].v[1] * d[1] +
+                                 (double)f[i].v[2] * d[2],
+                             -SGI_IVEC_Q);
+        }
+    }
 }

@@ -17,7 +17,7 @@ static uint32_t level_grid(const sgi_coef_image *ci, int level)
 
 double sgi_tree_step(const sgi_coef_image *ci, int level, int band, int normal)
 {
-    uint32_t s = sgi_step_q16(sgi_format_band_depth((unsigned)ci->levels, (unsigned)level), band);
+    uint32_t s = sgi_step_q16(ci->wavelet, sgi_format_band_depth((unsigned)ci->levels, (unsigned)level), band);
     if (normal)
         s = sgi_step_normal_q16(s, ci->normal_weight_q8);
     return ldexp((double)s, ci->quant_shift - 16);

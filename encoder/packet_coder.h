@@ -30,6 +30,7 @@ typedef struct {
     unsigned normal_weight_q8;
     int quant_shift;
     unsigned recon_q4;  /* where the decoder reconstructs in an interval */
+    unsigned wavelet;   /* SGI_WAVELET_*: whose step table */
 } sgi_coef_image;
 
 /* Quantiser step (coordinate units) of a tree of `level`. */

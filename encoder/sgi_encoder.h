@@ -1,7 +1,7 @@
 /*
  * sgi_encoder.h - the host encoder's coding stage: geometry image -> .sgi.
  *
- * Forward 9/7 wavelets with the spherical boundary rules, details in local
+ * Forward 9/7 or Butterfly wavelets with the spherical boundary rules, details in local
  * frames with the normal weighted over the tangential components,
  * embedded bit-plane coding of each level, and rate allocation to a byte
  * budget by truncation.
@@ -28,15 +28,21 @@ typedef struct {
                            * levels it decodes), and keep the stream whose
                            * estimated surface error is least; 0: the weight
                            * as given, open loop */
+    unsigned wavelet;     /* SGI_WAVELET_CDF97_FLAT (default: 9/7 image
+                           * wavelets), SGI_WAVELET_BUTTERFLY (lifted
+                           * Butterfly spherical wavelets, for images of the
+                           * regular octahedron), or 0: code with both and
+                           * keep the stream whose estimated error is least */
 } sgi_encode_params;
 
 typedef struct {
     double seconds_transform, seconds_coding, seconds_rate, seconds_search;
     double normal_weight; /* of the stream kept */
     int closed_loop;      /* 1 when its frames are the decoder's */
+    int wavelet;          /* SGI_WAVELET_* of the stream kept */
     double estimated_psnr; /* dB against the bounding-box diagonal, from the
                             * encoder's estimate of its surface error (with
-                            * search; 0 without) */
+                            * search or both wavelets; 0 without) */
     int levels; /* as used */
     size_t bytes;
     size_t header_bytes;

@@ -42,7 +42,7 @@ static inline void sgi_put32(uint8_t *p, uint32_t v)
 #define SGI_VERSION 2 /* format version this code writes and reads */
 
 #define SGI_WAVELET_CDF97_FLAT 1 /* 9/7 image wavelet on the flat octahedron */
-/* 2 is reserved for lifted Butterfly spherical wavelets on the octahedron */
+#define SGI_WAVELET_BUTTERFLY 2  /* lifted Butterfly spherical wavelets (octahedron) */
 
 /* byte offsets of the fixed part of the header (little-endian fields) */
 #define SGI_HDR_MAGIC 0         /* 3 bytes "SGI" */
@@ -127,19 +127,25 @@ static inline int sgi_format_band_depth(unsigned L, unsigned l)
 
 /* Quantiser: a coefficient of subband b is coded as an integer q with
  * value = q * step, step = 2^quant_shift * sgi_step_q16(depth, band) / 2^16
- * (divided by the normal weight for the normal component).  The table is the
- * reciprocal synthesis L2 norm of each subband's basis function (computed by
- * tools/gen_step_table.c), so that one bit plane costs the same squared
- * error in every subband. depth 1 is the finest detail level. */
+ * (divided by the normal weight for the normal component).  The tables (one
+ * per wavelet) hold the reciprocal synthesis L2 norm of each subband's basis
+ * function (computed by tools/gen_step_table.c), so that one bit plane costs
+ * the same squared error in every subband. depth 1 is the finest detail
+ * level.  For the Butterfly, HL, LH and HH are the odd samples on row,
+ * column and diagonal edges. */
 enum { SGI_BAND_LL = 0, SGI_BAND_HL = 1, SGI_BAND_LH = 2, SGI_BAND_HH = 3 };
 
-static inline uint32_t sgi_step_q16(int depth, int band)
+static inline uint32_t sgi_step_q16(unsigned wavelet, int depth, int band)
 {
     /* [depth-1][band]; HL and LH share a norm (separable filters) */
-    static const uint32_t table[SGI_MAX_LEVELS + 1][4] = {
+    static const uint32_t cdf97[SGI_MAX_LEVELS + 1][4] = {
 #include "sgi_step_table.inc"
     };
-    return table[depth - 1][band];
+    /* the Butterfly's bands (row, column and diagonal edges) differ a little */
+    static const uint32_t butterfly[SGI_MAX_LEVELS + 1][4] = {
+#include "sgi_step_table_bfly.inc"
+    };
+    return wavelet == SGI_WAVELET_BUTTERFLY ? butterfly[depth - 1][band] : cdf97[depth - 1][band];
 }
 
 /* Step of the normal component: the normal is weighted over the tangential

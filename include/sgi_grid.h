@@ -19,6 +19,8 @@
 #ifndef SGI_GRID_H
 #define SGI_GRID_H
 
+#include <stdint.h>
+
 /* Map a lattice point that lies at most m-1 outside the square back inside. */
 static inline void sgi_grid_extend(int m, int *x, int *y)
 {
@@ -58,6 +60,17 @@ static inline void sgi_grid_canonical(int m, int *x, int *y)
         *x = e - *x;
     if ((*x == 0 || *x == e) && *y > h)
         *y = e - *y;
+}
+
+/* Where the xyz triple of lattice point (x, y) of an m x m level grid
+ * starts, in an n x n image of triples whose level samples sit `stride`
+ * apart; a point outside the grid (at most m-1 out) is read through the
+ * boundary rules. */
+static inline uint32_t sgi_grid_index(uint32_t n, uint32_t stride, uint32_t m, int x, int y)
+{
+    if ((unsigned)x >= m || (unsigned)y >= m) /* only outside the grid do the rules apply */
+        sgi_grid_extend((int)m, &x, &y);
+    return (((uint32_t)y * stride) * n + (uint32_t)x * stride) * 3u;
 }
 
 /* The triangulation of the image (the decoder's mesh): cell (x, y)-(x+1, y+1)

@@ -7,6 +7,7 @@
 #   host/             include/, host/, encoder/
 #   firmware_demo/    include/, firmware_demo/ (and its qemu/ folder)
 #   tools/X/          include/, host/, encoder/, firmware_demo/, tools/X/
+#   tools/            include/, host/, encoder/, decoder/shared/
 #   tests/            anything
 # A header is looked for next to the file first, then in the part's folders,
 # in that order; an include found only outside them, or not at all, fails.
@@ -25,7 +26,7 @@ allowed() {
     firmware_demo/qemu/*) echo "include firmware_demo firmware_demo/qemu" ;;
     firmware_demo/*) echo "include firmware_demo" ;;
     tools/*/*) echo "include host encoder encoder/mesh encoder/param encoder/remesh firmware_demo $(dirname "$1")" ;;
-    tools/*) echo "include host encoder encoder/mesh encoder/param encoder/remesh" ;;
+    tools/*) echo "include host encoder encoder/mesh encoder/param encoder/remesh decoder/shared" ;;
     *) echo "" ;;
     esac
 }

@@ -56,10 +56,17 @@ gim th_shape(gim_shape s, int n)
 
 uint8_t *th_encode_shape(gim_shape s, int n, size_t bytes, int levels, size_t *len)
 {
+    return th_encode_shape_with(s, n, bytes, levels, SGI_WAVELET_CDF97_FLAT, len);
+}
+
+uint8_t *th_encode_shape_with(gim_shape s, int n, size_t bytes, int levels, unsigned wavelet,
+                              size_t *len)
+{
     gim g = th_shape(s, n);
     sgi_encode_params p;
     sgi_encode_defaults(&p);
     p.max_bytes = bytes;
+    p.wavelet = wavelet;
     if (levels)
         p.levels = levels;
     uint8_t *out = NULL;

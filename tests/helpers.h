@@ -13,6 +13,10 @@
  * Aborts the test program on failure. */
 uint8_t *th_encode_shape(gim_shape s, int n, size_t bytes, int levels, size_t *len);
 
+/* The same with the given wavelet (SGI_WAVELET_*). */
+uint8_t *th_encode_shape_with(gim_shape s, int n, size_t bytes, int levels, unsigned wavelet,
+                              size_t *len);
+
 /* A decode into exactly SGI_DECODER_BUFFER_SIZE(grid) bytes that sit
  * between two guard zones; the guards are checked after the decode. */
 typedef struct {

@@ -27,10 +27,12 @@ static uint8_t *stream;
 static size_t stream_len;
 static gim ref;
 
+static unsigned wavelet; /* of the stream every test of a group takes */
+
 static int setup(void **state)
 {
     (void)state;
-    stream = th_encode_shape(GIM_BLOB, 129, 6000, 4, &stream_len);
+    stream = th_encode_shape_with(GIM_BLOB, 129, 6000, 4, wavelet, &stream_len);
     ref = th_shape(GIM_BLOB, 129);
     return 0;
 }
@@ -281,7 +283,9 @@ static void header_field_bounds(void **state)
         {SGI_HDR_VERSION, 1, 1, SGI_ERR_VERSION}, /* single-packet streams, before layers */
         {SGI_HDR_VERSION, 1, 3, SGI_ERR_VERSION},
         {SGI_HDR_WAVELET, 1, 0, SGI_ERR_HEADER},
-        {SGI_HDR_WAVELET, 1, 2, SGI_ERR_HEADER}, /* reserved for Butterfly wavelets */
+        {SGI_HDR_WAVELET, 1, SGI_WAVELET_CDF97_FLAT, SGI_OK},
+        {SGI_HDR_WAVELET, 1, SGI_WAVELET_BUTTERFLY, SGI_OK},
+        {SGI_HDR_WAVELET, 1, 3, SGI_ERR_HEADER},
         {SGI_HDR_GRID_LOG2, 1, 1, SGI_ERR_HEADER},
         {SGI_HDR_GRID_LOG2, 1, 10, SGI_OK},
         {SGI_HDR_GRID_LOG2, 1, 11, SGI_ERR_HEADER},
@@ -531,5 +535,9 @@ int main(void)
         cmocka_unit_test(layer_tables),
         cmocka_unit_test(api_misuse),
     };
-    return cmocka_run_group_tests_name("decoder", tests, setup, teardown);
+    /* every test on a stream of each wavelet */
+    wavelet = SGI_WAVELET_CDF97_FLAT;
+    int failed = cmocka_run_group_tests_name("decoder (9/7)", tests, setup, teardown);
+    wavelet = SGI_WAVELET_BUTTERFLY;
+    return failed + cmocka_run_group_tests_name("decoder (Butterfly)", tests, setup, teardown);
 }

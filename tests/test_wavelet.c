@@ -1,4 +1,5 @@
-/* test_wavelet - the 9/7 transforms, boundary rules and local frames. */
+/* test_wavelet - the 9/7 and Butterfly transforms, boundary rules and local
+ * frames. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -14,6 +15,7 @@
 #include "sgi_grid.h"
 #include "encoder/wavelet97.h"
 #include "decoder/frames.h"
+#include "decoder/shared/butterfly.h"
 #include "encoder/frames.h"
 
 #define UNITS (1 << 19)
@@ -150,7 +152,7 @@ static void fixed_point_inverse(void **state)
         q[i] = (int32_t)lround(d[i]);
     for (int l = 1; l <= L; l++) {
         uint32_t s = 1u << (L - l), m = (uint32_t)(n - 1) / s + 1;
-        sgi_frames_to_xyz(q, (uint32_t)n, s, m);
+        sgi_frames_to_xyz(q, (uint32_t)n, s, m, SGI_WAVELET_CDF97_FLAT);
         sgi97_inverse_fixed(q, (uint32_t)n, s, m);
     }
     double e = 0, mx = 0;
@@ -191,6 +193,141 @@ static void frames_are_rotations(void **state)
     gim_free(&g);
 }
 
+/* ---- lifted Butterfly ------------------------------------------------ */
+
+/* shape s in integer units, or (s < 0) uniform noise of 21 bits, with
+ * every boundary copy equal to its twin */
+static int32_t *int_image(int s, int n, uint32_t seed)
+{
+    int32_t *q = malloc((size_t)n * n * 3 * sizeof *q);
+    gim g = {0};
+    if (s >= 0)
+        g = th_shape((gim_shape)s, n);
+    for (int y = 0; y < n; y++)
+        for (int x = 0; x < n; x++) {
+            int cx = x, cy = y;
+            sgi_grid_canonical(n, &cx, &cy);
+            for (int k = 0; k < 3; k++) {
+                size_t i = ((size_t)cy * n + cx) * 3 + k;
+                uint32_t h = (uint32_t)i * 2654435761u ^ seed; /* the twin's noise */
+                h = (h ^ (h >> 15)) * 2246822519u;
+                h ^= h >> 13;
+                q[((size_t)y * n + x) * 3 + k] =
+                    s >= 0 ? (int32_t)lround(g.xyz[i] * UNITS) : (int32_t)(h >> 11) - (1 << 20);
+            }
+        }
+    if (s >= 0)
+        gim_free(&g);
+    return q;
+}
+
+static void bfly_forward_all(int32_t *q, int n, int L)
+{
+    for (int l = L; l >= 1; l--) {
+        uint32_t st = 1u << (L - l);
+        sgi_bfly_forward(q, (uint32_t)n, st, (uint32_t)(n - 1) / st + 1);
+    }
+}
+
+/* The integer lifting is undone exactly: analytic shapes and noise, every
+ * level down to the 3 x 3 octahedron. */
+static void butterfly_perfect_reconstruction(void **state)
+{
+    (void)state;
+    int sizes[2] = {65, 129};
+    for (int z = 0; z < 2; z++) {
+        int n = sizes[z], L = z ? 6 : 5;
+        for (int s = -1; s < GIM_NSHAPES; s++) {
+            int32_t *q = int_image(s, n, 7u + (uint32_t)s), *orig = int_image(s, n, 7u + (uint32_t)s);
+            bfly_forward_all(q, n, L);
+            assert_memory_not_equal(q, orig, (size_t)n * n * 3 * sizeof *q);
+            for (int l = 1; l <= L; l++) {
+                uint32_t st = 1u << (L - l);
+                sgi_bfly_inverse(q, (uint32_t)n, st, (uint32_t)(n - 1) / st + 1);
+            }
+            assert_memory_equal(q, orig, (size_t)n * n * 3 * sizeof *q);
+            free(q);
+            free(orig);
+        }
+    }
+}
+
+/* Each level keeps every boundary twin equal to its canonical sample, so
+ * the copies need no coding and the decoded shape has no cracks. */
+static void butterfly_keeps_twins(void **state)
+{
+    (void)state;
+    int n = 129, L = 6;
+    for (int s = -1; s < GIM_NSHAPES; s++) {
+        int32_t *q = int_image(s, n, 99u);
+        for (int l = L; l >= 1; l--) {
+            uint32_t st = 1u << (L - l), m = (uint32_t)(n - 1) / st + 1;
+            sgi_bfly_forward(q, (uint32_t)n, st, m);
+            for (int y = 0; y < (int)m; y++)
+                for (int x = 0; x < (int)m; x++) {
+                    int cx = x, cy = y;
+                    sgi_grid_canonical((int)m, &cx, &cy);
+                    assert_memory_equal(q + sgi_grid_index((uint32_t)n, st, m, x, y),
+                                        q + sgi_grid_index((uint32_t)n, st, m, cx, cy), 12);
+                }
+        }
+        free(q);
+    }
+}
+
+/* The prediction weights sum to one and the update keeps the mean: a
+ * constant image has no details and every coarse level is the constant. */
+static void butterfly_constant_is_coarse(void **state)
+{
+    (void)state;
+    int n = 65, L = 5;
+    int32_t *q = malloc((size_t)n * n * 3 * sizeof *q);
+    for (int i = 0; i < n * n * 3; i++)
+        q[i] = 1000 + i % 3;
+    bfly_forward_all(q, n, L);
+    for (int y = 0; y < n; y++)
+        for (int x = 0; x < n; x++) {
+            int coarse = !(x % (1 << L)) && !(y % (1 << L));
+            for (int k = 0; k < 3; k++)
+                assert_int_equal(q[(y * n + x) * 3 + k], coarse ? 1000 + k : 0);
+        }
+    free(q);
+}
+
+/* Butterfly frames are rotations whose normal is the surface's: on the
+ * sphere, along the radius. */
+static void butterfly_frames_follow_normal(void **state)
+{
+    (void)state;
+    int n = 65;
+    int32_t *q = int_image(GIM_SPHERE, n, 0);
+    sgi_bfly_forward(q, (uint32_t)n, 1, (uint32_t)n);
+    double worst = 1, worst_dot = 0;
+    for (int y = 0; y < n; y++)
+        for (int x = (y & 1) ? 0 : 1; x < n; x += (y & 1) ? 1 : 2) {
+            sgi_ivec f[3];
+            sgi_bfly_frame(q, (uint32_t)n, 1, (uint32_t)n, x, y, f);
+            for (int i = 0; i < 3; i++)
+                for (int j = 0; j < 3; j++) {
+                    double d = 0;
+                    for (int k = 0; k < 3; k++)
+                        d += (double)f[i].v[k] * f[j].v[k] / ((double)SGI_IVEC_ONE * SGI_IVEC_ONE);
+                    double e = fabs(d - (i == j));
+                    worst_dot = e > worst_dot ? e : worst_dot;
+                }
+            /* the radius at the sample: its even neighbours' mean direction */
+            const int32_t *a = q + sgi_grid_index((uint32_t)n, 1, (uint32_t)n, x - (x & 1), y - (y & 1));
+            double r = sqrt((double)a[0] * a[0] + (double)a[1] * a[1] + (double)a[2] * a[2]), c = 0;
+            for (int k = 0; k < 3; k++)
+                c += f[2].v[k] * (a[k] / r) / SGI_IVEC_ONE;
+            worst = fabs(c) < worst ? fabs(c) : worst;
+        }
+    print_message("butterfly frames: orthonormal within %.5f, |N . radius| >= %.4f\n", worst_dot, worst);
+    assert_true(worst_dot < 2e-3);
+    assert_true(worst > 0.97);
+    free(q);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -201,6 +338,10 @@ int main(void)
         cmocka_unit_test(low_band_is_coarse_shape),
         cmocka_unit_test(fixed_point_inverse),
         cmocka_unit_test(frames_are_rotations),
+        cmocka_unit_test(butterfly_perfect_reconstruction),
+        cmocka_unit_test(butterfly_keeps_twins),
+        cmocka_unit_test(butterfly_constant_is_coarse),
+        cmocka_unit_test(butterfly_frames_follow_normal),
     };
     return cmocka_run_group_tests_name("wavelet", tests, NULL, NULL);
 }

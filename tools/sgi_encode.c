@@ -19,12 +19,17 @@ static void usage(FILE *f)
     fprintf(f,
             "usage: sgi-encode IN -o OUT.sgi [--bytes N] [options]\n"
             "Compresses a closed genus-0 mesh (OFF, OBJ, PLY, STL) or a spherical geometry\n"
-            "image (PFM, 2^k+1 square) with 9/7 wavelets on the flat octahedron.\n"
+            "image (PFM, 2^k+1 square) with 9/7 wavelets on the flat octahedron or\n"
+            "lifted Butterfly spherical wavelets on the regular one.\n"
             "  -o FILE             output stream (never one of the inputs)\n"
             "  --size N            geometry image samples per side, 2^k+1 from 65 to 1025\n"
             "                      (default 513; meshes only)\n"
-            "  --domain D          flat (default) or octa: the octahedron the sphere is\n"
-            "                      unfolded from (octa: regular octahedron, triangle filter)\n"
+            "  --wavelet W         cdf97 (default: 9/7 image wavelets), butterfly (lifted\n"
+            "                      Butterfly spherical wavelets) or auto (code with both,\n"
+            "                      keep the stream of least estimated error)\n"
+            "  --domain D          flat or octa: the octahedron the sphere is unfolded from\n"
+            "                      (octa: regular octahedron, triangle filter); default\n"
+            "                      flat, octa with --wavelet butterfly\n"
             "  --octa-map M        optimized (default: stretch-minimising) or fixed (the\n"
             "                      normalised octahedron point)\n"
             "  --orient on|off     turn the sphere under the grid to where the image samples\n"
@@ -58,6 +63,7 @@ static long peak_rss_mb(void)
 typedef struct {
     const char *in, *out, *write_gim, *write_sphere, *write_png;
     int verbose;
+    int domain_set; /* --domain given */
     sgi_encode_params code;
     sgi_gim_options gim;
 } options;
@@ -196,6 +202,17 @@ static int parse_args(int argc, char **argv, options *o)
             if ((c = choice(a, argv[++i], "flat", "octa")) < 0)
                 return CLI_USAGE;
             o->gim.octa.domain = c ? SGI_DOMAIN_OCTA : SGI_DOMAIN_FLAT;
+            o->domain_set = 1;
+        } else if (!strcmp(a, "--wavelet") && v) {
+            static const char *names[3] = {"auto", "cdf97", "butterfly"};
+            v = argv[++i];
+            for (c = 2; c >= 0 && strcmp(v, names[c]); c--)
+                ;
+            if (c < 0) {
+                fprintf(stderr, "sgi-encode: --wavelet is cdf97, butterfly or auto, not '%s'\n", v);
+                return CLI_USAGE;
+            }
+            o->code.wavelet = (unsigned)c; /* the names in SGI_WAVELET_* order, 0 both */
         } else if (!strcmp(a, "--octa-map") && v) {
             if ((c = choice(a, argv[++i], "optimized", "fixed")) < 0)
                 return CLI_USAGE;
@@ -239,6 +256,8 @@ static int parse_args(int argc, char **argv, options *o)
             return CLI_USAGE;
         }
     }
+    if (!o->domain_set && o->code.wavelet == SGI_WAVELET_BUTTERFLY)
+        o->gim.octa.domain = SGI_DOMAIN_OCTA; /* the domain the spherical wavelets are for */
     if (!o->in || !o->out) {
         fprintf(stderr, "sgi-encode: need an input and -o OUTPUT\n");
         usage(stderr);
@@ -261,7 +280,8 @@ static void print_coding(const sgi_encode_stats *st)
                     "search %.3f s; peak memory %ld MB\n",
             st->seconds_transform, st->seconds_coding, st->seconds_rate, st->seconds_search,
             peak_rss_mb());
-    fprintf(stderr, "sgi-encode: kept normal weight %.3f, %s-loop frames", st->normal_weight,
+    fprintf(stderr, "sgi-encode: kept %s wavelets, normal weight %.3f, %s-loop frames",
+            st->wavelet == SGI_WAVELET_BUTTERFLY ? "butterfly" : "cdf97", st->normal_weight,
             st->closed_loop ? "closed" : "open");
     if (st->estimated_psnr > 0)
         fprintf(stderr, ", estimated surface PSNR %.2f dB", st->estimated_psnr);

@@ -75,7 +75,9 @@ int main(int argc, char **argv)
     uint32_t n = sgi_level_grid(&in, in.levels);
     printf("file          %s (%zu bytes)\n", argv[1], len);
     printf("format        version %u, wavelet %s\n", in.version,
-           in.wavelet == SGI_WAVELET_CDF97_FLAT ? "cdf97-flat-octahedron" : "?");
+           in.wavelet == SGI_WAVELET_CDF97_FLAT  ? "cdf97-flat-octahedron"
+           : in.wavelet == SGI_WAVELET_BUTTERFLY ? "butterfly-octahedron"
+                                                 : "?");
     printf("grid          %ux%u, %u levels (coarsest %ux%u)\n", n, n, in.levels,
            sgi_level_grid(&in, 0), sgi_level_grid(&in, 0));
     printf("normal weight %.3f\n", in.normal_weight_q8 / 256.0);
