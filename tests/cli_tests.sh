@@ -6,7 +6,7 @@ BIN=${BIN:-build/bin}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 # every check below, counted: a check that is skipped fails the suite too
-PLANNED=110
+PLANNED=120
 pass=0
 fail=0
 
@@ -54,6 +54,16 @@ says ", 1 layers," "one layer in the header"
 expect 0 "info of the default stream" "$BIN/sgi-info" "$T/blob.sgi"
 says "^layer 3 " "the default 2500-byte stream has layers at 800, 1000, 1250, 1562, 1953 B"
 expect 2 "bad --search" "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/x.sgi" --search maybe
+expect 0 "Butterfly wavelets" "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/bfly.sgi" --bytes 2500 --wavelet butterfly -v
+says "kept butterfly wavelets" "the wavelet kept, named"
+expect 0 "info of a Butterfly stream" "$BIN/sgi-info" "$T/bfly.sgi"
+says "wavelet butterfly-octahedron" "the stream's wavelet"
+expect 0 "decode a Butterfly stream's level 2" "$BIN/sgi-decode" "$T/bfly.sgi" -o "$T/b2.pfm" --level 2
+says "17x17" "its level 2 of 129 is 17x17"
+expect 0 "both wavelets" "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/auto.sgi" --bytes 2500 --wavelet auto -v
+says "kept .* wavelets, .* estimated surface PSNR" "the one kept, with its estimate"
+expect 2 "bad --wavelet" "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/x.sgi" --wavelet haar
+says "cdf97, butterfly or auto" "the wavelets named"
 expect 1 "missing input" "$BIN/sgi-encode" "$T/none.pfm" -o "$T/x.sgi"
 says "no such file" "missing input message"
 

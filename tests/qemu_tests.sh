@@ -10,7 +10,7 @@ OUT=build/arm
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 # every check below, counted: a check that is skipped fails the suite too
-PLANNED=27
+PLANNED=31
 pass=0
 fail=0
 ok() { pass=$((pass + 1)); }
@@ -67,12 +67,13 @@ if [ $? -eq 0 ] && [ "$(echo "$stack" | awk 'NR == 1 {print $3}')" -lt 4096 ]; t
     bad "stack bound: $stack"; cat "$T/build.log"; fi
 echo "qemu: $stack" | head -1
 
-# streams: shape, grid, budget
+# streams: shape, grid, budget, wavelet (s4 and s5 spherical wavelets)
 i=0
-for spec in "blob 513 12000" "superquadric 513 3000" "sphere 257 6000" "ellipsoid 129 1500"; do
+for spec in "blob 513 12000 cdf97" "superquadric 513 3000 cdf97" "sphere 257 6000 cdf97" \
+    "ellipsoid 129 1500 cdf97" "blob 513 12000 butterfly" "superquadric 129 3000 butterfly"; do
     set -- $spec
     setup "$BIN/sgi-shape" "$1" -n "$2" -o "$T/s.pfm"
-    setup "$BIN/sgi-encode" "$T/s.pfm" -o "$T/s$i.sgi" --bytes "$3" >/dev/null
+    setup "$BIN/sgi-encode" "$T/s.pfm" -o "$T/s$i.sgi" --bytes "$3" --wavelet "$4" >/dev/null
     i=$((i + 1))
 done
 setup head -c 900 "$T/s0.sgi" >"$T/cut.sgi"
@@ -96,9 +97,9 @@ run() { # ELF ARGS...: the firmware's output
 }
 for ram in 262144 1048576; do
     elf=$(pwd)/$OUT/fw-$ram.elf
-    run "$elf" s0.sgi s1.sgi s2.sgi s3.sgi s0.sgi 2 cut.sgi flip.sgi s3.sgi
+    run "$elf" s0.sgi s1.sgi s2.sgi s3.sgi s4.sgi s5.sgi s0.sgi 2 cut.sgi flip.sgi s3.sgi
     n=0
-    for f in s0.sgi s1.sgi s2.sgi s3.sgi "s0.sgi 2"; do
+    for f in s0.sgi s1.sgi s2.sgi s3.sgi s4.sgi s5.sgi "s0.sgi 2"; do
         set -- $f
         line=$(grep "firmware: $1: " "$T/out" | sed -n "$(( $(echo "$f" | grep -c ' ') + 1 ))p")
         [ "$f" = "s0.sgi 2" ] && line=$(grep "firmware: s0.sgi: " "$T/out" | sed -n 2p)
@@ -131,7 +132,8 @@ if objects "$T/m4-obj" "$M4SRC" "$FW_INC -Itests" && arm-none-eabi-gcc $ARCH "$T
     -T firmware_demo/qemu/link.ld -o "$OUT/test-decoder-m4.elf" 2>>"$T/build.log"; then
     ok
     m4args=""
-    for spec in "s3.sgi" "s2.sgi" "s1.sgi --level 5"; do # 129, 257, and 129 of a 513 stream
+    # 129, 257, and 129 of a 513 stream; Butterfly: 129, and 129 of a 513 stream
+    for spec in "s3.sgi" "s2.sgi" "s1.sgi --level 5" "s5.sgi" "s4.sgi --level 5"; do
         set -- $spec
         f=$1
         shift
@@ -140,7 +142,7 @@ if objects "$T/m4-obj" "$M4SRC" "$FW_INC -Itests" && arm-none-eabi-gcc $ARCH "$T
     done
     run "$(pwd)/$OUT/test-decoder-m4.elf" $m4args
     grep "^decoder-m4: \|^FAIL" "$T/out" | sed 's/^/qemu: /'
-    if [ "$(cat "$T/rc")" -eq 0 ] && grep -q "^decoder-m4: 3 streams, [1-9][0-9]* passed, 0 failed" "$T/out"; then ok; else
+    if [ "$(cat "$T/rc")" -eq 0 ] && grep -q "^decoder-m4: 5 streams, [1-9][0-9]* passed, 0 failed" "$T/out"; then ok; else
         bad "decoder unit tests on the Cortex-M4 (exit $(cat "$T/rc"))"; tail -5 "$T/out"; fi
 else
     bad "decoder test build for the Cortex-M4"; cat "$T/build.log"

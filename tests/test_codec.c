@@ -63,13 +63,17 @@ static void rate_distortion(void **state)
     }
 }
 
-/* blob at 513, search off (fixed weight, open loop), into *len bytes */
+/* blob at 513, search off (fixed weight, open loop), with this wavelet,
+ * into *len bytes */
+static unsigned fixed_wavelet = SGI_WAVELET_CDF97_FLAT;
+
 static uint8_t *blob_fixed(const gim *g, size_t bytes, size_t *len, sgi_encode_stats *st)
 {
     sgi_encode_params p;
     sgi_encode_defaults(&p);
     p.max_bytes = bytes;
     p.search = 0;
+    p.wavelet = fixed_wavelet;
     uint8_t *out;
     char err[256];
     assert_int_equal(sgi_encode_image(g->xyz, g->n, &p, &out, len, st, err, sizeof err), 0);
@@ -82,7 +86,7 @@ static uint8_t *blob_fixed(const gim *g, size_t bytes, size_t *len, sgi_encode_s
  * between the two. */
 static void prefixes_are_good_files(void **state)
 {
-    (void)state;
+    fixed_wavelet = state && *state ? SGI_WAVELET_BUTTERFLY : SGI_WAVELET_CDF97_FLAT;
     gim ref = th_shape(GIM_BLOB, 513);
     sgi_encode_stats st;
     size_t len;
@@ -119,6 +123,51 @@ static void prefixes_are_good_files(void **state)
     }
     free(full);
     gim_free(&ref);
+    fixed_wavelet = SGI_WAVELET_CDF97_FLAT;
+}
+
+/* The same for the Butterfly wavelets (state non-NULL) */
+static void butterfly_prefixes_are_good_files(void **state)
+{
+    static int bfly = 1;
+    *state = &bfly;
+    prefixes_are_good_files(state);
+}
+
+/* The Butterfly wavelets at each budget: within 1% of it, decoded in exact
+ * guarded memory, rising with the budget, at what this code measures. */
+static void butterfly_rate_distortion(void **state)
+{
+    (void)state;
+    static const size_t bb[3] = {1500, 3000, 12000};
+    static const gim_shape shapes[2] = {GIM_SPHERE, GIM_SUPERQUADRIC};
+    /* on these smooth shapes 1.3 to 3.4 dB over the 9/7 table above */
+    static const double bmeasured[2][3] = {{73.40, 81.35, 96.98}, {63.28, 72.15, 91.07}};
+    for (int s = 0; s < 2; s++) {
+        gim ref = th_shape(shapes[s], 513);
+        double last = 0;
+        for (int b = 0; b < 3; b++) {
+            size_t len;
+            uint8_t *st = th_encode_shape_with(shapes[s], 513, bb[b], 0, SGI_WAVELET_BUTTERFLY, &len);
+            assert_true(len <= bb[b] && len >= bb[b] - bb[b] / 100);
+            th_decode_result r = th_decode(st, len, SGI_LEVEL_FINEST, 0, 0);
+            assert_int_equal(r.status, SGI_OK);
+            assert_true(r.guards_intact);
+            sgi_info in;
+            assert_int_equal(sgi_read_header(st, len, &in), SGI_OK);
+            assert_int_equal(in.wavelet, SGI_WAVELET_BUTTERFLY);
+            double p = gim_psnr(&ref, &r.image, 1);
+            print_message("butterfly %s at %zu bytes: %.2f dB\n", gim_shape_name(shapes[s]), len, p);
+            if (!(p > bmeasured[s][b] - 0.5 && p < bmeasured[s][b] + 3))
+                fail_msg("butterfly %s at %zu bytes: %.2f dB, measured %.2f", gim_shape_name(shapes[s]),
+                         bb[b], p, bmeasured[s][b]);
+            assert_true(p > last);
+            last = p;
+            th_result_free(&r);
+            free(st);
+        }
+        gim_free(&ref);
+    }
 }
 
 /* The encoder's estimate of the surface error, on a sphere where the true
@@ -263,6 +312,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(rate_distortion),
         cmocka_unit_test(prefixes_are_good_files),
+        cmocka_unit_test(butterfly_prefixes_are_good_files),
+        cmocka_unit_test(butterfly_rate_distortion),
         cmocka_unit_test(surface_estimate),
         cmocka_unit_test(small_shape_fits_whole),
         cmocka_unit_test(parameters_recorded),

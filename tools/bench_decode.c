@@ -3,7 +3,8 @@
  *
  * Encodes an analytic 513x513 shape to a byte budget, then decodes it many
  * times (whole stream, and the 129x129 level), reporting the median and
- * best wall-clock times.  Usage: bench_decode [BYTES] [RUNS] [SHAPE]
+ * best wall-clock times.  Usage: bench_decode [BYTES] [RUNS] [SHAPE] [WAVELET]
+ * (WAVELET cdf97, the default, or butterfly)
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -50,8 +51,9 @@ int main(int argc, char **argv)
     size_t bytes = argc > 1 ? (size_t)atol(argv[1]) : 12000;
     int runs = argc > 2 ? atoi(argv[2]) : 50;
     int shape = argc > 3 ? gim_shape_from_name(argv[3]) : GIM_BLOB;
-    if (!bytes || runs < 1 || shape < 0) {
-        fprintf(stderr, "usage: bench_decode [BYTES] [RUNS] [SHAPE]\n");
+    int bfly = argc > 4 && !strcmp(argv[4], "butterfly");
+    if (!bytes || runs < 1 || shape < 0 || (argc > 4 && !bfly && strcmp(argv[4], "cdf97"))) {
+        fprintf(stderr, "usage: bench_decode [BYTES] [RUNS] [SHAPE] [cdf97|butterfly]\n");
         return 2;
     }
     gim g;
@@ -60,6 +62,7 @@ int main(int argc, char **argv)
     sgi_encode_params p;
     sgi_encode_defaults(&p);
     p.max_bytes = bytes;
+    p.wavelet = bfly ? SGI_WAVELET_BUTTERFLY : SGI_WAVELET_CDF97_FLAT;
     uint8_t *s;
     size_t len;
     char err[256];
@@ -77,9 +80,9 @@ int main(int argc, char **argv)
     sgi_read_header(s, len, &info);
     double med129 = decode_ms(s, len, info.levels - 2, buf, SGI_DECODER_BUFFER_SIZE(129), runs * 4,
                               &best129);
-    printf("| %s 513x513, %zu-byte stream | encode %.0f ms | decode 513x513: median %.2f ms "
+    printf("| %s 513x513, %s, %zu-byte stream | encode %.0f ms | decode 513x513: median %.2f ms "
            "(best %.2f) | decode 129x129 level: median %.2f ms (best %.2f) |\n",
-           gim_shape_name((gim_shape)shape), len, enc * 1e3, med, best, med129, best129);
+           gim_shape_name((gim_shape)shape), bfly ? "butterfly" : "cdf97", len, enc * 1e3, med, best, med129, best129);
     free(buf);
     free(s);
     gim_free(&g);

@@ -88,25 +88,76 @@ static void stencil(uint32_t m, int x, int y, pt s[8])
     s[7] = opposite(m, b, d, a);
 }
 
-/* the Butterfly prediction of odd sample (x, y), added with sign +1 or -1 */
-static void predict(int32_t *img, uint32_t n, uint32_t stride, uint32_t m, int x, int y, int sign)
+static const int8_t predict_w[8] = {8, 8, 2, 2, -1, -1, -1, -1};
+
+/* A level's regular stencils: away from the border and the quadrant
+ * lines every stencil of a kind (row, column or diagonal edge, "/" or "\")
+ * is the same set of offsets, so the inner samples skip the lattice walk. */
+typedef struct {
+    uint32_t n, stride, m;
+    int h;                 /* the quadrant lines: x = h, y = h */
+    int fast;              /* quadrants wide enough to hold a stencil */
+    int32_t off[2][3][8];  /* [slash][kind][point]: int32 offsets in the image */
+} level;
+
+/* 0: on a row edge, 1: a column edge, 2: a diagonal */
+static int kind_of(int x, int y)
 {
-    static const int8_t w[8] = {8, 8, 2, 2, -1, -1, -1, -1};
-    pt s[8];
-    stencil(m, x, y, s);
+    return (x & 1) ? ((y & 1) ? 2 : 0) : 1;
+}
+
+static void level_init(level *L, uint32_t n, uint32_t stride, uint32_t m)
+{
+    L->n = n, L->stride = stride, L->m = m, L->h = (int)(m - 1) / 2;
+    L->fast = L->h >= 8;
+    if (!L->fast)
+        return;
+    for (int sl = 0; sl < 2; sl++)
+        for (int k = 0; k < 3; k++) {
+            /* a sample of that kind well inside the upper-left ("/") or the
+             * upper-right ("\") quadrant */
+            int x = (sl ? 3 : L->h + 3) + (k == 1), y = 3 + (k == 0);
+            pt s[8];
+            stencil(m, x, y, s);
+            for (int i = 0; i < 8; i++)
+                L->off[sl][k][i] = ((s[i].y - y) * (int32_t)n + (s[i].x - x)) * (int32_t)stride * 3;
+        }
+}
+
+/* Non-zero when the points within r of (x, y) lie inside the grid and on
+ * one side of each quadrant line (a point on a line is on both sides). */
+static int inside(const level *L, int x, int y, int r)
+{
+    int e = (int)L->m - 1;
+    return x >= r && y >= r && x + r <= e && y + r <= e && (x + r <= L->h || x - r >= L->h) &&
+           (y + r <= L->h || y - r >= L->h);
+}
+
+/* the Butterfly prediction of odd sample (x, y), added with sign +1 or -1 */
+static void predict(int32_t *img, const level *L, int x, int y, int sign)
+{
     int64_t acc[3] = {0, 0, 0};
-    for (int i = 0; i < 8; i++) {
-        const int32_t *q = img + sgi_grid_index(n, stride, m, s[i].x, s[i].y);
-        for (int k = 0; k < 3; k++)
-            acc[k] += (int64_t)w[i] * q[k];
+    int32_t *p = img + ((uint32_t)y * L->stride * L->n + (uint32_t)x * L->stride) * 3u;
+    if (L->fast && inside(L, x, y, 3)) {
+        const int32_t *o = L->off[slash(L->m, x | 1, y | 1)][kind_of(x, y)];
+        for (int i = 0; i < 8; i++)
+            for (int k = 0; k < 3; k++)
+                acc[k] += (int64_t)predict_w[i] * p[o[i] + k];
+    } else {
+        pt s[8];
+        stencil(L->m, x, y, s);
+        for (int i = 0; i < 8; i++) {
+            const int32_t *q = img + sgi_grid_index(L->n, L->stride, L->m, s[i].x, s[i].y);
+            for (int k = 0; k < 3; k++)
+                acc[k] += (int64_t)predict_w[i] * q[k];
+        }
     }
-    int32_t *p = img + sgi_grid_index(n, stride, m, x, y);
     for (int k = 0; k < 3; k++)
         p[k] = sat((int64_t)p[k] + sign * round16(acc[k]));
 }
 
 /* the update of even sample (x, y) from its odd neighbours, with sign */
-static void update(int32_t *img, uint32_t n, uint32_t stride, uint32_t m, int x, int y, int sign)
+static void update(int32_t *img, const level *L, int x, int y, int sign)
 {
     static const int8_t nb[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1},
                                     {1, 1}, {-1, -1}, {1, -1}, {-1, 1}};
@@ -115,43 +166,65 @@ static void update(int32_t *img, uint32_t n, uint32_t stride, uint32_t m, int x,
     for (int i = 0; i < 8; i++) {
         int dx = nb[i][0], dy = nb[i][1];
         /* a diagonal neighbour only along its cell's diagonal */
-        if (dx && dy && slash(m, x + dx, y + dy) != (dx != dy))
+        if (dx && dy && slash(L->m, x + dx, y + dy) != (dx != dy))
             continue;
-        const int32_t *q = img + sgi_grid_index(n, stride, m, x + dx, y + dy);
+        const int32_t *q = img + sgi_grid_index(L->n, L->stride, L->m, x + dx, y + dy);
         for (int k = 0; k < 3; k++)
             acc[k] += q[k];
         count++;
     }
     int64_t w = count == 6 ? 2 : 3; /* the octahedron's vertices: valence 4 */
-    int32_t *p = img + sgi_grid_index(n, stride, m, x, y);
+    int32_t *p = img + sgi_grid_index(L->n, L->stride, L->m, x, y);
     for (int k = 0; k < 3; k++)
         p[k] = sat((int64_t)p[k] + sign * round16(w * acc[k]));
 }
 
-static void predict_pass(int32_t *img, uint32_t n, uint32_t stride, uint32_t m, int sign)
+/* the update of a row's inner even samples, all of valence 6 in one
+ * quadrant: the four edge neighbours and the quadrant's diagonal pair */
+static void update_inner(int32_t *img, const level *L, int x, int y, int sign)
 {
-    for (uint32_t y = 0; y < m; y++)
-        for (uint32_t x = (y & 1) ? 0 : 1; x < m; x += (y & 1) ? 1 : 2)
-            predict(img, n, stride, m, (int)x, (int)y, sign);
+    int32_t col = (int32_t)(L->stride * 3), row = col * (int32_t)L->n;
+    int32_t diag = slash(L->m, x + 1, y + 1) ? row - col : row + col;
+    int32_t *p = img + (uint32_t)y * (uint32_t)row + (uint32_t)x * (uint32_t)col;
+    for (int k = 0; k < 3; k++) {
+        int64_t acc = (int64_t)p[k + col] + p[k - col] + p[k + row] + p[k - row] + p[k + diag] +
+                      p[k - diag];
+        p[k] = sat((int64_t)p[k] + sign * round16(2 * acc));
+    }
 }
 
-static void update_pass(int32_t *img, uint32_t n, uint32_t stride, uint32_t m, int sign)
+static void predict_pass(int32_t *img, const level *L, int sign)
 {
-    for (uint32_t y = 0; y < m; y += 2)
-        for (uint32_t x = 0; x < m; x += 2)
-            update(img, n, stride, m, (int)x, (int)y, sign);
+    for (int y = 0; y < (int)L->m; y++)
+        for (int x = (y & 1) ? 0 : 1; x < (int)L->m; x += (y & 1) ? 1 : 2)
+            predict(img, L, x, y, sign);
+}
+
+static void update_pass(int32_t *img, const level *L, int sign)
+{
+    for (int y = 0; y < (int)L->m; y += 2)
+        for (int x = 0; x < (int)L->m; x += 2) {
+            if (inside(L, x, y, 1) && x != L->h && y != L->h)
+                update_inner(img, L, x, y, sign);
+            else
+                update(img, L, x, y, sign);
+        }
 }
 
 void sgi_bfly_forward(int32_t *img, uint32_t n, uint32_t stride, uint32_t m)
 {
-    predict_pass(img, n, stride, m, -1);
-    update_pass(img, n, stride, m, +1);
+    level L;
+    level_init(&L, n, stride, m);
+    predict_pass(img, &L, -1);
+    update_pass(img, &L, +1);
 }
 
 void sgi_bfly_inverse(int32_t *img, uint32_t n, uint32_t stride, uint32_t m)
 {
-    update_pass(img, n, stride, m, -1);
-    predict_pass(img, n, stride, m, +1);
+    level L;
+    level_init(&L, n, stride, m);
+    update_pass(img, &L, -1);
+    predict_pass(img, &L, +1);
 }
 
 /* the six faces of a stencil, wound alike: the two beside the edge weigh 4 */

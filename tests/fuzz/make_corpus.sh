@@ -1,7 +1,8 @@
 #!/bin/sh
 # make_corpus.sh BIN - rebuild the decoder's seed corpus (tests/fuzz/corpus)
 # from the analytic shapes: every shape at 17, 33 and 65 samples and three
-# budgets, a 257 x 257 blob, a prefix and a stream with bytes after its end.
+# budgets, the Butterfly wavelets on three shapes, a 257 x 257 blob, a
+# prefix and a stream with bytes after its end.
 # Run it when the format changes, then `sh tests/pinned_tests.sh BIN --update`.
 set -eu
 BIN=${1:-build/bin}
@@ -15,6 +16,17 @@ for shape in sphere ellipsoid blob superquadric; do
         "$BIN/sgi-shape" $shape -n "$1" -o "$T/s.pfm"
         for bytes in 60 300 1500; do
             "$BIN/sgi-encode" "$T/s.pfm" -o "$C/$shape-$1-$bytes.sgi" --bytes $bytes --levels "$2" >/dev/null 2>&1
+        done
+    done
+done
+# the Butterfly wavelets (wavelet 2): three shapes, two sizes, two budgets
+for shape in sphere blob superquadric; do
+    for spec in "17 2" "65 4"; do
+        set -- $spec
+        "$BIN/sgi-shape" $shape -n "$1" -o "$T/s.pfm"
+        for bytes in 300 1500; do
+            "$BIN/sgi-encode" "$T/s.pfm" -o "$C/bfly-$shape-$1-$bytes.sgi" --bytes $bytes --levels "$2" \
+                --wavelet butterfly >/dev/null 2>&1
         done
     done
 done

@@ -222,13 +222,13 @@ static int cycles_across_wrap(void)
 int main(void)
 {
     static char cmdline[512];
-    char *argv[16];
+    char *argv[22];
     cycles_start();
     if (semihost_cmdline(cmdline, sizeof cmdline) != 0) {
         semihost_puts("decoder-m4: no command line\n");
         return 1;
     }
-    int argc = split_words(cmdline, argv, 16), streams = 0;
+    int argc = split_words(cmdline, argv, 22), streams = 0;
     report("command line", "arguments in threes: FILE LEVEL CHECKSUM", argc > 1 && (argc - 1) % 3 == 0);
     for (int i = 1; i + 2 < argc; i += 3) {
         uint32_t level, want;
