@@ -265,7 +265,7 @@ install: all
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/include/sgi $(DESTDIR)$(PREFIX)/lib/pkgconfig
 	install -m 755 $(addprefix $(BIN)/,sgi-encode sgi-decode sgi-info sgi-flash) $(DESTDIR)$(PREFIX)/bin
 	install -m 644 include/sgi_decoder.h include/sgi_format.h include/sgi_grid.h \
-	  include/sgi_step_table.inc $(DESTDIR)$(PREFIX)/include/sgi
+	  include/sgi_step_table.inc include/sgi_step_table_bfly.inc $(DESTDIR)$(PREFIX)/include/sgi
 	install -m 644 $(LIB)/libsgidec.a $(DESTDIR)$(PREFIX)/lib
 	sed -e 's|@PREFIX@|$(PREFIX)|' tools/sgidec.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/sgidec.pc
 

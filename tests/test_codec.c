@@ -250,6 +250,50 @@ static void small_shape_fits_whole(void **state)
 }
 
 /* The normal weight and the level count are honoured and recorded. */
+/* --wavelet auto codes with both and keeps the stream of the better
+ * estimate: the same estimate as the better single-wavelet encode, its
+ * wavelet in the header; an unknown wavelet is refused. */
+static void auto_keeps_the_better_wavelet(void **state)
+{
+    (void)state;
+    gim g = th_shape(GIM_SUPERQUADRIC, 129);
+    double est[3] = {0, 0, 0};
+    int kept = 0;
+    for (unsigned w = 0; w <= 2; w++) {
+        sgi_encode_params p;
+        sgi_encode_defaults(&p);
+        p.max_bytes = 1500;
+        p.wavelet = w;
+        uint8_t *out;
+        size_t len;
+        sgi_encode_stats st;
+        char err[256];
+        assert_int_equal(sgi_encode_image(g.xyz, g.n, &p, &out, &len, &st, err, sizeof err), 0);
+        sgi_info info;
+        assert_int_equal(sgi_read_header(out, len, &info), SGI_OK);
+        assert_int_equal(info.wavelet, st.wavelet);
+        assert_int_equal(st.wavelet, w ? (int)w : st.wavelet);
+        est[w] = st.estimated_psnr;
+        if (!w)
+            kept = st.wavelet;
+        free(out);
+    }
+    print_message("estimated: 9/7 %.2f dB, Butterfly %.2f dB, auto %.2f dB (kept wavelet %d)\n", est[1],
+                  est[2], est[0], kept);
+    assert_true(est[1] > 0 && est[2] > 0 && est[1] != est[2]);
+    assert_true(fabs(est[0] - (est[1] > est[2] ? est[1] : est[2])) < 1e-9);
+    assert_int_equal(kept, est[1] > est[2] ? SGI_WAVELET_CDF97_FLAT : SGI_WAVELET_BUTTERFLY);
+    sgi_encode_params p;
+    sgi_encode_defaults(&p);
+    p.wavelet = 3;
+    uint8_t *out = NULL;
+    size_t len;
+    char err[256];
+    assert_int_equal(sgi_encode_image(g.xyz, g.n, &p, &out, &len, NULL, err, sizeof err), -1);
+    assert_non_null(strstr(err, "wavelet 3"));
+    gim_free(&g);
+}
+
 static void parameters_recorded(void **state)
 {
     (void)state;
@@ -317,6 +361,7 @@ int main(void)
         cmocka_unit_test(surface_estimate),
         cmocka_unit_test(small_shape_fits_whole),
         cmocka_unit_test(parameters_recorded),
+        cmocka_unit_test(auto_keeps_the_better_wavelet),
         cmocka_unit_test(bad_images_refused),
     };
     return cmocka_run_group_tests_name("codec", tests, NULL, NULL);

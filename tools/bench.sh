@@ -4,7 +4,9 @@ set -eu
 BIN=${1:-build/bin}
 echo "## Decoder and encoder speed ($(nproc) cores, $(date -u +%Y-%m-%d))"
 echo
-for b in 3000 12000 48000; do "$BIN/bench_decode" "$b" 30 blob; done
+for w in cdf97 butterfly; do
+    for b in 3000 12000 48000; do "$BIN/bench_decode" "$b" 30 blob "$w"; done
+done
 echo
 echo "## Rate-distortion on analytic 513x513 shapes (PSNR on the samples)"
 echo

@@ -52,6 +52,45 @@ best() {
         END { if (!f) printf "-" }' "$2"
 }
 
+# spherical MESH SRC FLATGIM: the Butterfly wavelets on the regular
+# octahedron's image of the same parametrization, against the 9/7 on both
+# images; which wavelet --wavelet auto keeps on each image; for the
+# PICTURE_MESHES (MESH:VIEW), the 1.5 KB decodes of both schemes rendered
+PICTURE_MESHES=${PICTURE_MESHES:-bunny00:front camel:side}
+spherical() {
+    "$BIN/sgi-encode" "$2" -o "$T/b.sgi" --bytes 3000 --wavelet butterfly --write-gim "$T/octa.pfm" \
+        >/dev/null 2>&1
+    rem=$(metric "$2" "$T/octa.pfm" | psnr)
+    bf=""; oc=""; diff=""; kr=""; kf=""
+    for b in $BUDGETS; do
+        "$BIN/sgi-encode" "$T/octa.pfm" -o "$T/b.sgi" --bytes "$b" --wavelet butterfly >/dev/null
+        "$BIN/sgi-decode" "$T/b.sgi" -o "$T/b.ply" 2>/dev/null
+        p=$(metric "$2" "$T/b.ply" | psnr)
+        "$BIN/sgi-encode" "$T/octa.pfm" -o "$T/c.sgi" --bytes "$b" --wavelet cdf97 >/dev/null
+        "$BIN/sgi-decode" "$T/c.sgi" -o "$T/c.ply" 2>/dev/null
+        q=$(metric "$2" "$T/c.ply" | psnr)
+        flat=$(awk -v b="$b" '$1 == b {print $2}' "$T/ours")
+        bf="$bf${bf:+ / }$p"; oc="$oc${oc:+ / }$q"
+        diff="$diff${diff:+ / }$(awk -v a="$p" -v f="$flat" 'BEGIN {d = a - f; printf "%s%s%.1f%s", (d > 0 ? "**" : ""), (d > 0 ? "+" : ""), d, (d > 0 ? "**" : "")}')"
+        echo "$1 $b $flat $p $q" >>"$OUT/butterfly.dat"
+        for img in octa "$1"; do
+            "$BIN/sgi-encode" "$T/$img.pfm" -o "$T/a.sgi" --bytes "$b" --wavelet auto -v 2>"$T/alog" >/dev/null
+            w=$(sed -n 's/.*kept \([a-z0-9]*\) wavelets.*/\1/p' "$T/alog")
+            if [ "$img" = octa ]; then kr="$kr${kr:+ / }$w"; else kf="$kf${kf:+ / }$w"; fi
+            echo "$img $w" >>"$T/autowins"
+        done
+        case " $PICTURE_MESHES " in *" $1:"*)
+            if [ "$b" = 1500 ]; then
+                view=$(echo " $PICTURE_MESHES " | sed "s/.* $1:\([a-z]*\) .*/\1/")
+                "$BIN/sgi-render" "$T/b.ply" "$OUT/$1-1500-butterfly.png" --size 360 --view "$view" >/dev/null
+                "$BIN/sgi-decode" "$T/$1-1500.sgi" -o "$T/f.ply" 2>/dev/null
+                "$BIN/sgi-render" "$T/f.ply" "$OUT/$1-1500-cdf97.png" --size 360 --view "$view" >/dev/null
+            fi ;;
+        esac
+    done
+    echo "| $1 | $rem dB | $(awk '{print $2}' "$T/ours" | paste -sd/ | sed 's|/| / |g') | $bf | $diff | $oc | regular: $kr; flat: $kf |" >>"$T/sph"
+}
+
 # prefixes MESH SRC GIM: a row of the prefix table, and the single-layer
 # files (--layers 1) at the three budgets
 prefixes() {
@@ -84,6 +123,9 @@ echo "|---|---|---|---|---|---|---|"
 : >"$T/prefix"
 : >"$T/onelayer"
 : >"$OUT/prefix.dat"
+: >"$OUT/butterfly.dat"
+: >"$T/sph"
+: >"$T/autowins"
 for m in "$@"; do
     src="$MESHES/$m.off"
     log="$T/$m.log"
@@ -106,6 +148,7 @@ for m in "$@"; do
     : >"$T/ours"
     for b in $BUDGETS $PLOT_BUDGETS; do
         "$BIN/sgi-encode" "$T/$m.pfm" -o "$T/o.sgi" --bytes "$b" >/dev/null
+        [ "$b" = 1500 ] && cp "$T/o.sgi" "$T/$m-1500.sgi"
         "$BIN/sgi-decode" "$T/o.sgi" -o "$T/o.ply" 2>/dev/null
         case " $BUDGETS " in
         *" $b "*) p=$(metric "$src" "$T/o.ply" | psnr); echo "$b $p" >>"$T/ours" ;;
@@ -114,6 +157,7 @@ for m in "$@"; do
         echo "sgi $(size "$T/o.sgi") $p" >>"$OUT/rd-$m.dat"
     done
     case " $PREFIX_MESHES " in *" $m "*) prefixes "$m" "$src" "$T/$m.pfm" ;; esac
+    spherical "$m" "$src" "$T/$m.pfm"
     peer "$m" meshlab >"$T/meshlab"
     peer "$m" openmesh >"$T/openmesh"
     awk '$1 == "point" {print "meshlab", $2, $3}' "$T/meshlab" >>"$OUT/rd-$m.dat"
@@ -146,6 +190,19 @@ echo "| mesh | sgi at 1500 / 3000 / 12000 B | MeshLab quadric edge collapse + Dr
 echo "|---|---|---|---|---|"
 cat "$T/rd"
 echo
+echo "### Spherical wavelets: lifted Butterfly on the regular octahedron"
+echo
+echo "The same parametrization remeshed onto the regular octahedron (\`--wavelet butterfly\`, whose default domain that is) and coded with the Butterfly wavelets, against sgi's default (9/7 on the flat octahedron, the table above) and against the 9/7 on the regular octahedron's image. Surface PSNR at 1500 / 3000 / 12000 B, 1,000,000 samples each way; every point in docs/butterfly.dat. The last column: the wavelet \`--wavelet auto\` keeps at each budget, on the regular and on the flat image."
+echo
+echo "| mesh | regular image alone | 9/7, flat (default) | Butterfly, regular | Butterfly − 9/7 flat (dB) | 9/7, regular | auto keeps at 1.5 / 3 / 12 KB |"
+echo "|---|---|---|---|---|---|---|"
+cat "$T/sph"
+echo
+for img in octa flat; do
+    if [ $img = octa ]; then sel='$1 == "octa"'; else sel='$1 != "octa"'; fi
+    awk "$sel" "$T/autowins" | awk -v img=$img '{n[$2]++; t++} END {printf "auto on the %s images: Butterfly kept %d of %d times, 9/7 %d\n", (img == "octa" ? "regular" : "flat"), n["butterfly"], t, n["cdf97"]}'
+    echo
+done
 echo "### Prefixes of a 12,000-byte stream"
 echo
 echo "PSNR of the stream cut at each size minus that of a file encoded at that size (dB; 300,000 samples each way; every point in docs/prefix.dat)."
