@@ -110,6 +110,12 @@ void fw_slot_recover(fw_state *fw)
     if (sgi_get32(r) != BEGIN_MAGIC || sgi_get32(r + 12) != sgi_crc32(0, r, 12) ||
         length > fw_slot_capacity(b) || written_prefix(b, fw_slot_data(b, t), length, &got) != 0)
         return;
+    /* every byte there (the CRC the transfer announced holds): complete,
+     * waiting only for ACTIVATE (a stream may end in 0xFF bytes, which
+     * the prefix cannot tell from erased flash) */
+    uint32_t data;
+    if (fw_flash_crc(b, fw_slot_data(b, t), length, &data, NULL) == 0 && data == crc)
+        got = length;
     fw->slot[t].state = 1;
     fw->target = t;
     fw->want_length = length;

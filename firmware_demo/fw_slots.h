@@ -32,7 +32,8 @@ void fw_slots_pick_active(fw_state *fw);
 int fw_slot_inactive(const fw_state *fw);
 /* After a restart: a begin record without a commit in the slot a new
  * transfer would use is a transfer to resume (fw->target and the bytes
- * that surely reached the flash). */
+ * that surely reached the flash; all of them when the announced CRC holds,
+ * so that a transfer sent whole activates after the restart). */
 void fw_slot_recover(fw_state *fw);
 
 /* Erase slot i: its records and data_bytes of stream.  0, or -1. */

@@ -11,7 +11,7 @@ BIN=${1:-build/bin}
 T=$(mktemp -d /tmp/sgi-usb.XXXXXX)
 trap 'rm -rf "$T"' EXIT
 # every check below, counted: a check that is skipped fails the suite too
-PLANNED=70
+PLANNED=78
 pass=0
 fail=0
 ok() { pass=$((pass + 1)); }
@@ -168,6 +168,52 @@ active_is "$T/b.sgi" "after timeouts"
 dev --fault slow=40 -- --timeout 1000 write "$T/a.sgi"
 expect 0 "verified and active" "slow device, long enough timeout"
 active_is "$T/a.sgi" "written to a slow device"
+
+# ---- a stream sent whole in one run, activated in a later one (the device
+# restarted in between)
+dev -- write --restart "$T/a.sgi"
+dev -- write --no-activate "$T/b.sgi"
+expect 0 "not activated (--no-activate)" "write without activating"
+active_is "$T/a.sgi" "a transfer not activated leaves the active stream"
+dev -- info
+expect 0 "transfer     .*9000 of 9000 bytes received" "after the restart the whole transfer is known"
+dev -- activate
+expect 0 "verified and active" "activate after a restart"
+active_is "$T/b.sgi" "activated after a restart"
+dev -- activate
+expect 1 "no transfer is waiting" "activate with nothing sent says what to do"
+
+# ---- power lost during ACTIVATE, at every byte it writes: after the restart
+# exactly one of the old and the new stream is active and decodes, the new
+# one from the first cut that leaves its commit whole; a new activate then
+# finishes the job
+dev -- write --restart "$T/a.sgi"
+dev -- write --no-activate "$T/b.sgi"
+setup cp "$FLASH" "$T/before-activate.bin"
+k=0 cuts=0 order=ok
+while [ $k -le 64 ]; do
+    cp "$T/before-activate.bin" "$FLASH"
+    dev --fault powercut=$k -- activate
+    [ "$(rc)" -eq 4 ] || break # the activation wrote all it writes before the cut
+    cuts=$((cuts + 1))
+    dev -- decode
+    got=$(sed -n 's/^checksum *//p' "$T/out")
+    lvl=$(sed -n 's/^grid .*(level \([0-9]*\))/\1/p' "$T/out")
+    if [ "$got" = "$(host_sum "$T/b.sgi" "$lvl")" ]; then now=new
+    elif [ "$got" = "$(host_sum "$T/a.sgi" "$lvl")" ]; then now=old
+    else now=none; fi
+    case "$now.${was:-old}" in none.*|old.new) order="cut at byte $k: $now after ${was:-old}" ;; esac
+    was=$now
+    if [ $now = old ]; then
+        dev -- activate
+        [ "$(rc)" -eq 0 ] || order="cut at byte $k: the activate after the restart failed: $(tail -1 "$T/out")"
+    fi
+    k=$((k + 1))
+done
+if [ "$(rc)" -eq 0 ] && [ $cuts -ge 20 ] && [ "$order" = ok ]; then ok; else
+    bad "power cuts during activate: $cuts cuts, last exit $(rc), $order"; fi
+echo "usb: power cut at each of the $cuts bytes ACTIVATE writes: one stream active every time"
+active_is "$T/b.sgi" "activated after every cut"
 
 # the late answer to an earlier request (its sequence number is old) is
 # skipped, not taken for the answer to the current one

@@ -1,9 +1,13 @@
 /*
  * fuzz_decoder - libFuzzer harness for the decoder.
  *
- * Each input is decoded twice into a guarded fixed buffer (room for 65x65;
- * larger streams decode their finest level that fits): once in one piece,
- * once in chunks whose sizes come from the input.  Both runs must agree,
+ * Each input is decoded twice into a guarded fixed buffer: once in one
+ * piece, once in chunks whose sizes come from the input.  Most inputs get
+ * room for 17x17, one in eight (by a hash of the input's length) room for
+ * 65x65; a larger stream decodes its finest level that fits.  A 65x65
+ * reconstruction under ASan costs about 15 times a 17x17 one, so the small
+ * buffers keep the fuzzer fast and the large ones keep the deep levels in
+ * reach.  Both runs must agree,
  * and the guard zones must be untouched.  ASan and UBSan catch the rest.
  * Inputs whose last byte is odd get their checksums recomputed first, so
  * that mutations reach the payload decoder and the reconstruction instead
@@ -16,17 +20,25 @@
 #include "sgi_decoder.h"
 
 #define GRID 65
+#define SMALL_GRID 17
 #define GUARD 64
 
 static int32_t mem[2][GUARD + GRID * GRID * 3 + GUARD];
 
+/* the buffer's grid for an input of this length */
+static uint32_t grid_for(size_t size)
+{
+    return ((uint32_t)size * 2654435761u) >> 29 == 0 ? GRID : SMALL_GRID;
+}
+
 static sgi_status run(const uint8_t *data, size_t size, int32_t *m, int chunked)
 {
+    uint32_t g = grid_for(size), cells = g * g * 3;
     for (int i = 0; i < GUARD; i++)
-        m[i] = m[GUARD + GRID * GRID * 3 + i] = 0x5A5A5A5A;
+        m[i] = m[GUARD + cells + i] = 0x5A5A5A5A;
     sgi_decoder d;
     sgi_image img;
-    sgi_status st = sgi_decoder_init(&d, m + GUARD, SGI_DECODER_BUFFER_SIZE(GRID), SGI_LEVEL_FIT);
+    sgi_status st = sgi_decoder_init(&d, m + GUARD, SGI_DECODER_BUFFER_SIZE(g), SGI_LEVEL_FIT);
     size_t off = 0, step = size ? 1 + data[0] % 61 : 1;
     while (st >= 0 && off < size) {
         size_t c = chunked ? step : size - off;
@@ -38,7 +50,7 @@ static sgi_status run(const uint8_t *data, size_t size, int32_t *m, int chunked)
     if (st >= 0)
         st = sgi_decoder_finish(&d, &img);
     for (int i = 0; i < GUARD; i++)
-        if (m[i] != 0x5A5A5A5A || m[GUARD + GRID * GRID * 3 + i] != 0x5A5A5A5A)
+        if (m[i] != 0x5A5A5A5A || m[GUARD + cells + i] != 0x5A5A5A5A)
             abort(); /* wrote outside its buffer */
     return st;
 }

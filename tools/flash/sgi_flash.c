@@ -152,6 +152,12 @@ static int activate(fw_client *c, const options *o, const fw_info *before)
                             "stream (slot %u)\n", before->active);
         if (st == FW_E_CRC || st == FW_E_STREAM)
             fprintf(stderr, "sgi-flash: run the write again to send the stream anew\n");
+        if (st == FW_E_INCOMPLETE && before->transfer_length)
+            fprintf(stderr, "sgi-flash: %u of its %u bytes reached the device; `sgi-flash write FILE` "
+                            "with the same file sends the rest and activates it\n",
+                    before->received, before->transfer_length);
+        else if (st == FW_E_INCOMPLETE || st == FW_E_STATE)
+            fprintf(stderr, "sgi-flash: no transfer is waiting; `sgi-flash write FILE` sends one\n");
         return rc;
     }
     fw_info after;
