@@ -170,7 +170,8 @@ check: $(addprefix $(BIN)/tests/,$(TESTS)) $(addprefix $(BIN)/,$(TOOLS)) $(BIN)/
 sanitize: | deps
 	@SKIP_INSTALL_TEST=1 ASAN_OPTIONS=verify_asan_link_order=0 \
 	  $(MAKE) --no-print-directory BUILD=build/asan OPT="-O1 -g" \
-	  SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" check usb-test
+	  SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" \
+	  USB_MODES=host check usb-test
 
 # The decoder must build for a Cortex-M4 without allocator, floats or libm.
 arm: | deps
@@ -201,8 +202,11 @@ fuzz-replay: $(FUZZ_BIN) $(FUZZ_FW_BIN)
 	$(FUZZ_FW_BIN) -max_total_time=15 -max_len=8192 -timeout=10 $(BUILD)/fuzz/corpus_fw tests/fuzz/corpus_fw
 
 # sgi-flash against the umockdev USB device emulator: flashing, decoding, faults.
+# both modes: the host build of the firmware behind the emulator, and the
+# Cortex-M4 image in QEMU behind it (the sanitizer tree runs the first)
+USB_MODES ?= host qemu
 usb-test: all
-	@sh tests/usb_tests.sh $(BIN)
+	@for m in $(USB_MODES); do USB_MODE=$$m sh tests/usb_tests.sh $(BIN) || exit 1; done
 
 # The firmware on an emulated Cortex-M4, against the host decoder.
 qemu-test: all | deps
@@ -235,9 +239,19 @@ demo: all | meshes
 # The demo's stream through the device path, without hardware: flashed
 # with sgi-flash to the emulated device (1 MiB of RAM: it decodes 257x257),
 # decoded there, read back and measured against the mesh.
+# the shipped firmware image with 1 MiB of RAM, for QEMU
+FW_ELF := $(BUILD)/arm/fw-1048576.elf
+$(FW_ELF): $(DEC_SRC) $(FW_SRC) $(wildcard firmware_demo/*.h firmware_demo/qemu/*) | deps
+	@sh firmware_demo/qemu/arm_build.sh 1048576 $@
+
+# the device is the Cortex-M4 image in QEMU when it builds and QEMU is
+# there, else the host build of the firmware
 device-demo: demo
 	@rm -f $(DEMO)-flash.bin
-	$(BIN)/sgi-usb-emu --flash $(DEMO)-flash.bin --ram 1048576 -- \
+	@if $(MAKE) --no-print-directory $(FW_ELF) && command -v qemu-system-arm >/dev/null; then \
+	  dev="--qemu $(FW_ELF)"; echo "device: the Cortex-M4 firmware image in QEMU"; else \
+	  dev="--ram 1048576"; echo "device: the host build of the firmware"; fi; \
+	$(BIN)/sgi-usb-emu --flash $(DEMO)-flash.bin $$dev -- \
 	  sh -c '$(BIN)/sgi-flash write $(DEMO).sgi && $(BIN)/sgi-flash decode -o $(DEMO)-device.ply'
 	@echo "decoded on the device: $$($(BIN)/sgi-metric meshes/$(DEMO_MESH).off $(DEMO)-device.ply)"
 

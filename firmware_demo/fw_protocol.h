@@ -61,4 +61,10 @@ enum fw_status {
 /* a refused DECODE (FW_E_DECODE, FW_E_MEMORY) answers 4 bytes, the
  * decoder's sgi_status in the last */
 
+/* On a serial line (the QEMU device's UART, docs/PROTOCOL.md) each request
+ * travels as FW_SERIAL_REQ, u16 length, the request; each response as
+ * FW_SERIAL_RESP, u16 length, the response. */
+#define FW_SERIAL_REQ 0xA5
+#define FW_SERIAL_RESP 0x5A
+
 #endif

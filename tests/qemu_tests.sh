@@ -18,33 +18,13 @@ bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
 # a step the checks depend on: if it fails, nothing after it means anything
 setup() { "$@" || { echo "qemu: setup failed: $*" >&2; exit 1; }; }
 
-ARCH="-std=c99 -Wall -Wextra -Werror -mcpu=cortex-m4 -mthumb -mfloat-abi=soft -O2 -ffreestanding \
- -ffunction-sections -fstack-usage"
-# each part with its own include path (docs/DESIGN.md): the decoder sees its
-# folder, the firmware its own; both see include/
-DEC_INC="-Iinclude"
-FW_INC="-Iinclude -Ifirmware_demo -Ifirmware_demo/qemu"
-DEC_SRC="$(ls decoder/*.c decoder/shared/*.c)"
-FW_SRC="$(ls firmware_demo/qemu/*.c firmware_demo/fw_*.c)"
-# objects DIR SOURCES INCLUDES [FLAGS]: one object per source in DIR
-objects() {
-    mkdir -p "$1"
-    for f in $2; do
-        arm-none-eabi-gcc $ARCH $3 ${4:-} -c "$f" -o "$1/$(basename "$f" .c).o" 2>>"$T/build.log" || return 1
-    done
-}
+. firmware_demo/qemu/arm_build.sh
 : >"$T/build.log"
 setup objects "$OUT/dec" "$DEC_SRC" "$DEC_INC"
 # build RAM_BYTES LINK_RAM EXTRA_SOURCE OUT [LINK_FLAGS]: the firmware image
 build() {
     : >"$T/build.log"
-    objects "$T/fw-obj" "$FW_SRC $3" "$FW_INC" "-DRAM_SIZE=$1u" &&
-        arm-none-eabi-gcc $ARCH "$T"/fw-obj/*.o "$OUT"/dec/*.o ${5:-} -nostdlib -lgcc -Wl,--gc-sections \
-            -Wl,--defsym=RAM_SIZE="$2" -Wl,--defsym=STACK_MIN=4096 -T firmware_demo/qemu/link.ld \
-            -o "$4" 2>>"$T/build.log"
-    st=$?
-    rm -rf "$T/fw-obj"
-    return $st
+    firmware "$OUT/dec" "$@"
 }
 mkdir -p "$OUT"
 for ram in 262144 1048576; do

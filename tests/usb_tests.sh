@@ -6,12 +6,18 @@
 # stream intact after a restart from the flash file, that a retry or a
 # resume then succeeds, and that bad streams are refused by the tool and
 # by the device.
+#
+# USB_MODE=qemu: the same device cases against the shipped Cortex-M4 image,
+# built here and run by QEMU behind the emulator (sgi-usb-emu --qemu), its
+# flash in the same host file; the checks of the tool alone and of the
+# emulator itself run in the host mode only.
 set -u
 BIN=${1:-build/bin}
+MODE=${USB_MODE:-host}
 T=$(mktemp -d /tmp/sgi-usb.XXXXXX)
 trap 'rm -rf "$T"' EXIT
 # every check below, counted: a check that is skipped fails the suite too
-PLANNED=78
+PLANNED=$([ "$MODE" = qemu ] && echo 68 || echo 78)
 pass=0
 fail=0
 ok() { pass=$((pass + 1)); }
@@ -20,10 +26,29 @@ bad() { fail=$((fail + 1)); echo "FAIL: $*"; sed 's/^/    | /' "$T/out" | tail -
 setup() { "$@" || { echo "usb: setup failed: $*" >&2; exit 1; }; }
 
 FLASH=$T/flash.bin
+if [ "$MODE" = qemu ]; then
+    # the firmware images, 256 KiB and 1 MiB of RAM, as qemu_tests.sh builds them
+    . firmware_demo/qemu/arm_build.sh
+    : >"$T/build.log"
+    objects "$T/dec" "$DEC_SRC" "$DEC_INC" && firmware "$T/dec" 262144 262144 "" "$T/fw-256k.elf" &&
+        firmware "$T/dec" 1048576 1048576 "" "$T/fw-1m.elf" ||
+        { echo "usb: setup failed: the firmware image"; cat "$T/build.log"; exit 1; }
+fi
 # dev [EMU OPTIONS] -- SGI-FLASH ARGS: run sgi-flash on the emulated device
+# (in QEMU mode --ram 1048576 picks the 1 MiB image, else the 256 KiB one)
 dev() {
     opts=""
-    while [ "$1" != "--" ]; do opts="$opts $1"; shift; done
+    elf=$T/fw-256k.elf
+    while [ "$1" != "--" ]; do
+        if [ "$MODE" = qemu ] && [ "$1" = --ram ]; then
+            [ "$2" = 1048576 ] && elf=$T/fw-1m.elf
+            shift 2
+            continue
+        fi
+        opts="$opts $1"
+        shift
+    done
+    [ "$MODE" = qemu ] && opts="$opts --qemu $elf"
     shift
     timeout 120 "$BIN/sgi-usb-emu" --flash "$FLASH" $opts -- "$BIN/sgi-flash" "$@" >"$T/out" 2>&1
     echo $? >"$T/rc"
@@ -62,6 +87,7 @@ setup cp "$T/b.sgi" "$T/flip.sgi"
 printf '\001' | dd of="$T/flip.sgi" bs=1 seek=5000 conv=notrunc 2>/dev/null || setup false
 
 # ---- the tool without a device --------------------------------------------
+if [ "$MODE" = host ]; then
 "$BIN/sgi-flash" --help >"$T/out" 2>&1; echo $? >"$T/rc"
 expect 0 "exit status" "--help"
 "$BIN/sgi-flash" frobnicate >"$T/out" 2>&1; echo $? >"$T/rc"
@@ -70,6 +96,7 @@ expect 2 "unknown command" "unknown command"
 expect 3 "no sgi device found" "no device"
 "$BIN/sgi-flash" list >"$T/out" 2>&1; echo $? >"$T/rc"
 expect 3 "no sgi device found" "list without a device"
+fi
 
 # ---- flash, activate, decode ---------------------------------------------------
 dev -- list
@@ -122,7 +149,8 @@ expect 0 "" "write a again"
 # progress: plain lines in a log, a bar on a terminal (script(1) gives one)
 dev -- write --restart "$T/b.sgi"
 expect 0 "^writing: 100% (9000 of 9000 bytes" "progress lines without a terminal"
-timeout 120 script -qec "'$BIN/sgi-usb-emu' --flash '$FLASH' -- '$BIN/sgi-flash' write --restart '$T/a.sgi'" \
+QEMU_OPT=$([ "$MODE" = qemu ] && echo "--qemu $T/fw-256k.elf")
+timeout 120 script -qec "'$BIN/sgi-usb-emu' --flash '$FLASH' $QEMU_OPT -- '$BIN/sgi-flash' write --restart '$T/a.sgi'" \
     /dev/null >"$T/tty" 2>&1
 tr '\r' '\n' <"$T/tty" >"$T/out"
 grep -q '^writing \[#*\] 100% 6000/6000 bytes' "$T/out" && ok || bad "progress bar on a terminal"
@@ -223,7 +251,7 @@ grep -q "fault: answered request 3 with the previous answer first" "$T/out" && o
 active_is "$T/a.sgi" "after a stale answer"
 
 # a client killed with a request in flight: the next one is not confused
-timeout 60 "$BIN/sgi-usb-emu" --flash "$FLASH" --fault slow=200 -- sh -c \
+timeout 60 "$BIN/sgi-usb-emu" --flash "$FLASH" $QEMU_OPT --fault slow=200 -- sh -c \
     "timeout -s KILL 0.1 '$BIN/sgi-flash' info; '$BIN/sgi-flash' --timeout 1000 info" >"$T/out" 2>&1
 echo $? >"$T/rc"
 expect 0 "firmware     1.00" "a client killed mid-request"
@@ -250,6 +278,7 @@ dev --flash-size 65536 -- write --force "$T/huge.sgi"
 expect 1 "larger than a slot" "device refuses an oversize stream"
 
 # ---- the emulator itself ---------------------------------------------------------
+if [ "$MODE" = host ]; then
 printf 'precious' >"$T/precious"
 timeout 60 "$BIN/sgi-usb-emu" --flash "$T/precious" -- true >"$T/out" 2>&1; echo $? >"$T/rc"
 [ "$(cat "$T/precious")" = precious ] && ok || bad "a foreign flash file was overwritten"
@@ -268,7 +297,8 @@ mkdir -p "$long"
 TMPDIR=$long timeout 60 "$BIN/sgi-usb-emu" -- sh -c "'$BIN/sgi-flash' info && echo \"tmp=\$TMPDIR\"" \
     >"$T/out" 2>&1; echo $? >"$T/rc"
 expect 0 "tmp=$long" "a long TMPDIR"
+fi
 
-echo "usb: $pass passed, $fail failed"
+echo "usb ($MODE): $pass passed, $fail failed"
 [ "$fail" -eq 0 ] || exit 1
-[ "$pass" -eq "$PLANNED" ] || { echo "usb: $pass checks ran, $PLANNED planned"; exit 1; }
+[ "$pass" -eq "$PLANNED" ] || { echo "usb ($MODE): $pass checks ran, $PLANNED planned"; exit 1; }

@@ -7,6 +7,11 @@
  * fixed RAM and prints grid, level, bounding box, the checksum of the
  * reconstruction and the cycle count.
  * Command line: FILE.sgi [LEVEL] ... (several files are flashed in turn).
+ *
+ * Serve mode, `--serve FLASH [POWERCUT]`: the device behind the USB
+ * emulator (sgi-usb-emu --qemu).  The flash lives in the host file FLASH,
+ * and every request arrives framed on UART0 (fw_protocol.h) and is
+ * answered there, by the same fw_core as everywhere.
  */
 #include <stdint.h>
 
@@ -15,6 +20,7 @@
 #include "fmt.h"
 #include "fw_core.h"
 #include "semihost.h"
+#include "uart.h"
 
 #ifndef RAM_SIZE
 #define RAM_SIZE (256u * 1024u)
@@ -71,17 +77,61 @@ static int flash_file(const char *path)
     return st ? st : command(FW_CMD_ACTIVATE, 0);
 }
 
+/* the request a frame carries; a longer one is read and refused */
+static uint32_t get_request(void)
+{
+    while (uart_getc() != FW_SERIAL_REQ)
+        ;
+    uint32_t n = uart_getc();
+    n |= (uint32_t)uart_getc() << 8;
+    for (uint32_t i = 0; i < n; i++) {
+        uint8_t c = uart_getc();
+        if (i < sizeof req)
+            req[i] = c;
+    }
+    return n <= sizeof req ? n : 0;
+}
+
+static int serve(const char *flash, long powercut)
+{
+    if (board_qemu_persist(flash, powercut) != 0) {
+        semihost_puts("firmware: cannot open the flash file\n");
+        return 2;
+    }
+    fw_init(&fw, board_qemu(), ram, RAM_BYTES);
+    uart_init();
+    for (;;) {
+        uint32_t n = get_request();
+        size_t m = fw_handle(&fw, req, n, resp, sizeof resp);
+        uart_putc(FW_SERIAL_RESP);
+        uart_putc((uint8_t)m);
+        uart_putc((uint8_t)(m >> 8));
+        for (size_t i = 0; i < m; i++)
+            uart_putc(resp[i]);
+    }
+}
+
+static long number(const char *s)
+{
+    long v = 0;
+    for (; *s >= '0' && *s <= '9'; s++)
+        v = v * 10 + (*s - '0');
+    return v;
+}
+
 int main(void)
 {
     static char cmdline[512], line[200];
     char *argv[16];
     cycles_start();
-    fw_init(&fw, board_qemu(), ram, RAM_BYTES);
     if (semihost_cmdline(cmdline, sizeof cmdline) != 0) {
         semihost_puts("firmware: no command line\n");
         return 2;
     }
     int argc = split_words(cmdline, argv, 16), failures = 0;
+    if (argc >= 3 && argv[1][0] == '-' && argv[1][1] == '-' && argv[1][2] == 's')
+        return serve(argv[2], argc > 3 ? number(argv[3]) : -1);
+    fw_init(&fw, board_qemu(), ram, RAM_BYTES);
     /* argv[0] is the program; then FILE [LEVEL] pairs */
     for (int i = 1; i < argc; i++) {
         const char *file = argv[i];

@@ -41,6 +41,12 @@ long semihost_flen(int fd)
     return call(0x0C, a);
 }
 
+int semihost_seek(int fd, uint32_t pos)
+{
+    uint32_t a[2] = {(uint32_t)fd, pos};
+    return call(0x0A, a);
+}
+
 void semihost_close(int fd)
 {
     uint32_t a[1] = {(uint32_t)fd};

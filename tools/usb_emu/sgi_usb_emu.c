@@ -27,12 +27,20 @@ static void usage(FILE *f)
     fprintf(f,
             "usage: sgi-usb-emu [options] -- COMMAND [ARGS...]\n"
             "Runs COMMAND against an emulated sgi device (USB %04x:%04x) whose firmware is the\n"
-            "host build of firmware_demo, through umockdev: COMMAND is an unmodified libusb\n"
+            "host build of firmware_demo (or, with --qemu, the Cortex-M4 image under QEMU),\n"
+            "through umockdev: COMMAND is an unmodified libusb\n"
             "program (e.g. sgi-flash); it runs with LD_PRELOAD=libumockdev-preload.so.0.\n"
             "  --flash FILE      the device's flash (kept across runs; created erased if\n"
             "                    missing; default: a fresh one for this run)\n"
             "  --flash-size N    flash bytes (default 262144; two slots)\n"
             "  --ram N           decoder RAM bytes (default 262144: grids up to 129x129)\n"
+            "  --qemu ELF        the device is the Cortex-M4 firmware image ELF (built in\n"
+            "                    serve mode's image, e.g. build/arm/fw-1048576.elf) running\n"
+            "                    in qemu-system-arm, requests forwarded on its UART; its\n"
+            "                    RAM is the image's (--ram is ignored)\n"
+            "  --icount          with --qemu: QEMU's -icount shift=0, one instruction per\n"
+            "                    nanosecond, so the device's decode time (SysTick at 25 MHz)\n"
+            "                    times 40 is its instruction count, the same every run\n"
             "  --fault SPEC      inject a fault (repeatable):\n"
             "                      unplug=BYTES    the device drops off after BYTES sent to it\n"
             "                      powercut=BYTES  power fails after BYTES written to flash\n"
@@ -112,6 +120,14 @@ int main(int argc, char **argv)
                 fprintf(stderr, "sgi-usb-emu: --ram takes 4096 .. 2^30 bytes\n");
                 return EMU_FAIL;
             }
+        } else if (!strcmp(a, "--qemu") && more) {
+            e.dev.qemu_elf = argv[++i];
+            if (access(e.dev.qemu_elf, R_OK) != 0) {
+                fprintf(stderr, "sgi-usb-emu: --qemu %s: %s\n", e.dev.qemu_elf, strerror(errno));
+                return EMU_FAIL;
+            }
+        } else if (!strcmp(a, "--icount")) {
+            e.dev.qemu_icount = 1;
         } else if (!strcmp(a, "--fault") && more) {
             if (usbdev_parse_fault(&e.dev.faults, argv[++i], err, sizeof err) != 0) {
                 fprintf(stderr, "sgi-usb-emu: %s\n", err);

@@ -84,8 +84,13 @@ int usbdev_power_on(usbdev *d, const char *flash_path, uint32_t flash_bytes, int
                     uint32_t ram_bytes, char *err, size_t errlen)
 {
     usbdev_faults f = d->faults;
+    const char *elf = d->qemu_elf;
+    int icount = d->qemu_icount;
     memset(d, 0, sizeof *d);
     d->faults = f;
+    d->qemu_elf = elf;
+    d->qemu_icount = icount;
+    d->qemu.pid = -1;
     int rc = fw_host_board_open(&d->board, &d->flash, flash_path, flash_bytes, 4096);
     if (rc == -2) {
         snprintf(err, errlen, "%s exists and is not a flash image of %u bytes; not touching it",
@@ -96,6 +101,10 @@ int usbdev_power_on(usbdev *d, const char *flash_path, uint32_t flash_bytes, int
         snprintf(err, errlen, "cannot open the flash file %s", flash_path);
         return -1;
     }
+    if (elf) { /* the file exists now, erased if it was not there; the firmware keeps it */
+        fw_host_board_close(&d->flash);
+        return qemu_device_start(&d->qemu, elf, flash_path, f.powercut_after, icount, err, errlen);
+    }
     d->flash.write_budget = f.powercut_after;
     fw_init(&d->fw, &d->board, ram, ram_bytes);
     return 0;
@@ -103,7 +112,10 @@ int usbdev_power_on(usbdev *d, const char *flash_path, uint32_t flash_bytes, int
 
 void usbdev_power_off(usbdev *d)
 {
-    fw_host_board_close(&d->flash);
+    if (d->qemu_elf)
+        qemu_device_stop(&d->qemu);
+    else
+        fw_host_board_close(&d->flash);
 }
 
 size_t usbdev_descriptors(uint8_t *out, size_t cap)
@@ -194,10 +206,21 @@ static void handle_request(usbdev *d, size_t len, int64_t now)
         d->rx[FW_REQ_HEADER + 4 + (len - FW_REQ_HEADER - 4) / 2] ^= 0x5A;
         fprintf(stderr, "sgi-usb-emu: fault: corrupted a byte of write request %ld\n", d->writes);
     }
-    size_t n = fw_handle(&d->fw, d->rx, len, resp, sizeof resp);
-    if (d->flash.dead) {
-        lose_power(d, "lost power while writing its flash (fault powercut)");
-        return;
+    size_t n;
+    if (d->qemu_elf) {
+        n = qemu_device_call(&d->qemu, d->rx, len, resp, sizeof resp);
+        if (n == 0) { /* QEMU ended: the firmware's board cut the power */
+            lose_power(d, d->faults.powercut_after >= 0
+                              ? "lost power while writing its flash (fault powercut)"
+                              : "stopped: QEMU ended");
+            return;
+        }
+    } else {
+        n = fw_handle(&d->fw, d->rx, len, resp, sizeof resp);
+        if (d->flash.dead) {
+            lose_power(d, "lost power while writing its flash (fault powercut)");
+            return;
+        }
     }
     if (++d->requests == d->faults.stale_request && d->last_len) {
         /* the late answer to an earlier request, as after a timeout */

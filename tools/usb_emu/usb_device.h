@@ -2,7 +2,8 @@
  * usb_device.h - the emulated sgi device as the USB bus sees it: its
  * descriptors, its two bulk endpoints carrying firmware_demo's protocol
  * (one request per OUT transfer, one response per IN transfer), the
- * host build of the firmware behind them, and injected faults.
+ * firmware behind them (the host build of fw_core, or the Cortex-M4 image
+ * in QEMU: qemu_device.h), and injected faults.
  *
  * Independent of umockdev: usbfs_server.c maps usbdevfs URBs onto these
  * calls.  Not thread-safe; one caller at a time.
@@ -15,6 +16,7 @@
 
 #include "board_host.h"
 #include "fw_core.h"
+#include "qemu_device.h"
 
 #define USBDEV_VID 0x1209 /* pid.codes */
 #define USBDEV_PID 0x0001 /* pid.codes test PID */
@@ -38,6 +40,10 @@ typedef struct {
 #define USBDEV_RESPONSES 4
 
 typedef struct {
+    const char *qemu_elf; /* the firmware image in QEMU behind the device, or
+                           * NULL: the host build of fw_core in this process */
+    int qemu_icount;      /* QEMU's -icount shift=0 */
+    qemu_device qemu;
     fw_state fw;
     fw_board board;
     fw_host_flash flash;
@@ -67,8 +73,9 @@ int usbdev_parse_fault(usbdev_faults *f, const char *spec, char *err, size_t err
 void usbdev_no_faults(usbdev_faults *f);
 
 /* Power the device on: open (or create) its flash file and boot the
- * firmware with `ram` (ram_bytes) as its decoder memory.  0, or -1 with
- * a message in err. */
+ * firmware with `ram` (ram_bytes) as its decoder memory (with d->qemu_elf
+ * set before: boot that image in QEMU, whose RAM it is).  0, or -1 with a
+ * message in err. */
 int usbdev_power_on(usbdev *d, const char *flash_path, uint32_t flash_bytes, int32_t *ram,
                     uint32_t ram_bytes, char *err, size_t errlen);
 void usbdev_power_off(usbdev *d);
