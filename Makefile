@@ -179,10 +179,13 @@ arm: | deps
 
 FUZZ_SECONDS ?= 60
 FUZZ_BIN := $(BUILD)/fuzz/fuzz_decoder
+# without libFuzzer's comparison tracing: the bit-plane scan compares in its
+# inner loop, and the tracing cost 80% of the time (5x the executions a
+# second and more coverage in the same minute, README's fuzzing section)
 $(FUZZ_BIN): tests/fuzz/fuzz_decoder.c $(DEC_SRC) | deps
 	@mkdir -p $(dir $@)
 	$(CLANG) -g -O1 -std=c99 $(INC_DEC) -fsanitize=fuzzer,address,undefined \
-	  -fno-sanitize-recover=undefined $< $(DEC_SRC) -o $@
+	  -fno-sanitize-coverage=trace-cmp -fno-sanitize-recover=undefined $< $(DEC_SRC) -o $@
 # The firmware's command handler: what a USB host sends is untrusted too.
 FUZZ_FW_BIN := $(BUILD)/fuzz/fuzz_firmware
 $(FUZZ_FW_BIN): tests/fuzz/fuzz_firmware.c $(FW_SRC) $(DEC_SRC) $(wildcard firmware_demo/*.h) | deps
@@ -195,8 +198,8 @@ fuzz: $(FUZZ_BIN) $(FUZZ_FW_BIN)
 	$(FUZZ_FW_BIN) -max_total_time=$(FUZZ_SECONDS) -max_len=8192 $(BUILD)/fuzz/corpus_fw tests/fuzz/corpus_fw
 # Replay the checked-in corpora, then fuzz briefly (bounded).
 fuzz-replay: $(FUZZ_BIN) $(FUZZ_FW_BIN)
-	$(FUZZ_BIN) -runs=0 tests/fuzz/corpus
-	$(FUZZ_FW_BIN) -runs=0 tests/fuzz/corpus_fw
+	$(FUZZ_BIN) -runs=0 tests/fuzz/corpus tests/fuzz/found
+	$(FUZZ_FW_BIN) -runs=0 tests/fuzz/corpus_fw tests/fuzz/found_fw
 	@mkdir -p $(BUILD)/fuzz/corpus $(BUILD)/fuzz/corpus_fw
 	$(FUZZ_BIN) -max_total_time=20 -max_len=4096 -timeout=10 $(BUILD)/fuzz/corpus tests/fuzz/corpus
 	$(FUZZ_FW_BIN) -max_total_time=15 -max_len=8192 -timeout=10 $(BUILD)/fuzz/corpus_fw tests/fuzz/corpus_fw
