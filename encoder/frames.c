@@ -61,20 +61,25 @@ static void frame(const double *img, int n, int stride, int m, int x, int y,
             f[i][k] = i == k;
 }
 
+/* the detail at (x, y) of the level grid, from x, y, z onto the frame's rows */
+static void rotate(double *img, int n, int stride, int x, int y, const double f[3][3])
+{
+    double *p = img + ((long)y * stride * n + (long)x * stride) * 3, d[3];
+    for (int k = 0; k < 3; k++)
+        d[k] = p[k];
+    for (int i = 0; i < 3; i++)
+        p[i] = f[i][0] * d[0] + f[i][1] * d[1] + f[i][2] * d[2];
+}
+
 void sgi_frames_from_coarse(double *img, const double *coarse, int n, int stride, int m)
 {
-    for (int y = 0; y < m; y++) {
+    for (int y = 0; y < m; y++)
         for (int x = (y & 1) ? 0 : 1; x < m; x += (y & 1) ? 1 : 2) {
             int band = (x & 1) ? ((y & 1) ? 3 : 1) : 2;
             double f[3][3];
             frame(coarse, n, stride, m, x, y, &sgi_frame_stencils[band - 1], f);
-            double *p = img + ((long)y * stride * n + (long)x * stride) * 3, d[3];
-            for (int k = 0; k < 3; k++)
-                d[k] = p[k];
-            for (int i = 0; i < 3; i++)
-                p[i] = f[i][0] * d[0] + f[i][1] * d[1] + f[i][2] * d[2];
+            rotate(img, n, stride, x, y, f);
         }
-    }
 }
 
 void sgi_frames_from_xyz(double *img, int n, int stride, int m)
@@ -84,17 +89,14 @@ void sgi_frames_from_xyz(double *img, int n, int stride, int m)
 
 void sgi_frames_bfly_from_coarse(double *img, const int32_t *coarse, int n, int stride, int m)
 {
-    for (int y = 0; y < m; y++) {
+    for (int y = 0; y < m; y++)
         for (int x = (y & 1) ? 0 : 1; x < m; x += (y & 1) ? 1 : 2) {
-            sgi_ivec f[3];
-            sgi_bfly_frame(coarse, (uint32_t)n, (uint32_t)stride, (uint32_t)m, x, y, f);
-            double *p = img + ((long)y * stride * n + (long)x * stride) * 3, d[3];
-            for (int k = 0; k < 3; k++)
-                d[k] = p[k];
+            sgi_ivec q[3];
+            sgi_bfly_frame(coarse, (uint32_t)n, (uint32_t)stride, (uint32_t)m, x, y, q);
+            double f[3][3]; /* Q14 -> 1: a power of two, so exactly the decoder's frame */
             for (int i = 0; i < 3; i++)
-                p[i] = ldexp((double)f[i].v[0] * d[0] + (double)f[i].v[1] * d[1] +
-                                 (double)f[i].v[2] * d[2],
-                             -SGI_IVEC_Q);
+                for (int k = 0; k < 3; k++)
+                    f[i][k] = ldexp((double)q[i].v[k], -SGI_IVEC_Q);
+            rotate(img, n, stride, x, y, f);
         }
-    }
 }

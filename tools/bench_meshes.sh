@@ -27,6 +27,10 @@ PREFIX_MESHES=${PREFIX_MESHES:-bunny00 camel armadillo}
 PREFIX_SIZES="1100 1400 1800 2200 2800 3500 4400 5500 6900 8700 10800"
 
 metric() { "$BIN/sgi-metric" "$1" "$2" --samples "${3:-1000000}"; }
+# margin A B: A - B in dB to one decimal, signed and bold where A is above
+margin() {
+    awk -v a="$1" -v b="$2" 'BEGIN {d = a - b; printf "%s%s%.1f%s", (d > 0 ? "**" : ""), (d > 0 ? "+" : ""), d, (d > 0 ? "**" : "")}'
+}
 psnr() { awk '{print $(NF-1)}'; }
 size() { wc -c <"$1" | tr -d ' '; }
 
@@ -71,7 +75,7 @@ spherical() {
         q=$(metric "$2" "$T/c.ply" | psnr)
         flat=$(awk -v b="$b" '$1 == b {print $2}' "$T/ours")
         bf="$bf${bf:+ / }$p"; oc="$oc${oc:+ / }$q"
-        diff="$diff${diff:+ / }$(awk -v a="$p" -v f="$flat" 'BEGIN {d = a - f; printf "%s%s%.1f%s", (d > 0 ? "**" : ""), (d > 0 ? "+" : ""), d, (d > 0 ? "**" : "")}')"
+        diff="$diff${diff:+ / }$(margin "$p" "$flat")"
         echo "$1 $b $flat $p $q" >>"$OUT/butterfly.dat"
         for img in octa "$1"; do
             "$BIN/sgi-encode" "$T/$img.pfm" -o "$T/a.sgi" --bytes "$b" --wavelet auto -v 2>"$T/alog" >/dev/null
@@ -166,10 +170,13 @@ for m in "$@"; do
     ml=$(for b in $BUDGETS; do best "$b" "$T/meshlab" "$nf"; echo; done | paste -sd/ | sed 's|/| / |g')
     om=$(for b in $BUDGETS; do best "$b" "$T/openmesh" "$nf" | awk '{print $1}'; done | paste -sd/ | sed 's|/| / |g')
     # sgi's margin over the MeshLab peer, bold where sgi wins
-    margin=$(awk 'NR == FNR {s[$1] = $2; next} $1 == "best" && ($2 in s) {
-        d = s[$2] - $4; printf "%s%s%.1f%s\n", (d > 0 ? "**" : ""), (d > 0 ? "+" : ""), d, (d > 0 ? "**" : "") }' \
-        "$T/ours" "$T/meshlab" | paste -sd/ | sed 's|/| / |g')
-    echo "| $m | $ours | $ml | $margin | $om |" >>"$T/rd"
+    gain=""
+    for b in $BUDGETS; do
+        peer_db=$(awk -v b="$b" '$1 == "best" && $2 == b {print $4}' "$T/meshlab")
+        [ -n "$peer_db" ] || continue
+        gain="$gain${gain:+ / }$(margin "$(awk -v b="$b" '$1 == b {print $2}' "$T/ours")" "$peer_db")"
+    done
+    echo "| $m | $ours | $ml | $gain | $om |" >>"$T/rd"
     if command -v gnuplot >/dev/null 2>&1; then
         gnuplot <<GP
 set terminal png size 760,500

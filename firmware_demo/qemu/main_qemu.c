@@ -111,12 +111,12 @@ static int serve(const char *flash, long powercut)
     }
 }
 
-static long number(const char *s)
+/* non-zero when the words are the same */
+static int same(const char *a, const char *b)
 {
-    long v = 0;
-    for (; *s >= '0' && *s <= '9'; s++)
-        v = v * 10 + (*s - '0');
-    return v;
+    while (*a && *a == *b)
+        a++, b++;
+    return *a == *b;
 }
 
 int main(void)
@@ -129,8 +129,14 @@ int main(void)
         return 2;
     }
     int argc = split_words(cmdline, argv, 16), failures = 0;
-    if (argc >= 3 && argv[1][0] == '-' && argv[1][1] == '-' && argv[1][2] == 's')
-        return serve(argv[2], argc > 3 ? number(argv[3]) : -1);
+    if (argc >= 3 && same(argv[1], "--serve")) {
+        uint32_t cut = 0;
+        if (argc > 3 && parse_u32(argv[3], &cut) != 0) {
+            semihost_puts("firmware: --serve FLASH [POWERCUT]: POWERCUT is a byte count\n");
+            return 2;
+        }
+        return serve(argv[2], argc > 3 ? (long)cut : -1);
+    }
     fw_init(&fw, board_qemu(), ram, RAM_BYTES);
     /* argv[0] is the program; then FILE [LEVEL] pairs */
     for (int i = 1; i < argc; i++) {
