@@ -7,12 +7,21 @@
 #include "range_coder.h"
 #include "wavelet97.h"
 #include "shared/butterfly.h"
-#include "shared/scan.h"
+#include "shared/scan_walk.h"
 #include "sgi_grid.h"
 
 enum { PH_INIT = 0, PH_HEADER, PH_TABLE, PH_PIECE, PH_DONE, PH_FINISHED, PH_ERROR };
 
 #define NO_LEVEL 0xFFu
+
+/* A profiling build (-DSGI_PROFILE, tools/bench_m4.sh) is told when each
+ * stage of the reconstruction ends; the shipped decoder is not. */
+#ifdef SGI_PROFILE
+void sgi_profile_mark(int stage); /* 0 dequantize, 1 frames, 2 boundary, 3 lifting */
+#define STAGE_END(stage) sgi_profile_mark(stage)
+#else
+#define STAGE_END(stage) ((void)0)
+#endif
 
 /* what a level's packet needs between its pieces */
 typedef struct {
@@ -168,16 +177,18 @@ static sgi_status table_byte(state *s, uint8_t b)
     return SGI_OK;
 }
 
+/* the walk's symbol source; a copy of the range decoder, so that the
+ * walk's stores to the buffer cannot alias it */
 typedef struct {
-    sgi_rc_dec *rc;
+    sgi_rc_dec rc;
     const uint8_t *in, *end;
 } byte_source;
 
-static int decode_symbol(void *io, sgi_ctx *ctx, const sgi_question *q)
+static inline int decode_symbol(void *io, sgi_ctx *ctx, const sgi_question *q)
 {
     byte_source *b = (byte_source *)io;
     (void)q;
-    return sgi_rc_dec_bit(b->rc, ctx, &b->in, b->end);
+    return sgi_rc_dec_bit(&b->rc, ctx, &b->in, b->end);
 }
 
 /* Take up to len bytes of the current piece; returns how many. */
@@ -188,8 +199,9 @@ static size_t piece_bytes(state *s, const uint8_t *data, size_t len)
     s->crc = sgi_crc32(s->crc, data, take);
     if (l <= s->target && !s->lv[l].cur.done) {
         load(s, l);
-        byte_source b = {&s->lv[l].rc, data, data + take};
-        sgi_scan_run(&s->scan, decode_symbol, &b);
+        byte_source b = {s->lv[l].rc, data, data + take};
+        sgi_scan_walk(&s->scan, decode_symbol, &b);
+        s->lv[l].rc = b.rc;
     }
     s->piece_left -= (uint32_t)take;
     s->left -= (uint32_t)take;
@@ -275,8 +287,8 @@ static void dequantize(state *s, unsigned l)
                     int pb = lowest_plane(&s->lv[l].cur, t, mo);
                     uint64_t r16 = 16u * (uint64_t)mag + ((uint64_t)in->recon_q4 << pb);
                     uint64_t a = (r16 * step + (1ull << (sh - 1))) >> sh;
-                    if (a > 0x3FFFFFFF)
-                        a = 0x3FFFFFFF;
+                    if (a > (uint64_t)SGI_SAMPLE_MAX)
+                        a = (uint64_t)SGI_SAMPLE_MAX;
                     val = (c & SGI_SM_SIGN) ? -(int32_t)a : (int32_t)a;
                 }
                 s->buf[idx] = val;
@@ -290,19 +302,26 @@ static void reconstruct(state *s)
     const sgi_info *in = &s->info;
     uint32_t n = sgi_level_grid(in, s->target);
     dequantize(s, 0);
+    STAGE_END(0);
     uint32_t st0 = 1u << s->target;
     sgi_boundary_fill_copies(s->buf, n, st0, sgi_level_grid(in, 0));
     sgi_boundary_average(s->buf, n, st0, sgi_level_grid(in, 0));
+    STAGE_END(2);
     for (unsigned l = 1; l <= s->target; l++) {
         uint32_t st = 1u << (s->target - l), m = sgi_level_grid(in, l);
         dequantize(s, l);
+        STAGE_END(0);
         sgi_frames_to_xyz(s->buf, n, st, m, in->wavelet);
+        STAGE_END(1);
         sgi_boundary_fill_copies(s->buf, n, st, m);
+        STAGE_END(2);
         if (in->wavelet == SGI_WAVELET_BUTTERFLY)
             sgi_bfly_inverse(s->buf, n, st, m);
         else
             sgi97_inverse_fixed(s->buf, n, st, m);
+        STAGE_END(3);
         sgi_boundary_average(s->buf, n, st, m);
+        STAGE_END(2);
     }
 }
 

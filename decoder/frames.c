@@ -7,22 +7,28 @@
 #include "sgi_format.h"
 #include "sgi_grid.h"
 
+/* sum of (a - b) over the stencil's two pairs of points; inside the grid
+ * the points are plain offsets, outside the boundary rules say where */
 static sgi_ivec direction(const int32_t *img, uint32_t n, uint32_t stride, uint32_t m, int x, int y,
                           const signed char pairs[2][4])
 {
     sgi_ivec d = {{0, 0, 0}};
+    int inside = x >= 2 && y >= 2 && x + 2 < (int)m && y + 2 < (int)m; /* offsets are within 2 */
+    int32_t dx = (int32_t)(stride * 3u), dy = (int32_t)(stride * n * 3u);
+    const int32_t *at = img + sgi_grid_index(n, stride, m, x, y);
     for (int p = 0; p < 2; p++) {
-        const int32_t *a = img + sgi_grid_index(n, stride, m, x + pairs[p][0], y + pairs[p][1]);
-        const int32_t *b = img + sgi_grid_index(n, stride, m, x + pairs[p][2], y + pairs[p][3]);
+        const int32_t *a, *b;
+        if (inside) {
+            a = at + pairs[p][0] * dx + pairs[p][1] * dy;
+            b = at + pairs[p][2] * dx + pairs[p][3] * dy;
+        } else {
+            a = img + sgi_grid_index(n, stride, m, x + pairs[p][0], y + pairs[p][1]);
+            b = img + sgi_grid_index(n, stride, m, x + pairs[p][2], y + pairs[p][3]);
+        }
         for (int k = 0; k < 3; k++)
-            d.v[k] += (int64_t)a[k] - b[k];
+            d.v[k] += a[k] - b[k]; /* under 2^30: samples are under 2^28 */
     }
     return d;
-}
-
-static sgi_ivec fitted(sgi_ivec a)
-{
-    return sgi_ivec_down(a, sgi_ivec_fit(sgi_ivec_bits(a)));
 }
 
 /* the image wavelets' frame: N = row x column, X = column x N, Y = N x X */
@@ -30,18 +36,9 @@ static void frame97(const int32_t *img, uint32_t n, uint32_t stride, uint32_t m,
                     sgi_ivec f[3])
 {
     const sgi_frame_stencil *st = &sgi_frame_stencils[(x & 1) ? ((y & 1) ? 2 : 0) : 1];
-    sgi_ivec r = fitted(direction(img, n, stride, m, x, y, st->row));
-    sgi_ivec c = fitted(direction(img, n, stride, m, x, y, st->col));
+    sgi_ivec r = sgi_ivec_fitted(direction(img, n, stride, m, x, y, st->row));
+    sgi_ivec c = sgi_ivec_fitted(direction(img, n, stride, m, x, y, st->col));
     sgi_ivec_frame(sgi_ivec_cross(r, c), c, f);
-}
-
-static int32_t sat(int64_t v)
-{
-    if (v > 0x3FFFFFFF)
-        return 0x3FFFFFFF;
-    if (v < -0x3FFFFFFF)
-        return -0x3FFFFFFF;
-    return (int32_t)v;
 }
 
 typedef void frame_fn(const int32_t *img, uint32_t n, uint32_t stride, uint32_t m, int x, int y,
@@ -59,8 +56,8 @@ void sgi_frames_to_xyz(int32_t *img, uint32_t n, uint32_t stride, uint32_t m, un
                 continue; /* most fine details are zero: no frame needed */
             sgi_ivec f[3];
             frame(img, n, stride, m, (int)x, (int)y, f);
-            for (int k = 0; k < 3; k++)
-                p[k] = sat(sgi_ivec_shift(c0 * f[0].v[k] + c1 * f[1].v[k] + c2 * f[2].v[k],
+            for (int k = 0; k < 3; k++) /* Q14 rows: 32 x 32 -> 64-bit products */
+                p[k] = sgi_sample_sat(sgi_ivec_shift(c0 * f[0].v[k] + c1 * f[1].v[k] + c2 * f[2].v[k],
                                           SGI_IVEC_Q));
         }
     }

@@ -1,6 +1,8 @@
 /* wavelet97.c - fixed-point inverse 9/7 lifting with the boundary rules. */
 #include "wavelet97.h"
 
+#include "sgi_format.h"
+
 /* Q30 lifting constants of the CDF 9/7 (see encoder/wavelet97.c).  Low-band
  * samples are as large as the coordinates (2^20), so the constants need far
  * more precision than the result: Q16 would cost tens of units. */
@@ -13,22 +15,54 @@
 #define Q_2_KAPPA 1745674567  /*  2 / 1.230174105 */
 #define Q_DELTA_2_KAPPA 774218632 /* 2 delta / K = 0.721047290 */
 
-#define SAT_LIMIT 0x3FFFFFFF
-
-static int32_t sat(int64_t v)
+/* Samples stay in the range of sgi_format.h, so a sum of two, times 4, is
+ * a 32-bit integer and each step is 32-bit arithmetic with one rounded
+ * high-word product: round(s c / 2^30) = hi32(4 s c + 2^31), exactly.  On
+ * a Cortex-M4 these are single instructions (SSAT, SMMULR); elsewhere the
+ * same bits in C. */
+#if defined(__ARM_FEATURE_SAT) && defined(__ARM_FEATURE_DSP)
+#include <arm_acle.h>
+#define SAT_BITS 29 /* [-2^28, 2^28 - 1] */
+static inline int32_t sat(int32_t v)
 {
-    if (v > SAT_LIMIT)
-        return SAT_LIMIT;
-    if (v < -SAT_LIMIT)
-        return -SAT_LIMIT;
-    return (int32_t)v;
+    return __ssat(v, SAT_BITS);
 }
 
-/* x - c * (a + b), rounded */
-static int32_t lift(int32_t x, int32_t a, int32_t b, int32_t c)
+static inline int32_t mul_round_hi(int32_t a, int32_t b)
 {
-    int64_t p = ((int64_t)a + b) * c;
-    return sat((int64_t)x - ((p + (1 << (Q - 1))) >> Q));
+    int32_t r;
+    __asm__("smmulr %0, %1, %2" : "=r"(r) : "r"(a), "r"(b));
+    return r;
+}
+#else
+static inline int32_t sat(int32_t v)
+{
+    return v > SGI_SAMPLE_MAX ? SGI_SAMPLE_MAX : v < SGI_SAMPLE_MIN ? SGI_SAMPLE_MIN : v;
+}
+
+static inline int32_t mul_round_hi(int32_t a, int32_t b)
+{
+    return (int32_t)(((int64_t)a * b + 0x80000000ll) >> 32);
+}
+#endif
+
+static inline int32_t times4(int32_t v)
+{
+    return (int32_t)((uint32_t)v << 2);
+}
+
+/* x - c * (a + b), rounded: |x - t| < 2^28 + 2^29.7 */
+static inline int32_t lift(int32_t x, int32_t a, int32_t b, int32_t c)
+{
+    return sat(x - mul_round_hi(times4(a + b), c));
+}
+
+/* scale * x - c * (a + b), rounded once (the first two steps fold in the
+ * band scaling): the products sum to under 2^62, the result to 2^30.8 */
+static inline int32_t scaled_lift(int32_t x, int32_t scale, int32_t a, int32_t b, int32_t c)
+{
+    int64_t p = 0x80000000ll + (int64_t)times4(x) * scale + (int64_t)times4(a + b) * -c;
+    return sat((int32_t)(p >> 32));
 }
 
 static void unlift_odd(int32_t *l, uint32_t m, uint32_t step, int32_t c)
@@ -57,12 +91,6 @@ static void unlift_even(int32_t *l, const int32_t *partner, uint32_t m, uint32_t
 /* The first two steps with the band scaling folded in (one pass fewer):
  * even: s = K s - (2 delta / K) (d- + d+), on the unscaled odd samples;
  * odd:  d = (2 / K) d - gamma (s- + s+). */
-static int32_t scaled_lift(int32_t x, int32_t scale, int32_t a, int32_t b, int32_t c)
-{
-    int64_t p = (int64_t)x * scale - ((int64_t)a + b) * c;
-    return sat((p + (1 << (Q - 1))) >> Q);
-}
-
 static void first_even(int32_t *l, const int32_t *partner, uint32_t m, uint32_t step)
 {
     int32_t *first = l, *last = l + (m - 1) * step;
@@ -114,25 +142,19 @@ static void lines_inverse(int32_t *a, int32_t *b, uint32_t m, uint32_t step)
     step_pair(a, b, m, step, Q_ALPHA, 1);
 }
 
-/* x - c * (a + b) over n contiguous values; the rows do not overlap.
- * Every value is within +-SAT_LIMIT, so a + b fits in 32 bits and the
- * product is a 32 x 32 -> 64-bit multiply (vectorisable). */
+/* x - c * (a + b) over n contiguous values; the rows do not overlap. */
 static void lift_run(int32_t *restrict p, const int32_t *restrict a, const int32_t *restrict b,
                      uint32_t n, int32_t c)
 {
-    for (uint32_t j = 0; j < n; j++) {
-        int64_t v = (int64_t)p[j] - (((int64_t)(a[j] + b[j]) * c + (1 << (Q - 1))) >> Q);
-        p[j] = (int32_t)(v > SAT_LIMIT ? SAT_LIMIT : v < -SAT_LIMIT ? -SAT_LIMIT : v);
-    }
+    for (uint32_t j = 0; j < n; j++)
+        p[j] = lift(p[j], a[j], b[j], c);
 }
 
 static void scaled_run(int32_t *restrict p, const int32_t *restrict a, const int32_t *restrict b,
                        uint32_t n, int32_t scale, int32_t c)
 {
-    for (uint32_t j = 0; j < n; j++) {
-        int64_t v = ((int64_t)p[j] * scale - (int64_t)(a[j] + b[j]) * c + (1 << (Q - 1))) >> Q;
-        p[j] = (int32_t)(v > SAT_LIMIT ? SAT_LIMIT : v < -SAT_LIMIT ? -SAT_LIMIT : v);
-    }
+    for (uint32_t j = 0; j < n; j++)
+        p[j] = scaled_lift(p[j], scale, a[j], b[j], c);
 }
 
 /* One lifting step down every column at once, sweeping rows in memory

@@ -6,7 +6,7 @@
 #include <string.h>
 
 #include "range_coder.h"
-#include "scan.h"
+#include "scan_walk.h"
 #include "sgi_format.h"
 #include "sgi_grid.h"
 
@@ -186,7 +186,7 @@ int sgi_code_packet(const sgi_coef_image *ci, int level, size_t cap, sgi_packet 
         goto done;
     sgi_rc_enc_init(&io.rc);
     if (nplanes > 0) {
-        sgi_scan_run(&sc, encode_symbol, &io);
+        sgi_scan_walk(&sc, encode_symbol, &io);
         sgi_rc_enc_finish(&io.rc);
     }
     if (io.rc.oom)

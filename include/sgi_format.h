@@ -125,6 +125,20 @@ static inline int sgi_format_band_depth(unsigned L, unsigned l)
  * The encoder maps the bounding box into |v| <= 2^SGI_COORD_BITS. */
 #define SGI_COORD_BITS 20
 
+/* Every value the reconstruction stores saturates to [SGI_SAMPLE_MIN,
+ * SGI_SAMPLE_MAX] (2^28: 256 times the coordinates' range, so that no
+ * stream an encoder makes reaches it): twice a sample, times 4, is still
+ * a 32-bit integer, which lets the 9/7 lifting run in 32-bit arithmetic
+ * (one SMMULR and one SSAT a step on a Cortex-M4). */
+#define SGI_SAMPLE_MAX ((int32_t)((1 << 28) - 1))
+#define SGI_SAMPLE_MIN ((int32_t)-(1 << 28))
+
+/* v saturated to the sample range */
+static inline int32_t sgi_sample_sat(int64_t v)
+{
+    return v > SGI_SAMPLE_MAX ? SGI_SAMPLE_MAX : v < SGI_SAMPLE_MIN ? SGI_SAMPLE_MIN : (int32_t)v;
+}
+
 /* Quantiser: a coefficient of subband b is coded as an integer q with
  * value = q * step, step = 2^quant_shift * sgi_step_q16(depth, band) / 2^16
  * (divided by the normal weight for the normal component).  The tables (one

@@ -3,18 +3,12 @@
 #include "butterfly.h"
 
 #include "frame_stencil.h"
+#include "sgi_format.h"
 #include "sgi_grid.h"
-
-#define SAT_LIMIT 0x3FFFFFFF
 
 typedef struct {
     int x, y;
 } pt;
-
-static int32_t sat(int64_t v)
-{
-    return (int32_t)(v > SAT_LIMIT ? SAT_LIMIT : v < -SAT_LIMIT ? -SAT_LIMIT : v);
-}
 
 /* floor((v + 8) / 16), the same on every compiler */
 static int64_t round16(int64_t v)
@@ -153,7 +147,7 @@ static void predict(int32_t *img, const level *L, int x, int y, int sign)
         }
     }
     for (int k = 0; k < 3; k++)
-        p[k] = sat((int64_t)p[k] + sign * round16(acc[k]));
+        p[k] = sgi_sample_sat((int64_t)p[k] + sign * round16(acc[k]));
 }
 
 /* the update of even sample (x, y) from its odd neighbours, with sign */
@@ -176,7 +170,7 @@ static void update(int32_t *img, const level *L, int x, int y, int sign)
     int64_t w = count == 6 ? 2 : 3; /* the octahedron's vertices: valence 4 */
     int32_t *p = img + sgi_grid_index(L->n, L->stride, L->m, x, y);
     for (int k = 0; k < 3; k++)
-        p[k] = sat((int64_t)p[k] + sign * round16(w * acc[k]));
+        p[k] = sgi_sample_sat((int64_t)p[k] + sign * round16(w * acc[k]));
 }
 
 /* the update of a row's inner even samples, all of valence 6 in one
@@ -189,7 +183,7 @@ static void update_inner(int32_t *img, const level *L, int x, int y, int sign)
     for (int k = 0; k < 3; k++) {
         int64_t acc = (int64_t)p[k + col] + p[k - col] + p[k + row] + p[k - row] + p[k + diag] +
                       p[k - diag];
-        p[k] = sat((int64_t)p[k] + sign * round16(2 * acc));
+        p[k] = sgi_sample_sat((int64_t)p[k] + sign * round16(2 * acc));
     }
 }
 
@@ -231,30 +225,33 @@ void sgi_bfly_inverse(int32_t *img, uint32_t n, uint32_t stride, uint32_t m)
 static const uint8_t face[6][3] = {{0, 1, 2}, {1, 0, 3}, {0, 2, 4}, {2, 1, 5}, {3, 0, 6}, {1, 3, 7}};
 
 /* the weighted normal of the stencil's faces, its edges scaled alike so
- * that the weights hold (scalars: this runs deep in the decoder's stack) */
+ * that the weights hold, brought under 2^15 (scalars: this runs deep in the
+ * decoder's stack) */
 static void stencil_normal(const int32_t *img, const uint32_t at[8], sgi_ivec *nrm)
 {
-    uint64_t bits = 0;
+    uint32_t bits = 0;
     for (int i = 0; i < 6; i++)
         for (int j = 1; j <= 2; j++)
             for (int k = 0; k < 3; k++) {
-                int64_t d = (int64_t)img[at[face[i][j]] + k] - img[at[face[i][0]] + k];
-                bits |= d < 0 ? (uint64_t)-d : (uint64_t)d;
+                int32_t d = img[at[face[i][j]] + k] - img[at[face[i][0]] + k];
+                bits |= d < 0 ? 0u - (uint32_t)d : (uint32_t)d;
             }
     unsigned sh = sgi_ivec_fit(bits);
-    for (int k = 0; k < 3; k++)
-        nrm->v[k] = 0;
+    int64_t sum[3] = {0, 0, 0};
     for (int i = 0; i < 6; i++) {
         const int32_t *o = img + at[face[i][0]], *p = img + at[face[i][1]], *q = img + at[face[i][2]];
-        int64_t a[3], b[3];
+        int32_t a[3], b[3];
         for (int k = 0; k < 3; k++) {
-            a[k] = sgi_ivec_shift((int64_t)p[k] - o[k], sh);
-            b[k] = sgi_ivec_shift((int64_t)q[k] - o[k], sh);
+            a[k] = sgi_ivec_shift32(p[k] - o[k], sh);
+            b[k] = sgi_ivec_shift32(q[k] - o[k], sh);
         }
-        int w = i < 2 ? 4 : 1;
-        for (int k = 0; k < 3; k++)
-            nrm->v[k] += w * (a[(k + 1) % 3] * b[(k + 2) % 3] - a[(k + 2) % 3] * b[(k + 1) % 3]);
+        int32_t w = i < 2 ? 4 : 1;
+        for (int k = 0; k < 3; k++) /* each cross product is under 2^31 */
+            sum[k] += (int64_t)w * (a[(k + 1) % 3] * b[(k + 2) % 3] - a[(k + 2) % 3] * b[(k + 1) % 3]);
     }
+    unsigned fit = sgi_ivec_fit(sgi_bits_of(sum, 3));
+    for (int k = 0; k < 3; k++)
+        nrm->v[k] = (int32_t)sgi_ivec_shift(sum[k], fit);
 }
 
 void sgi_bfly_frame(const int32_t *img, uint32_t n, uint32_t stride, uint32_t m, int x, int y,
@@ -275,7 +272,7 @@ void sgi_bfly_frame(const int32_t *img, uint32_t n, uint32_t stride, uint32_t m,
         const int32_t *a = img + sgi_grid_index(n, stride, m, x + st->row[p][0], y + st->row[p][1]);
         const int32_t *b = img + sgi_grid_index(n, stride, m, x + st->row[p][2], y + st->row[p][3]);
         for (int k = 0; k < 3; k++)
-            row.v[k] += (int64_t)a[k] - b[k];
+            row.v[k] += a[k] - b[k];
     }
     /* sgi_ivec_frame gives X' = unit(row x N), Y' = N x X'; the paper's
      * Y = unit(N x row) is -X' and its X = Y x N is Y' */

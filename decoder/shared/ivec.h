@@ -13,24 +13,89 @@
 #define SGI_IVEC_Q 14
 #define SGI_IVEC_ONE (1 << SGI_IVEC_Q)
 
+/* Components are 32-bit: sums of two differences of samples (under 2^30 in
+ * the sample range, sgi_format.h), or fitted and Q14 vectors. */
 typedef struct {
-    int64_t v[3];
+    int32_t v[3];
 } sgi_ivec;
 
-/* Round toward zero by 2^s (the same for either sign). */
-int64_t sgi_ivec_shift(int64_t v, unsigned s);
+/* bits needed for v (0 for 0) */
+static inline unsigned sgi_bit_length(uint64_t v)
+{
+#if defined(__GNUC__)
+    return v ? 64u - (unsigned)__builtin_clzll(v) : 0u; /* CLZ on Cortex-M3 and up */
+#else
+    unsigned b = 0;
+    while (v) {
+        v >>= 1;
+        b++;
+    }
+    return b;
+#endif
+}
 
-/* The OR of a's component magnitudes: as many bits as the largest. */
-uint64_t sgi_ivec_bits(sgi_ivec a);
+/* Round toward zero by 2^s (the same for either sign): a negative value is
+ * raised by 2^s - 1 first, which needs no branch. */
+static inline int64_t sgi_ivec_shift(int64_t v, unsigned s)
+{
+    return (v + (int64_t)((uint64_t)(v >> 63) & ((1ull << s) - 1u))) >> s;
+}
+
+static inline int32_t sgi_ivec_shift32(int32_t v, unsigned s)
+{
+    return (v + (int32_t)((uint32_t)(v >> 31) & ((1u << s) - 1u))) >> s;
+}
+
+/* The OR of the magnitudes of n values: as many bits as the largest. */
+static inline uint64_t sgi_bits_of(const int64_t *v, int n)
+{
+    uint64_t any = 0;
+    for (int k = 0; k < n; k++)
+        any |= v[k] < 0 ? 0u - (uint64_t)v[k] : (uint64_t)v[k];
+    return any;
+}
+
+static inline uint32_t sgi_ivec_bits(sgi_ivec a)
+{
+    uint32_t any = 0;
+    for (int k = 0; k < 3; k++)
+        any |= a.v[k] < 0 ? 0u - (uint32_t)a.v[k] : (uint32_t)a.v[k];
+    return any;
+}
 
 /* The shift that brings magnitudes of these bits (an OR of them) under
  * 2^15, so that a cross product of two such vectors fits in 32 bits. */
-unsigned sgi_ivec_fit(uint64_t bits);
+static inline unsigned sgi_ivec_fit(uint64_t bits)
+{
+    unsigned len = sgi_bit_length(bits);
+    return len > 15 ? len - 15 : 0;
+}
 
 /* Every component shifted down by s. */
-sgi_ivec sgi_ivec_down(sgi_ivec a, unsigned s);
+static inline sgi_ivec sgi_ivec_down(sgi_ivec a, unsigned s)
+{
+    for (int k = 0; k < 3; k++)
+        a.v[k] = sgi_ivec_shift32(a.v[k], s);
+    return a;
+}
 
-sgi_ivec sgi_ivec_cross(sgi_ivec a, sgi_ivec b);
+/* a brought under 2^15 */
+static inline sgi_ivec sgi_ivec_fitted(sgi_ivec a)
+{
+    return sgi_ivec_down(a, sgi_ivec_fit(sgi_ivec_bits(a)));
+}
+
+/* a x b for components under 2^15 (fitted, or Q14 units): each product is
+ * under 2^30, the result under 2^31 */
+static inline sgi_ivec sgi_ivec_cross(sgi_ivec a, sgi_ivec b)
+{
+    sgi_ivec c = {{a.v[1] * b.v[2] - a.v[2] * b.v[1], a.v[2] * b.v[0] - a.v[0] * b.v[2],
+                   a.v[0] * b.v[1] - a.v[1] * b.v[0]}};
+    return c;
+}
+
+/* floor(sqrt(v)) */
+uint32_t sgi_isqrt32(uint32_t v);
 
 /* a in Q14 unit length into *u; 0 (and *u untouched) when a vanishes. */
 int sgi_ivec_unit(sgi_ivec a, sgi_ivec *u);

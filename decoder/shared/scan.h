@@ -96,8 +96,8 @@ void sgi_scan_init(sgi_scan *sc, int32_t *buf, uint32_t n, uint32_t stride, uint
 /* Put the cursor at the first symbol, the contexts at their priors. */
 void sgi_scan_start(sgi_scan *sc);
 
-/* Walk until the stream ends (returns 1) or the symbol function stops (0). */
-int sgi_scan_run(sgi_scan *sc, sgi_symbol_fn fn, void *io);
+/* The walk itself, sgi_scan_walk(sc, fn, io), is in scan_walk.h: inline, so
+ * that each side's symbol source is inlined into it. */
 
 /* Buffer index of coefficient (u, v) of a tree. */
 static inline uint32_t sgi_scan_index(const sgi_scan *sc, const sgi_tree *tr, uint32_t u,

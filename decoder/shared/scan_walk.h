@@ -1,0 +1,266 @@
+/*
+ * scan_walk.h - the walk of scan.h's bit-plane order, as an inline function
+ * that each side instantiates with its own symbol source (the decoder with
+ * its range decoder, the encoder with the coder that answers from the true
+ * values).  Inlined, the source costs no call per symbol, and the cursor
+ * and the tree's geometry live in registers while the walk runs; the
+ * cursor is written back whenever the walk stops.
+ */
+#ifndef SGI_SCAN_WALK_H
+#define SGI_SCAN_WALK_H
+
+#include "scan.h"
+
+#include "sgi_grid.h"
+
+#if defined(__GNUC__)
+#define SGI_WALK_INLINE static inline __attribute__((always_inline))
+#else
+#define SGI_WALK_INLINE static inline
+#endif
+
+/* A tree's geometry, as the walk needs it: a coefficient's buffer index is
+ * base + u du + v dv */
+typedef struct {
+    int32_t *buf;
+    uint32_t base, du, dv, w, h;
+    unsigned root, cls;
+    int m, ox, oy, f;
+} sgi_walk_tree;
+
+SGI_WALK_INLINE void sgi_walk_tree_load(const sgi_scan *sc, const sgi_tree *tr, sgi_walk_tree *g)
+{
+    g->buf = sc->buf;
+    g->base = sgi_scan_index(sc, tr, 0, 0);
+    g->du = tr->f * sc->stride * 3u;
+    g->dv = tr->f * sc->stride * sc->n * 3u;
+    g->w = tr->w;
+    g->h = tr->h;
+    g->root = tr->root;
+    g->cls = tr->cls;
+    g->m = (int)sc->m;
+    g->ox = tr->ox;
+    g->oy = tr->oy;
+    g->f = tr->f;
+}
+
+#define SGI_WALK_SIG(p) (((uint32_t)(p) & SGI_SM_MAG) != 0)
+
+/* significant 4-neighbours in the band, and (in *diag) diagonal ones */
+SGI_WALK_INLINE unsigned sgi_walk_neighbours(const sgi_walk_tree *g, uint32_t u, uint32_t v,
+                                             const int32_t *c, unsigned *diag)
+{
+    int32_t du = (int32_t)g->du, dv = (int32_t)g->dv;
+    if (u - 1u < g->w - 2u && v - 1u < g->h - 2u) { /* inside: no edge to check */
+        const int32_t *up = c - dv, *dn = c + dv;
+        *diag = SGI_WALK_SIG(up[-du]) + SGI_WALK_SIG(up[du]) + SGI_WALK_SIG(dn[-du]) +
+                SGI_WALK_SIG(dn[du]);
+        return SGI_WALK_SIG(c[-du]) + SGI_WALK_SIG(c[du]) + SGI_WALK_SIG(*up) + SGI_WALK_SIG(*dn);
+    }
+    int l = u > 0, r = u + 1 < g->w;
+    unsigned hv = 0, d = 0;
+    if (l)
+        hv += SGI_WALK_SIG(c[-du]);
+    if (r)
+        hv += SGI_WALK_SIG(c[du]);
+    if (v > 0) {
+        hv += SGI_WALK_SIG(c[-dv]);
+        if (l)
+            d += SGI_WALK_SIG(c[-dv - du]);
+        if (r)
+            d += SGI_WALK_SIG(c[-dv + du]);
+    }
+    if (v + 1 < g->h) {
+        hv += SGI_WALK_SIG(c[dv]);
+        if (l)
+            d += SGI_WALK_SIG(c[dv - du]);
+        if (r)
+            d += SGI_WALK_SIG(c[dv + du]);
+    }
+    *diag = d;
+    return hv;
+}
+
+/* -1, 0 or +1: the sign known so far of the coefficient at c */
+SGI_WALK_INLINE int sgi_walk_sign(const int32_t *c)
+{
+    uint32_t x = (uint32_t)*c;
+    if (!(x & SGI_SM_MAG))
+        return 0;
+    return (x & SGI_SM_SIGN) ? -1 : 1;
+}
+
+SGI_WALK_INLINE unsigned sgi_walk_sig_context(const sgi_walk_tree *g, uint32_t u, uint32_t v,
+                                              const int32_t *c, unsigned comp)
+{
+    unsigned d, hv = sgi_walk_neighbours(g, u, v, c, &d);
+    unsigned nb = (hv > 2 ? 2 : hv) * 3 + (d > 2 ? 2 : d);
+    const int32_t *xyz = c - comp; /* the other two components of the sample */
+    unsigned cross = ((comp != 0 && SGI_WALK_SIG(xyz[0])) || (comp != 1 && SGI_WALK_SIG(xyz[1])) ||
+                      (comp != 2 && SGI_WALK_SIG(xyz[2])));
+    return SGI_CTX_SIG + (nb * 2 + cross) * 2 + g->cls;
+}
+
+SGI_WALK_INLINE unsigned sgi_walk_sign_context(const sgi_walk_tree *g, uint32_t u, uint32_t v,
+                                               const int32_t *c)
+{
+    int l = u > 0 ? sgi_walk_sign(c - g->du) : 0;
+    int up = v > 0 ? sgi_walk_sign(c - g->dv) : 0;
+    return SGI_CTX_SIGN + (unsigned)((l + 1) * 3 + (up + 1)) * 2 + g->cls;
+}
+
+SGI_WALK_INLINE unsigned sgi_walk_refine_context(const sgi_walk_tree *g, uint32_t u, uint32_t v,
+                                                 const int32_t *c, uint32_t mag, int plane)
+{
+    unsigned d, hv = sgi_walk_neighbours(g, u, v, c, &d);
+    unsigned first = (mag >> (plane + 2)) == 0;
+    return SGI_CTX_REF + (first * 2 + (hv + d > 0)) * 2 + g->cls;
+}
+
+/* The walk's position: the node's Morton index, level and first leaf */
+typedef struct {
+    uint32_t morton, u, v;
+    unsigned s;
+} sgi_walk_pos;
+
+/* Past the subtree at p to the next node in pre-order: the Morton index
+ * steps by 4^s, its base-4 digits carry upwards; the next node's level is
+ * where the carry stops (capped at the root).  (u, v) follow digit by
+ * digit, so that they need no Morton decoding. */
+SGI_WALK_INLINE void sgi_walk_skip(sgi_walk_pos *p, unsigned root)
+{
+    unsigned k = p->s;
+    p->morton += 1u << (2u * k);
+    while (k < root) {
+        uint32_t b = 1u << k;
+        if (!(p->u & b)) { /* digit 0 -> 1 or 2 -> 3 */
+            p->u |= b;
+            break;
+        }
+        p->u &= ~b;
+        if (!(p->v & b)) { /* digit 1 -> 2 */
+            p->v |= b;
+            break;
+        }
+        p->v &= ~b; /* digit 3 -> 0, carry */
+        k++;
+    }
+    p->s = k;
+}
+
+/* Walk until the stream ends (returns 1) or fn stops (0), from the cursor,
+ * which holds where the walk stands when it returns. */
+SGI_WALK_INLINE int sgi_scan_walk(sgi_scan *sc, sgi_symbol_fn fn, void *io)
+{
+    sgi_scan_cursor *cur = sc->cur;
+    if (cur->done)
+        return 1;
+    sgi_ctx *ctx = cur->ctx;
+    int plane = cur->plane, pending = cur->pending_sign;
+    unsigned t = cur->t;
+    sgi_walk_pos p = {cur->morton, sgi_morton_compact(cur->morton),
+                      sgi_morton_compact(cur->morton >> 1), cur->s};
+    const sgi_tree *tr = &sc->tree[t];
+    sgi_walk_tree g;
+    sgi_walk_tree_load(sc, tr, &g);
+    sgi_question q;
+    for (;;) {
+        if (p.morton >> (2u * g.root)) { /* the tree is done: the next, or the next plane */
+            if (++t == sc->ntrees) {
+                t = 0;
+                if (--plane < 0)
+                    break;
+            }
+            tr = &sc->tree[t];
+            sgi_walk_tree_load(sc, tr, &g);
+            p.morton = p.u = p.v = 0;
+            p.s = g.root;
+            continue;
+        }
+        uint32_t u0 = p.u, v0 = p.v;
+        if (u0 >= g.w || v0 >= g.h) {
+            sgi_walk_skip(&p, g.root);
+            continue;
+        }
+        q.tree = (uint8_t)t;
+        q.s = (uint8_t)p.s;
+        q.plane = (int8_t)plane;
+        q.morton = p.morton;
+        if (p.s == 0) { /* a leaf; boundary copies lie on the band's edges */
+            if ((u0 == 0 || v0 == 0 || u0 + 1 == g.w || v0 + 1 == g.h) &&
+                sgi_grid_is_copy(g.m, g.ox + g.f * (int)u0, g.oy + g.f * (int)v0)) {
+                sgi_walk_skip(&p, g.root);
+                continue;
+            }
+            uint32_t idx = g.base + u0 * g.du + v0 * g.dv;
+            int32_t *c = g.buf + idx;
+            uint32_t x = (uint32_t)*c, mag = x & SGI_SM_MAG;
+            int bit;
+            q.index = idx;
+            if (mag) {
+                q.kind = SGI_Q_REFINE;
+                bit = fn(io, &ctx[sgi_walk_refine_context(&g, u0, v0, c, mag, plane)], &q);
+                if (bit < 0)
+                    break;
+                if (bit)
+                    *c = (int32_t)(x | (1u << plane));
+            } else if (!pending) {
+                q.kind = SGI_Q_SIG;
+                bit = fn(io, &ctx[sgi_walk_sig_context(&g, u0, v0, c, tr->comp)], &q);
+                if (bit < 0)
+                    break;
+                if (bit) {
+                    pending = 1;
+                    continue; /* the same leaf again, for its sign */
+                }
+            } else {
+                q.kind = SGI_Q_SIGN;
+                bit = fn(io, &ctx[sgi_walk_sign_context(&g, u0, v0, c)], &q);
+                if (bit < 0)
+                    break;
+                *c = (int32_t)((x & SGI_SM_FLAG) | (bit ? SGI_SM_SIGN : 0) | (1u << plane));
+                pending = 0;
+            }
+            sgi_walk_skip(&p, g.root);
+            continue;
+        }
+        /* a node keeps its flag in its top-right child's first coefficient,
+         * else its bottom-left one's (distinct for all nodes); a node with
+         * neither inside the band has no flag and is always entered */
+        uint32_t half = 1u << (p.s - 1), fi;
+        if (u0 + half < g.w)
+            fi = g.base + (u0 + half) * g.du + v0 * g.dv;
+        else if (v0 + half < g.h)
+            fi = g.base + u0 * g.du + (v0 + half) * g.dv;
+        else {
+            p.s--;
+            continue;
+        }
+        uint32_t flag = (uint32_t)g.buf[fi];
+        if (flag & SGI_SM_FLAG) {
+            p.s--; /* known significant: enter */
+            continue;
+        }
+        q.kind = SGI_Q_NODE;
+        q.index = fi;
+        int bit = fn(io, &ctx[SGI_CTX_NODE + (p.s > 10 ? 10 : p.s) * 2 + g.cls], &q);
+        if (bit < 0)
+            break;
+        if (bit) {
+            g.buf[fi] = (int32_t)(flag | SGI_SM_FLAG);
+            p.s--;
+        } else {
+            sgi_walk_skip(&p, g.root);
+        }
+    }
+    int stopped = plane >= 0;
+    cur->plane = (int8_t)(stopped ? plane : -1);
+    cur->t = (uint8_t)t;
+    cur->s = (uint8_t)p.s;
+    cur->morton = p.morton;
+    cur->pending_sign = (uint8_t)pending;
+    cur->done = (uint8_t)!stopped;
+    return !stopped;
+}
+
+#endif

@@ -1,0 +1,78 @@
+#!/bin/sh
+# bench_m4.sh BIN [BASE] - the decoder's instructions per decoded sample on
+# the emulated Cortex-M4, stage by stage (part of `make bench`).
+#
+# The decoder is built for the Cortex-M4 at -O2 with -DSGI_PROFILE (each
+# reconstruction stage reports its end), linked into tools/bench_m4.c and run
+# in qemu-system-arm -M mps2-an386 -icount shift=0: one instruction per
+# virtual nanosecond, SysTick at 25 MHz, so a tick is 40 instructions and
+# every run gives the same count.  Streams: the 513x513 blob at 3 and 12 KB,
+# both wavelets, decoded to the 129x129 level.  With BASE (a git revision),
+# the decoder of that revision is measured the same way beside it (stages it
+# cannot mark are counted in the last one it marks); the checksums of both
+# must be equal to sgi-decode's.
+set -eu
+BIN=${1:-build/bin}
+BASE=${2:-}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+: >"$T/build.log"
+. firmware_demo/qemu/arm_build.sh
+BENCH_SRC="tools/bench_m4.c firmware_demo/qemu/startup.c firmware_demo/qemu/semihost.c firmware_demo/qemu/fmt.c"
+
+# image DECODER_SOURCES_ROOT OUT.elf: the bench linked with that tree's decoder
+image() {
+    rm -rf "$T/dec" "$T/bench"
+    (cd "$1" && objects "$T/dec" "$(ls decoder/*.c decoder/shared/*.c)" "-Iinclude" "-DSGI_PROFILE") &&
+        objects "$T/bench" "$BENCH_SRC" "$FW_INC" "-DRAM_SIZE=1048576u" &&
+        arm-none-eabi-gcc $ARCH "$T"/bench/*.o "$T"/dec/*.o -nostdlib -lgcc -Wl,--gc-sections \
+            -Wl,--defsym=RAM_SIZE=1048576 -Wl,--defsym=STACK_MIN=4096 -T firmware_demo/qemu/link.ld \
+            -o "$2" 2>>"$T/build.log" || { cat "$T/build.log" >&2; exit 1; }
+}
+image . "$T/new.elf"
+if [ -n "$BASE" ]; then
+    mkdir "$T/base"
+    git archive "$BASE" decoder include | tar -x -C "$T/base"
+    # the base may lack the profiling hook: then its whole reconstruction is one stage
+    grep -q SGI_PROFILE "$T/base/decoder/decoder.c" ||
+        sed -i 's/^\(    out->samples = s->buf;\)/    { extern void sgi_profile_mark(int); sgi_profile_mark(3); }\n\1/' \
+            "$T/base/decoder/decoder.c"
+    image "$T/base" "$T/base.elf"
+fi
+
+"$BIN/sgi-shape" blob -n 513 -o "$T/blob.pfm" >/dev/null
+# run ELF STREAM LEVEL: the bench's output
+run() {
+    (cd "$T" && timeout 300 qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none \
+        -icount shift=0 -semihosting-config "enable=on,target=native,arg=bench,arg=$2,arg=$3" \
+        -kernel "$1")
+}
+echo "| decoder | stream | setup | scan | dequantize | frames | boundary | lifting | total |"
+echo "|---|---|---|---|---|---|---|---|---|"
+for wavelet in cdf97 butterfly; do
+    for bytes in 3000 12000; do
+        "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/s.sgi" --bytes $bytes --wavelet $wavelet >/dev/null
+        level=$("$BIN/sgi-info" "$T/s.sgi" | sed -n "s/^grid .*, \([0-9]*\) levels.*/\1/p")
+        level=$((level - 2))
+        want=$("$BIN/sgi-decode" "$T/s.sgi" -o "$T/d.pfm" --level "$level" --checksum | awk '{print $NF}')
+        for which in new base; do
+            [ -f "$T/$which.elf" ] || continue
+            run "$T/$which.elf" s.sgi "$level" >"$T/out" 2>&1 || { cat "$T/out" >&2; exit 1; }
+            got=$(awk '/^checksum/ {print $2}' "$T/out")
+            [ "$got" = "$want" ] || { echo "bench_m4: $which decoder's checksum $got, sgi-decode's $want" >&2; exit 1; }
+            label=$([ $which = new ] && echo "this tree" || echo "$BASE")
+            awk -v label="$label" -v s="$wavelet, $bytes B" '
+                /^grid/ {g = $2}
+                /^(setup|scan|dequantize|frames|boundary|lifting) / {t[$1] = $2; all += $2}
+                END {
+                    n = g * g
+                    printf "| %s | %s, %dx%d |", label, s, g, g
+                    split("setup scan dequantize frames boundary lifting", k, " ")
+                    for (i = 1; i <= 6; i++) printf " %.0f |", t[k[i]] * 40 / n
+                    printf " %.0f (%.1f M) |\n", all * 40 / n, all * 40 / 1e6
+                }' "$T/out"
+        done
+    done
+done
+echo
+echo "(instructions per decoded sample; \`sh tools/bench_m4.sh $BIN${BASE:+ $BASE}\`)"
