@@ -18,9 +18,12 @@ enum { PH_INIT = 0, PH_HEADER, PH_TABLE, PH_PIECE, PH_DONE, PH_FINISHED, PH_ERRO
  * stage of the reconstruction ends; the shipped decoder is not. */
 #ifdef SGI_PROFILE
 void sgi_profile_mark(int stage); /* 0 dequantize, 1 frames, 2 boundary, 3 lifting */
+extern uint32_t sgi_profile_symbols;
 #define STAGE_END(stage) sgi_profile_mark(stage)
+#define COUNT_SYMBOL() (sgi_profile_symbols++)
 #else
 #define STAGE_END(stage) ((void)0)
+#define COUNT_SYMBOL() ((void)0)
 #endif
 
 /* what a level's packet needs between its pieces */
@@ -111,6 +114,15 @@ static void load(state *s, unsigned l)
     s->active = (uint8_t)l;
 }
 
+/* count words of zeros, four a step (n * n * 3 is odd) */
+static void clear(int32_t *p, uint32_t count)
+{
+    for (; count >= 4; count -= 4, p += 4)
+        p[0] = p[1] = p[2] = p[3] = 0;
+    while (count--)
+        *p++ = 0;
+}
+
 static sgi_status header_done(state *s)
 {
     const sgi_info *in = &s->info;
@@ -128,8 +140,7 @@ static sgi_status header_done(state *s)
     if (SGI_DECODER_BUFFER_SIZE(n) > s->buf_bytes)
         return SGI_ERR_BUFFER;
     s->target = (uint8_t)t;
-    for (uint32_t i = 0; i < n * n * 3u; i++)
-        s->buf[i] = 0;
+    clear(s->buf, n * n * 3u);
     s->active = NO_LEVEL;
     for (unsigned l = 0; l <= t; l++) {
         load(s, l);
@@ -188,6 +199,7 @@ static inline int decode_symbol(void *io, sgi_ctx *ctx, const sgi_question *q)
 {
     byte_source *b = (byte_source *)io;
     (void)q;
+    COUNT_SYMBOL();
     return sgi_rc_dec_bit(&b->rc, ctx, &b->in, b->end);
 }
 
@@ -249,22 +261,16 @@ sgi_status sgi_decoder_feed(sgi_decoder *d, const uint8_t *data, size_t len)
 
 /* ---- reconstruction --------------------------------------------------- */
 
-/* The lowest bit plane the scan reached for coefficient (t, morton). */
-static int lowest_plane(const sgi_scan_cursor *sp, unsigned t, uint32_t morton)
-{
-    if (sp->done)
-        return 0;
-    if (t < sp->t || (t == sp->t && morton < sp->morton))
-        return sp->plane;
-    return sp->plane + 1;
-}
-
 /* Turn level l's sign-magnitude values into coordinate units (frame
- * components for the detail bands); boundary copies become 0. */
+ * components for the detail bands); boundary copies become 0.  A value's
+ * lowest bit plane is the cursor's for the coefficients the cursor has
+ * passed (earlier tree, or same tree and smaller Morton index), one more for
+ * the others. */
 static void dequantize(state *s, unsigned l)
 {
     sgi_scan *sc = &s->scan;
     const sgi_info *in = &s->info;
+    const sgi_scan_cursor *cur = &s->lv[l].cur;
     load(s, l);
     int depth = sgi_format_band_depth(in->levels, l);
     unsigned sh = (unsigned)(20 - in->quant_shift); /* value in 1/16 steps */
@@ -273,25 +279,31 @@ static void dequantize(state *s, unsigned l)
         uint64_t step = sgi_step_q16(in->wavelet, depth, tr->band);
         if (tr->cls)
             step = sgi_step_normal_q16((uint32_t)step, in->normal_weight_q8);
+        /* the plane below which nothing is known, for the cursor's tree: passed or not */
+        int before = cur->done ? 0 : t < cur->t ? cur->plane : cur->plane + 1;
+        int split = !cur->done && t == cur->t;
         uint32_t du = tr->f * sc->stride * 3u; /* next u in the buffer */
         for (uint32_t v = 0; v < tr->h; v++) {
-            uint32_t idx = sgi_scan_index(sc, tr, 0, v);
-            for (uint32_t u = 0; u < tr->w; u++, idx += du) {
-                uint32_t c = (uint32_t)s->buf[idx], mag = c & SGI_SM_MAG;
+            int32_t *p = s->buf + sgi_scan_index(sc, tr, 0, v);
+            uint32_t mv = sgi_morton_part(v) << 1;
+            int edge_row = v == 0 || v + 1 == tr->h;
+            for (uint32_t u = 0; u < tr->w; u++, p += du) {
+                uint32_t c = (uint32_t)*p, mag = c & SGI_SM_MAG;
                 int32_t val = 0;
                 if (!c)
                     continue; /* most are zero, and stay so */
-                if (mag && !sgi_grid_is_copy((int)sc->m, (int)(tr->ox + tr->f * u),
-                                             (int)(tr->oy + tr->f * v))) {
-                    uint32_t mo = sgi_morton_part(u) | sgi_morton_part(v) << 1;
-                    int pb = lowest_plane(&s->lv[l].cur, t, mo);
+                if (mag && !((edge_row || u == 0 || u + 1 == tr->w) &&
+                             sgi_grid_is_copy((int)sc->m, (int)(tr->ox + tr->f * u),
+                                              (int)(tr->oy + tr->f * v)))) {
+                    int pb = split ? ((sgi_morton_part(u) | mv) < cur->morton ? cur->plane : cur->plane + 1)
+                                   : before;
                     uint64_t r16 = 16u * (uint64_t)mag + ((uint64_t)in->recon_q4 << pb);
                     uint64_t a = (r16 * step + (1ull << (sh - 1))) >> sh;
                     if (a > (uint64_t)SGI_SAMPLE_MAX)
                         a = (uint64_t)SGI_SAMPLE_MAX;
                     val = (c & SGI_SM_SIGN) ? -(int32_t)a : (int32_t)a;
                 }
-                s->buf[idx] = val;
+                *p = val;
             }
         }
     }

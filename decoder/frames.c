@@ -7,28 +7,30 @@
 #include "sgi_format.h"
 #include "sgi_grid.h"
 
-/* sum of (a - b) over the stencil's two pairs of points; inside the grid
- * the points are plain offsets, outside the boundary rules say where */
-static sgi_ivec direction(const int32_t *img, uint32_t n, uint32_t stride, uint32_t m, int x, int y,
-                          const signed char pairs[2][4])
+/* (a - b) + (c - d), componentwise: under 2^30, samples being under 2^28 */
+static inline sgi_ivec diff2(const int32_t *a, const int32_t *b, const int32_t *c, const int32_t *d)
 {
-    sgi_ivec d = {{0, 0, 0}};
-    int inside = x >= 2 && y >= 2 && x + 2 < (int)m && y + 2 < (int)m; /* offsets are within 2 */
-    int32_t dx = (int32_t)(stride * 3u), dy = (int32_t)(stride * n * 3u);
-    const int32_t *at = img + sgi_grid_index(n, stride, m, x, y);
-    for (int p = 0; p < 2; p++) {
-        const int32_t *a, *b;
-        if (inside) {
-            a = at + pairs[p][0] * dx + pairs[p][1] * dy;
-            b = at + pairs[p][2] * dx + pairs[p][3] * dy;
-        } else {
-            a = img + sgi_grid_index(n, stride, m, x + pairs[p][0], y + pairs[p][1]);
-            b = img + sgi_grid_index(n, stride, m, x + pairs[p][2], y + pairs[p][3]);
-        }
-        for (int k = 0; k < 3; k++)
-            d.v[k] += a[k] - b[k]; /* under 2^30: samples are under 2^28 */
+    sgi_ivec v = {{a[0] - b[0] + (c[0] - d[0]), a[1] - b[1] + (c[1] - d[1]),
+                   a[2] - b[2] + (c[2] - d[2])}};
+    return v;
+}
+
+/* the sum of (a - b) over the stencil's two pairs of points; inside the
+ * grid (offsets are within 2) the points are plain offsets, outside the
+ * boundary rules say where */
+static inline __attribute__((always_inline)) sgi_ivec direction(const int32_t *img, uint32_t n, uint32_t stride, uint32_t m,
+                                 int x, int y, int inside, const signed char pairs[2][4])
+{
+    if (inside) {
+        const int32_t *at = img + ((uint32_t)y * stride * n + (uint32_t)x * stride) * 3u;
+        int32_t dx = (int32_t)(stride * 3u), dy = (int32_t)(stride * n * 3u);
+        return diff2(at + pairs[0][0] * dx + pairs[0][1] * dy, at + pairs[0][2] * dx + pairs[0][3] * dy,
+                     at + pairs[1][0] * dx + pairs[1][1] * dy, at + pairs[1][2] * dx + pairs[1][3] * dy);
     }
-    return d;
+    return diff2(img + sgi_grid_index(n, stride, m, x + pairs[0][0], y + pairs[0][1]),
+                 img + sgi_grid_index(n, stride, m, x + pairs[0][2], y + pairs[0][3]),
+                 img + sgi_grid_index(n, stride, m, x + pairs[1][0], y + pairs[1][1]),
+                 img + sgi_grid_index(n, stride, m, x + pairs[1][2], y + pairs[1][3]));
 }
 
 /* the image wavelets' frame: N = row x column, X = column x N, Y = N x X */
@@ -36,9 +38,16 @@ static void frame97(const int32_t *img, uint32_t n, uint32_t stride, uint32_t m,
                     sgi_ivec f[3])
 {
     const sgi_frame_stencil *st = &sgi_frame_stencils[(x & 1) ? ((y & 1) ? 2 : 0) : 1];
-    sgi_ivec r = sgi_ivec_fitted(direction(img, n, stride, m, x, y, st->row));
-    sgi_ivec c = sgi_ivec_fitted(direction(img, n, stride, m, x, y, st->col));
+    int inside = x >= 2 && y >= 2 && x + 2 < (int)m && y + 2 < (int)m;
+    sgi_ivec r = sgi_ivec_fitted(direction(img, n, stride, m, x, y, inside, st->row));
+    sgi_ivec c = sgi_ivec_fitted(direction(img, n, stride, m, x, y, inside, st->col));
     sgi_ivec_frame(sgi_ivec_cross(r, c), c, f);
+}
+
+/* component k of c0 X + c1 Y + c2 N: Q14 rows, 32 x 32 -> 64-bit products */
+static inline int32_t rotate(int64_t c0, int64_t c1, int64_t c2, const sgi_ivec f[3], int k)
+{
+    return sgi_sample_sat(sgi_ivec_shift(c0 * f[0].v[k] + c1 * f[1].v[k] + c2 * f[2].v[k], SGI_IVEC_Q));
 }
 
 typedef void frame_fn(const int32_t *img, uint32_t n, uint32_t stride, uint32_t m, int x, int y,
@@ -56,9 +65,9 @@ void sgi_frames_to_xyz(int32_t *img, uint32_t n, uint32_t stride, uint32_t m, un
                 continue; /* most fine details are zero: no frame needed */
             sgi_ivec f[3];
             frame(img, n, stride, m, (int)x, (int)y, f);
-            for (int k = 0; k < 3; k++) /* Q14 rows: 32 x 32 -> 64-bit products */
-                p[k] = sgi_sample_sat(sgi_ivec_shift(c0 * f[0].v[k] + c1 * f[1].v[k] + c2 * f[2].v[k],
-                                          SGI_IVEC_Q));
+            p[0] = rotate(c0, c1, c2, f, 0);
+            p[1] = rotate(c0, c1, c2, f, 1);
+            p[2] = rotate(c0, c1, c2, f, 2);
         }
     }
 }

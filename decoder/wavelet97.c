@@ -65,135 +65,87 @@ static inline int32_t scaled_lift(int32_t x, int32_t scale, int32_t a, int32_t b
     return sat((int32_t)(p >> 32));
 }
 
-static void unlift_odd(int32_t *l, uint32_t m, uint32_t step, int32_t c)
+/* One lifting step on n samples (xyz triples): p_i from a_i and b_i, each
+ * walking by its own stride in ints (negative for a mirrored partner line),
+ * none of them written by the others; scale != 0 folds in the band
+ * scaling.  The three components unrolled, the loop the only branch. */
+static void samples_step(int32_t *p, const int32_t *a, const int32_t *b, int32_t ps, int32_t as,
+                         int32_t bs, uint32_t n, int32_t scale, int32_t c)
 {
-    for (uint32_t i = 1; i < m; i += 2) {
-        int32_t *p = l + i * step;
-        for (int k = 0; k < 3; k++)
-            p[k] = lift(p[k], p[k - (int32_t)step], p[k + step], c);
+    if (scale) {
+        for (; n; n--, p += ps, a += as, b += bs) {
+            p[0] = scaled_lift(p[0], scale, a[0], b[0], c);
+            p[1] = scaled_lift(p[1], scale, a[1], b[1], c);
+            p[2] = scaled_lift(p[2], scale, a[2], b[2], c);
+        }
+    } else {
+        for (; n; n--, p += ps, a += as, b += bs) {
+            p[0] = lift(p[0], a[0], b[0], c);
+            p[1] = lift(p[1], a[1], b[1], c);
+            p[2] = lift(p[2], a[2], b[2], c);
+        }
     }
 }
 
-static void unlift_even(int32_t *l, const int32_t *partner, uint32_t m, uint32_t step, int32_t c)
-{
-    int32_t *first = l, *last = l + (m - 1) * step;
-    for (int k = 0; k < 3; k++) {
-        first[k] = lift(first[k], partner[step + k], first[step + k], c);
-        last[k] = lift(last[k], last[k - (int32_t)step], partner[(m - 2) * step + k], c);
-    }
-    for (uint32_t i = 2; i < m - 1; i += 2) {
-        int32_t *p = l + i * step;
-        for (int k = 0; k < 3; k++)
-            p[k] = lift(p[k], p[k - (int32_t)step], p[k + step], c);
-    }
-}
-
-/* The first two steps with the band scaling folded in (one pass fewer):
- * even: s = K s - (2 delta / K) (d- + d+), on the unscaled odd samples;
- * odd:  d = (2 / K) d - gamma (s- + s+). */
-static void first_even(int32_t *l, const int32_t *partner, uint32_t m, uint32_t step)
-{
-    int32_t *first = l, *last = l + (m - 1) * step;
-    for (int k = 0; k < 3; k++) {
-        first[k] = scaled_lift(first[k], Q_KAPPA, partner[step + k], first[step + k], Q_DELTA_2_KAPPA);
-        last[k] = scaled_lift(last[k], Q_KAPPA, last[k - (int32_t)step], partner[(m - 2) * step + k],
-                              Q_DELTA_2_KAPPA);
-    }
-    for (uint32_t i = 2; i < m - 1; i += 2) {
-        int32_t *p = l + i * step;
-        for (int k = 0; k < 3; k++)
-            p[k] = scaled_lift(p[k], Q_KAPPA, p[k - (int32_t)step], p[k + step], Q_DELTA_2_KAPPA);
-    }
-}
-
-static void first_odd(int32_t *l, uint32_t m, uint32_t step)
-{
-    for (uint32_t i = 1; i < m; i += 2) {
-        int32_t *p = l + i * step;
-        for (int k = 0; k < 3; k++)
-            p[k] = scaled_lift(p[k], Q_2_KAPPA, p[k - (int32_t)step], p[k + step], Q_GAMMA);
-    }
-}
-
-static void step_pair(int32_t *a, int32_t *b, uint32_t m, uint32_t step, int32_t c, int odd)
+/* One step along a line of m samples `step` ints apart: the odd samples
+ * from their even neighbours, or the even ones from their odd neighbours,
+ * an end's missing neighbour the partner line's (x -> m-1-x). */
+static void line_step(int32_t *l, const int32_t *partner, uint32_t m, int32_t step, int odd,
+                      int32_t scale, int32_t c)
 {
     if (odd) {
-        unlift_odd(a, m, step, c);
-        if (b != a)
-            unlift_odd(b, m, step, c);
-    } else {
-        unlift_even(a, b, m, step, c);
-        if (b != a)
-            unlift_even(b, a, m, step, c);
+        samples_step(l + step, l, l + 2 * step, 2 * step, 2 * step, 2 * step, (m - 1) / 2, scale, c);
+        return;
     }
+    int32_t *last = l + (int32_t)(m - 1) * step;
+    samples_step(l, partner + step, l + step, 0, 0, 0, 1, scale, c);
+    samples_step(last, last - step, partner + (int32_t)(m - 2) * step, 0, 0, 0, 1, scale, c);
+    samples_step(l + 2 * step, l + step, l + 3 * step, 2 * step, 2 * step, 2 * step, (m - 3) / 2,
+                 scale, c);
 }
 
-static void lines_inverse(int32_t *a, int32_t *b, uint32_t m, uint32_t step)
-{
-    /* the even pass reads the partner's odd samples before they are scaled,
-     * and both lines' even samples before the odd pass reads them */
-    first_even(a, b, m, step);
-    if (b != a)
-        first_even(b, a, m, step);
-    first_odd(a, m, step);
-    if (b != a)
-        first_odd(b, m, step);
-    step_pair(a, b, m, step, Q_BETA, 0);
-    step_pair(a, b, m, step, Q_ALPHA, 1);
-}
+/* the four steps, in order; each on both lines of a pair before the next
+ * (the even step reads the partner's odd samples before they change) */
+static const int32_t step_scale[4] = {Q_KAPPA, Q_2_KAPPA, 0, 0};
+static const int32_t step_c[4] = {Q_DELTA_2_KAPPA, Q_GAMMA, Q_BETA, Q_ALPHA};
 
-/* x - c * (a + b) over n contiguous values; the rows do not overlap. */
-static void lift_run(int32_t *restrict p, const int32_t *restrict a, const int32_t *restrict b,
-                     uint32_t n, int32_t c)
+static void lines_inverse(int32_t *a, int32_t *b, uint32_t m, int32_t step)
 {
-    for (uint32_t j = 0; j < n; j++)
-        p[j] = lift(p[j], a[j], b[j], c);
-}
-
-static void scaled_run(int32_t *restrict p, const int32_t *restrict a, const int32_t *restrict b,
-                       uint32_t n, int32_t scale, int32_t c)
-{
-    for (uint32_t j = 0; j < n; j++)
-        p[j] = scaled_lift(p[j], scale, a[j], b[j], c);
+    for (int k = 0; k < 4; k++) {
+        line_step(a, b, m, step, k & 1, step_scale[k], step_c[k]);
+        if (b != a)
+            line_step(b, a, m, step, k & 1, step_scale[k], step_c[k]);
+    }
 }
 
 /* One lifting step down every column at once, sweeping rows in memory
  * order: the rows of one parity from the rows above and below.  An end
  * row's missing neighbour is the partner column's (x -> m-1-x), as in
- * lines_inverse; scale != 0 folds in the band scaling. */
-static void columns_step(int32_t *img, uint32_t m, uint32_t col_step, uint32_t row_step, int odd,
+ * lines_inverse. */
+static void columns_step(int32_t *img, uint32_t m, int32_t col_step, int32_t row_step, int odd,
                          int32_t scale, int32_t c)
 {
+    int32_t back = (int32_t)(m - 1) * row_step; /* the last sample of a row */
     for (uint32_t y = odd ? 1 : 0; y < m; y += 2) {
-        int32_t *row = img + y * col_step;
-        const int32_t *up = y > 0 ? row - col_step : row + col_step;
-        const int32_t *down = y + 1 < m ? row + col_step : row - col_step;
-        if (y > 0 && y + 1 < m && row_step == 3) { /* the finest level: contiguous */
-            if (scale)
-                scaled_run(row, up, down, 3 * m, scale, c);
-            else
-                lift_run(row, up, down, 3 * m, c);
-            continue;
-        }
-        int mirror_up = y == 0, mirror_down = y + 1 == m;
-        for (uint32_t x = 0; x < m; x++) {
-            int32_t *p = row + x * row_step;
-            const int32_t *a = up + (mirror_up ? m - 1 - x : x) * row_step;
-            const int32_t *b = down + (mirror_down ? m - 1 - x : x) * row_step;
-            for (int k = 0; k < 3; k++)
-                p[k] = scale ? scaled_lift(p[k], scale, a[k], b[k], c) : lift(p[k], a[k], b[k], c);
-        }
+        int32_t *row = img + (int32_t)y * col_step;
+        if (y == 0)
+            samples_step(row, row + col_step + back, row + col_step, row_step, -row_step, row_step,
+                         m, scale, c);
+        else if (y + 1 == m)
+            samples_step(row, row - col_step, row - col_step + back, row_step, row_step, -row_step,
+                         m, scale, c);
+        else
+            samples_step(row, row - col_step, row + col_step, row_step, row_step, row_step, m, scale,
+                         c);
     }
 }
 
 void sgi97_inverse_fixed(int32_t *img, uint32_t n, uint32_t stride, uint32_t m)
 {
-    uint32_t col_step = stride * n * 3, row_step = stride * 3;
+    int32_t col_step = (int32_t)(stride * n * 3), row_step = (int32_t)(stride * 3);
     /* the same steps as lines_inverse, in the same order per sample */
-    columns_step(img, m, col_step, row_step, 0, Q_KAPPA, Q_DELTA_2_KAPPA);
-    columns_step(img, m, col_step, row_step, 1, Q_2_KAPPA, Q_GAMMA);
-    columns_step(img, m, col_step, row_step, 0, 0, Q_BETA);
-    columns_step(img, m, col_step, row_step, 1, 0, Q_ALPHA);
+    for (int k = 0; k < 4; k++)
+        columns_step(img, m, col_step, row_step, k & 1, step_scale[k], step_c[k]);
     for (uint32_t y = 0; y <= (m - 1) / 2; y++)
-        lines_inverse(img + y * col_step, img + (m - 1 - y) * col_step, m, row_step);
+        lines_inverse(img + (int32_t)y * col_step, img + (int32_t)(m - 1 - y) * col_step, m, row_step);
 }

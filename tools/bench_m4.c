@@ -21,6 +21,7 @@ enum { STAGE_SETUP = 4, STAGE_SCAN, STAGE_COUNT };
 static const char *const stage_name[STAGE_COUNT] = {"dequantize", "frames", "boundary",
                                                     "lifting",    "setup",  "scan"};
 static uint32_t stage_ticks[STAGE_COUNT], last;
+uint32_t sgi_profile_symbols; /* symbols decoded (asked for, with those a cut stops at) */
 
 /* the decoder's hook: stage ended now */
 void sgi_profile_mark(int stage)
@@ -93,6 +94,7 @@ int main(void)
         return 1;
     }
     say("grid", img.grid);
+    say("symbols", sgi_profile_symbols);
     for (int s = 0; s < STAGE_COUNT; s++)
         say(stage_name[s], stage_ticks[s]);
     char line[40];

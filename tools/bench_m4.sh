@@ -47,8 +47,8 @@ run() {
         -icount shift=0 -semihosting-config "enable=on,target=native,arg=bench,arg=$2,arg=$3" \
         -kernel "$1")
 }
-echo "| decoder | stream | setup | scan | dequantize | frames | boundary | lifting | total |"
-echo "|---|---|---|---|---|---|---|---|---|"
+echo "| decoder | stream | setup | scan | dequantize | frames | boundary | lifting | total | scan per symbol |"
+echo "|---|---|---|---|---|---|---|---|---|---|"
 for wavelet in cdf97 butterfly; do
     for bytes in 3000 12000; do
         "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/s.sgi" --bytes $bytes --wavelet $wavelet >/dev/null
@@ -63,13 +63,15 @@ for wavelet in cdf97 butterfly; do
             label=$([ $which = new ] && echo "this tree" || echo "$BASE")
             awk -v label="$label" -v s="$wavelet, $bytes B" '
                 /^grid/ {g = $2}
+                /^symbols/ {sym = $2}
                 /^(setup|scan|dequantize|frames|boundary|lifting) / {t[$1] = $2; all += $2}
                 END {
                     n = g * g
                     printf "| %s | %s, %dx%d |", label, s, g, g
                     split("setup scan dequantize frames boundary lifting", k, " ")
                     for (i = 1; i <= 6; i++) printf " %.0f |", t[k[i]] * 40 / n
-                    printf " %.0f (%.1f M) |\n", all * 40 / n, all * 40 / 1e6
+                    printf " %.0f (%.1f M) |", all * 40 / n, all * 40 / 1e6
+                    if (sym) printf " %.0f (%d symbols) |\n", t["scan"] * 40 / sym, sym; else printf " |\n"
                 }' "$T/out"
         done
     done

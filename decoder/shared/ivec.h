@@ -55,12 +55,15 @@ static inline uint64_t sgi_bits_of(const int64_t *v, int n)
     return any;
 }
 
+static inline uint32_t sgi_abs32(int32_t v)
+{
+    return v < 0 ? 0u - (uint32_t)v : (uint32_t)v;
+}
+
+/* (the small loops here are written out: a compiler at -O2 need not) */
 static inline uint32_t sgi_ivec_bits(sgi_ivec a)
 {
-    uint32_t any = 0;
-    for (int k = 0; k < 3; k++)
-        any |= a.v[k] < 0 ? 0u - (uint32_t)a.v[k] : (uint32_t)a.v[k];
-    return any;
+    return sgi_abs32(a.v[0]) | sgi_abs32(a.v[1]) | sgi_abs32(a.v[2]);
 }
 
 /* The shift that brings magnitudes of these bits (an OR of them) under
@@ -74,9 +77,9 @@ static inline unsigned sgi_ivec_fit(uint64_t bits)
 /* Every component shifted down by s. */
 static inline sgi_ivec sgi_ivec_down(sgi_ivec a, unsigned s)
 {
-    for (int k = 0; k < 3; k++)
-        a.v[k] = sgi_ivec_shift32(a.v[k], s);
-    return a;
+    sgi_ivec d = {{sgi_ivec_shift32(a.v[0], s), sgi_ivec_shift32(a.v[1], s),
+                   sgi_ivec_shift32(a.v[2], s)}};
+    return d;
 }
 
 /* a brought under 2^15 */
@@ -98,11 +101,35 @@ static inline sgi_ivec sgi_ivec_cross(sgi_ivec a, sgi_ivec b)
 uint32_t sgi_isqrt32(uint32_t v);
 
 /* a in Q14 unit length into *u; 0 (and *u untouched) when a vanishes. */
-int sgi_ivec_unit(sgi_ivec a, sgi_ivec *u);
+static inline int sgi_ivec_unit(sgi_ivec a, sgi_ivec *u)
+{
+    a = sgi_ivec_fitted(a);
+    int32_t a0 = a.v[0], a1 = a.v[1], a2 = a.v[2]; /* |a| < 2^15 */
+    uint32_t l = sgi_isqrt32((uint32_t)(a0 * a0) + (uint32_t)(a1 * a1) + (uint32_t)(a2 * a2));
+    if (l == 0)
+        return 0;
+    u->v[0] = a0 * SGI_IVEC_ONE / (int32_t)l;
+    u->v[1] = a1 * SGI_IVEC_ONE / (int32_t)l;
+    u->v[2] = a2 * SGI_IVEC_ONE / (int32_t)l;
+    return 1;
+}
 
 /* Frame rows f[0..2] = X, Y, N from a normal direction and a tangent:
  * N = unit(normal), X = unit(tangent x N), Y = N x X.  The identity when
- * either vanishes or they are parallel. */
-void sgi_ivec_frame(sgi_ivec normal, sgi_ivec tangent, sgi_ivec f[3]);
+ * either vanishes or they are parallel.  (Inline: the frames are the hot
+ * loop of a detail-rich level.) */
+static inline void sgi_ivec_frame(sgi_ivec normal, sgi_ivec tangent, sgi_ivec f[3])
+{
+    tangent = sgi_ivec_fitted(tangent);
+    if (sgi_ivec_unit(normal, &f[2]) && sgi_ivec_unit(sgi_ivec_cross(tangent, f[2]), &f[0])) {
+        f[1] = sgi_ivec_down(sgi_ivec_cross(f[2], f[0]), SGI_IVEC_Q);
+        return;
+    }
+    static const sgi_ivec identity[3] = {{{SGI_IVEC_ONE, 0, 0}}, {{0, SGI_IVEC_ONE, 0}},
+                                         {{0, 0, SGI_IVEC_ONE}}};
+    f[0] = identity[0];
+    f[1] = identity[1];
+    f[2] = identity[2];
+}
 
 #endif

@@ -25,7 +25,6 @@ typedef struct {
     int32_t *buf;
     uint32_t base, du, dv, w, h;
     unsigned root, cls;
-    int m, ox, oy, f;
 } sgi_walk_tree;
 
 SGI_WALK_INLINE void sgi_walk_tree_load(const sgi_scan *sc, const sgi_tree *tr, sgi_walk_tree *g)
@@ -38,10 +37,6 @@ SGI_WALK_INLINE void sgi_walk_tree_load(const sgi_scan *sc, const sgi_tree *tr, 
     g->h = tr->h;
     g->root = tr->root;
     g->cls = tr->cls;
-    g->m = (int)sc->m;
-    g->ox = tr->ox;
-    g->oy = tr->oy;
-    g->f = tr->f;
 }
 
 #define SGI_WALK_SIG(p) (((uint32_t)(p) & SGI_SM_MAG) != 0)
@@ -188,7 +183,7 @@ SGI_WALK_INLINE int sgi_scan_walk(sgi_scan *sc, sgi_symbol_fn fn, void *io)
         q.morton = p.morton;
         if (p.s == 0) { /* a leaf; boundary copies lie on the band's edges */
             if ((u0 == 0 || v0 == 0 || u0 + 1 == g.w || v0 + 1 == g.h) &&
-                sgi_grid_is_copy(g.m, g.ox + g.f * (int)u0, g.oy + g.f * (int)v0)) {
+                sgi_grid_is_copy((int)sc->m, tr->ox + tr->f * (int)u0, tr->oy + tr->f * (int)v0)) {
                 sgi_walk_skip(&p, g.root);
                 continue;
             }
