@@ -65,6 +65,103 @@ static inline int32_t scaled_lift(int32_t x, int32_t scale, int32_t a, int32_t b
     return sat((int32_t)(p >> 32));
 }
 
+/* The same steps eight values at a time with AVX2, for runs of contiguous
+ * samples (the finest level's columns), where the host has it: the same
+ * bits as lift() and scaled_lift() (tests/test_wavelet.c compares them). */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(SGI_NO_SIMD)
+#include <immintrin.h>
+#define HAVE_SIMD_RUN 1
+
+/* the rounded high words of the even and odd 64-bit lane sums */
+__attribute__((target("avx2"))) static inline __m256i high_words(__m256i even, __m256i odd)
+{
+    const __m256i half = _mm256_set1_epi64x(0x80000000ll);
+    even = _mm256_srli_epi64(_mm256_add_epi64(even, half), 32);
+    odd = _mm256_add_epi64(odd, half);
+    return _mm256_blend_epi32(even, odd, 0xAA);
+}
+
+/* one step on eight values x from their neighbours a and b */
+__attribute__((target("avx2"))) static inline __m256i step8(__m256i x, __m256i a, __m256i b,
+                                                            int32_t scale, int32_t c)
+{
+    const __m256i lo = _mm256_set1_epi32(SGI_SAMPLE_MIN), hi = _mm256_set1_epi32(SGI_SAMPLE_MAX);
+    __m256i s4 = _mm256_slli_epi32(_mm256_add_epi32(a, b), 2), s4o = _mm256_srli_epi64(s4, 32), r;
+    if (scale) {
+        const __m256i vscale = _mm256_set1_epi32(scale), vneg = _mm256_set1_epi32(-c);
+        __m256i x4 = _mm256_slli_epi32(x, 2), x4o = _mm256_srli_epi64(x4, 32);
+        __m256i even = _mm256_add_epi64(_mm256_mul_epi32(x4, vscale), _mm256_mul_epi32(s4, vneg));
+        __m256i odd = _mm256_add_epi64(_mm256_mul_epi32(x4o, vscale), _mm256_mul_epi32(s4o, vneg));
+        r = high_words(even, odd);
+    } else {
+        const __m256i vc = _mm256_set1_epi32(c);
+        r = _mm256_sub_epi32(x, high_words(_mm256_mul_epi32(s4, vc), _mm256_mul_epi32(s4o, vc)));
+    }
+    return _mm256_min_epi32(_mm256_max_epi32(r, lo), hi);
+}
+
+#define LOAD(q) _mm256_loadu_si256((const __m256i *)(const void *)(q))
+#define STORE(q, v) _mm256_storeu_si256((__m256i *)(void *)(q), v)
+
+/* n contiguous values; returns how many it did (a multiple of 8) */
+__attribute__((target("avx2"))) static uint32_t run_avx2(int32_t *p, const int32_t *a,
+                                                         const int32_t *b, uint32_t n,
+                                                         int32_t scale, int32_t c)
+{
+    uint32_t j = 0;
+    for (; j + 8 <= n; j += 8)
+        STORE(p + j, step8(LOAD(p + j), LOAD(a + j), LOAD(b + j), scale, c));
+    return j;
+}
+
+/* n samples of a finest-level line, 6 values apart from p on, neighbours 3
+ * either side: a group of eight values holds one target sample (3 values),
+ * the rest is stored back unchanged.  The next group is loaded before this
+ * one is stored (no load waits on a store it overlaps), and reads stay
+ * within the line's last neighbour; returns how many samples it did. */
+__attribute__((target("avx2"))) static uint32_t line_avx2(int32_t *p, uint32_t n, int32_t scale,
+                                                          int32_t c)
+{
+    uint32_t count = 6 * n >= 11 ? (6 * n - 11) / 6 + 1 : 0; /* 6 i + 10 < 6 n - 1 + ... */
+    if (count == 0)
+        return 0;
+    __m256i x = LOAD(p), a = LOAD(p - 3), b = LOAD(p + 3);
+    for (uint32_t i = 0; i < count; i++, p += 6) {
+        __m256i xn = x, bn = b;
+        if (i + 1 < count) {
+            xn = LOAD(p + 6);
+            bn = LOAD(p + 9);
+        }
+        STORE(p, _mm256_blend_epi32(x, step8(x, a, b, scale, c), 0x07));
+        x = xn;
+        a = b;
+        b = bn;
+    }
+    return count;
+}
+
+static int simd_state = -1; /* -1 unknown, 0 off, 1 on */
+
+int sgi97_use_simd(int on)
+{
+    simd_state = on ? __builtin_cpu_supports("avx2") != 0 : 0;
+    return simd_state;
+}
+
+static int simd(void)
+{
+    if (simd_state < 0)
+        sgi97_use_simd(1);
+    return simd_state;
+}
+#else
+int sgi97_use_simd(int on)
+{
+    (void)on;
+    return 0;
+}
+#endif
+
 /* One lifting step on n samples (xyz triples): p_i from a_i and b_i, each
  * walking by its own stride in ints (negative for a mirrored partner line),
  * none of them written by the others; scale != 0 folds in the band
@@ -72,6 +169,13 @@ static inline int32_t scaled_lift(int32_t x, int32_t scale, int32_t a, int32_t b
 static void samples_step(int32_t *p, const int32_t *a, const int32_t *b, int32_t ps, int32_t as,
                          int32_t bs, uint32_t n, int32_t scale, int32_t c)
 {
+#ifdef HAVE_SIMD_RUN
+    if (ps == 3 && as == 3 && bs == 3 && simd()) { /* contiguous: 3 n values */
+        for (uint32_t j = run_avx2(p, a, b, 3 * n, scale, c); j < 3 * n; j++) /* the last few */
+            p[j] = scale ? scaled_lift(p[j], scale, a[j], b[j], c) : lift(p[j], a[j], b[j], c);
+        return;
+    }
+#endif
     if (scale) {
         for (; n; n--, p += ps, a += as, b += bs) {
             p[0] = scaled_lift(p[0], scale, a[0], b[0], c);
@@ -87,6 +191,19 @@ static void samples_step(int32_t *p, const int32_t *a, const int32_t *b, int32_t
     }
 }
 
+/* n samples of a line, 2 step ints apart from p on, each from its
+ * neighbours step ints either side */
+static void line_run(int32_t *p, int32_t step, uint32_t n, int32_t scale, int32_t c)
+{
+#ifdef HAVE_SIMD_RUN
+    if (step == 3 && simd()) { /* the finest level */
+        uint32_t done = line_avx2(p, n, scale, c);
+        p += 6 * done, n -= done;
+    }
+#endif
+    samples_step(p, p - step, p + step, 2 * step, 2 * step, 2 * step, n, scale, c);
+}
+
 /* One step along a line of m samples `step` ints apart: the odd samples
  * from their even neighbours, or the even ones from their odd neighbours,
  * an end's missing neighbour the partner line's (x -> m-1-x). */
@@ -94,14 +211,13 @@ static void line_step(int32_t *l, const int32_t *partner, uint32_t m, int32_t st
                       int32_t scale, int32_t c)
 {
     if (odd) {
-        samples_step(l + step, l, l + 2 * step, 2 * step, 2 * step, 2 * step, (m - 1) / 2, scale, c);
+        line_run(l + step, step, (m - 1) / 2, scale, c);
         return;
     }
     int32_t *last = l + (int32_t)(m - 1) * step;
     samples_step(l, partner + step, l + step, 0, 0, 0, 1, scale, c);
     samples_step(last, last - step, partner + (int32_t)(m - 2) * step, 0, 0, 0, 1, scale, c);
-    samples_step(l + 2 * step, l + step, l + 3 * step, 2 * step, 2 * step, 2 * step, (m - 3) / 2,
-                 scale, c);
+    line_run(l + 2 * step, step, (m - 3) / 2, scale, c);
 }
 
 /* the four steps, in order; each on both lines of a pair before the next

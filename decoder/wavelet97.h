@@ -5,8 +5,9 @@
  * The same lines-and-partners structure as the encoder's forward transform
  * (encoder/wavelet97.c): a row continues, past either end, into the row it
  * is paired with by the boundary rules, so one lifting pass over a row pair
- * is exact on the sphere.  Products are 64-bit and every result saturates,
- * so no input overflows.
+ * is exact on the sphere.  Every step is 32-bit arithmetic with one rounded
+ * high-word product, and every result saturates to the sample range, so no
+ * input overflows.
  */
 #ifndef SGI_DEC_WAVELET97_H
 #define SGI_DEC_WAVELET97_H
@@ -16,5 +17,12 @@
 /* Undo one 2D level on the m x m level grid at `stride` in an n x n image
  * of xyz int32 triples: columns first, then rows. */
 void sgi97_inverse_fixed(int32_t *img, uint32_t n, uint32_t stride, uint32_t m);
+
+/* On an x86-64 host with AVX2 the finest level's columns and rows go eight
+ * values at a time (chosen at the first call); sgi97_use_simd(0) keeps to
+ * the portable C, sgi97_use_simd(1) goes back where the processor has AVX2
+ * (the tests compare the two bit for bit).  Returns 1 when the AVX2 path is
+ * now in use: never elsewhere, nor with -DSGI_NO_SIMD. */
+int sgi97_use_simd(int on);
 
 #endif

@@ -16,6 +16,8 @@
 #include "encoder/wavelet97.h"
 #include "decoder/frames.h"
 #include "decoder/shared/butterfly.h"
+#include "decoder/shared/ivec.h"
+#include "sgi_format.h"
 #include "encoder/frames.h"
 
 #define UNITS (1 << 19)
@@ -328,6 +330,64 @@ static void butterfly_frames_follow_normal(void **state)
     free(q);
 }
 
+/* The AVX2 path of the 9/7 inverse gives the portable C's bits, on shapes
+ * and on noise over the whole sample range (saturating), at every size and
+ * level spacing (the tails of the runs and lines differ with the size). */
+static void simd_matches_portable(void **state)
+{
+    (void)state;
+    int simd = sgi97_use_simd(1);
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(SGI_NO_SIMD)
+    assert_int_equal(simd, __builtin_cpu_supports("avx2") != 0);
+#endif
+    print_message("9/7 inverse: AVX2 path %s\n", simd ? "in use, compared with the portable C" : "not available here");
+    long compared = 0;
+    for (int n = 5; n <= 129; n = 2 * n - 1)
+        for (int kind = 0; kind < 3; kind++) {
+            int32_t *a = int_image(kind == 0 ? GIM_BLOB : -1, n, 3u + (uint32_t)n);
+            if (kind == 2) /* the sample range's ends: every step saturates somewhere */
+                for (int i = 0; i < n * n * 3; i++)
+                    a[i] = (a[i] & 1) ? SGI_SAMPLE_MAX : SGI_SAMPLE_MIN + (a[i] & 6);
+            int32_t *b = malloc((size_t)n * n * 3 * sizeof *b);
+            for (int i = 0; i < n * n * 3; i++)
+                b[i] = a[i];
+            for (uint32_t st = (uint32_t)(n - 1) / 2; st >= 1; st /= 2) {
+                uint32_t m = (uint32_t)(n - 1) / st + 1;
+                sgi97_use_simd(1);
+                sgi97_inverse_fixed(a, (uint32_t)n, st, m);
+                sgi97_use_simd(0);
+                sgi97_inverse_fixed(b, (uint32_t)n, st, m);
+                for (int i = 0; i < n * n * 3; i++)
+                    assert_int_equal(a[i], b[i]);
+                compared += n * n * 3;
+            }
+            free(a);
+            free(b);
+        }
+    sgi97_use_simd(1);
+    print_message("9/7 inverse: %ld values equal\n", compared);
+}
+
+/* The frames' integer square root is floor(sqrt(v)): every v below 2^20, the
+ * squares and their neighbours up to 2^32 (all 2^32 inputs were checked once
+ * against a digit-by-digit root when it was written). */
+static void isqrt_is_floor(void **state)
+{
+    (void)state;
+    for (uint32_t v = 0; v < (1u << 20); v++) {
+        uint32_t r = sgi_isqrt32(v);
+        assert_true((uint64_t)r * r <= v && (uint64_t)(r + 1) * (r + 1) > v);
+    }
+    for (uint64_t r = 1; r < 65536; r++) {
+        uint64_t sq = r * r;
+        assert_int_equal(sgi_isqrt32((uint32_t)sq), r);
+        assert_int_equal(sgi_isqrt32((uint32_t)(sq - 1)), r - 1);
+        if (sq + 2 * r <= 0xFFFFFFFFu)
+            assert_int_equal(sgi_isqrt32((uint32_t)(sq + 2 * r)), r);
+    }
+    assert_int_equal(sgi_isqrt32(0xFFFFFFFFu), 65535);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -342,6 +402,8 @@ int main(void)
         cmocka_unit_test(butterfly_keeps_twins),
         cmocka_unit_test(butterfly_constant_is_coarse),
         cmocka_unit_test(butterfly_frames_follow_normal),
+        cmocka_unit_test(simd_matches_portable),
+        cmocka_unit_test(isqrt_is_floor),
     };
     return cmocka_run_group_tests_name("wavelet", tests, NULL, NULL);
 }
