@@ -199,16 +199,18 @@ SGI_WALK_INLINE int sgi_scan_walk(sgi_scan *sc, sgi_symbol_fn fn, void *io)
                     break;
                 if (bit)
                     *c = (int32_t)(x | (1u << plane));
-            } else if (!pending) {
-                q.kind = SGI_Q_SIG;
-                bit = fn(io, &ctx[sgi_walk_sig_context(&g, u0, v0, c, tr->comp)], &q);
-                if (bit < 0)
-                    break;
-                if (bit) {
-                    pending = 1;
-                    continue; /* the same leaf again, for its sign */
-                }
             } else {
+                if (!pending) {
+                    q.kind = SGI_Q_SIG;
+                    bit = fn(io, &ctx[sgi_walk_sig_context(&g, u0, v0, c, tr->comp)], &q);
+                    if (bit < 0)
+                        break;
+                    if (!bit) {
+                        sgi_walk_skip(&p, g.root);
+                        continue;
+                    }
+                    pending = 1; /* a stop before the sign resumes here */
+                }
                 q.kind = SGI_Q_SIGN;
                 bit = fn(io, &ctx[sgi_walk_sign_context(&g, u0, v0, c)], &q);
                 if (bit < 0)
