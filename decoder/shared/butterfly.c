@@ -10,11 +10,13 @@ typedef struct {
     int x, y;
 } pt;
 
-/* floor((v + 8) / 16), the same on every compiler */
-static int64_t round16(int64_t v)
+/* x + sign * floor((v + 8) / 16), saturated: for samples in range the
+ * rounded term is under 1.5 * 2^28 (the prediction's weights sum to 24/16
+ * of a sample at most, the update's to 18/16), so the sum is 32-bit */
+static inline int32_t add_rounded(int32_t x, int64_t v, int sign)
 {
-    v += 8;
-    return v >= 0 ? v / 16 : -((15 - v) / 16);
+    int32_t r = (int32_t)((v + 8) >> 4); /* an arithmetic shift, as everywhere in the decoder */
+    return sgi_sample_sat(sign > 0 ? x + r : x - r);
 }
 
 /* Non-zero when the cell centred on level point (x, y) (odd coordinates,
@@ -24,6 +26,12 @@ static int slash(uint32_t m, int x, int y)
 {
     unsigned h = (m - 1) / 2, off = 4 * h; /* the stencils stay within 4h of the grid */
     return !((((unsigned)(x + (int)off)) / h + ((unsigned)(y + (int)off)) / h) & 1u);
+}
+
+/* slash() for a cell centre inside the grid: its quadrant, no division */
+static inline int slash_inside(int h, int x, int y)
+{
+    return (x < h) == (y < h);
 }
 
 /* The vertex across the coarse edge (p, q) from r: for a cell's diagonal,
@@ -100,31 +108,50 @@ static int kind_of(int x, int y)
     return (x & 1) ? ((y & 1) ? 2 : 0) : 1;
 }
 
+/* Inside a quadrant every stencil of a kind is the same set of offsets:
+ * [slash][kind][point] = {dx, dy}, as stencil() walks them ("\" for slash
+ * 0, "/" for 1; tools: print stencil()'s points of a sample well inside
+ * each quadrant; the pinned decodes of make test change if they differ). */
+static const int8_t inner_stencil[2][3][8][2] = {
+    {{{-1, 0}, {1, 0}, {-1, -2}, {1, 2}, {-3, -2}, {1, -2}, {-1, 2}, {3, 2}},
+     {{0, -1}, {0, 1}, {-2, -1}, {2, 1}, {-2, -3}, {-2, 1}, {2, -1}, {2, 3}},
+     {{-1, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -3}, {3, 1}, {-3, -1}, {1, 3}}},
+    {{{-1, 0}, {1, 0}, {1, -2}, {-1, 2}, {-1, -2}, {3, -2}, {-3, 2}, {1, 2}},
+     {{0, -1}, {0, 1}, {-2, 1}, {2, -1}, {-2, -1}, {-2, 3}, {2, -3}, {2, 1}},
+     {{1, -1}, {-1, 1}, {-1, -1}, {1, 1}, {1, -3}, {-3, 1}, {3, -1}, {-1, 3}}},
+};
+
 static void level_init(level *L, uint32_t n, uint32_t stride, uint32_t m)
 {
     L->n = n, L->stride = stride, L->m = m, L->h = (int)(m - 1) / 2;
     L->fast = L->h >= 8;
-    if (!L->fast)
-        return;
     for (int sl = 0; sl < 2; sl++)
-        for (int k = 0; k < 3; k++) {
-            /* a sample of that kind well inside the upper-left ("/") or the
-             * upper-right ("\") quadrant */
-            int x = (sl ? 3 : L->h + 3) + (k == 1), y = 3 + (k == 0);
-            pt s[8];
-            stencil(m, x, y, s);
+        for (int k = 0; k < 3; k++)
             for (int i = 0; i < 8; i++)
-                L->off[sl][k][i] = ((s[i].y - y) * (int32_t)n + (s[i].x - x)) * (int32_t)stride * 3;
-        }
+                L->off[sl][k][i] = (inner_stencil[sl][k][i][1] * (int32_t)n + inner_stencil[sl][k][i][0]) *
+                                   (int32_t)stride * 3;
 }
 
-/* Non-zero when the points within r of (x, y) lie inside the grid and on
- * one side of each quadrant line (a point on a line is on both sides). */
+/* Non-zero when the points within r of (x, y) lie inside the m x m grid and
+ * on one side of each quadrant line h (a point on a line is on both sides). */
+static int inside_grid(int m, int h, int x, int y, int r)
+{
+    int e = m - 1;
+    return x >= r && y >= r && x + r <= e && y + r <= e && (x + r <= h || x - r >= h) &&
+           (y + r <= h || y - r >= h);
+}
+
 static int inside(const level *L, int x, int y, int r)
 {
-    int e = (int)L->m - 1;
-    return x >= r && y >= r && x + r <= e && y + r <= e && (x + r <= L->h || x - r >= L->h) &&
-           (y + r <= L->h || y - r >= L->h);
+    return inside_grid((int)L->m, L->h, x, y, r);
+}
+
+/* the weighted sum of one component over a stencil given as offsets (the
+ * weights of predict_w, written out: a compiler at -O2 need not) */
+static inline int64_t predict_sum(const int32_t *p, const int32_t *o)
+{
+    return 8 * ((int64_t)p[o[0]] + p[o[1]]) + 2 * ((int64_t)p[o[2]] + p[o[3]]) -
+           ((int64_t)p[o[4]] + p[o[5]] + p[o[6]] + p[o[7]]);
 }
 
 /* the Butterfly prediction of odd sample (x, y), added with sign +1 or -1 */
@@ -133,10 +160,10 @@ static void predict(int32_t *img, const level *L, int x, int y, int sign)
     int64_t acc[3] = {0, 0, 0};
     int32_t *p = img + ((uint32_t)y * L->stride * L->n + (uint32_t)x * L->stride) * 3u;
     if (L->fast && inside(L, x, y, 3)) {
-        const int32_t *o = L->off[slash(L->m, x | 1, y | 1)][kind_of(x, y)];
-        for (int i = 0; i < 8; i++)
-            for (int k = 0; k < 3; k++)
-                acc[k] += (int64_t)predict_w[i] * p[o[i] + k];
+        const int32_t *o = L->off[slash_inside(L->h, x | 1, y | 1)][kind_of(x, y)];
+        acc[0] = predict_sum(p, o);
+        acc[1] = predict_sum(p + 1, o);
+        acc[2] = predict_sum(p + 2, o);
     } else {
         pt s[8];
         stencil(L->m, x, y, s);
@@ -146,8 +173,9 @@ static void predict(int32_t *img, const level *L, int x, int y, int sign)
                 acc[k] += (int64_t)predict_w[i] * q[k];
         }
     }
-    for (int k = 0; k < 3; k++)
-        p[k] = sgi_sample_sat((int64_t)p[k] + sign * round16(acc[k]));
+    p[0] = add_rounded(p[0], acc[0], sign);
+    p[1] = add_rounded(p[1], acc[1], sign);
+    p[2] = add_rounded(p[2], acc[2], sign);
 }
 
 /* the update of even sample (x, y) from its odd neighbours, with sign */
@@ -170,7 +198,13 @@ static void update(int32_t *img, const level *L, int x, int y, int sign)
     int64_t w = count == 6 ? 2 : 3; /* the octahedron's vertices: valence 4 */
     int32_t *p = img + sgi_grid_index(L->n, L->stride, L->m, x, y);
     for (int k = 0; k < 3; k++)
-        p[k] = sgi_sample_sat((int64_t)p[k] + sign * round16(w * acc[k]));
+        p[k] = add_rounded(p[k], w * acc[k], sign);
+}
+
+static inline int32_t update_one(const int32_t *p, int32_t col, int32_t row, int32_t diag, int sign)
+{
+    int64_t acc = (int64_t)p[col] + p[-col] + p[row] + p[-row] + p[diag] + p[-diag];
+    return add_rounded(*p, 2 * acc, sign);
 }
 
 /* the update of a row's inner even samples, all of valence 6 in one
@@ -178,13 +212,11 @@ static void update(int32_t *img, const level *L, int x, int y, int sign)
 static void update_inner(int32_t *img, const level *L, int x, int y, int sign)
 {
     int32_t col = (int32_t)(L->stride * 3), row = col * (int32_t)L->n;
-    int32_t diag = slash(L->m, x + 1, y + 1) ? row - col : row + col;
+    int32_t diag = slash_inside(L->h, x + 1, y + 1) ? row - col : row + col;
     int32_t *p = img + (uint32_t)y * (uint32_t)row + (uint32_t)x * (uint32_t)col;
-    for (int k = 0; k < 3; k++) {
-        int64_t acc = (int64_t)p[k + col] + p[k - col] + p[k + row] + p[k - row] + p[k + diag] +
-                      p[k - diag];
-        p[k] = sgi_sample_sat((int64_t)p[k] + sign * round16(2 * acc));
-    }
+    p[0] = update_one(p, col, row, diag, sign);
+    p[1] = update_one(p + 1, col, row, diag, sign);
+    p[2] = update_one(p + 2, col, row, diag, sign);
 }
 
 static void predict_pass(int32_t *img, const level *L, int sign)
@@ -221,64 +253,92 @@ void sgi_bfly_inverse(int32_t *img, uint32_t n, uint32_t stride, uint32_t m)
     predict_pass(img, &L, +1);
 }
 
-/* the six faces of a stencil, wound alike: the two beside the edge weigh 4 */
-static const uint8_t face[6][3] = {{0, 1, 2}, {1, 0, 3}, {0, 2, 4}, {2, 1, 5}, {3, 0, 6}, {1, 3, 7}};
+static inline uint32_t diff_bits(const int32_t *p, const int32_t *o)
+{
+    return sgi_abs32(p[0] - o[0]) | sgi_abs32(p[1] - o[1]) | sgi_abs32(p[2] - o[2]);
+}
 
-/* the weighted normal of the stencil's faces, its edges scaled alike so
- * that the weights hold, brought under 2^15 (scalars: this runs deep in the
- * decoder's stack) */
+/* the face (o, p, q)'s normal, its edges shifted down by sh, times w */
+static inline void add_face(const int32_t *o, const int32_t *p, const int32_t *q, unsigned sh,
+                            int32_t w, int64_t sum[3])
+{
+    int32_t a0 = sgi_ivec_shift32(p[0] - o[0], sh), a1 = sgi_ivec_shift32(p[1] - o[1], sh),
+            a2 = sgi_ivec_shift32(p[2] - o[2], sh);
+    int32_t b0 = sgi_ivec_shift32(q[0] - o[0], sh), b1 = sgi_ivec_shift32(q[1] - o[1], sh),
+            b2 = sgi_ivec_shift32(q[2] - o[2], sh);
+    sum[0] += (int64_t)w * (a1 * b2 - a2 * b1); /* each cross product is under 2^31 */
+    sum[1] += (int64_t)w * (a2 * b0 - a0 * b2);
+    sum[2] += (int64_t)w * (a0 * b1 - a1 * b0);
+}
+
+/* the weighted normal of the stencil's six faces, wound alike (the two
+ * beside the edge weigh 4), their edges scaled alike so that the weights
+ * hold, brought under 2^15 (scalars: this runs deep in the decoder's stack) */
 static void stencil_normal(const int32_t *img, const uint32_t at[8], sgi_ivec *nrm)
 {
-    uint32_t bits = 0;
-    for (int i = 0; i < 6; i++)
-        for (int j = 1; j <= 2; j++)
-            for (int k = 0; k < 3; k++) {
-                int32_t d = img[at[face[i][j]] + k] - img[at[face[i][0]] + k];
-                bits |= d < 0 ? 0u - (uint32_t)d : (uint32_t)d;
-            }
+    const int32_t *a = img + at[0], *b = img + at[1], *c = img + at[2], *d = img + at[3];
+    const int32_t *e = img + at[4], *f = img + at[5], *g = img + at[6], *h = img + at[7];
+    /* faces (a b c) (b a d) (a c e) (c b f) (d a g) (b d h) */
+    uint32_t bits = diff_bits(b, a) | diff_bits(c, a) | diff_bits(a, b) | diff_bits(d, b) |
+                    diff_bits(c, a) | diff_bits(e, a) | diff_bits(b, c) | diff_bits(f, c) |
+                    diff_bits(a, d) | diff_bits(g, d) | diff_bits(d, b) | diff_bits(h, b);
     unsigned sh = sgi_ivec_fit(bits);
     int64_t sum[3] = {0, 0, 0};
-    for (int i = 0; i < 6; i++) {
-        const int32_t *o = img + at[face[i][0]], *p = img + at[face[i][1]], *q = img + at[face[i][2]];
-        int32_t a[3], b[3];
-        for (int k = 0; k < 3; k++) {
-            a[k] = sgi_ivec_shift32(p[k] - o[k], sh);
-            b[k] = sgi_ivec_shift32(q[k] - o[k], sh);
-        }
-        int32_t w = i < 2 ? 4 : 1;
-        for (int k = 0; k < 3; k++) /* each cross product is under 2^31 */
-            sum[k] += (int64_t)w * (a[(k + 1) % 3] * b[(k + 2) % 3] - a[(k + 2) % 3] * b[(k + 1) % 3]);
-    }
+    add_face(a, b, c, sh, 4, sum);
+    add_face(b, a, d, sh, 4, sum);
+    add_face(a, c, e, sh, 1, sum);
+    add_face(c, b, f, sh, 1, sum);
+    add_face(d, a, g, sh, 1, sum);
+    add_face(b, d, h, sh, 1, sum);
     unsigned fit = sgi_ivec_fit(sgi_bits_of(sum, 3));
-    for (int k = 0; k < 3; k++)
-        nrm->v[k] = (int32_t)sgi_ivec_shift(sum[k], fit);
+    nrm->v[0] = (int32_t)sgi_ivec_shift(sum[0], fit);
+    nrm->v[1] = (int32_t)sgi_ivec_shift(sum[1], fit);
+    nrm->v[2] = (int32_t)sgi_ivec_shift(sum[2], fit);
+}
+
+/* where the stencil's points and the row direction's pairs lie: plain
+ * offsets well inside a quadrant, the lattice walk and the boundary rules
+ * elsewhere */
+static void frame_points(uint32_t n, uint32_t stride, uint32_t m, int x, int y, uint32_t at[8],
+                         uint32_t row[4])
+{
+    const sgi_frame_stencil *st = &sgi_frame_stencils[kind_of(x, y)];
+    int h = (int)(m - 1) / 2;
+    if (h >= 8 && inside_grid((int)m, h, x, y, 3)) {
+        int32_t col = (int32_t)(stride * 3u), line = col * (int32_t)n;
+        int32_t base = (int32_t)sgi_grid_index(n, stride, m, x, y);
+        const int8_t(*d)[2] = inner_stencil[slash_inside(h, x | 1, y | 1)][kind_of(x, y)];
+        for (int i = 0; i < 8; i++)
+            at[i] = (uint32_t)(base + d[i][0] * col + d[i][1] * line);
+        for (int i = 0; i < 4; i++)
+            row[i] = (uint32_t)(base + st->row[i >> 1][(i & 1) * 2] * col +
+                                st->row[i >> 1][(i & 1) * 2 + 1] * line);
+        return;
+    }
+    pt s[8];
+    stencil(m, x, y, s);
+    for (int i = 0; i < 8; i++)
+        at[i] = sgi_grid_index(n, stride, m, s[i].x, s[i].y);
+    for (int i = 0; i < 4; i++)
+        row[i] = sgi_grid_index(n, stride, m, x + st->row[i >> 1][(i & 1) * 2],
+                                y + st->row[i >> 1][(i & 1) * 2 + 1]);
 }
 
 void sgi_bfly_frame(const int32_t *img, uint32_t n, uint32_t stride, uint32_t m, int x, int y,
                     sgi_ivec f[3])
 {
-    uint32_t at[8];
-    {
-        pt s[8];
-        stencil(m, x, y, s);
-        for (int i = 0; i < 8; i++)
-            at[i] = sgi_grid_index(n, stride, m, s[i].x, s[i].y);
-    }
+    uint32_t at[8], r[4];
+    frame_points(n, stride, m, x, y, at, r);
     sgi_ivec nrm;
     stencil_normal(img, at, &nrm);
-    const sgi_frame_stencil *st = &sgi_frame_stencils[(x & 1) ? ((y & 1) ? 2 : 0) : 1];
-    sgi_ivec row = {{0, 0, 0}};
-    for (int p = 0; p < 2; p++) {
-        const int32_t *a = img + sgi_grid_index(n, stride, m, x + st->row[p][0], y + st->row[p][1]);
-        const int32_t *b = img + sgi_grid_index(n, stride, m, x + st->row[p][2], y + st->row[p][3]);
-        for (int k = 0; k < 3; k++)
-            row.v[k] += a[k] - b[k];
-    }
+    const int32_t *a = img + r[0], *b = img + r[1], *c = img + r[2], *d = img + r[3];
+    sgi_ivec row = {{a[0] - b[0] + (c[0] - d[0]), a[1] - b[1] + (c[1] - d[1]), a[2] - b[2] + (c[2] - d[2])}};
     /* sgi_ivec_frame gives X' = unit(row x N), Y' = N x X'; the paper's
      * Y = unit(N x row) is -X' and its X = Y x N is Y' */
     sgi_ivec_frame(nrm, row, f);
     sgi_ivec x2 = f[0];
     f[0] = f[1];
-    for (int k = 0; k < 3; k++)
-        f[1].v[k] = -x2.v[k];
+    f[1].v[0] = -x2.v[0];
+    f[1].v[1] = -x2.v[1];
+    f[1].v[2] = -x2.v[2];
 }
