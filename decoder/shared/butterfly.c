@@ -90,8 +90,6 @@ static void stencil(uint32_t m, int x, int y, pt s[8])
     s[7] = opposite(m, b, d, a);
 }
 
-static const int8_t predict_w[8] = {8, 8, 2, 2, -1, -1, -1, -1};
-
 /* A level's regular stencils: away from the border and the quadrant
  * lines every stencil of a kind (row, column or diagonal edge, "/" or "\")
  * is the same set of offsets, so the inner samples skip the lattice walk. */
@@ -146,36 +144,32 @@ static int inside(const level *L, int x, int y, int r)
     return inside_grid((int)L->m, L->h, x, y, r);
 }
 
-/* the weighted sum of one component over a stencil given as offsets (the
- * weights of predict_w, written out: a compiler at -O2 need not) */
-static inline int64_t predict_sum(const int32_t *p, const int32_t *o)
+/* the weighted sum of component k over the stencil's points: 8 (a + b)
+ * + 2 (c + d) - (e + f + g + h), written out (a compiler at -O2 need not) */
+static inline int64_t predict_sum(const int32_t *const q[8], int k)
 {
-    return 8 * ((int64_t)p[o[0]] + p[o[1]]) + 2 * ((int64_t)p[o[2]] + p[o[3]]) -
-           ((int64_t)p[o[4]] + p[o[5]] + p[o[6]] + p[o[7]]);
+    return 8 * ((int64_t)q[0][k] + q[1][k]) + 2 * ((int64_t)q[2][k] + q[3][k]) -
+           ((int64_t)q[4][k] + q[5][k] + q[6][k] + q[7][k]);
 }
 
 /* the Butterfly prediction of odd sample (x, y), added with sign +1 or -1 */
 static void predict(int32_t *img, const level *L, int x, int y, int sign)
 {
-    int64_t acc[3] = {0, 0, 0};
     int32_t *p = img + ((uint32_t)y * L->stride * L->n + (uint32_t)x * L->stride) * 3u;
+    const int32_t *q[8];
     if (L->fast && inside(L, x, y, 3)) {
         const int32_t *o = L->off[slash_inside(L->h, x | 1, y | 1)][kind_of(x, y)];
-        acc[0] = predict_sum(p, o);
-        acc[1] = predict_sum(p + 1, o);
-        acc[2] = predict_sum(p + 2, o);
+        for (int i = 0; i < 8; i++)
+            q[i] = p + o[i];
     } else {
         pt s[8];
         stencil(L->m, x, y, s);
-        for (int i = 0; i < 8; i++) {
-            const int32_t *q = img + sgi_grid_index(L->n, L->stride, L->m, s[i].x, s[i].y);
-            for (int k = 0; k < 3; k++)
-                acc[k] += (int64_t)predict_w[i] * q[k];
-        }
+        for (int i = 0; i < 8; i++)
+            q[i] = img + sgi_grid_index(L->n, L->stride, L->m, s[i].x, s[i].y);
     }
-    p[0] = add_rounded(p[0], acc[0], sign);
-    p[1] = add_rounded(p[1], acc[1], sign);
-    p[2] = add_rounded(p[2], acc[2], sign);
+    p[0] = add_rounded(p[0], predict_sum(q, 0), sign);
+    p[1] = add_rounded(p[1], predict_sum(q, 1), sign);
+    p[2] = add_rounded(p[2], predict_sum(q, 2), sign);
 }
 
 /* the update of even sample (x, y) from its odd neighbours, with sign */

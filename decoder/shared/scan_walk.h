@@ -126,19 +126,13 @@ SGI_WALK_INLINE void sgi_walk_skip(sgi_walk_pos *p, unsigned root)
 {
     unsigned k = p->s;
     p->morton += 1u << (2u * k);
-    while (k < root) {
-        uint32_t b = 1u << k;
-        if (!(p->u & b)) { /* digit 0 -> 1 or 2 -> 3 */
-            p->u |= b;
+    for (; k < root; k++) {
+        /* digit (u, v) + 1: u flips, v flips where u was 1, carry from 3 */
+        uint32_t b = 1u << k, ub = p->u & b, vb = p->v & b;
+        p->u ^= b;
+        p->v ^= ub;
+        if (!(ub & vb))
             break;
-        }
-        p->u &= ~b;
-        if (!(p->v & b)) { /* digit 1 -> 2 */
-            p->v |= b;
-            break;
-        }
-        p->v &= ~b; /* digit 3 -> 0, carry */
-        k++;
     }
     p->s = k;
 }
