@@ -41,7 +41,7 @@ if build 262144 131072 "" "$T/x.elf"; then bad "a RAM overflow links"; else
 : >"$T/build.log"
 objects "$T/ci" "$DEC_SRC" "$DEC_INC" "-DRAM_SIZE=262144u -fcallgraph-info=su -dumpdir $T/ci/" &&
     objects "$T/ci" "$FW_SRC" "$FW_INC" "-DRAM_SIZE=262144u -fcallgraph-info=su -dumpdir $T/ci/"
-stack=$(awk -v root=reset_handler -v indirect="decode_symbol frame97 sgi_bfly_frame f_read f_write f_erase cyc lg" \
+stack=$(awk -v root=reset_handler -v indirect="frame97 sgi_bfly_frame f_read f_write f_erase cyc lg" \
     -v irq="systick_handler" -f tools/stack_usage.awk "$T"/ci/*.ci)
 if [ $? -eq 0 ] && [ "$(echo "$stack" | awk 'NR == 1 {print $3}')" -lt 4096 ]; then ok; else
     bad "stack bound: $stack"; cat "$T/build.log"; fi

@@ -8,6 +8,14 @@ for w in cdf97 butterfly; do
     for b in 3000 12000 48000; do "$BIN/bench_decode" "$b" 30 blob "$w"; done
 done
 echo
+echo "## Decoder speed against the decoder before the speed work (${SPEED_BASE:-56fed4c}), in the same run"
+echo
+sh tools/bench_speed.sh "$BIN" "${SPEED_BASE:-56fed4c}"
+echo
+echo "## Decoder instructions per sample on the Cortex-M4 (QEMU -icount), by stage"
+echo
+sh tools/bench_m4.sh "$BIN" "${SPEED_BASE:-56fed4c}"
+echo
 echo "## Rate-distortion on analytic 513x513 shapes (PSNR on the samples)"
 echo
 T=$(mktemp -d)
