@@ -3,7 +3,8 @@
 # the emulated Cortex-M4, stage by stage (part of `make bench`).
 #
 # The decoder is built for the Cortex-M4 at -O2 with -DSGI_PROFILE (each
-# reconstruction stage reports its end), linked into tools/bench_m4.c and run
+# reconstruction stage reports its end), linked into
+# firmware_demo/qemu/bench/bench_m4.c and run
 # in qemu-system-arm -M mps2-an386 -icount shift=0: one instruction per
 # virtual nanosecond, SysTick at 25 MHz, so a tick is 40 instructions and
 # every run gives the same count.  Streams: the 513x513 blob at 3 and 12 KB,
@@ -18,7 +19,7 @@ T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 : >"$T/build.log"
 . firmware_demo/qemu/arm_build.sh
-BENCH_SRC="tools/bench_m4.c firmware_demo/qemu/startup.c firmware_demo/qemu/semihost.c firmware_demo/qemu/fmt.c"
+BENCH_SRC="firmware_demo/qemu/bench/bench_m4.c firmware_demo/qemu/startup.c firmware_demo/qemu/semihost.c firmware_demo/qemu/fmt.c"
 
 # image DECODER_SOURCES_ROOT OUT.elf: the bench linked with that tree's decoder
 image() {
