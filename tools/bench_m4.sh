@@ -34,10 +34,15 @@ image . "$T/new.elf"
 if [ -n "$BASE" ]; then
     mkdir "$T/base"
     git archive "$BASE" decoder include | tar -x -C "$T/base"
-    # the base may lack the profiling hook: then its whole reconstruction is one stage
-    grep -q SGI_PROFILE "$T/base/decoder/decoder.c" ||
-        sed -i 's/^\(    out->samples = s->buf;\)/    { extern void sgi_profile_mark(int); sgi_profile_mark(3); }\n\1/' \
-            "$T/base/decoder/decoder.c"
+    # a base without the profiling hook gets it planted after the same calls
+    # (and a last one before the image is handed out, for what they miss)
+    grep -q SGI_PROFILE "$T/base/decoder/decoder.c" || sed -i \
+        -e '1i void sgi_profile_mark(int stage);' \
+        -e 's/^\( *dequantize(s, [0l]);\)$/\1 sgi_profile_mark(0);/' \
+        -e 's/^\( *sgi_frames_to_xyz(.*);\)$/\1 sgi_profile_mark(1);/' \
+        -e 's/^\( *sgi_boundary_[a-z_]*(.*);\)$/\1 sgi_profile_mark(2);/' \
+        -e 's/^\(            sgi97_inverse_fixed(.*);\)$/\1\n        sgi_profile_mark(3);/' \
+        -e 's/^\(    out->samples = s->buf;\)/    sgi_profile_mark(3);\n\1/' "$T/base/decoder/decoder.c"
     image "$T/base" "$T/base.elf"
 fi
 
