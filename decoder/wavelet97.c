@@ -65,9 +65,10 @@ static inline int32_t scaled_lift(int32_t x, int32_t scale, int32_t a, int32_t b
     return sat((int32_t)(p >> 32));
 }
 
-/* The same steps eight values at a time with AVX2, for runs of contiguous
- * samples (the finest level's columns), where the host has it: the same
- * bits as lift() and scaled_lift() (tests/test_wavelet.c compares them). */
+/* The same steps eight values at a time with AVX2, where the host has it,
+ * on the finest level (its columns: runs of contiguous samples; its rows:
+ * one sample in each group of eight): the same bits as lift() and
+ * scaled_lift() (tests/test_wavelet.c compares them). */
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(SGI_NO_SIMD)
 #include <immintrin.h>
 #define HAVE_SIMD_RUN 1
@@ -140,19 +141,17 @@ __attribute__((target("avx2"))) static uint32_t line_avx2(int32_t *p, uint32_t n
     return count;
 }
 
-static int simd_state = -1; /* -1 unknown, 0 off, 1 on */
-
-int sgi97_use_simd(int on)
-{
-    simd_state = on ? __builtin_cpu_supports("avx2") != 0 : 0;
-    return simd_state;
-}
+static int simd_off; /* written only by sgi97_use_simd: a decode only reads */
 
 static int simd(void)
 {
-    if (simd_state < 0)
-        sgi97_use_simd(1);
-    return simd_state;
+    return !simd_off && __builtin_cpu_supports("avx2");
+}
+
+int sgi97_use_simd(int on)
+{
+    simd_off = !on;
+    return simd();
 }
 #else
 int sgi97_use_simd(int on)
