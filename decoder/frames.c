@@ -7,40 +7,14 @@
 #include "sgi_format.h"
 #include "sgi_grid.h"
 
-/* (a - b) + (c - d), componentwise: under 2^30, samples being under 2^28 */
-static inline sgi_ivec diff2(const int32_t *a, const int32_t *b, const int32_t *c, const int32_t *d)
-{
-    sgi_ivec v = {{a[0] - b[0] + (c[0] - d[0]), a[1] - b[1] + (c[1] - d[1]),
-                   a[2] - b[2] + (c[2] - d[2])}};
-    return v;
-}
-
-/* the sum of (a - b) over the stencil's two pairs of points; inside the
- * grid (offsets are within 2) the points are plain offsets, outside the
- * boundary rules say where */
-static inline __attribute__((always_inline)) sgi_ivec direction(const int32_t *img, uint32_t n, uint32_t stride, uint32_t m,
-                                 int x, int y, int inside, const signed char pairs[2][4])
-{
-    if (inside) {
-        const int32_t *at = img + ((uint32_t)y * stride * n + (uint32_t)x * stride) * 3u;
-        int32_t dx = (int32_t)(stride * 3u), dy = (int32_t)(stride * n * 3u);
-        return diff2(at + pairs[0][0] * dx + pairs[0][1] * dy, at + pairs[0][2] * dx + pairs[0][3] * dy,
-                     at + pairs[1][0] * dx + pairs[1][1] * dy, at + pairs[1][2] * dx + pairs[1][3] * dy);
-    }
-    return diff2(img + sgi_grid_index(n, stride, m, x + pairs[0][0], y + pairs[0][1]),
-                 img + sgi_grid_index(n, stride, m, x + pairs[0][2], y + pairs[0][3]),
-                 img + sgi_grid_index(n, stride, m, x + pairs[1][0], y + pairs[1][1]),
-                 img + sgi_grid_index(n, stride, m, x + pairs[1][2], y + pairs[1][3]));
-}
-
 /* the image wavelets' frame: N = row x column, X = column x N, Y = N x X */
 static void frame97(const int32_t *img, uint32_t n, uint32_t stride, uint32_t m, int x, int y,
                     sgi_ivec f[3])
 {
-    const sgi_frame_stencil *st = &sgi_frame_stencils[(x & 1) ? ((y & 1) ? 2 : 0) : 1];
+    const sgi_frame_stencil *st = &sgi_frame_stencils[sgi_frame_kind(x, y)];
     int inside = x >= 2 && y >= 2 && x + 2 < (int)m && y + 2 < (int)m;
-    sgi_ivec r = sgi_ivec_fitted(direction(img, n, stride, m, x, y, inside, st->row));
-    sgi_ivec c = sgi_ivec_fitted(direction(img, n, stride, m, x, y, inside, st->col));
+    sgi_ivec r = sgi_ivec_fitted(sgi_frame_direction(img, n, stride, m, x, y, inside, st->row));
+    sgi_ivec c = sgi_ivec_fitted(sgi_frame_direction(img, n, stride, m, x, y, inside, st->col));
     sgi_ivec_frame(sgi_ivec_cross(r, c), c, f);
 }
 

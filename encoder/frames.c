@@ -75,9 +75,8 @@ void sgi_frames_from_coarse(double *img, const double *coarse, int n, int stride
 {
     for (int y = 0; y < m; y++)
         for (int x = (y & 1) ? 0 : 1; x < m; x += (y & 1) ? 1 : 2) {
-            int band = (x & 1) ? ((y & 1) ? 3 : 1) : 2;
             double f[3][3];
-            frame(coarse, n, stride, m, x, y, &sgi_frame_stencils[band - 1], f);
+            frame(coarse, n, stride, m, x, y, &sgi_frame_stencils[sgi_frame_kind(x, y)], f);
             rotate(img, n, stride, x, y, f);
         }
 }

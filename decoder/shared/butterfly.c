@@ -100,12 +100,6 @@ typedef struct {
     int32_t off[2][3][8];  /* [slash][kind][point]: int32 offsets in the image */
 } level;
 
-/* 0: on a row edge, 1: a column edge, 2: a diagonal */
-static int kind_of(int x, int y)
-{
-    return (x & 1) ? ((y & 1) ? 2 : 0) : 1;
-}
-
 /* Inside a quadrant every stencil of a kind is the same set of offsets:
  * [slash][kind][point] = {dx, dy}, as stencil() walks them ("\" for slash
  * 0, "/" for 1; tools: print stencil()'s points of a sample well inside
@@ -119,6 +113,12 @@ static const int8_t inner_stencil[2][3][8][2] = {
      {{1, -1}, {-1, 1}, {-1, -1}, {1, 1}, {1, -3}, {-3, 1}, {3, -1}, {-1, 3}}},
 };
 
+/* a point {dx, dy} of an inner stencil as an offset in the image, in ints */
+static inline int32_t inner_offset(uint32_t n, uint32_t stride, const int8_t d[2])
+{
+    return (d[1] * (int32_t)n + d[0]) * (int32_t)stride * 3;
+}
+
 static void level_init(level *L, uint32_t n, uint32_t stride, uint32_t m)
 {
     L->n = n, L->stride = stride, L->m = m, L->h = (int)(m - 1) / 2;
@@ -126,8 +126,7 @@ static void level_init(level *L, uint32_t n, uint32_t stride, uint32_t m)
     for (int sl = 0; sl < 2; sl++)
         for (int k = 0; k < 3; k++)
             for (int i = 0; i < 8; i++)
-                L->off[sl][k][i] = (inner_stencil[sl][k][i][1] * (int32_t)n + inner_stencil[sl][k][i][0]) *
-                                   (int32_t)stride * 3;
+                L->off[sl][k][i] = inner_offset(n, stride, inner_stencil[sl][k][i]);
 }
 
 /* Non-zero when the points within r of (x, y) lie inside the m x m grid and
@@ -158,7 +157,7 @@ static void predict(int32_t *img, const level *L, int x, int y, int sign)
     int32_t *p = img + ((uint32_t)y * L->stride * L->n + (uint32_t)x * L->stride) * 3u;
     const int32_t *q[8];
     if (L->fast && inside(L, x, y, 3)) {
-        const int32_t *o = L->off[slash_inside(L->h, x | 1, y | 1)][kind_of(x, y)];
+        const int32_t *o = L->off[slash_inside(L->h, x | 1, y | 1)][sgi_frame_kind(x, y)];
         for (int i = 0; i < 8; i++)
             q[i] = p + o[i];
     } else {
@@ -290,43 +289,36 @@ static void stencil_normal(const int32_t *img, const uint32_t at[8], sgi_ivec *n
     nrm->v[2] = (int32_t)sgi_ivec_shift(sum[2], fit);
 }
 
-/* where the stencil's points and the row direction's pairs lie: plain
- * offsets well inside a quadrant, the lattice walk and the boundary rules
- * elsewhere */
+/* where the stencil's points lie: plain offsets well inside a quadrant (then
+ * *inner is set), the lattice walk and the boundary rules elsewhere */
 static void frame_points(uint32_t n, uint32_t stride, uint32_t m, int x, int y, uint32_t at[8],
-                         uint32_t row[4])
+                         int *inner)
 {
-    const sgi_frame_stencil *st = &sgi_frame_stencils[kind_of(x, y)];
     int h = (int)(m - 1) / 2;
-    if (h >= 8 && inside_grid((int)m, h, x, y, 3)) {
-        int32_t col = (int32_t)(stride * 3u), line = col * (int32_t)n;
+    *inner = h >= 8 && inside_grid((int)m, h, x, y, 3);
+    if (*inner) {
         int32_t base = (int32_t)sgi_grid_index(n, stride, m, x, y);
-        const int8_t(*d)[2] = inner_stencil[slash_inside(h, x | 1, y | 1)][kind_of(x, y)];
+        const int8_t(*d)[2] = inner_stencil[slash_inside(h, x | 1, y | 1)][sgi_frame_kind(x, y)];
         for (int i = 0; i < 8; i++)
-            at[i] = (uint32_t)(base + d[i][0] * col + d[i][1] * line);
-        for (int i = 0; i < 4; i++)
-            row[i] = (uint32_t)(base + st->row[i >> 1][(i & 1) * 2] * col +
-                                st->row[i >> 1][(i & 1) * 2 + 1] * line);
+            at[i] = (uint32_t)(base + inner_offset(n, stride, d[i]));
         return;
     }
     pt s[8];
     stencil(m, x, y, s);
     for (int i = 0; i < 8; i++)
         at[i] = sgi_grid_index(n, stride, m, s[i].x, s[i].y);
-    for (int i = 0; i < 4; i++)
-        row[i] = sgi_grid_index(n, stride, m, x + st->row[i >> 1][(i & 1) * 2],
-                                y + st->row[i >> 1][(i & 1) * 2 + 1]);
 }
 
 void sgi_bfly_frame(const int32_t *img, uint32_t n, uint32_t stride, uint32_t m, int x, int y,
                     sgi_ivec f[3])
 {
-    uint32_t at[8], r[4];
-    frame_points(n, stride, m, x, y, at, r);
+    uint32_t at[8];
+    int inner;
+    frame_points(n, stride, m, x, y, at, &inner);
     sgi_ivec nrm;
     stencil_normal(img, at, &nrm);
-    const int32_t *a = img + r[0], *b = img + r[1], *c = img + r[2], *d = img + r[3];
-    sgi_ivec row = {{a[0] - b[0] + (c[0] - d[0]), a[1] - b[1] + (c[1] - d[1]), a[2] - b[2] + (c[2] - d[2])}};
+    sgi_ivec row = sgi_frame_direction(img, n, stride, m, x, y, inner,
+                                       sgi_frame_stencils[sgi_frame_kind(x, y)].row);
     /* sgi_ivec_frame gives X' = unit(row x N), Y' = N x X'; the paper's
      * Y = unit(N x row) is -X' and its X = Y x N is Y' */
     sgi_ivec_frame(nrm, row, f);

@@ -88,6 +88,15 @@ static inline sgi_ivec sgi_ivec_fitted(sgi_ivec a)
     return sgi_ivec_down(a, sgi_ivec_fit(sgi_ivec_bits(a)));
 }
 
+/* (a - b) + (c - d) of four samples' xyz: under 2^30 in the sample range */
+static inline sgi_ivec sgi_ivec_diff2(const int32_t *a, const int32_t *b, const int32_t *c,
+                                      const int32_t *d)
+{
+    sgi_ivec v = {{a[0] - b[0] + (c[0] - d[0]), a[1] - b[1] + (c[1] - d[1]),
+                   a[2] - b[2] + (c[2] - d[2])}};
+    return v;
+}
+
 /* a x b for components under 2^15 (fitted, or Q14 units): each product is
  * under 2^30, the result under 2^31 */
 static inline sgi_ivec sgi_ivec_cross(sgi_ivec a, sgi_ivec b)

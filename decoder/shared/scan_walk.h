@@ -11,13 +11,9 @@
 
 #include "scan.h"
 
+#include "inline.h"
 #include "sgi_grid.h"
 
-#if defined(__GNUC__)
-#define SGI_WALK_INLINE static inline __attribute__((always_inline))
-#else
-#define SGI_WALK_INLINE static inline
-#endif
 
 /* A tree's geometry, as the walk needs it: a coefficient's buffer index is
  * base + u du + v dv */
@@ -27,7 +23,7 @@ typedef struct {
     unsigned root, cls;
 } sgi_walk_tree;
 
-SGI_WALK_INLINE void sgi_walk_tree_load(const sgi_scan *sc, const sgi_tree *tr, sgi_walk_tree *g)
+SGI_ALWAYS_INLINE void sgi_walk_tree_load(const sgi_scan *sc, const sgi_tree *tr, sgi_walk_tree *g)
 {
     g->buf = sc->buf;
     g->base = sgi_scan_index(sc, tr, 0, 0);
@@ -42,7 +38,7 @@ SGI_WALK_INLINE void sgi_walk_tree_load(const sgi_scan *sc, const sgi_tree *tr, 
 #define SGI_WALK_SIG(p) (((uint32_t)(p) & SGI_SM_MAG) != 0)
 
 /* significant 4-neighbours in the band, and (in *diag) diagonal ones */
-SGI_WALK_INLINE unsigned sgi_walk_neighbours(const sgi_walk_tree *g, uint32_t u, uint32_t v,
+SGI_ALWAYS_INLINE unsigned sgi_walk_neighbours(const sgi_walk_tree *g, uint32_t u, uint32_t v,
                                              const int32_t *c, unsigned *diag)
 {
     int32_t du = (int32_t)g->du, dv = (int32_t)g->dv;
@@ -77,7 +73,7 @@ SGI_WALK_INLINE unsigned sgi_walk_neighbours(const sgi_walk_tree *g, uint32_t u,
 }
 
 /* -1, 0 or +1: the sign known so far of the coefficient at c */
-SGI_WALK_INLINE int sgi_walk_sign(const int32_t *c)
+SGI_ALWAYS_INLINE int sgi_walk_sign(const int32_t *c)
 {
     uint32_t x = (uint32_t)*c;
     if (!(x & SGI_SM_MAG))
@@ -85,7 +81,7 @@ SGI_WALK_INLINE int sgi_walk_sign(const int32_t *c)
     return (x & SGI_SM_SIGN) ? -1 : 1;
 }
 
-SGI_WALK_INLINE unsigned sgi_walk_sig_context(const sgi_walk_tree *g, uint32_t u, uint32_t v,
+SGI_ALWAYS_INLINE unsigned sgi_walk_sig_context(const sgi_walk_tree *g, uint32_t u, uint32_t v,
                                               const int32_t *c, unsigned comp)
 {
     unsigned d, hv = sgi_walk_neighbours(g, u, v, c, &d);
@@ -96,7 +92,7 @@ SGI_WALK_INLINE unsigned sgi_walk_sig_context(const sgi_walk_tree *g, uint32_t u
     return SGI_CTX_SIG + (nb * 2 + cross) * 2 + g->cls;
 }
 
-SGI_WALK_INLINE unsigned sgi_walk_sign_context(const sgi_walk_tree *g, uint32_t u, uint32_t v,
+SGI_ALWAYS_INLINE unsigned sgi_walk_sign_context(const sgi_walk_tree *g, uint32_t u, uint32_t v,
                                                const int32_t *c)
 {
     int l = u > 0 ? sgi_walk_sign(c - g->du) : 0;
@@ -104,7 +100,7 @@ SGI_WALK_INLINE unsigned sgi_walk_sign_context(const sgi_walk_tree *g, uint32_t 
     return SGI_CTX_SIGN + (unsigned)((l + 1) * 3 + (up + 1)) * 2 + g->cls;
 }
 
-SGI_WALK_INLINE unsigned sgi_walk_refine_context(const sgi_walk_tree *g, uint32_t u, uint32_t v,
+SGI_ALWAYS_INLINE unsigned sgi_walk_refine_context(const sgi_walk_tree *g, uint32_t u, uint32_t v,
                                                  const int32_t *c, uint32_t mag, int plane)
 {
     unsigned d, hv = sgi_walk_neighbours(g, u, v, c, &d);
@@ -122,7 +118,7 @@ typedef struct {
  * steps by 4^s, its base-4 digits carry upwards; the next node's level is
  * where the carry stops (capped at the root).  (u, v) follow digit by
  * digit, so that they need no Morton decoding. */
-SGI_WALK_INLINE void sgi_walk_skip(sgi_walk_pos *p, unsigned root)
+SGI_ALWAYS_INLINE void sgi_walk_skip(sgi_walk_pos *p, unsigned root)
 {
     unsigned k = p->s;
     p->morton += 1u << (2u * k);
@@ -139,7 +135,7 @@ SGI_WALK_INLINE void sgi_walk_skip(sgi_walk_pos *p, unsigned root)
 
 /* Walk until the stream ends (returns 1) or fn stops (0), from the cursor,
  * which holds where the walk stands when it returns. */
-SGI_WALK_INLINE int sgi_scan_walk(sgi_scan *sc, sgi_symbol_fn fn, void *io)
+SGI_ALWAYS_INLINE int sgi_scan_walk(sgi_scan *sc, sgi_symbol_fn fn, void *io)
 {
     sgi_scan_cursor *cur = sc->cur;
     if (cur->done)

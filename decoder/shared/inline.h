@@ -1,0 +1,15 @@
+/*
+ * inline.h - SGI_ALWAYS_INLINE: a small function the hot loops depend on
+ * being inlined (GCC at -O2 weighs size and may not); a plain `static
+ * inline` for other compilers.
+ */
+#ifndef SGI_INLINE_H
+#define SGI_INLINE_H
+
+#if defined(__GNUC__)
+#define SGI_ALWAYS_INLINE static inline __attribute__((always_inline))
+#else
+#define SGI_ALWAYS_INLINE static inline
+#endif
+
+#endif
