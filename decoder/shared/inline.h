@@ -12,4 +12,12 @@
 #define SGI_ALWAYS_INLINE static inline
 #endif
 
+/* SGI_SPEED_INLINE: the same, except in a build for size (-Os), where the
+ * compiler may keep one copy of a function the hot loop calls twice */
+#if defined(__OPTIMIZE_SIZE__)
+#define SGI_SPEED_INLINE static inline
+#else
+#define SGI_SPEED_INLINE SGI_ALWAYS_INLINE
+#endif
+
 #endif

@@ -37,12 +37,18 @@ SGI_ALWAYS_INLINE void sgi_walk_tree_load(const sgi_scan *sc, const sgi_tree *tr
 
 #define SGI_WALK_SIG(p) (((uint32_t)(p) & SGI_SM_MAG) != 0)
 
+/* Whether (u, v) lies off the band's edges: all eight neighbours exist. */
+SGI_ALWAYS_INLINE int sgi_walk_inside(const sgi_walk_tree *g, uint32_t u, uint32_t v)
+{
+    return u - 1u < g->w - 2u && v - 1u < g->h - 2u;
+}
+
 /* significant 4-neighbours in the band, and (in *diag) diagonal ones */
 SGI_ALWAYS_INLINE unsigned sgi_walk_neighbours(const sgi_walk_tree *g, uint32_t u, uint32_t v,
-                                             const int32_t *c, unsigned *diag)
+                                             int inside, const int32_t *c, unsigned *diag)
 {
     int32_t du = (int32_t)g->du, dv = (int32_t)g->dv;
-    if (u - 1u < g->w - 2u && v - 1u < g->h - 2u) { /* inside: no edge to check */
+    if (inside) { /* no edge to check */
         const int32_t *up = c - dv, *dn = c + dv;
         *diag = SGI_WALK_SIG(up[-du]) + SGI_WALK_SIG(up[du]) + SGI_WALK_SIG(dn[-du]) +
                 SGI_WALK_SIG(dn[du]);
@@ -72,23 +78,40 @@ SGI_ALWAYS_INLINE unsigned sgi_walk_neighbours(const sgi_walk_tree *g, uint32_t 
     return hv;
 }
 
-/* -1, 0 or +1: the sign known so far of the coefficient at c */
+/* whether any of the eight neighbours is significant (one OR of their
+ * words inside the band, where that is all the refinement context asks) */
+SGI_ALWAYS_INLINE unsigned sgi_walk_any_neighbour(const sgi_walk_tree *g, uint32_t u, uint32_t v,
+                                                int inside, const int32_t *c)
+{
+    if (inside) {
+        int32_t du = (int32_t)g->du, dv = (int32_t)g->dv;
+        const int32_t *up = c - dv, *dn = c + dv;
+        uint32_t any = (uint32_t)(up[-du] | up[0] | up[du] | c[-du] | c[du] | dn[-du] | dn[0] |
+                                  dn[du]);
+        return (any & SGI_SM_MAG) != 0;
+    }
+    unsigned d, hv = sgi_walk_neighbours(g, u, v, 0, c, &d);
+    return hv + d > 0;
+}
+
+/* -1, 0 or +1: the sign known so far of the coefficient at c (without a
+ * branch: the signs of the neighbours are as good as random) */
 SGI_ALWAYS_INLINE int sgi_walk_sign(const int32_t *c)
 {
     uint32_t x = (uint32_t)*c;
-    if (!(x & SGI_SM_MAG))
-        return 0;
-    return (x & SGI_SM_SIGN) ? -1 : 1;
+    int sig = SGI_WALK_SIG(x);
+    return sig - 2 * (sig & (int)(x >> 31));
 }
 
 SGI_ALWAYS_INLINE unsigned sgi_walk_sig_context(const sgi_walk_tree *g, uint32_t u, uint32_t v,
-                                              const int32_t *c, unsigned comp)
+                                              int inside, const int32_t *c, unsigned comp)
 {
-    unsigned d, hv = sgi_walk_neighbours(g, u, v, c, &d);
+    unsigned d, hv = sgi_walk_neighbours(g, u, v, inside, c, &d);
     unsigned nb = (hv > 2 ? 2 : hv) * 3 + (d > 2 ? 2 : d);
-    const int32_t *xyz = c - comp; /* the other two components of the sample */
-    unsigned cross = ((comp != 0 && SGI_WALK_SIG(xyz[0])) || (comp != 1 && SGI_WALK_SIG(xyz[1])) ||
-                      (comp != 2 && SGI_WALK_SIG(xyz[2])));
+    /* the other two components of the sample: this one has no magnitude
+     * yet (it is asked its significance), so all three may be ORed */
+    const int32_t *xyz = c - comp;
+    unsigned cross = SGI_WALK_SIG(xyz[0] | xyz[1] | xyz[2]);
     return SGI_CTX_SIG + (nb * 2 + cross) * 2 + g->cls;
 }
 
@@ -101,11 +124,11 @@ SGI_ALWAYS_INLINE unsigned sgi_walk_sign_context(const sgi_walk_tree *g, uint32_
 }
 
 SGI_ALWAYS_INLINE unsigned sgi_walk_refine_context(const sgi_walk_tree *g, uint32_t u, uint32_t v,
-                                                 const int32_t *c, uint32_t mag, int plane)
+                                                 int inside, const int32_t *c, uint32_t mag,
+                                                 int plane)
 {
-    unsigned d, hv = sgi_walk_neighbours(g, u, v, c, &d);
     unsigned first = (mag >> (plane + 2)) == 0;
-    return SGI_CTX_REF + (first * 2 + (hv + d > 0)) * 2 + g->cls;
+    return SGI_CTX_REF + (first * 2 + sgi_walk_any_neighbour(g, u, v, inside, c)) * 2 + g->cls;
 }
 
 /* The walk's position: the node's Morton index, level and first leaf */
@@ -131,6 +154,48 @@ SGI_ALWAYS_INLINE void sgi_walk_skip(sgi_walk_pos *p, unsigned root)
             break;
     }
     p->s = k;
+}
+
+/* One leaf at (u, v): its refinement bit, or its significance and then its
+ * sign; 0 when done with it, -1 when fn stopped (*pending then says
+ * whether between significance and sign).  q->s and q->morton are the
+ * caller's to set. */
+SGI_SPEED_INLINE int sgi_walk_leaf(const sgi_scan *sc, const sgi_tree *tr, const sgi_walk_tree *g,
+                                    uint32_t u, uint32_t v, int plane, int *pending, sgi_ctx *ctx,
+                                    sgi_symbol_fn fn, void *io, sgi_question *q)
+{
+    int inside = sgi_walk_inside(g, u, v);
+    /* boundary copies lie on the band's edges */
+    if (!inside && sgi_grid_is_copy((int)sc->m, tr->ox + tr->f * (int)u, tr->oy + tr->f * (int)v))
+        return 0;
+    uint32_t idx = g->base + u * g->du + v * g->dv;
+    int32_t *c = g->buf + idx;
+    uint32_t x = (uint32_t)*c, mag = x & SGI_SM_MAG;
+    int bit;
+    q->index = idx;
+    if (mag) {
+        q->kind = SGI_Q_REFINE;
+        bit = fn(io, &ctx[sgi_walk_refine_context(g, u, v, inside, c, mag, plane)], q);
+        if (bit < 0)
+            return -1;
+        if (bit)
+            *c = (int32_t)(x | (1u << plane));
+        return 0;
+    }
+    if (!*pending) {
+        q->kind = SGI_Q_SIG;
+        bit = fn(io, &ctx[sgi_walk_sig_context(g, u, v, inside, c, tr->comp)], q);
+        if (bit <= 0)
+            return bit;
+        *pending = 1; /* a stop before the sign resumes here */
+    }
+    q->kind = SGI_Q_SIGN;
+    bit = fn(io, &ctx[sgi_walk_sign_context(g, u, v, c)], q);
+    if (bit < 0)
+        return -1;
+    *c = (int32_t)((x & SGI_SM_FLAG) | (bit ? SGI_SM_SIGN : 0) | (1u << plane));
+    *pending = 0;
+    return 0;
 }
 
 /* Walk until the stream ends (returns 1) or fn stops (0), from the cursor,
@@ -171,43 +236,9 @@ SGI_ALWAYS_INLINE int sgi_scan_walk(sgi_scan *sc, sgi_symbol_fn fn, void *io)
         q.s = (uint8_t)p.s;
         q.plane = (int8_t)plane;
         q.morton = p.morton;
-        if (p.s == 0) { /* a leaf; boundary copies lie on the band's edges */
-            if ((u0 == 0 || v0 == 0 || u0 + 1 == g.w || v0 + 1 == g.h) &&
-                sgi_grid_is_copy((int)sc->m, tr->ox + tr->f * (int)u0, tr->oy + tr->f * (int)v0)) {
-                sgi_walk_skip(&p, g.root);
-                continue;
-            }
-            uint32_t idx = g.base + u0 * g.du + v0 * g.dv;
-            int32_t *c = g.buf + idx;
-            uint32_t x = (uint32_t)*c, mag = x & SGI_SM_MAG;
-            int bit;
-            q.index = idx;
-            if (mag) {
-                q.kind = SGI_Q_REFINE;
-                bit = fn(io, &ctx[sgi_walk_refine_context(&g, u0, v0, c, mag, plane)], &q);
-                if (bit < 0)
-                    break;
-                if (bit)
-                    *c = (int32_t)(x | (1u << plane));
-            } else {
-                if (!pending) {
-                    q.kind = SGI_Q_SIG;
-                    bit = fn(io, &ctx[sgi_walk_sig_context(&g, u0, v0, c, tr->comp)], &q);
-                    if (bit < 0)
-                        break;
-                    if (!bit) {
-                        sgi_walk_skip(&p, g.root);
-                        continue;
-                    }
-                    pending = 1; /* a stop before the sign resumes here */
-                }
-                q.kind = SGI_Q_SIGN;
-                bit = fn(io, &ctx[sgi_walk_sign_context(&g, u0, v0, c)], &q);
-                if (bit < 0)
-                    break;
-                *c = (int32_t)((x & SGI_SM_FLAG) | (bit ? SGI_SM_SIGN : 0) | (1u << plane));
-                pending = 0;
-            }
+        if (p.s == 0) { /* a leaf (the first of a group only where a walk resumes) */
+            if (sgi_walk_leaf(sc, tr, &g, u0, v0, plane, &pending, ctx, fn, io, &q) < 0)
+                break;
             sgi_walk_skip(&p, g.root);
             continue;
         }
@@ -224,21 +255,39 @@ SGI_ALWAYS_INLINE int sgi_scan_walk(sgi_scan *sc, sgi_symbol_fn fn, void *io)
             continue;
         }
         uint32_t flag = (uint32_t)g.buf[fi];
-        if (flag & SGI_SM_FLAG) {
-            p.s--; /* known significant: enter */
+        if (!(flag & SGI_SM_FLAG)) {
+            q.kind = SGI_Q_NODE;
+            q.index = fi;
+            int bit = fn(io, &ctx[SGI_CTX_NODE + (p.s > 10 ? 10 : p.s) * 2 + g.cls], &q);
+            if (bit < 0)
+                break;
+            if (!bit) {
+                sgi_walk_skip(&p, g.root);
+                continue;
+            }
+            g.buf[fi] = (int32_t)(flag | SGI_SM_FLAG);
+        }
+        if (p.s > 1 || v0 + 1 >= g.h || u0 + 1 >= g.w) {
+            p.s--; /* enter */
             continue;
         }
-        q.kind = SGI_Q_NODE;
-        q.index = fi;
-        int bit = fn(io, &ctx[SGI_CTX_NODE + (p.s > 10 ? 10 : p.s) * 2 + g.cls], &q);
-        if (bit < 0)
-            break;
-        if (bit) {
-            g.buf[fi] = (int32_t)(flag | SGI_SM_FLAG);
-            p.s--;
-        } else {
-            sgi_walk_skip(&p, g.root);
+        /* a node of four leaves, all in the band: them in turn, then past it */
+        q.s = 0;
+        unsigned j = 0;
+        for (; j < 4; j++) {
+            q.morton = p.morton + j;
+            if (sgi_walk_leaf(sc, tr, &g, u0 + (j & 1u), v0 + (j >> 1), plane, &pending, ctx, fn,
+                              io, &q) < 0)
+                break;
         }
+        if (j < 4) { /* stopped at leaf j */
+            p.morton += j;
+            p.u = u0 + (j & 1u);
+            p.v = v0 + (j >> 1);
+            p.s = 0;
+            break;
+        }
+        sgi_walk_skip(&p, g.root);
     }
     int stopped = plane >= 0;
     cur->plane = (int8_t)(stopped ? plane : -1);
