@@ -65,10 +65,11 @@ static inline int32_t scaled_lift(int32_t x, int32_t scale, int32_t a, int32_t b
     return sat((int32_t)(p >> 32));
 }
 
-/* The same steps eight values at a time with AVX2, where the host has it,
- * on the finest level (its columns: runs of contiguous samples; its rows:
- * one sample in each group of eight): the same bits as lift() and
- * scaled_lift() (tests/test_wavelet.c compares them). */
+/* The same steps eight values at a time with AVX2, where the host has it:
+ * the finest level's columns as runs of contiguous samples, its rows as
+ * runs of 24 values, the coarser levels' lines one sample in each group of
+ * eight; the same bits as lift() and scaled_lift() (tests/test_wavelet.c
+ * compares them at every level spacing). */
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(SGI_NO_SIMD)
 #include <immintrin.h>
 #define HAVE_SIMD_RUN 1
@@ -115,30 +116,60 @@ __attribute__((target("avx2"))) static uint32_t run_avx2(int32_t *p, const int32
     return j;
 }
 
-/* n samples of a finest-level line, 6 values apart from p on, neighbours 3
- * either side: a group of eight values holds one target sample (3 values),
- * the rest is stored back unchanged.  The next group is loaded before this
- * one is stored (no load waits on a store it overlaps), and reads stay
- * within the line's last neighbour; returns how many samples it did. */
-__attribute__((target("avx2"))) static uint32_t line_avx2(int32_t *p, uint32_t n, int32_t scale,
+/* n samples, `pitch` values apart (6 or more) from p, a and b on: a group
+ * of eight values holds one target sample (3 values), the rest is stored
+ * back unchanged.  The next group is loaded before this one is stored (no
+ * load waits on a store it overlaps); a group reads 5 values past its
+ * sample, so the caller leaves the line's last sample out. */
+__attribute__((target("avx2"))) static void strided_avx2(int32_t *p, const int32_t *a,
+                                                         const int32_t *b, int32_t pitch,
+                                                         uint32_t n, int32_t scale, int32_t c)
+{
+    __m256i x = LOAD(p), va = LOAD(a), vb = LOAD(b);
+    for (uint32_t i = 0; i < n; i++, p += pitch, a += pitch, b += pitch) {
+        __m256i xn = x, an = va, bn = vb;
+        if (i + 1 < n) {
+            xn = LOAD(p + pitch);
+            an = LOAD(a + pitch);
+            bn = LOAD(b + pitch);
+        }
+        STORE(p, _mm256_blend_epi32(x, step8(x, va, vb, scale, c), 0x07));
+        x = xn;
+        va = an;
+        vb = bn;
+    }
+}
+
+/* n samples of a finest-level line, 6 values apart from p on, each from its
+ * neighbours 3 values either side: every value of a run of 24 (four
+ * samples and the four between) is lifted from the values 3 either side,
+ * and only the samples' are stored.  Each run is loaded before the one
+ * before it is stored (its first neighbours overlap that store), and a run
+ * reads 3 values past its end, so the last samples are left to the caller;
+ * returns how many it did (a multiple of four). */
+__attribute__((target("avx2"))) static uint32_t line3_avx2(int32_t *p, uint32_t n, int32_t scale,
                                                           int32_t c)
 {
-    uint32_t count = 6 * n >= 11 ? (6 * n - 11) / 6 + 1 : 0; /* 6 i + 10 < 6 n - 1 + ... */
-    if (count == 0)
+    uint32_t runs = n >= 5 ? (2 * n - 9) / 8 + 1 : 0; /* 24 r + 27 <= 6 n values */
+    if (runs == 0)
         return 0;
-    __m256i x = LOAD(p), a = LOAD(p - 3), b = LOAD(p + 3);
-    for (uint32_t i = 0; i < count; i++, p += 6) {
-        __m256i xn = x, bn = b;
-        if (i + 1 < count) {
-            xn = LOAD(p + 6);
-            bn = LOAD(p + 9);
+    __m256i x0 = LOAD(p), x1 = LOAD(p + 8), x2 = LOAD(p + 16);
+    __m256i a0 = LOAD(p - 3), a1 = LOAD(p + 5), a2 = LOAD(p + 13);
+    __m256i b0 = LOAD(p + 3), b1 = LOAD(p + 11), b2 = LOAD(p + 19);
+    for (uint32_t r = 0; r < runs; r++, p += 24) {
+        __m256i o0 = _mm256_blend_epi32(x0, step8(x0, a0, b0, scale, c), 0xC7);
+        __m256i o1 = _mm256_blend_epi32(x1, step8(x1, a1, b1, scale, c), 0x71);
+        __m256i o2 = _mm256_blend_epi32(x2, step8(x2, a2, b2, scale, c), 0x1C);
+        if (r + 1 < runs) {
+            x0 = LOAD(p + 24), x1 = LOAD(p + 32), x2 = LOAD(p + 40);
+            a0 = LOAD(p + 21), a1 = LOAD(p + 29), a2 = LOAD(p + 37);
+            b0 = LOAD(p + 27), b1 = LOAD(p + 35), b2 = LOAD(p + 43);
         }
-        STORE(p, _mm256_blend_epi32(x, step8(x, a, b, scale, c), 0x07));
-        x = xn;
-        a = b;
-        b = bn;
+        STORE(p, o0);
+        STORE(p + 8, o1);
+        STORE(p + 16, o2);
     }
-    return count;
+    return 4 * runs;
 }
 
 static int simd_off; /* written only by sgi97_use_simd: a decode only reads */
@@ -174,6 +205,10 @@ static void samples_step(int32_t *p, const int32_t *a, const int32_t *b, int32_t
             p[j] = scale ? scaled_lift(p[j], scale, a[j], b[j], c) : lift(p[j], a[j], b[j], c);
         return;
     }
+    if (ps >= 6 && as == ps && bs == ps && n > 1 && simd()) { /* one sample a group */
+        strided_avx2(p, a, b, ps, n - 1, scale, c);
+        p += (n - 1) * ps, a += (n - 1) * ps, b += (n - 1) * ps, n = 1;
+    }
 #endif
     if (scale) {
         for (; n; n--, p += ps, a += as, b += bs) {
@@ -196,7 +231,7 @@ static void line_run(int32_t *p, int32_t step, uint32_t n, int32_t scale, int32_
 {
 #ifdef HAVE_SIMD_RUN
     if (step == 3 && simd()) { /* the finest level */
-        uint32_t done = line_avx2(p, n, scale, c);
+        uint32_t done = line3_avx2(p, n, scale, c);
         p += 6 * done, n -= done;
     }
 #endif
