@@ -261,11 +261,61 @@ sgi_status sgi_decoder_feed(sgi_decoder *d, const uint8_t *data, size_t len)
 
 /* ---- reconstruction --------------------------------------------------- */
 
+/* what dequantizing one tree's coefficients needs */
+typedef struct {
+    uint64_t step;  /* quantizer step, Q16 */
+    int before;     /* lowest plane known, for a coefficient the cursor has not passed */
+    int split;      /* the cursor stands in this tree: the plane varies with the index */
+} tree_quant;
+
+/* One coefficient (sign-magnitude c, at (u, v) of its tree) in coordinate
+ * units: docs/FORMAT.md, 4.3. */
+static int32_t dequantize_one(const state *s, const tree_quant *q, uint32_t c, uint32_t u,
+                              uint32_t mv, unsigned sh, const sgi_scan_cursor *cur)
+{
+    uint32_t mag = c & SGI_SM_MAG;
+    if (!mag)
+        return 0;
+    int pb = q->split ? ((sgi_morton_part(u) | mv) < cur->morton ? cur->plane : cur->plane + 1)
+                      : q->before;
+    uint64_t r16 = 16u * (uint64_t)mag + ((uint64_t)s->info.recon_q4 << pb);
+    uint64_t a = (r16 * q->step + (1ull << (sh - 1))) >> sh;
+    if (a > (uint64_t)SGI_SAMPLE_MAX)
+        a = (uint64_t)SGI_SAMPLE_MAX;
+    return (c & SGI_SM_SIGN) ? -(int32_t)a : (int32_t)a;
+}
+
+/* Row v of a band: its three trees (one per component, tree[0..2]) share
+ * the positions, so a sample whose three words are zero is passed at once. */
+static void dequantize_row(const state *s, const sgi_tree *tree, const tree_quant *q, uint32_t v,
+                           unsigned sh, const sgi_scan_cursor *cur)
+{
+    const sgi_scan *sc = &s->scan;
+    const sgi_tree *tr = &tree[0];
+    int32_t *p = s->buf + sgi_scan_index(sc, tr, 0, v) - tr->comp; /* the sample's x */
+    uint32_t du = tr->f * sc->stride * 3u, mv = sgi_morton_part(v) << 1;
+    int edge_row = v == 0 || v + 1 == tr->h;
+    for (uint32_t u = 0; u < tr->w; u++, p += du) {
+        if (!(p[0] | p[1] | p[2]))
+            continue; /* most are zero, and stay so */
+        if ((edge_row || u == 0 || u + 1 == tr->w) &&
+            sgi_grid_is_copy((int)sc->m, (int)(tr->ox + tr->f * u), (int)(tr->oy + tr->f * v))) {
+            p[0] = p[1] = p[2] = 0; /* a boundary copy: its twin holds the value */
+            continue;
+        }
+        for (unsigned k = 0; k < 3; k++) {
+            int32_t *c = p + tree[k].comp;
+            *c = dequantize_one(s, &q[k], (uint32_t)*c, u, mv, sh, cur);
+        }
+    }
+}
+
 /* Turn level l's sign-magnitude values into coordinate units (frame
  * components for the detail bands); boundary copies become 0.  A value's
  * lowest bit plane is the cursor's for the coefficients the cursor has
  * passed (earlier tree, or same tree and smaller Morton index), one more for
- * the others. */
+ * the others.  Row by row of the level grid, all the bands' coefficients on
+ * a row while it is in the cache. */
 static void dequantize(state *s, unsigned l)
 {
     sgi_scan *sc = &s->scan;
@@ -274,39 +324,22 @@ static void dequantize(state *s, unsigned l)
     load(s, l);
     int depth = sgi_format_band_depth(in->levels, l);
     unsigned sh = (unsigned)(20 - in->quant_shift); /* value in 1/16 steps */
+    tree_quant q[SGI_MAX_TREES];
     for (unsigned t = 0; t < sc->ntrees; t++) {
         const sgi_tree *tr = &sc->tree[t];
-        uint64_t step = sgi_step_q16(in->wavelet, depth, tr->band);
+        q[t].step = sgi_step_q16(in->wavelet, depth, tr->band);
         if (tr->cls)
-            step = sgi_step_normal_q16((uint32_t)step, in->normal_weight_q8);
-        /* the plane below which nothing is known, for the cursor's tree: passed or not */
-        int before = cur->done ? 0 : t < cur->t ? cur->plane : cur->plane + 1;
-        int split = !cur->done && t == cur->t;
-        uint32_t du = tr->f * sc->stride * 3u; /* next u in the buffer */
-        for (uint32_t v = 0; v < tr->h; v++) {
-            int32_t *p = s->buf + sgi_scan_index(sc, tr, 0, v);
-            uint32_t mv = sgi_morton_part(v) << 1;
-            int edge_row = v == 0 || v + 1 == tr->h;
-            for (uint32_t u = 0; u < tr->w; u++, p += du) {
-                uint32_t c = (uint32_t)*p, mag = c & SGI_SM_MAG;
-                int32_t val = 0;
-                if (!c)
-                    continue; /* most are zero, and stay so */
-                if (mag && !((edge_row || u == 0 || u + 1 == tr->w) &&
-                             sgi_grid_is_copy((int)sc->m, (int)(tr->ox + tr->f * u),
-                                              (int)(tr->oy + tr->f * v)))) {
-                    int pb = split ? ((sgi_morton_part(u) | mv) < cur->morton ? cur->plane : cur->plane + 1)
-                                   : before;
-                    uint64_t r16 = 16u * (uint64_t)mag + ((uint64_t)in->recon_q4 << pb);
-                    uint64_t a = (r16 * step + (1ull << (sh - 1))) >> sh;
-                    if (a > (uint64_t)SGI_SAMPLE_MAX)
-                        a = (uint64_t)SGI_SAMPLE_MAX;
-                    val = (c & SGI_SM_SIGN) ? -(int32_t)a : (int32_t)a;
-                }
-                *p = val;
-            }
-        }
+            q[t].step = sgi_step_normal_q16((uint32_t)q[t].step, in->normal_weight_q8);
+        q[t].before = cur->done ? 0 : t < cur->t ? cur->plane : cur->plane + 1;
+        q[t].split = !cur->done && t == cur->t;
     }
+    for (uint32_t y = 0; y < sc->m; y++)
+        for (unsigned t = 0; t < sc->ntrees; t += 3) { /* a band's three trees */
+            const sgi_tree *tr = &sc->tree[t];
+            uint32_t v = (y - tr->oy) / tr->f;
+            if (y >= tr->oy && tr->oy + v * tr->f == y && v < tr->h)
+                dequantize_row(s, tr, &q[t], v, sh, cur);
+        }
 }
 
 static void reconstruct(state *s)
