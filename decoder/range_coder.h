@@ -17,9 +17,11 @@ typedef struct {
     uint8_t init_left; /* bytes still to read before the first symbol */
 } sgi_rc_dec;
 
+/* range 0 until the first bytes are in: the one test of the range before
+ * each symbol sends the decoder there too */
 static inline void sgi_rc_dec_init(sgi_rc_dec *rc)
 {
-    rc->range = 0xFFFFFFFFu;
+    rc->range = 0;
     rc->code = 0;
     rc->init_left = SGI_RC_INIT_BYTES;
 }
@@ -29,17 +31,20 @@ static inline void sgi_rc_dec_init(sgi_rc_dec *rc)
 static inline int sgi_rc_dec_bit(sgi_rc_dec *rc, sgi_ctx *c, const uint8_t **in,
                                  const uint8_t *end)
 {
-    while (rc->init_left) {
-        if (*in == end)
-            return -1;
-        rc->code = (rc->code << 8) | *(*in)++;
-        rc->init_left--;
-    }
-    while (rc->range < SGI_RC_TOP) {
-        if (*in == end)
-            return -1;
-        rc->code = (rc->code << 8) | *(*in)++;
-        rc->range <<= 8;
+    if (rc->range < SGI_RC_TOP) {
+        while (rc->init_left) {
+            if (*in == end)
+                return -1;
+            rc->code = (rc->code << 8) | *(*in)++;
+            if (--rc->init_left == 0)
+                rc->range = 0xFFFFFFFFu;
+        }
+        while (rc->range < SGI_RC_TOP) {
+            if (*in == end)
+                return -1;
+            rc->code = (rc->code << 8) | *(*in)++;
+            rc->range <<= 8;
+        }
     }
     uint32_t bound = (rc->range >> SGI_PROB_BITS) * c->p;
     int bit;
