@@ -66,10 +66,11 @@ static inline int32_t scaled_lift(int32_t x, int32_t scale, int32_t a, int32_t b
 }
 
 /* The same steps eight values at a time with AVX2, where the host has it:
- * the finest level's columns as runs of contiguous samples, its rows as
- * runs of 24 values, the coarser levels' lines one sample in each group of
- * eight; the same bits as lift() and scaled_lift() (tests/test_wavelet.c
- * compares them at every level spacing). */
+ * the finest level's columns as runs of contiguous samples, its rows and
+ * the next level's columns (samples 6 values apart) as runs of 24 values,
+ * the coarser lines one sample in each group of eight; the same bits as
+ * lift() and scaled_lift() (tests/test_wavelet.c compares them at every
+ * level spacing). */
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(SGI_NO_SIMD)
 #include <immintrin.h>
 #define HAVE_SIMD_RUN 1
@@ -140,30 +141,32 @@ __attribute__((target("avx2"))) static void strided_avx2(int32_t *p, const int32
     }
 }
 
-/* n samples of a finest-level line, 6 values apart from p on, each from its
- * neighbours 3 values either side: every value of a run of 24 (four
- * samples and the four between) is lifted from the values 3 either side,
- * and only the samples' are stored.  Each run is loaded before the one
- * before it is stored (its first neighbours overlap that store), and a run
- * reads 3 values past its end, so the last samples are left to the caller;
- * returns how many it did (a multiple of four). */
-__attribute__((target("avx2"))) static uint32_t line3_avx2(int32_t *p, uint32_t n, int32_t scale,
-                                                          int32_t c)
+/* n samples 6 values apart from p on, each from the values 6 apart from a
+ * and b on (a finest-level line: a = p - 3, b = p + 3; a column of the next
+ * level: the rows either side): every value of a run of 24 (four samples
+ * and what lies between) is lifted, and only the samples' are stored.  Each
+ * run is loaded before the one before it is stored (a line's neighbours
+ * overlap that store), and a run reads up to 6 values past its last sample,
+ * so the last samples are left to the caller; returns how many it did (a
+ * multiple of four). */
+__attribute__((target("avx2"))) static uint32_t run24_avx2(int32_t *p, const int32_t *a,
+                                                          const int32_t *b, uint32_t n,
+                                                          int32_t scale, int32_t c)
 {
     uint32_t runs = n >= 5 ? (2 * n - 9) / 8 + 1 : 0; /* 24 r + 27 <= 6 n values */
     if (runs == 0)
         return 0;
     __m256i x0 = LOAD(p), x1 = LOAD(p + 8), x2 = LOAD(p + 16);
-    __m256i a0 = LOAD(p - 3), a1 = LOAD(p + 5), a2 = LOAD(p + 13);
-    __m256i b0 = LOAD(p + 3), b1 = LOAD(p + 11), b2 = LOAD(p + 19);
-    for (uint32_t r = 0; r < runs; r++, p += 24) {
+    __m256i a0 = LOAD(a), a1 = LOAD(a + 8), a2 = LOAD(a + 16);
+    __m256i b0 = LOAD(b), b1 = LOAD(b + 8), b2 = LOAD(b + 16);
+    for (uint32_t r = 0; r < runs; r++, p += 24, a += 24, b += 24) {
         __m256i o0 = _mm256_blend_epi32(x0, step8(x0, a0, b0, scale, c), 0xC7);
         __m256i o1 = _mm256_blend_epi32(x1, step8(x1, a1, b1, scale, c), 0x71);
         __m256i o2 = _mm256_blend_epi32(x2, step8(x2, a2, b2, scale, c), 0x1C);
         if (r + 1 < runs) {
             x0 = LOAD(p + 24), x1 = LOAD(p + 32), x2 = LOAD(p + 40);
-            a0 = LOAD(p + 21), a1 = LOAD(p + 29), a2 = LOAD(p + 37);
-            b0 = LOAD(p + 27), b1 = LOAD(p + 35), b2 = LOAD(p + 43);
+            a0 = LOAD(a + 24), a1 = LOAD(a + 32), a2 = LOAD(a + 40);
+            b0 = LOAD(b + 24), b1 = LOAD(b + 32), b2 = LOAD(b + 40);
         }
         STORE(p, o0);
         STORE(p + 8, o1);
@@ -205,6 +208,10 @@ static void samples_step(int32_t *p, const int32_t *a, const int32_t *b, int32_t
             p[j] = scale ? scaled_lift(p[j], scale, a[j], b[j], c) : lift(p[j], a[j], b[j], c);
         return;
     }
+    if (ps == 6 && as == 6 && bs == 6 && simd()) { /* four samples in three groups */
+        uint32_t done = run24_avx2(p, a, b, n, scale, c);
+        p += 6 * done, a += 6 * done, b += 6 * done, n -= done;
+    }
     if (ps >= 6 && as == ps && bs == ps && n > 1 && simd()) { /* one sample a group */
         strided_avx2(p, a, b, ps, n - 1, scale, c);
         p += (n - 1) * ps, a += (n - 1) * ps, b += (n - 1) * ps, n = 1;
@@ -229,12 +236,6 @@ static void samples_step(int32_t *p, const int32_t *a, const int32_t *b, int32_t
  * neighbours step ints either side */
 static void line_run(int32_t *p, int32_t step, uint32_t n, int32_t scale, int32_t c)
 {
-#ifdef HAVE_SIMD_RUN
-    if (step == 3 && simd()) { /* the finest level */
-        uint32_t done = line3_avx2(p, n, scale, c);
-        p += 6 * done, n -= done;
-    }
-#endif
     samples_step(p, p - step, p + step, 2 * step, 2 * step, 2 * step, n, scale, c);
 }
 
