@@ -83,7 +83,7 @@ typedef struct {
     uint32_t m;      /* level grid size */
     uint8_t ntrees;
     uint8_t nplanes;
-    sgi_tree tree[SGI_MAX_TREES];
+    sgi_tree tree[SGI_MAX_TREES]; /* three a band, one per component, in band order */
     sgi_scan_cursor *cur; /* the caller's */
 } sgi_scan;
 
