@@ -203,16 +203,17 @@ static void samples_step(int32_t *p, const int32_t *a, const int32_t *b, int32_t
                          int32_t bs, uint32_t n, int32_t scale, int32_t c)
 {
 #ifdef HAVE_SIMD_RUN
-    if (ps == 3 && as == 3 && bs == 3 && simd()) { /* contiguous: 3 n values */
+    int vec = simd();
+    if (ps == 3 && as == 3 && bs == 3 && vec) { /* contiguous: 3 n values */
         for (uint32_t j = run_avx2(p, a, b, 3 * n, scale, c); j < 3 * n; j++) /* the last few */
             p[j] = scale ? scaled_lift(p[j], scale, a[j], b[j], c) : lift(p[j], a[j], b[j], c);
         return;
     }
-    if (ps == 6 && as == 6 && bs == 6 && simd()) { /* four samples in three groups */
+    if (ps == 6 && as == 6 && bs == 6 && vec) { /* four samples in three groups */
         uint32_t done = run24_avx2(p, a, b, n, scale, c);
         p += 6 * done, a += 6 * done, b += 6 * done, n -= done;
     }
-    if (ps >= 6 && as == ps && bs == ps && n > 1 && simd()) { /* one sample a group */
+    if (ps >= 6 && as == ps && bs == ps && n > 1 && vec) { /* one sample a group */
         strided_avx2(p, a, b, ps, n - 1, scale, c);
         p += (n - 1) * ps, a += (n - 1) * ps, b += (n - 1) * ps, n = 1;
     }

@@ -125,9 +125,9 @@ SGI_ALWAYS_INLINE unsigned sgi_walk_sign_context(const sgi_walk_tree *g, uint32_
 
 SGI_ALWAYS_INLINE unsigned sgi_walk_refine_context(const sgi_walk_tree *g, uint32_t u, uint32_t v,
                                                  int inside, const int32_t *c, uint32_t mag,
-                                                 uint32_t pbit)
+                                                 int plane)
 {
-    unsigned first = (mag & (0u - (pbit << 2))) == 0; /* its first refinement: no bit above plane + 1 */
+    unsigned first = (mag >> (plane + 2)) == 0;
     return SGI_CTX_REF + (first * 2 + sgi_walk_any_neighbour(g, u, v, inside, c)) * 2 + g->cls;
 }
 
@@ -161,7 +161,7 @@ SGI_ALWAYS_INLINE void sgi_walk_skip(sgi_walk_pos *p, unsigned root)
  * whether between significance and sign).  q->s and q->morton are the
  * caller's to set. */
 SGI_SPEED_INLINE int sgi_walk_leaf(const sgi_scan *sc, const sgi_tree *tr, const sgi_walk_tree *g,
-                                    uint32_t u, uint32_t v, uint32_t pbit, int *pending, sgi_ctx *ctx,
+                                    uint32_t u, uint32_t v, int plane, int *pending, sgi_ctx *ctx,
                                     sgi_symbol_fn fn, void *io, sgi_question *q)
 {
     int inside = sgi_walk_inside(g, u, v);
@@ -175,11 +175,11 @@ SGI_SPEED_INLINE int sgi_walk_leaf(const sgi_scan *sc, const sgi_tree *tr, const
     q->index = idx;
     if (mag) {
         q->kind = SGI_Q_REFINE;
-        bit = fn(io, &ctx[sgi_walk_refine_context(g, u, v, inside, c, mag, pbit)], q);
+        bit = fn(io, &ctx[sgi_walk_refine_context(g, u, v, inside, c, mag, plane)], q);
         if (bit < 0)
             return -1;
         if (bit)
-            *c = (int32_t)(x | pbit);
+            *c = (int32_t)(x | (1u << plane));
         return 0;
     }
     if (!*pending) {
@@ -193,7 +193,7 @@ SGI_SPEED_INLINE int sgi_walk_leaf(const sgi_scan *sc, const sgi_tree *tr, const
     bit = fn(io, &ctx[sgi_walk_sign_context(g, u, v, c)], q);
     if (bit < 0)
         return -1;
-    *c = (int32_t)((x & SGI_SM_FLAG) | (bit ? SGI_SM_SIGN : 0) | pbit);
+    *c = (int32_t)((x & SGI_SM_FLAG) | (bit ? SGI_SM_SIGN : 0) | (1u << plane));
     *pending = 0;
     return 0;
 }
@@ -207,7 +207,6 @@ SGI_ALWAYS_INLINE int sgi_scan_walk(sgi_scan *sc, sgi_symbol_fn fn, void *io)
         return 1;
     sgi_ctx *ctx = cur->ctx;
     int plane = cur->plane, pending = cur->pending_sign;
-    uint32_t pbit = 1u << plane; /* the plane's bit */
     unsigned t = cur->t;
     sgi_walk_pos p = {cur->morton, sgi_morton_compact(cur->morton),
                       sgi_morton_compact(cur->morton >> 1), cur->s};
@@ -221,7 +220,6 @@ SGI_ALWAYS_INLINE int sgi_scan_walk(sgi_scan *sc, sgi_symbol_fn fn, void *io)
                 t = 0;
                 if (--plane < 0)
                     break;
-                pbit >>= 1;
             }
             tr = &sc->tree[t];
             sgi_walk_tree_load(sc, tr, &g);
@@ -239,7 +237,7 @@ SGI_ALWAYS_INLINE int sgi_scan_walk(sgi_scan *sc, sgi_symbol_fn fn, void *io)
         q.plane = (int8_t)plane;
         q.morton = p.morton;
         if (p.s == 0) { /* a leaf (the first of a group only where a walk resumes) */
-            if (sgi_walk_leaf(sc, tr, &g, u0, v0, pbit, &pending, ctx, fn, io, &q) < 0)
+            if (sgi_walk_leaf(sc, tr, &g, u0, v0, plane, &pending, ctx, fn, io, &q) < 0)
                 break;
             sgi_walk_skip(&p, g.root);
             continue;
@@ -276,16 +274,18 @@ SGI_ALWAYS_INLINE int sgi_scan_walk(sgi_scan *sc, sgi_symbol_fn fn, void *io)
         /* a node of four leaves, all in the band: them in turn, then past it */
         q.s = 0;
         unsigned j = 0;
+        uint32_t u = u0, v = v0;
         for (; j < 4; j++) {
             q.morton = p.morton + j;
-            if (sgi_walk_leaf(sc, tr, &g, u0 + (j & 1u), v0 + (j >> 1), pbit, &pending, ctx, fn,
-                              io, &q) < 0)
+            u = u0 + (j & 1u);
+            v = v0 + (j >> 1);
+            if (sgi_walk_leaf(sc, tr, &g, u, v, plane, &pending, ctx, fn, io, &q) < 0)
                 break;
         }
         if (j < 4) { /* stopped at leaf j */
             p.morton += j;
-            p.u = u0 + (j & 1u);
-            p.v = v0 + (j >> 1);
+            p.u = u;
+            p.v = v;
             p.s = 0;
             break;
         }
