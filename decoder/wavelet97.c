@@ -270,34 +270,44 @@ static void lines_inverse(int32_t *a, int32_t *b, uint32_t m, int32_t step)
     }
 }
 
-/* One lifting step down every column at once, sweeping rows in memory
- * order: the rows of one parity from the rows above and below.  An end
- * row's missing neighbour is the partner column's (x -> m-1-x), as in
- * lines_inverse. */
-static void columns_step(int32_t *img, uint32_t m, int32_t col_step, int32_t row_step, int odd,
-                         int32_t scale, int32_t c)
+/* Lifting step k down every column at once, on row y (of the step's
+ * parity) from the rows above and below.  An end row's missing neighbour is
+ * the partner column's (x -> m-1-x), as in lines_inverse. */
+static void column_row_step(int32_t *img, uint32_t m, int32_t col_step, int32_t row_step,
+                            uint32_t y, int k)
 {
     int32_t back = (int32_t)(m - 1) * row_step; /* the last sample of a row */
-    for (uint32_t y = odd ? 1 : 0; y < m; y += 2) {
-        int32_t *row = img + (int32_t)y * col_step;
-        if (y == 0)
-            samples_step(row, row + col_step + back, row + col_step, row_step, -row_step, row_step,
-                         m, scale, c);
-        else if (y + 1 == m)
-            samples_step(row, row - col_step, row - col_step + back, row_step, row_step, -row_step,
-                         m, scale, c);
-        else
-            samples_step(row, row - col_step, row + col_step, row_step, row_step, row_step, m, scale,
-                         c);
-    }
+    int32_t *row = img + (int32_t)y * col_step;
+    if (y == 0)
+        samples_step(row, row + col_step + back, row + col_step, row_step, -row_step, row_step, m,
+                     step_scale[k], step_c[k]);
+    else if (y + 1 == m)
+        samples_step(row, row - col_step, row - col_step + back, row_step, row_step, -row_step, m,
+                     step_scale[k], step_c[k]);
+    else
+        samples_step(row, row - col_step, row + col_step, row_step, row_step, row_step, m,
+                     step_scale[k], step_c[k]);
+}
+
+/* The four column steps in one sweep down the rows, so that a level much
+ * larger than the cache passes through it once, not four times: at even row
+ * y, step 0 on row y, step 1 on y - 1, step 2 on y - 2, step 3 on y - 3.
+ * Each reads rows the step before has just finished (y - 1's step 1 reads
+ * y - 2 and y after step 0) and no row a later step has changed yet, so
+ * every sample sees the same values as in four whole passes. */
+static void columns_inverse(int32_t *img, uint32_t m, int32_t col_step, int32_t row_step)
+{
+    for (uint32_t y = 0; y <= m + 1; y += 2)
+        for (int k = 0; k < 4; k++)
+            if (y >= (uint32_t)k && y - (uint32_t)k < m)
+                column_row_step(img, m, col_step, row_step, y - (uint32_t)k, k);
 }
 
 void sgi97_inverse_fixed(int32_t *img, uint32_t n, uint32_t stride, uint32_t m)
 {
     int32_t col_step = (int32_t)(stride * n * 3), row_step = (int32_t)(stride * 3);
     /* the same steps as lines_inverse, in the same order per sample */
-    for (int k = 0; k < 4; k++)
-        columns_step(img, m, col_step, row_step, k & 1, step_scale[k], step_c[k]);
+    columns_inverse(img, m, col_step, row_step);
     for (uint32_t y = 0; y <= (m - 1) / 2; y++)
         lines_inverse(img + (int32_t)y * col_step, img + (int32_t)(m - 1 - y) * col_step, m, row_step);
 }
