@@ -10,6 +10,7 @@
 #include <stdint.h>
 
 #include "shared/contexts.h"
+#include "shared/inline.h"
 
 typedef struct {
     uint32_t range;
@@ -31,7 +32,7 @@ static inline void sgi_rc_dec_init(sgi_rc_dec *rc)
 static inline int sgi_rc_dec_bit(sgi_rc_dec *rc, sgi_ctx *c, const uint8_t **in,
                                  const uint8_t *end)
 {
-    if (rc->range < SGI_RC_TOP) {
+    if (SGI_UNLIKELY(rc->range < SGI_RC_TOP)) { /* about once a byte of output */
         while (rc->init_left) {
             if (*in == end)
                 return -1;

@@ -20,4 +20,12 @@
 #define SGI_SPEED_INLINE SGI_ALWAYS_INLINE
 #endif
 
+/* SGI_UNLIKELY(c): c is rarely true, so the compiler lays out (and keeps
+ * registers for) the other path first */
+#if defined(__GNUC__)
+#define SGI_UNLIKELY(c) __builtin_expect(!!(c), 0)
+#else
+#define SGI_UNLIKELY(c) (c)
+#endif
+
 #endif
