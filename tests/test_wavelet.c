@@ -332,7 +332,9 @@ static void butterfly_frames_follow_normal(void **state)
 
 /* The AVX2 path of the 9/7 inverse gives the portable C's bits, on shapes
  * and on noise over the whole sample range (saturating), at every size and
- * level spacing (the tails of the runs and lines differ with the size). */
+ * level spacing (the tails of the runs and lines differ with the size), and
+ * on the finest level of the largest grids: 513 (the longest lines lifted
+ * on copies sorted by parity) and 1025 (lifted in place). */
 static void simd_matches_portable(void **state)
 {
     (void)state;
@@ -342,7 +344,7 @@ static void simd_matches_portable(void **state)
 #endif
     print_message("9/7 inverse: AVX2 path %s\n", simd ? "in use, compared with the portable C" : "not available here");
     long compared = 0;
-    for (int n = 5; n <= 129; n = 2 * n - 1)
+    for (int n = 5; n <= 1025; n = 2 * n - 1)
         for (int kind = 0; kind < 3; kind++) {
             int32_t *a = int_image(kind == 0 ? GIM_BLOB : -1, n, 3u + (uint32_t)n);
             if (kind == 2) /* the sample range's ends: every step saturates somewhere */
@@ -351,14 +353,18 @@ static void simd_matches_portable(void **state)
             int32_t *b = malloc((size_t)n * n * 3 * sizeof *b);
             for (int i = 0; i < n * n * 3; i++)
                 b[i] = a[i];
-            for (uint32_t st = (uint32_t)(n - 1) / 2; st >= 1; st /= 2) {
+            for (uint32_t st = n > 129 ? 1 : (uint32_t)(n - 1) / 2; st >= 1; st /= 2) {
                 uint32_t m = (uint32_t)(n - 1) / st + 1;
                 sgi97_use_simd(1);
                 sgi97_inverse_fixed(a, (uint32_t)n, st, m);
                 sgi97_use_simd(0);
                 sgi97_inverse_fixed(b, (uint32_t)n, st, m);
-                for (int i = 0; i < n * n * 3; i++)
-                    assert_int_equal(a[i], b[i]);
+                int first = -1;
+                for (int i = 0; i < n * n * 3 && first < 0; i++)
+                    first = a[i] != b[i] ? i : -1;
+                if (first >= 0)
+                    fail_msg("n %d spacing %u: value %d is %d, the portable C's %d", n, st, first,
+                             a[first], b[first]);
                 compared += n * n * 3;
             }
             free(a);
