@@ -6,6 +6,7 @@
 #include "shared/ivec.h"
 #include "sgi_format.h"
 #include "sgi_grid.h"
+#include "simd.h"
 
 /* the image wavelets' frame: N = row x column, X = column x N, Y = N x X */
 static void frame97(const int32_t *img, uint32_t n, uint32_t stride, uint32_t m, int x, int y,
@@ -32,11 +33,17 @@ void sgi_frames_to_xyz(int32_t *img, uint32_t n, uint32_t stride, uint32_t m, un
     /* called, not inlined: the stack holds one frame computation at a time */
     frame_fn *frame = wavelet == SGI_WAVELET_BUTTERFLY ? sgi_bfly_frame : frame97;
     for (uint32_t y = 0; y < m; y++) {
-        for (uint32_t x = (y & 1) ? 0 : 1; x < m; x += (y & 1) ? 1 : 2) {
+        uint32_t dx = (y & 1) ? 1 : 2, pitch = dx * stride * 3u;
+        for (uint32_t x = (y & 1) ? 0 : 1; x < m; x += dx) {
             int32_t *p = img + ((y * stride) * n + x * stride) * 3u;
+            if (!(p[0] | p[1] | p[2])) { /* most fine details are zero: no frame needed */
+                uint32_t zeros = sgi_zero_samples(p, pitch, (m - x + dx - 1) / dx);
+                x += zeros * dx;
+                if (x >= m)
+                    break;
+                p += zeros * pitch;
+            }
             int64_t c0 = p[0], c1 = p[1], c2 = p[2];
-            if (!(c0 | c1 | c2))
-                continue; /* most fine details are zero: no frame needed */
             sgi_ivec f[3];
             frame(img, n, stride, m, (int)x, (int)y, f);
             p[0] = rotate(c0, c1, c2, f, 0);

@@ -2,6 +2,7 @@
 #include "wavelet97.h"
 
 #include "sgi_format.h"
+#include "simd.h"
 
 /* Q30 lifting constants of the CDF 9/7 (see encoder/wavelet97.c).  Low-band
  * samples are as large as the coordinates (2^20), so the constants need far
@@ -71,9 +72,8 @@ static inline int32_t scaled_lift(int32_t x, int32_t scale, int32_t a, int32_t b
  * the coarser lines one sample in each group of eight; the same bits as
  * lift() and scaled_lift() (tests/test_wavelet.c compares them at every
  * level spacing). */
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(SGI_NO_SIMD)
+#ifdef SGI_HAVE_AVX2
 #include <immintrin.h>
-#define HAVE_SIMD_RUN 1
 
 /* the rounded high words of the even and odd 64-bit lane sums */
 __attribute__((target("avx2"))) static inline __m256i high_words(__m256i even, __m256i odd)
@@ -174,25 +174,6 @@ __attribute__((target("avx2"))) static uint32_t run24_avx2(int32_t *p, const int
     }
     return 4 * runs;
 }
-
-static int simd_off; /* written only by sgi97_use_simd: a decode only reads */
-
-static int simd(void)
-{
-    return !simd_off && __builtin_cpu_supports("avx2");
-}
-
-int sgi97_use_simd(int on)
-{
-    simd_off = !on;
-    return simd();
-}
-#else
-int sgi97_use_simd(int on)
-{
-    (void)on;
-    return 0;
-}
 #endif
 
 /* One lifting step on n samples (xyz triples): p_i from a_i and b_i, each
@@ -202,8 +183,8 @@ int sgi97_use_simd(int on)
 static void samples_step(int32_t *p, const int32_t *a, const int32_t *b, int32_t ps, int32_t as,
                          int32_t bs, uint32_t n, int32_t scale, int32_t c)
 {
-#ifdef HAVE_SIMD_RUN
-    int vec = simd();
+#ifdef SGI_HAVE_AVX2
+    int vec = sgi_simd();
     if (ps == 3 && as == 3 && bs == 3 && vec) { /* contiguous: 3 n values */
         for (uint32_t j = run_avx2(p, a, b, 3 * n, scale, c); j < 3 * n; j++) /* the last few */
             p[j] = scale ? scaled_lift(p[j], scale, a[j], b[j], c) : lift(p[j], a[j], b[j], c);
@@ -261,7 +242,7 @@ static void line_step(int32_t *l, const int32_t *partner, uint32_t m, int32_t st
 static const int32_t step_scale[4] = {Q_KAPPA, Q_2_KAPPA, 0, 0};
 static const int32_t step_c[4] = {Q_DELTA_2_KAPPA, Q_GAMMA, Q_BETA, Q_ALPHA};
 
-#ifdef HAVE_SIMD_RUN
+#ifdef SGI_HAVE_AVX2
 /* The same on copies of the two lines sorted by parity, where the host has
  * AVX2: every step is then a run of contiguous values (no lanes spent on
  * the other parity's samples).  Lines of up to 513 samples: 12 KiB of
@@ -328,8 +309,8 @@ static void lines_inverse_planar(int32_t *a, int32_t *b, uint32_t m, int32_t ste
 
 static void lines_inverse(int32_t *a, int32_t *b, uint32_t m, int32_t step)
 {
-#ifdef HAVE_SIMD_RUN
-    if (m <= 2 * PLANAR_MAX - 1 && simd()) {
+#ifdef SGI_HAVE_AVX2
+    if (m <= 2 * PLANAR_MAX - 1 && sgi_simd()) {
         lines_inverse_planar(a, b, m, step);
         return;
     }

@@ -18,12 +18,7 @@
  * of xyz int32 triples: columns first, then rows. */
 void sgi97_inverse_fixed(int32_t *img, uint32_t n, uint32_t stride, uint32_t m);
 
-/* On an x86-64 host with AVX2 the finest level's columns and rows go eight
- * values at a time (the processor asked each time: a load and a test);
- * sgi97_use_simd(0) keeps to the portable C, sgi97_use_simd(1) goes back
- * where the processor has AVX2 (the tests compare the two bit for bit; not
- * to be called while another thread decodes).  Returns 1 when the AVX2
- * path is now in use: never elsewhere, nor with -DSGI_NO_SIMD. */
-int sgi97_use_simd(int on);
+/* (On an x86-64 host with AVX2, simd.h, the lines go eight values at a
+ * time.) */
 
 #endif

@@ -11,6 +11,7 @@
 
 #include "gim.h"
 #include "helpers.h"
+#include "decoder/simd.h"
 #include "decoder/wavelet97.h"
 #include "sgi_grid.h"
 #include "encoder/wavelet97.h"
@@ -338,7 +339,7 @@ static void butterfly_frames_follow_normal(void **state)
 static void simd_matches_portable(void **state)
 {
     (void)state;
-    int simd = sgi97_use_simd(1);
+    int simd = sgi_use_simd(1);
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(SGI_NO_SIMD)
     assert_int_equal(simd, __builtin_cpu_supports("avx2") != 0);
 #endif
@@ -355,9 +356,9 @@ static void simd_matches_portable(void **state)
                 b[i] = a[i];
             for (uint32_t st = n > 129 ? 1 : (uint32_t)(n - 1) / 2; st >= 1; st /= 2) {
                 uint32_t m = (uint32_t)(n - 1) / st + 1;
-                sgi97_use_simd(1);
+                sgi_use_simd(1);
                 sgi97_inverse_fixed(a, (uint32_t)n, st, m);
-                sgi97_use_simd(0);
+                sgi_use_simd(0);
                 sgi97_inverse_fixed(b, (uint32_t)n, st, m);
                 int first = -1;
                 for (int i = 0; i < n * n * 3 && first < 0; i++)
@@ -370,8 +371,38 @@ static void simd_matches_portable(void **state)
             free(a);
             free(b);
         }
-    sgi97_use_simd(1);
+    sgi_use_simd(1);
     print_message("9/7 inverse: %ld values equal\n", compared);
+}
+
+/* sgi_zero_samples counts the leading all-zero samples as a plain loop
+ * does, with AVX2 and without, for the pitches it takes in blocks (3 and 6)
+ * and one it does not, whichever word of whichever sample is the first
+ * nonzero one, and reads nothing past its n samples (ASan). */
+static void zero_samples_counted(void **state)
+{
+    (void)state;
+    long checked = 0;
+    for (uint32_t pitch = 3; pitch <= 9; pitch += 3)
+        for (uint32_t n = 1; n <= 40; n++)
+            for (uint32_t first = 0; first <= n; first++)
+                for (uint32_t word = 0; word < pitch; word++) {
+                    int32_t *p = malloc((size_t)(n - 1) * pitch * sizeof *p + 3 * sizeof *p);
+                    uint32_t len = (n - 1) * pitch + 3;
+                    for (uint32_t i = 0; i < len; i++) /* between the samples: not theirs */
+                        p[i] = (i % pitch) < 3 ? 0 : 7;
+                    if (first < n && word < 3)
+                        p[first * pitch + word] = word == 1 ? INT32_MIN : 1;
+                    uint32_t want = first < n && word < 3 ? first : n;
+                    for (int on = 0; on <= 1; on++) {
+                        sgi_use_simd(on);
+                        assert_int_equal(sgi_zero_samples(p, pitch, n), want);
+                        checked++;
+                    }
+                    free(p);
+                }
+    sgi_use_simd(1);
+    print_message("zero samples: %ld counts as the plain loop's\n", checked);
 }
 
 /* The frames' integer square root is floor(sqrt(v)): every v below 2^20, the
@@ -410,6 +441,7 @@ int main(void)
         cmocka_unit_test(butterfly_frames_follow_normal),
         cmocka_unit_test(simd_matches_portable),
         cmocka_unit_test(isqrt_is_floor),
+        cmocka_unit_test(zero_samples_counted),
     };
     return cmocka_run_group_tests_name("wavelet", tests, NULL, NULL);
 }
