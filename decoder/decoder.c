@@ -199,8 +199,9 @@ typedef struct {
 static inline int decode_symbol(void *io, sgi_ctx *ctx, const sgi_question *q)
 {
     byte_source *b = (byte_source *)io;
-    (void)q;
     COUNT_SYMBOL();
+    if (q->kind == SGI_Q_REFINE || q->kind == SGI_Q_SIGN)
+        return sgi_rc_dec_bit_even(&b->rc, ctx, &b->in, b->end);
     return sgi_rc_dec_bit(&b->rc, ctx, &b->in, b->end);
 }
 

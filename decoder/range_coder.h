@@ -27,26 +27,35 @@ static inline void sgi_rc_dec_init(sgi_rc_dec *rc)
     rc->init_left = SGI_RC_INIT_BYTES;
 }
 
+/* Bring the range back over 2^24 from *in (up to end), the first bytes
+ * first: 0 when a byte is needed and none is left; the state then stays
+ * valid for a later call. */
+static inline int sgi_rc_dec_refill(sgi_rc_dec *rc, const uint8_t **in, const uint8_t *end)
+{
+    while (rc->init_left) {
+        if (*in == end)
+            return 0;
+        rc->code = (rc->code << 8) | *(*in)++;
+        if (--rc->init_left == 0)
+            rc->range = 0xFFFFFFFFu;
+    }
+    while (rc->range < SGI_RC_TOP) {
+        if (*in == end)
+            return 0;
+        rc->code = (rc->code << 8) | *(*in)++;
+        rc->range <<= 8;
+    }
+    return 1;
+}
+
 /* Decode one bit from *in (up to end): 0 or 1, or -1 when a byte is needed
  * and none is left; the state then stays valid for a later call. */
 static inline int sgi_rc_dec_bit(sgi_rc_dec *rc, sgi_ctx *c, const uint8_t **in,
                                  const uint8_t *end)
 {
-    if (SGI_UNLIKELY(rc->range < SGI_RC_TOP)) { /* about once a byte of output */
-        while (rc->init_left) {
-            if (*in == end)
-                return -1;
-            rc->code = (rc->code << 8) | *(*in)++;
-            if (--rc->init_left == 0)
-                rc->range = 0xFFFFFFFFu;
-        }
-        while (rc->range < SGI_RC_TOP) {
-            if (*in == end)
-                return -1;
-            rc->code = (rc->code << 8) | *(*in)++;
-            rc->range <<= 8;
-        }
-    }
+    /* about once a byte of output */
+    if (SGI_UNLIKELY(rc->range < SGI_RC_TOP) && !sgi_rc_dec_refill(rc, in, end))
+        return -1;
     uint32_t bound = (rc->range >> SGI_PROB_BITS) * c->p;
     int bit;
     if (rc->code < bound) {
@@ -58,6 +67,23 @@ static inline int sgi_rc_dec_bit(sgi_rc_dec *rc, sgi_ctx *c, const uint8_t **in,
         bit = 1;
     }
     sgi_ctx_update(c, bit);
+    return bit;
+}
+
+/* The same bit without a branch on it (conditional moves), for bits as
+ * good as random, where a predicted branch is wrong half the time: the
+ * refinement bits and the signs. */
+static inline int sgi_rc_dec_bit_even(sgi_rc_dec *rc, sgi_ctx *c, const uint8_t **in,
+                                      const uint8_t *end)
+{
+    if (SGI_UNLIKELY(rc->range < SGI_RC_TOP) && !sgi_rc_dec_refill(rc, in, end))
+        return -1;
+    uint32_t bound = (rc->range >> SGI_PROB_BITS) * c->p;
+    int bit = rc->code >= bound;
+    uint32_t one = 0u - (uint32_t)bit; /* all ones for a 1 */
+    rc->code -= bound & one;
+    rc->range = (bound & ~one) | ((rc->range - bound) & one);
+    sgi_ctx_update_even(c, bit);
     return bit;
 }
 

@@ -37,6 +37,15 @@ static void make(coded *c, uint32_t seed)
     sgi_rc_enc_finish(&c->rc);
 }
 
+/* each test decodes with both decoders: the branching one, and the one
+ * without a branch on the bit that the scan asks its near-random bits of */
+static int even; /* which one */
+
+static int dec_bit(sgi_rc_dec *rc, sgi_ctx *c, const uint8_t **in, const uint8_t *end)
+{
+    return even ? sgi_rc_dec_bit_even(rc, c, in, end) : sgi_rc_dec_bit(rc, c, in, end);
+}
+
 /* decode with only the first `avail` bytes: returns symbols decoded */
 static int decode(const coded *c, size_t avail, int *mismatch)
 {
@@ -48,7 +57,7 @@ static int decode(const coded *c, size_t avail, int *mismatch)
     const uint8_t *in = c->rc.buf, *end = c->rc.buf + avail;
     *mismatch = 0;
     for (int i = 0; i < NSYM; i++) {
-        int b = sgi_rc_dec_bit(&rc, &ctx[c->ctx[i]], &in, end);
+        int b = dec_bit(&rc, &ctx[c->ctx[i]], &in, end);
         if (b < 0)
             return i;
         if (b != c->bits[i])
@@ -103,13 +112,28 @@ static void resumes_between_symbols(void **state)
     size_t given = 0;
     for (int i = 0; i < NSYM; i++) {
         int b;
-        while ((b = sgi_rc_dec_bit(&rc, &ctx[c.ctx[i]], &in, c.rc.buf + given)) < 0) {
+        while ((b = dec_bit(&rc, &ctx[c.ctx[i]], &in, c.rc.buf + given)) < 0) {
             assert_true(given < c.rc.len);
             given++;
         }
         assert_int_equal(b, c.bits[i]);
     }
     sgi_rc_enc_free(&c.rc);
+}
+
+/* The update without a branch is the update, for every state and bit. */
+static void even_update_is_the_update(void **state)
+{
+    (void)state;
+    for (uint32_t p = 1; p < (1u << SGI_PROB_BITS); p++)
+        for (uint8_t n = 0; n <= 30; n++)
+            for (int bit = 0; bit <= 1; bit++) {
+                sgi_ctx a = {(uint16_t)p, n}, b = a;
+                sgi_ctx_update(&a, bit);
+                sgi_ctx_update_even(&b, bit);
+                if (a.p != b.p || a.n != b.n)
+                    fail_msg("p %u n %u bit %d: %u/%u against %u/%u", p, n, bit, b.p, b.n, a.p, a.n);
+            }
 }
 
 static void model_stays_in_range(void **state)
@@ -134,6 +158,9 @@ int main(void)
         cmocka_unit_test(truncation_is_exact),
         cmocka_unit_test(resumes_between_symbols),
         cmocka_unit_test(model_stays_in_range),
+        cmocka_unit_test(even_update_is_the_update),
     };
-    return cmocka_run_group_tests_name("range coder", tests, NULL, NULL);
+    int failed = cmocka_run_group_tests_name("range coder", tests, NULL, NULL);
+    even = 1;
+    return failed + cmocka_run_group_tests_name("range coder, no branch on the bit", tests, NULL, NULL);
 }

@@ -29,18 +29,34 @@ static inline void sgi_ctx_init(sgi_ctx *c)
     c->n = 0;
 }
 
-static inline void sgi_ctx_update(sgi_ctx *c, int bit)
+/* the adaptation shift of c's next update, its count stepped */
+static inline unsigned sgi_ctx_step(sgi_ctx *c)
 {
     /* shift = floor(log2(n + 2)), capped at 4 */
     static const uint8_t rate[31] = {1, 1, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3, 4, 4,
                                      4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4};
     unsigned sh = rate[c->n];
-    if (c->n < 30)
-        c->n++;
+    c->n = (uint8_t)(c->n + (c->n < 30));
+    return sh;
+}
+
+static inline void sgi_ctx_update(sgi_ctx *c, int bit)
+{
+    unsigned sh = sgi_ctx_step(c);
     if (bit)
         c->p = (uint16_t)(c->p - (c->p >> sh));
     else
         c->p = (uint16_t)(c->p + (((1u << SGI_PROB_BITS) - c->p) >> sh));
+}
+
+/* The same without a branch on the bit, for bits a branch would guess
+ * wrong half the time: p - (p >> sh) for a 1, p + ((2^15 - p) >> sh) for a 0. */
+static inline void sgi_ctx_update_even(sgi_ctx *c, int bit)
+{
+    unsigned sh = sgi_ctx_step(c);
+    uint32_t p = c->p, one = 0u - (uint32_t)bit; /* all ones for a 1 */
+    uint32_t d = ((p & one) | (((1u << SGI_PROB_BITS) - p) & ~one)) >> sh;
+    c->p = (uint16_t)(p + ((d ^ one) - one));
 }
 
 #endif

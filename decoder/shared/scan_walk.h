@@ -178,8 +178,7 @@ SGI_SPEED_INLINE int sgi_walk_leaf(const sgi_scan *sc, const sgi_tree *tr, const
         bit = fn(io, &ctx[sgi_walk_refine_context(g, u, v, inside, c, mag, plane)], q);
         if (bit < 0)
             return -1;
-        if (bit)
-            *c = (int32_t)(x | (1u << plane));
+        *c = (int32_t)(x | ((uint32_t)bit << plane)); /* no branch: the bit is as good as random */
         return 0;
     }
     if (!*pending) {
