@@ -196,11 +196,21 @@ typedef struct {
     const uint8_t *in, *end;
 } byte_source;
 
+/* The refinement bits and the signs, as good as random, without a branch
+ * on the bit where a processor guesses branches (a wrong guess costs a
+ * dozen cycles or more); on 32-bit Arm, whose branches cost a cycle or two
+ * and whose instructions count, with one. */
+#if defined(__arm__)
+#define EVEN_BITS_BRANCHLESS 0
+#else
+#define EVEN_BITS_BRANCHLESS 1
+#endif
+
 static inline int decode_symbol(void *io, sgi_ctx *ctx, const sgi_question *q)
 {
     byte_source *b = (byte_source *)io;
     COUNT_SYMBOL();
-    if (q->kind == SGI_Q_REFINE || q->kind == SGI_Q_SIGN)
+    if (EVEN_BITS_BRANCHLESS && (q->kind == SGI_Q_REFINE || q->kind == SGI_Q_SIGN))
         return sgi_rc_dec_bit_even(&b->rc, ctx, &b->in, b->end);
     return sgi_rc_dec_bit(&b->rc, ctx, &b->in, b->end);
 }

@@ -1,4 +1,4 @@
-/* simd.c - the switch of the host's AVX2 paths, and the zero-sample skip. */
+/* simd.c - the switch of the host's AVX2 paths, and the zero-block skip. */
 #include "simd.h"
 
 static int simd_off; /* written only by sgi_use_simd: a decode only reads */
@@ -24,10 +24,10 @@ int sgi_use_simd(int on)
 /* blocks of 24 ints: eight contiguous samples (pitch 3), or four samples
  * and what lies between them (pitch 6: masked out, and the block is taken
  * only where a sample follows it, so that it reads nothing past the n);
- * returns the samples in the all-zero blocks before the first that is not
- * (the plain loop after it finds the first nonzero sample in that block) */
-__attribute__((target("avx2"))) static uint32_t zero_blocks(const int32_t *p, uint32_t pitch,
-                                                            uint32_t n)
+ * the plain loop after it finds the first nonzero sample in the block
+ * where it stops */
+__attribute__((target("avx2"))) static uint32_t zero_blocks_avx2(const int32_t *p, uint32_t pitch,
+                                                                 uint32_t n)
 {
     const __m256i ones = _mm256_set1_epi32(-1);
     __m256i m0 = ones, m1 = ones, m2 = ones;
@@ -48,18 +48,9 @@ __attribute__((target("avx2"))) static uint32_t zero_blocks(const int32_t *p, ui
     }
     return i;
 }
-#endif
 
-uint32_t sgi_zero_samples(const int32_t *p, uint32_t pitch, uint32_t n)
+uint32_t sgi_zero_blocks(const int32_t *p, uint32_t pitch, uint32_t n)
 {
-    uint32_t i = 0;
-#ifdef SGI_HAVE_AVX2
-    if ((pitch == 3 || pitch == 6) && sgi_simd()) {
-        i = zero_blocks(p, pitch, n);
-        p += i * pitch;
-    }
-#endif
-    for (; i < n && !(p[0] | p[1] | p[2]); i++)
-        p += pitch;
-    return i;
+    return (pitch == 3 || pitch == 6) && sgi_simd() ? zero_blocks_avx2(p, pitch, n) : 0;
 }
+#endif

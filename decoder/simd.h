@@ -22,9 +22,25 @@ int sgi_simd(void);
  * another thread decodes).  Returns sgi_simd(). */
 int sgi_use_simd(int on);
 
+/* With AVX2 (and 0 without): how many of the n samples from p on, `pitch`
+ * ints apart, lie in all-zero blocks of 24 ints before the first block that
+ * is not, for the finest level's pitches 3 and 6 (0 for others). */
+uint32_t sgi_zero_blocks(const int32_t *p, uint32_t pitch, uint32_t n);
+
 /* How many of the n samples from p on, `pitch` ints apart, have all three
  * words zero before the first that has not: most detail samples of a fine
- * level are zero, and the passes after the scan skip them in blocks. */
-uint32_t sgi_zero_samples(const int32_t *p, uint32_t pitch, uint32_t n);
+ * level are zero, and the passes after the scan skip them in blocks where
+ * the host has AVX2 (inline: on a Cortex-M it is the plain loop). */
+static inline uint32_t sgi_zero_samples(const int32_t *p, uint32_t pitch, uint32_t n)
+{
+    uint32_t i = 0;
+#ifdef SGI_HAVE_AVX2
+    i = sgi_zero_blocks(p, pitch, n);
+    p += i * pitch;
+#endif
+    for (; i < n && !(p[0] | p[1] | p[2]); i++)
+        p += pitch;
+    return i;
+}
 
 #endif

@@ -36,7 +36,8 @@ static inline unsigned sgi_ctx_step(sgi_ctx *c)
     static const uint8_t rate[31] = {1, 1, 2, 2, 2, 2, 3, 3, 3, 3, 3, 3, 3, 3, 4, 4,
                                      4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4, 4};
     unsigned sh = rate[c->n];
-    c->n = (uint8_t)(c->n + (c->n < 30));
+    if (c->n < 30)
+        c->n++;
     return sh;
 }
 
