@@ -66,12 +66,14 @@ static inline int32_t scaled_lift(int32_t x, int32_t scale, int32_t a, int32_t b
     return sat((int32_t)(p >> 32));
 }
 
-/* The same steps eight values at a time with AVX2, where the host has it:
- * the finest level's columns as runs of contiguous samples, its rows and
- * the next level's columns (samples 6 values apart) as runs of 24 values,
- * the coarser lines one sample in each group of eight; the same bits as
- * lift() and scaled_lift() (tests/test_wavelet.c compares them at every
- * level spacing). */
+/* The same steps eight values at a time with AVX2, where the host has it
+ * (simd.h): the finest level's columns, and every line of up to 513
+ * samples lifted on copies by parity (lines_inverse_planar), as runs of
+ * contiguous samples; the next level's columns and the rows of a 1025
+ * grid (samples 6 values apart) as runs of 24 values; the coarser columns
+ * one sample in each group of eight; the same bits as lift() and
+ * scaled_lift() (tests/test_wavelet.c compares them at every level
+ * spacing). */
 #ifdef SGI_HAVE_AVX2
 #include <immintrin.h>
 
