@@ -67,13 +67,11 @@ static inline int32_t scaled_lift(int32_t x, int32_t scale, int32_t a, int32_t b
 }
 
 /* The same steps eight values at a time with AVX2, where the host has it
- * (simd.h): the finest level's columns, and every line of up to 513
- * samples lifted on copies by parity (lines_inverse_planar), as runs of
- * contiguous samples; the next level's columns and the rows of a 1025
- * grid (samples 6 values apart) as runs of 24 values; the coarser columns
- * one sample in each group of eight; the same bits as lift() and
- * scaled_lift() (tests/test_wavelet.c compares them at every level
- * spacing). */
+ * (simd.h): the finest level's columns as runs of contiguous samples, its
+ * rows and the next level's columns (samples 6 values apart) as runs of 24
+ * values, the coarser lines one sample in each group of eight; the same
+ * bits as lift() and scaled_lift() (tests/test_wavelet.c compares them at
+ * every level spacing). */
 #ifdef SGI_HAVE_AVX2
 #include <immintrin.h>
 
@@ -244,79 +242,8 @@ static void line_step(int32_t *l, const int32_t *partner, uint32_t m, int32_t st
 static const int32_t step_scale[4] = {Q_KAPPA, Q_2_KAPPA, 0, 0};
 static const int32_t step_c[4] = {Q_DELTA_2_KAPPA, Q_GAMMA, Q_BETA, Q_ALPHA};
 
-#ifdef SGI_HAVE_AVX2
-/* The same on copies of the two lines sorted by parity, where the host has
- * AVX2: every step is then a run of contiguous values (no lanes spent on
- * the other parity's samples).  Lines of up to 513 samples: 12 KiB of
- * stack, a host's. */
-#define PLANAR_MAX 257 /* samples of one parity */
-
-static void to_planar(const int32_t *restrict l, uint32_t m, int32_t step, int32_t *restrict e,
-                      int32_t *restrict o)
-{
-    uint32_t half = (m - 1) / 2;
-    for (uint32_t i = 0; i < half; i++, l += 2 * step, e += 3, o += 3) {
-        const int32_t *r = l + step;
-        e[0] = l[0], e[1] = l[1], e[2] = l[2];
-        o[0] = r[0], o[1] = r[1], o[2] = r[2];
-    }
-    e[0] = l[0], e[1] = l[1], e[2] = l[2];
-}
-
-static void from_planar(int32_t *restrict l, uint32_t m, int32_t step, const int32_t *restrict e,
-                        const int32_t *restrict o)
-{
-    uint32_t half = (m - 1) / 2;
-    for (uint32_t i = 0; i < half; i++, l += 2 * step, e += 3, o += 3) {
-        int32_t *r = l + step;
-        l[0] = e[0], l[1] = e[1], l[2] = e[2];
-        r[0] = o[0], r[1] = o[1], r[2] = o[2];
-    }
-    l[0] = e[0], l[1] = e[1], l[2] = e[2];
-}
-
-/* line_step on a line's even samples e and odd ones o, the partner's pe
- * and po */
-static void planar_step(int32_t *e, int32_t *o, const int32_t *pe, const int32_t *po, uint32_t m,
-                        int odd, int32_t scale, int32_t c)
-{
-    (void)pe;
-    uint32_t half = (m - 1) / 2; /* odd samples */
-    if (odd) {
-        samples_step(o, e, e + 3, 3, 3, 3, half, scale, c);
-        return;
-    }
-    samples_step(e, po, o, 0, 0, 0, 1, scale, c);
-    samples_step(e + 3 * half, o + 3 * (half - 1), po + 3 * (half - 1), 0, 0, 0, 1, scale, c);
-    samples_step(e + 3, o, o + 3, 3, 3, 3, half - 1, scale, c);
-}
-
-static void lines_inverse_planar(int32_t *a, int32_t *b, uint32_t m, int32_t step)
-{
-    int32_t ea[3 * PLANAR_MAX], oa[3 * PLANAR_MAX], eb[3 * PLANAR_MAX], ob[3 * PLANAR_MAX];
-    int32_t *e2 = b != a ? eb : ea, *o2 = b != a ? ob : oa;
-    to_planar(a, m, step, ea, oa);
-    if (b != a)
-        to_planar(b, m, step, eb, ob);
-    for (int k = 0; k < 4; k++) {
-        planar_step(ea, oa, e2, o2, m, k & 1, step_scale[k], step_c[k]);
-        if (b != a)
-            planar_step(eb, ob, ea, oa, m, k & 1, step_scale[k], step_c[k]);
-    }
-    from_planar(a, m, step, ea, oa);
-    if (b != a)
-        from_planar(b, m, step, eb, ob);
-}
-#endif
-
 static void lines_inverse(int32_t *a, int32_t *b, uint32_t m, int32_t step)
 {
-#ifdef SGI_HAVE_AVX2
-    if (m <= 2 * PLANAR_MAX - 1 && sgi_simd()) {
-        lines_inverse_planar(a, b, m, step);
-        return;
-    }
-#endif
     for (int k = 0; k < 4; k++) {
         line_step(a, b, m, step, k & 1, step_scale[k], step_c[k]);
         if (b != a)

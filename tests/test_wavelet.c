@@ -334,8 +334,7 @@ static void butterfly_frames_follow_normal(void **state)
 /* The AVX2 path of the 9/7 inverse gives the portable C's bits, on shapes
  * and on noise over the whole sample range (saturating), at every size and
  * level spacing (the tails of the runs and lines differ with the size), and
- * on the finest level of the largest grids: 513 (the longest lines lifted
- * on copies sorted by parity) and 1025 (lifted in place). */
+ * on the finest level of the largest grids, 513 and 1025. */
 static void simd_matches_portable(void **state)
 {
     (void)state;
