@@ -308,13 +308,11 @@ static void dequantize_row(const state *s, const sgi_tree *tree, const tree_quan
     uint32_t du = tr->f * sc->stride * 3u, mv = sgi_morton_part(v) << 1;
     int edge_row = v == 0 || v + 1 == tr->h;
     for (uint32_t u = 0; u < tr->w; u++, p += du) {
-        if (!(p[0] | p[1] | p[2])) { /* most are zero, and stay so */
-            uint32_t zeros = sgi_zero_samples(p, du, tr->w - u);
-            u += zeros;
-            if (u >= tr->w)
-                break;
-            p += zeros * du;
-        }
+        uint32_t zeros = sgi_zero_samples(p, du, tr->w - u); /* most are zero, and stay so */
+        u += zeros;
+        if (u >= tr->w)
+            break;
+        p += zeros * du;
         if ((edge_row || u == 0 || u + 1 == tr->w) &&
             sgi_grid_is_copy((int)sc->m, (int)(tr->ox + tr->f * u), (int)(tr->oy + tr->f * v))) {
             p[0] = p[1] = p[2] = 0; /* a boundary copy: its twin holds the value */

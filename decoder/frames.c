@@ -36,13 +36,12 @@ void sgi_frames_to_xyz(int32_t *img, uint32_t n, uint32_t stride, uint32_t m, un
         uint32_t dx = (y & 1) ? 1 : 2, pitch = dx * stride * 3u;
         for (uint32_t x = (y & 1) ? 0 : 1; x < m; x += dx) {
             int32_t *p = img + ((y * stride) * n + x * stride) * 3u;
-            if (!(p[0] | p[1] | p[2])) { /* most fine details are zero: no frame needed */
-                uint32_t zeros = sgi_zero_samples(p, pitch, (m - x + dx - 1) / dx);
-                x += zeros * dx;
-                if (x >= m)
-                    break;
-                p += zeros * pitch;
-            }
+            /* most fine details are zero: no frame needed */
+            uint32_t zeros = sgi_zero_samples(p, pitch, (m - x + dx - 1) / dx);
+            x += zeros * dx;
+            if (x >= m)
+                break;
+            p += zeros * pitch;
             int64_t c0 = p[0], c1 = p[1], c2 = p[2];
             sgi_ivec f[3];
             frame(img, n, stride, m, (int)x, (int)y, f);

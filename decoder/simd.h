@@ -30,10 +30,13 @@ uint32_t sgi_zero_blocks(const int32_t *p, uint32_t pitch, uint32_t n);
 /* How many of the n samples from p on, `pitch` ints apart, have all three
  * words zero before the first that has not: most detail samples of a fine
  * level are zero, and the passes after the scan skip them in blocks where
- * the host has AVX2 (inline: on a Cortex-M it is the plain loop). */
+ * the host has AVX2 (inline: a nonzero sample costs one test, and on a
+ * Cortex-M it is the plain loop). */
 static inline uint32_t sgi_zero_samples(const int32_t *p, uint32_t pitch, uint32_t n)
 {
     uint32_t i = 0;
+    if (n == 0 || (p[0] | p[1] | p[2]))
+        return 0;
 #ifdef SGI_HAVE_AVX2
     i = sgi_zero_blocks(p, pitch, n);
     p += i * pitch;

@@ -339,7 +339,7 @@ static void simd_matches_portable(void **state)
 {
     (void)state;
     int simd = sgi_use_simd(1);
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(SGI_NO_SIMD)
+#ifdef SGI_HAVE_AVX2
     assert_int_equal(simd, __builtin_cpu_supports("avx2") != 0);
 #endif
     print_message("9/7 inverse: AVX2 path %s\n", simd ? "in use, compared with the portable C" : "not available here");
