@@ -143,3 +143,22 @@ int gim_write_output(const char *path, const gim *g, char *err, size_t errlen)
     gim_mesh_free(&m);
     return rc;
 }
+
+int gim_to_trimesh(const gim *g, sgi_trimesh *t)
+{
+    gim_mesh m;
+    memset(t, 0, sizeof *t);
+    if (gim_to_mesh(g, &m) < 0)
+        return -1;
+    t->v = malloc(sizeof(double) * 3 * (size_t)m.nv);
+    if (t->v) {
+        t->nv = m.nv;
+        t->nf = m.nf;
+        t->f = m.f;
+        m.f = NULL;
+        for (int i = 0; i < 3 * m.nv; i++)
+            t->v[i] = m.v[i];
+    }
+    gim_mesh_free(&m);
+    return t->v ? 0 : -1;
+}

@@ -6,7 +6,7 @@ BIN=${BIN:-build/bin}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 # every check below, counted: a check that is skipped fails the suite too
-PLANNED=120
+PLANNED=125
 pass=0
 fail=0
 
@@ -103,6 +103,22 @@ expect 0 "encode a mesh" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow.sgi" --s
     --write-gim "$T/cow.pfm" --write-sphere "$T/cow-sphere.off" --write-png "$T/cow.png" -v
 says "parametrization" "progress of the long stages"
 says "stretch efficiency" "-v reports the parametrization"
+# two parametrizations, each stream measured against the mesh, the closer kept
+says "barrier 5e-06: [0-9.]* dB; 0.0002: [0-9.]* dB (measured against the mesh); kept" \
+    "both barrier weights measured"
+line=$(grep 'measured against the mesh' "$T/err")
+kept=$(echo "$line" | sed 's/.*kept //')
+best=$(echo "$line" | sed 's/.*barrier 5e-06: \([0-9.]*\) dB; 0.0002: \([0-9.]*\) dB.*/\1 \2/' |
+    awk '{print ($2 > $1) ? "0.0002" : "5e-06"}')
+if [ "$kept" = "$best" ]; then pass=$((pass + 1)); else
+    fail=$((fail + 1)); echo "FAIL: kept barrier $kept, the closer stream was $best: $line"; fi
+# --barrier fixes the weight: one parametrization, and the very stream kept above
+expect 0 "encode with the kept barrier alone" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cowk.sgi" \
+    --size 65 --bytes 1200 --barrier "$kept"
+if cmp -s "$T/cow.sgi" "$T/cowk.sgi"; then pass=$((pass + 1)); else
+    fail=$((fail + 1)); echo "FAIL: --barrier $kept does not give the stream the search kept"; fi
+if grep -q 'measured against the mesh' "$T/err"; then
+    fail=$((fail + 1)); echo "FAIL: --barrier still tried more than one weight"; else pass=$((pass + 1)); fi
 for f in cow.sgi cow.pfm cow-sphere.off cow.png; do
     if [ -s "$T/$f" ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $f not written"; fi
 done

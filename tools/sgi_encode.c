@@ -9,7 +9,7 @@
 #include "cli.h"
 #include "gim.h"
 #include "gim_stretch.h"
-#include "mesh_to_gim.h"
+#include "mesh_encode.h"
 #include "progress.h"
 #include "sgi_encoder.h"
 #include "timer.h"
@@ -35,7 +35,9 @@ static void usage(FILE *f)
             "  --orient on|off     turn the sphere under the grid to where the image samples\n"
             "                      the surface most evenly (default on)\n"
             "  --barrier W         weight of the parametrization's barrier against extreme\n"
-            "                      compression (default 5e-6; 0: stretch alone)\n"
+            "                      compression (0: stretch alone); default: parametrize\n"
+            "                      with 5e-6 and with 2e-4 in parallel, code both, keep\n"
+            "                      the stream whose decoded surface is closest to the mesh\n"
             "  --write-gim F.pfm   also write the geometry image\n"
             "  --write-sphere F    also write the spherical parametrization (.off .obj .ply)\n"
             "  --write-png F.png   also write the geometry image shaded, as a picture\n"
@@ -66,6 +68,8 @@ typedef struct {
     int domain_set; /* --domain given */
     sgi_encode_params code;
     sgi_gim_options gim;
+    double barriers[SGI_MAX_CANDIDATES]; /* the parametrization's barrier weights to try */
+    int nbarriers;
 } options;
 
 /* the long stages, on stderr: the parametrization's vertices as they reach
@@ -91,8 +95,61 @@ static void on_progress(void *ctx, const char *stage, long done, long total)
     }
 }
 
-/* mesh -> geometry image, writing the spherical parametrization on request */
-static int from_mesh(const options *o, gim *g, char *err, size_t errlen)
+/* what -v says about the front end of the candidate kept */
+static void print_front_end(const sgi_mesh_stream *ms, const sgi_gim_options *go, double read_s)
+{
+    const sgi_gim_stats *st = &ms->cand[ms->kept].gim;
+    fprintf(stderr, "sgi-encode: read %.2f s, simplify %.2f s, parametrize %.2f s (sphere "
+                    "stretch efficiency %.3f), remesh %.2f s (grid-to-sphere efficiency %.3f",
+            read_s, st->param.seconds_simplify, st->param.seconds_embed,
+            st->param.stretch_efficiency, st->seconds_remesh, st->remesh.octa_efficiency);
+    if (go->octa.orient)
+        fprintf(stderr, "; turning the sphere took the 129x129 image from %.3f to %.3f in %.2f s",
+                st->remesh.orient_before, st->remesh.orient_after, st->remesh.seconds_orient);
+    fprintf(stderr, "); peak memory %ld MB\n", peak_rss_mb());
+}
+
+/* the parametrizations tried, and which was kept (stderr, always: it is
+ * the encoder's main decision) */
+static void print_candidates(const sgi_mesh_stream *ms)
+{
+    if (ms->count < 2)
+        return;
+    fprintf(stderr, "sgi-encode: barrier");
+    for (int i = 0; i < ms->count; i++) {
+        const sgi_candidate *c = &ms->cand[i];
+        if (c->ok)
+            fprintf(stderr, "%s %g: %.2f dB", i ? ";" : "", c->barrier, c->psnr);
+        else
+            fprintf(stderr, "%s %g: failed (%s)", i ? ";" : "", c->barrier, c->err);
+    }
+    fprintf(stderr, " (measured against the mesh); kept %g\n", ms->cand[ms->kept].barrier);
+}
+
+/* the spherical parametrization as sampled: turned the way the remesher
+ * turned it */
+static int write_sphere(const char *path, const sgi_trimesh *m, const sgi_mesh_stream *ms,
+                        char *err, size_t errlen)
+{
+    gim_mesh sm = {m->nv, m->nf, malloc(sizeof(float) * 3 * (size_t)m->nv), m->f};
+    const double *R = ms->cand[ms->kept].gim.remesh.rotation;
+    for (int i = 0; sm.v && i < m->nv; i++) {
+        const double *p = ms->sphere + 3 * i;
+        for (int k = 0; k < 3; k++)
+            sm.v[3 * i + k] = (float)(R[3 * k] * p[0] + R[3 * k + 1] * p[1] + R[3 * k + 2] * p[2]);
+    }
+    int rc = sm.v ? gim_mesh_write(path, &sm, err, errlen) : -1;
+    if (!sm.v)
+        snprintf(err, errlen, "out of memory");
+    free(sm.v);
+    return rc;
+}
+
+/* mesh -> geometry image and stream (the parametrization chosen by the
+ * coded result, mesh_encode.h), writing the spherical parametrization on
+ * request */
+static int from_mesh(const options *o, gim *g, uint8_t **s, size_t *len, sgi_encode_stats *cst,
+                     char *err, size_t errlen)
 {
     sgi_trimesh m;
     int dropped = 0;
@@ -103,47 +160,32 @@ static int from_mesh(const options *o, gim *g, char *err, size_t errlen)
         fprintf(stderr, "sgi-encode: %s: note: %d vertices used by no face were dropped\n", o->in,
                 dropped);
     double t1 = sgi_seconds();
-    fprintf(stderr, "sgi-encode: %s: %d vertices, %d faces; simplifying to a tetrahedron\n", o->in,
-            m.nv, m.nf);
+    fprintf(stderr, "sgi-encode: %s: %d vertices, %d faces; simplifying to a tetrahedron%s\n",
+            o->in, m.nv, m.nf, o->nbarriers > 1 ? " (two parametrizations in parallel)" : "");
     sgi_gim_options go = o->gim;
     stage_progress sp = {.gim = &o->gim};
     go.param.progress = on_progress;
     go.param.progress_ctx = &sp;
-    g->n = go.size;
-    g->xyz = malloc(sizeof(float) * 3 * (size_t)go.size * (size_t)go.size);
-    double *sphere = malloc(sizeof(double) * 3 * (size_t)m.nv);
-    sgi_gim_stats st;
-    int rc = -1;
-    if (!g->xyz || !sphere)
-        snprintf(err, errlen, "out of memory");
-    else if (sgi_mesh_to_gim(&m, &go, g->xyz, sphere, &st, err, errlen) == 0)
-        rc = 0;
-    if (rc == 0 && o->verbose) {
-        fprintf(stderr, "sgi-encode: read %.2f s, simplify %.2f s, parametrize %.2f s (sphere "
-                        "stretch efficiency %.3f), remesh %.2f s (grid-to-sphere efficiency %.3f",
-                t1 - t0, st.param.seconds_simplify, st.param.seconds_embed,
-                st.param.stretch_efficiency, st.seconds_remesh, st.remesh.octa_efficiency);
-        if (go.octa.orient)
-            fprintf(stderr, "; turning the sphere took the 129x129 image from %.3f to %.3f in %.2f s",
-                    st.remesh.orient_before, st.remesh.orient_after, st.remesh.seconds_orient);
-        fprintf(stderr, "); peak memory %ld MB\n", peak_rss_mb());
+    sgi_mesh_stream ms;
+    int rc = sgi_encode_mesh(&m, &go, &o->code, o->barriers, o->nbarriers, &ms, err, errlen);
+    if (rc == 0) {
+        if (o->verbose)
+            print_front_end(&ms, &go, t1 - t0);
+        print_candidates(&ms);
+        if (o->write_sphere)
+            rc = write_sphere(o->write_sphere, &m, &ms, err, errlen);
     }
-    if (rc == 0 && o->write_sphere) {
-        /* as sampled: turned the way the remesher turned it */
-        gim_mesh sm = {m.nv, m.nf, malloc(sizeof(float) * 3 * (size_t)m.nv), m.f};
-        const double *R = st.remesh.rotation;
-        for (int i = 0; sm.v && i < m.nv; i++) {
-            const double *p = sphere + 3 * i;
-            for (int k = 0; k < 3; k++)
-                sm.v[3 * i + k] = (float)(R[3 * k] * p[0] + R[3 * k + 1] * p[1] + R[3 * k + 2] * p[2]);
-        }
-        rc = sm.v ? gim_mesh_write(o->write_sphere, &sm, err, errlen) : -1;
-        free(sm.v);
+    if (rc == 0) {
+        g->n = ms.n;
+        g->xyz = ms.xyz;
+        *s = ms.stream;
+        *len = ms.len;
+        *cst = ms.cand[ms.kept].code;
+        ms.xyz = NULL;
+        ms.stream = NULL;
     }
-    free(sphere);
+    sgi_mesh_stream_free(&ms);
     sgi_trimesh_free(&m);
-    if (rc < 0)
-        gim_free(g);
     return rc;
 }
 
@@ -178,6 +220,9 @@ static int parse_args(int argc, char **argv, options *o)
     memset(o, 0, sizeof *o);
     sgi_encode_defaults(&o->code);
     sgi_gim_defaults(&o->gim);
+    o->barriers[0] = o->gim.param.barrier;
+    o->barriers[1] = SGI_STRONG_BARRIER;
+    o->nbarriers = 2;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         int c;
@@ -222,8 +267,9 @@ static int parse_args(int argc, char **argv, options *o)
                 return CLI_USAGE;
             o->gim.octa.orient = !c;
         } else if (!strcmp(a, "--barrier") && v) {
-            if (number(a, argv[++i], 0, 1, &o->gim.param.barrier) < 0)
+            if (number(a, argv[++i], 0, 1, &o->barriers[0]) < 0)
                 return CLI_USAGE;
+            o->nbarriers = 1;
         } else if (!strcmp(a, "--write-gim") && v) {
             o->write_gim = argv[++i];
         } else if (!strcmp(a, "--write-sphere") && v) {
@@ -303,12 +349,15 @@ int main(int argc, char **argv)
         return rc < 0 ? CLI_OK : rc;
     char err[1024];
     gim g;
-    if (strcmp(cli_ext(o.in), "pfm") == 0) {
-        if (gim_read_pfm(o.in, &g, err, sizeof err) < 0) {
-            fprintf(stderr, "sgi-encode: %s\n", err);
-            return CLI_FAIL;
-        }
-    } else if (from_mesh(&o, &g, err, sizeof err) < 0) {
+    uint8_t *s = NULL;
+    size_t len = 0;
+    sgi_encode_stats st;
+    int mesh = strcmp(cli_ext(o.in), "pfm") != 0;
+    if (!mesh && gim_read_pfm(o.in, &g, err, sizeof err) < 0) {
+        fprintf(stderr, "sgi-encode: %s\n", err);
+        return CLI_FAIL;
+    }
+    if (mesh && from_mesh(&o, &g, &s, &len, &st, err, sizeof err) < 0) {
         fprintf(stderr, "sgi-encode: %s\n", err);
         return CLI_FAIL;
     }
@@ -316,15 +365,13 @@ int main(int argc, char **argv)
         (o.write_png && gim_write_png(o.write_png, &g, err, sizeof err) < 0)) {
         fprintf(stderr, "sgi-encode: %s\n", err);
         gim_free(&g);
+        free(s);
         return CLI_FAIL;
     }
     if (o.verbose)
         fprintf(stderr, "sgi-encode: geometry image %dx%d, stretch efficiency %.3f\n", g.n, g.n,
                 sgi_gim_stretch_efficiency(g.xyz, g.n));
-    uint8_t *s = NULL;
-    size_t len = 0;
-    sgi_encode_stats st;
-    rc = sgi_encode_image(g.xyz, g.n, &o.code, &s, &len, &st, err, sizeof err);
+    rc = mesh ? 0 : sgi_encode_image(g.xyz, g.n, &o.code, &s, &len, &st, err, sizeof err);
     gim_free(&g);
     if (rc < 0) {
         fprintf(stderr, "sgi-encode: %s: %s\n", o.in, err);

@@ -49,28 +49,13 @@ static int load(const char *path, sgi_trimesh *m, char *err, size_t errlen)
     if (strcmp(cli_ext(path), "pfm") != 0)
         return sgi_mesh_read_any(path, m, err, errlen);
     gim g;
-    gim_mesh gm;
     if (gim_read_pfm(path, &g, err, errlen) < 0)
         return -1;
-    int rc = gim_to_mesh(&g, &gm);
+    int rc = gim_to_trimesh(&g, m);
     gim_free(&g);
-    if (rc < 0) {
+    if (rc < 0)
         snprintf(err, errlen, "out of memory");
-        return -1;
-    }
-    m->nv = gm.nv;
-    m->nf = gm.nf;
-    m->v = malloc(sizeof(double) * 3 * (size_t)gm.nv);
-    m->f = gm.f;
-    gm.f = NULL;
-    for (int i = 0; m->v && i < 3 * gm.nv; i++)
-        m->v[i] = gm.v[i];
-    gim_mesh_free(&gm);
-    if (!m->v) {
-        snprintf(err, errlen, "out of memory");
-        return -1;
-    }
-    return 0;
+    return rc;
 }
 
 #define MAP_TOP_DB 100.0  /* blue */

@@ -1,0 +1,62 @@
+/*
+ * mesh_encode.h - a closed genus-0 mesh to its stream, the parametrization
+ * chosen by the coded result.
+ *
+ * How strongly the parametrization resists squeezing part of the shape
+ * (its barrier weight, sphere_stretch.h) decides how the geometry image
+ * samples long extremities, and which weight codes best depends on the
+ * mesh: a stronger barrier is worth up to 1.5 dB on shapes with limbs and
+ * necks and costs up to 0.7 dB on others.  So the mesh is parametrized
+ * with each weight of a short list, in parallel, each geometry image is
+ * coded to the budget, each stream is decoded and measured against the mesh
+ * as sgi-metric measures it (symmetric RMS surface distance, area-uniform
+ * samples), and the closest is kept.
+ */
+#ifndef SGI_MESH_ENCODE_H
+#define SGI_MESH_ENCODE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "mesh_to_gim.h"
+#include "sgi_encoder.h"
+#include "sgi_mesh.h"
+
+#define SGI_MAX_CANDIDATES 4
+#define SGI_CHOICE_SAMPLES 100000 /* per direction: repeated seeds agree to ~0.1 dB */
+
+/* the weight tried beside the parametrization's default (sgi_param_defaults)
+ * when none is given: strong enough to keep limbs and necks from being
+ * squeezed */
+#define SGI_STRONG_BARRIER 2e-4
+
+typedef struct {
+    double barrier;
+    double psnr;           /* decoded stream against the mesh (dB); 0 if not measured */
+    int ok;                /* parametrized, remeshed and coded */
+    char err[256];         /* why not */
+    sgi_gim_stats gim;
+    sgi_encode_stats code;
+} sgi_candidate;
+
+typedef struct {
+    int n;                 /* image samples per side */
+    float *xyz;            /* the kept candidate's geometry image, n x n xyz */
+    double *sphere;        /* its spherical map, xyz per mesh vertex */
+    uint8_t *stream;       /* its stream */
+    size_t len;
+    int kept, count;       /* index into cand[], candidates tried */
+    sgi_candidate cand[SGI_MAX_CANDIDATES];
+} sgi_mesh_stream;
+
+/* Encode m with go's image options and cp's coding options, parametrized
+ * with each of the nb (1..SGI_MAX_CANDIDATES) barrier weights; with one
+ * weight nothing is measured.  go's progress callback sees the first
+ * candidate only.  Returns 0 (a failed candidate is reported in its cand[]
+ * entry and passed over), or -1 with err when every candidate failed. */
+int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_encode_params *cp,
+                    const double *barriers, int nb, sgi_mesh_stream *out, char *err,
+                    size_t errlen);
+void sgi_mesh_stream_free(sgi_mesh_stream *s);
+
+#endif
