@@ -130,6 +130,7 @@ echo "|---|---|---|---|---|---|---|"
 : >"$OUT/butterfly.dat"
 : >"$T/sph"
 : >"$T/autowins"
+: >"$T/kept"
 for m in "$@"; do
     src="$MESHES/$m.off"
     log="$T/$m.log"
@@ -151,7 +152,14 @@ for m in "$@"; do
     : >"$OUT/rd-$m.dat"
     : >"$T/ours"
     for b in $BUDGETS $PLOT_BUDGETS; do
-        "$BIN/sgi-encode" "$T/$m.pfm" -o "$T/o.sgi" --bytes "$b" >/dev/null
+        # the headline budgets from the mesh, as a user encodes it (the
+        # parametrization chosen at that budget); the plot's from the image
+        case " $BUDGETS " in
+        *" $b "*) "$BIN/sgi-encode" "$src" -o "$T/o.sgi" --bytes "$b" >/dev/null 2>"$T/enc.log" ||
+                { cat "$T/enc.log" >&2; exit 1; }
+            echo "$m $b $(sed -n 's/.*; kept //p' "$T/enc.log")" >>"$T/kept" ;;
+        *) "$BIN/sgi-encode" "$T/$m.pfm" -o "$T/o.sgi" --bytes "$b" >/dev/null ;;
+        esac
         [ "$b" = 1500 ] && cp "$T/o.sgi" "$T/$m-1500.sgi"
         "$BIN/sgi-decode" "$T/o.sgi" -o "$T/o.ply" 2>/dev/null
         case " $BUDGETS " in
@@ -196,6 +204,10 @@ echo
 echo "| mesh | sgi at 1500 / 3000 / 12000 B | MeshLab quadric edge collapse + Draco, best at or under each budget | sgi − MeshLab+Draco (dB) | OpenMesh decimation + Draco (second row) |"
 echo "|---|---|---|---|---|"
 cat "$T/rd"
+echo
+echo "The parametrization's barrier weight each file kept (of 5e-6 and 2e-4, by its stream measured against the mesh), at 1500 / 3000 / 12000 B:"
+echo
+awk '{k[$1] = k[$1] (k[$1] == "" ? "" : " / ") $3} !($1 in o) {o[$1] = n++} END {for (m in o) r[o[m]] = m; for (i = 0; i < n; i++) printf "* %s: %s\n", r[i], k[r[i]]}' "$T/kept"
 echo
 echo "### Spherical wavelets: lifted Butterfly on the regular octahedron"
 echo
