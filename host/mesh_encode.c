@@ -101,7 +101,6 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
             run(&jobs[i]);
     }
     out->count = nb;
-    out->n = go->size;
     out->kept = -1;
     for (int i = 0; i < nb; i++)
         if (out->cand[i].ok && (out->kept < 0 || out->cand[i].psnr > out->cand[out->kept].psnr))

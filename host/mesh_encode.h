@@ -40,8 +40,7 @@ typedef struct {
 } sgi_candidate;
 
 typedef struct {
-    int n;                 /* image samples per side */
-    float *xyz;            /* the kept candidate's geometry image, n x n xyz */
+    float *xyz;            /* the kept candidate's geometry image, go->size^2 xyz */
     double *sphere;        /* its spherical map, xyz per mesh vertex */
     uint8_t *stream;       /* its stream */
     size_t len;

@@ -176,7 +176,7 @@ static int from_mesh(const options *o, gim *g, uint8_t **s, size_t *len, sgi_enc
             rc = write_sphere(o->write_sphere, &m, &ms, err, errlen);
     }
     if (rc == 0) {
-        g->n = ms.n;
+        g->n = go.size;
         g->xyz = ms.xyz;
         *s = ms.stream;
         *len = ms.len;
