@@ -13,30 +13,47 @@ void sgi_gim_defaults(sgi_gim_options *o)
     sgi_param_defaults(&o->param);
 }
 
+int sgi_mesh_to_remesher(const sgi_trimesh *m, const sgi_gim_options *o, int rotations,
+                         double *sphere, sgi_remesher *r, sgi_gim_stats *stats, char *err,
+                         size_t errlen)
+{
+    memset(stats, 0, sizeof *stats);
+    if (sgi_remesh_check_size(o->size, err, errlen) < 0 ||
+        sgi_sphere_parametrize(m, &o->param, sphere, &stats->param, err, errlen) < 0)
+        return -1;
+    if (o->param.progress)
+        o->param.progress(o->param.progress_ctx, "remeshing", 0, 1);
+    double t0 = sgi_seconds();
+    int rc = sgi_remesher_init(r, m, sphere, o->size, &o->octa, rotations, err, errlen);
+    stats->seconds_remesh = sgi_seconds() - t0;
+    stats->remesh = r->stats;
+    return rc;
+}
+
+int sgi_gim_image(sgi_remesher *r, int i, float *xyz, sgi_gim_stats *stats, char *err,
+                  size_t errlen)
+{
+    double t0 = sgi_seconds();
+    int rc = sgi_remesher_image(r, i, xyz, err, errlen);
+    stats->seconds_remesh += sgi_seconds() - t0;
+    stats->remesh = r->stats;
+    return rc;
+}
+
 int sgi_mesh_to_gim(const sgi_trimesh *m, const sgi_gim_options *o, float *xyz, double *sphere,
                     sgi_gim_stats *stats, char *err, size_t errlen)
 {
     sgi_gim_stats dummy;
     if (!stats)
         stats = &dummy;
-    memset(stats, 0, sizeof *stats);
-    int n = o->size;
-    if (n < 65 || n > 1025 || ((n - 1) & (n - 2))) {
-        snprintf(err, errlen, "size %d: the geometry image is 2^k+1 from 65 to 1025", n);
-        return -1;
-    }
     double *s = sphere ? sphere : malloc(sizeof(double) * 3 * (size_t)m->nv);
-    if (!s) {
+    sgi_remesher r;
+    int rc = -1;
+    if (!s)
         snprintf(err, errlen, "out of memory");
-        return -1;
-    }
-    int rc = sgi_sphere_parametrize(m, &o->param, s, &stats->param, err, errlen);
-    if (rc == 0) {
-        if (o->param.progress)
-            o->param.progress(o->param.progress_ctx, "remeshing", 0, 1);
-        double t0 = sgi_seconds();
-        rc = sgi_remesh(m, s, n, &o->octa, xyz, &stats->remesh, err, errlen);
-        stats->seconds_remesh = sgi_seconds() - t0;
+    else if (sgi_mesh_to_remesher(m, o, 1, s, &r, stats, err, errlen) == 0) {
+        rc = sgi_gim_image(&r, 0, xyz, stats, err, errlen);
+        sgi_remesher_free(&r);
     }
     if (!sphere)
         free(s);

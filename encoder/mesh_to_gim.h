@@ -26,8 +26,20 @@ typedef struct {
 
 void sgi_gim_defaults(sgi_gim_options *o);
 
+/* Parametrize m on the sphere (sphere[3 nv]) and prepare its remeshing
+ * under the `rotations` best rotations of the sphere (remesh.h); stats
+ * cover both.  Returns 0, or -1 with err (r then needs no free). */
+int sgi_mesh_to_remesher(const sgi_trimesh *m, const sgi_gim_options *o, int rotations,
+                         double *sphere, sgi_remesher *r, sgi_gim_stats *stats, char *err,
+                         size_t errlen);
+
+/* r's image under rotation i into xyz[3 size^2], its time and rotation
+ * added to stats.  Returns 0, or -1 with err. */
+int sgi_gim_image(sgi_remesher *r, int i, float *xyz, sgi_gim_stats *stats, char *err,
+                  size_t errlen);
+
 /* Parametrize m on the sphere (sphere[3 nv], may be NULL) and resample it
- * into xyz[3 size^2].  Returns 0, or -1 with err. */
+ * into xyz[3 size^2] under the best rotation.  Returns 0, or -1 with err. */
 int sgi_mesh_to_gim(const sgi_trimesh *m, const sgi_gim_options *o, float *xyz, double *sphere,
                     sgi_gim_stats *stats, char *err, size_t errlen);
 

@@ -10,16 +10,19 @@
 #include "sgi_decoder.h"
 #include "surface_distance.h"
 
+/* one parametrization and the images of its best rotations: the best coded
+ * one kept in xyz and stream */
 typedef struct {
     const sgi_trimesh *m;
     sgi_gim_options go;
     const sgi_encode_params *cp;
-    int measure;
-    float *xyz;
+    int rotations, measure_all;
+    float *xyz, *trial;
     double *sphere;
     uint8_t *stream;
     size_t len;
-    sgi_candidate *c;
+    int count, kept;           /* candidates tried, best of them */
+    sgi_candidate c[SGI_ORIENT_MAX];
 } job;
 
 /* the symmetric surface distance from the mesh to the decoded stream, as
@@ -40,7 +43,7 @@ static double measure(const sgi_trimesh *m, const uint8_t *s, size_t len, int n)
         const sgi_info *in = sgi_decoder_info(&d);
         if (gim_from_decoded(im.samples, (int)im.grid, in->offset_bits, in->scale_bits, &g) == 0 &&
             gim_to_trimesh(&g, &dm) == 0 &&
-            sgi_surface_distance(m, &dm, SGI_CHOICE_SAMPLES, 1, &e) == 0)
+            sgi_surface_distance(m, &dm, SGI_CHOICE_SAMPLES, SGI_CHOICE_SEED, &e) == 0)
             psnr = e.psnr;
     }
     sgi_trimesh_free(&dm);
@@ -49,48 +52,93 @@ static double measure(const sgi_trimesh *m, const uint8_t *s, size_t len, int n)
     return psnr;
 }
 
+/* image, stream and (if there are others to beat) measure of candidate c
+ * under rotation i of r; 0, or -1 with c->err */
+static int code_rotation(job *j, sgi_remesher *r, const sgi_gim_stats *front, int i,
+                         sgi_candidate *c, uint8_t **stream, size_t *len)
+{
+    int n = j->go.size;
+    c->barrier = j->go.param.barrier;
+    c->rotation = i;
+    c->gim = *front;
+    if (sgi_gim_image(r, i, j->trial, &c->gim, c->err, sizeof c->err) < 0 ||
+        sgi_encode_image(j->trial, n, j->cp, stream, len, &c->code, c->err, sizeof c->err) < 0)
+        return -1;
+    if (j->measure_all || r->rotations > 1) {
+        c->psnr = measure(j->m, *stream, *len, n);
+        if (c->psnr < 0) {
+            snprintf(c->err, sizeof c->err, "out of memory measuring the decoded stream");
+            return -1;
+        }
+    }
+    c->ok = 1;
+    return 0;
+}
+
 static void *run(void *arg)
 {
     job *j = arg;
-    sgi_candidate *c = j->c;
     int n = j->go.size;
+    sgi_gim_stats front;
+    sgi_remesher r;
+    j->kept = -1;
+    j->c[0].barrier = j->go.param.barrier;
     j->xyz = malloc(sizeof(float) * 3 * (size_t)n * (size_t)n);
+    j->trial = malloc(sizeof(float) * 3 * (size_t)n * (size_t)n);
     j->sphere = malloc(sizeof(double) * 3 * (size_t)j->m->nv);
-    if (!j->xyz || !j->sphere) {
-        snprintf(c->err, sizeof c->err, "out of memory");
+    j->count = 1;
+    if (!j->xyz || !j->trial || !j->sphere) {
+        snprintf(j->c[0].err, sizeof j->c[0].err, "out of memory");
         return NULL;
     }
-    if (sgi_mesh_to_gim(j->m, &j->go, j->xyz, j->sphere, &c->gim, c->err, sizeof c->err) < 0 ||
-        sgi_encode_image(j->xyz, n, j->cp, &j->stream, &j->len, &c->code, c->err, sizeof c->err) < 0)
+    if (sgi_mesh_to_remesher(j->m, &j->go, j->rotations, j->sphere, &r, &front, j->c[0].err,
+                             sizeof j->c[0].err) < 0)
         return NULL;
-    if (j->measure && (c->psnr = measure(j->m, j->stream, j->len, n)) < 0) {
-        snprintf(c->err, sizeof c->err, "out of memory measuring the decoded stream");
-        return NULL;
+    j->count = r.rotations;
+    for (int i = 0; i < r.rotations; i++) {
+        uint8_t *s = NULL;
+        size_t len = 0;
+        sgi_candidate *c = &j->c[i];
+        if (code_rotation(j, &r, &front, i, c, &s, &len) < 0 ||
+            (j->kept >= 0 && c->psnr <= j->c[j->kept].psnr)) {
+            free(s);
+            continue;
+        }
+        float *t = j->xyz; /* the best so far */
+        j->xyz = j->trial, j->trial = t;
+        free(j->stream);
+        j->stream = s, j->len = len, j->kept = i;
     }
-    c->ok = 1;
+    sgi_remesher_free(&r);
     return NULL;
 }
 
 int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_encode_params *cp,
-                    const double *barriers, int nb, sgi_mesh_stream *out, char *err, size_t errlen)
+                    const double *barriers, int nb, int rotations, sgi_mesh_stream *out,
+                    char *err, size_t errlen)
 {
     memset(out, 0, sizeof *out);
-    if (nb < 1 || nb > SGI_MAX_CANDIDATES) {
-        snprintf(err, errlen, "%d barrier weights: 1 to %d", nb, SGI_MAX_CANDIDATES);
+    if (nb < 1 || nb > SGI_MAX_BARRIERS || rotations < 1 || rotations > SGI_ORIENT_MAX) {
+        snprintf(err, errlen, "%d barrier weights and %d rotations: 1 to %d and 1 to %d", nb,
+                 rotations, SGI_MAX_BARRIERS, SGI_ORIENT_MAX);
         return -1;
     }
-    job jobs[SGI_MAX_CANDIDATES];
-    pthread_t th[SGI_MAX_CANDIDATES];
-    int started[SGI_MAX_CANDIDATES] = {0};
+    job *jobs = calloc((size_t)nb, sizeof *jobs);
+    pthread_t th[SGI_MAX_BARRIERS];
+    int started[SGI_MAX_BARRIERS] = {0};
+    if (!jobs) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
     for (int i = 0; i < nb; i++) {
-        jobs[i] = (job){m, *go, cp, nb > 1, NULL, NULL, NULL, 0, &out->cand[i]};
+        jobs[i].m = m, jobs[i].go = *go, jobs[i].cp = cp;
+        jobs[i].rotations = rotations, jobs[i].measure_all = nb > 1;
         jobs[i].go.param.barrier = barriers[i];
-        out->cand[i].barrier = barriers[i];
         if (i > 0) /* one progress bar */
             jobs[i].go.param.progress = NULL;
     }
-    /* the first candidate in this thread, the others beside it (in turn if
-     * a thread cannot be had) */
+    /* the first parametrization in this thread, the others beside it (in
+     * turn if a thread cannot be had) */
     for (int i = 1; i < nb; i++)
         started[i] = pthread_create(&th[i], NULL, run, &jobs[i]) == 0;
     run(&jobs[0]);
@@ -100,27 +148,35 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
         else
             run(&jobs[i]);
     }
-    out->count = nb;
+    /* every candidate in order; the closest of the jobs' best kept */
+    job *k = NULL;
     out->kept = -1;
-    for (int i = 0; i < nb; i++)
-        if (out->cand[i].ok && (out->kept < 0 || out->cand[i].psnr > out->cand[out->kept].psnr))
-            out->kept = i;
-    for (int i = 0; i < nb; i++)
-        if (i != out->kept) {
+    for (int i = 0; i < nb; i++) {
+        job *j = &jobs[i];
+        int best = j->kept >= 0 && (out->kept < 0 || j->c[j->kept].psnr > out->cand[out->kept].psnr);
+        if (best)
+            out->kept = out->count + j->kept, k = j;
+        memcpy(out->cand + out->count, j->c, sizeof j->c[0] * (size_t)j->count);
+        out->count += j->count;
+    }
+    for (int i = 0; i < nb; i++) {
+        free(jobs[i].trial);
+        if (&jobs[i] != k) {
             free(jobs[i].xyz);
             free(jobs[i].sphere);
             free(jobs[i].stream);
         }
-    if (out->kept < 0) {
-        snprintf(err, errlen, "%s", out->cand[0].err);
-        return -1;
     }
-    job *k = &jobs[out->kept];
-    out->xyz = k->xyz;
-    out->sphere = k->sphere;
-    out->stream = k->stream;
-    out->len = k->len;
-    return 0;
+    int rc = 0;
+    if (!k) {
+        snprintf(err, errlen, "%s", out->cand[0].err);
+        rc = -1;
+    } else {
+        out->xyz = k->xyz, out->sphere = k->sphere;
+        out->stream = k->stream, out->len = k->len;
+    }
+    free(jobs);
+    return rc;
 }
 
 void sgi_mesh_stream_free(sgi_mesh_stream *s)

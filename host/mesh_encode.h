@@ -6,11 +6,15 @@
  * (its barrier weight, sphere_stretch.h) decides how the geometry image
  * samples long extremities, and which weight codes best depends on the
  * mesh: a stronger barrier is worth up to 1.5 dB on shapes with limbs and
- * necks and costs up to 0.7 dB on others.  So the mesh is parametrized
- * with each weight of a short list, in parallel, each geometry image is
- * coded to the budget, each stream is decoded and measured against the mesh
- * as sgi-metric measures it (symmetric RMS surface distance, area-uniform
- * samples), and the closest is kept.
+ * necks and costs up to 0.7 dB on others.  Where the sphere's rotation
+ * puts the image's seams and cone points matters too: the best few
+ * rotations (orient.h) sample the surface equally evenly and still code a
+ * shape up to a dB apart.  So the mesh is parametrized with each weight of
+ * a short list, in parallel, each parametrization is sampled under its best
+ * few rotations, each geometry image is coded to the budget, each stream is
+ * decoded and measured against the mesh as sgi-metric measures it
+ * (symmetric RMS surface distance, area-uniform samples), and the closest
+ * is kept.
  */
 #ifndef SGI_MESH_ENCODE_H
 #define SGI_MESH_ENCODE_H
@@ -22,16 +26,23 @@
 #include "sgi_encoder.h"
 #include "sgi_mesh.h"
 
-#define SGI_MAX_CANDIDATES 4
+#define SGI_MAX_BARRIERS 4
+#define SGI_MAX_CANDIDATES (SGI_MAX_BARRIERS * SGI_ORIENT_MAX)
 #define SGI_CHOICE_SAMPLES 100000 /* per direction: repeated seeds agree to ~0.1 dB */
+/* the choice's own samples, apart from sgi-metric's default seed (1), so a
+ * benchmark measuring the kept stream does not reuse the points that chose it */
+#define SGI_CHOICE_SEED 1000
 
 /* the weight tried beside the parametrization's default (sgi_param_defaults)
  * when none is given: strong enough to keep limbs and necks from being
  * squeezed */
 #define SGI_STRONG_BARRIER 2e-4
+#define SGI_ROTATIONS 1 /* rotations coded per parametrization, by default: more
+                        * measured +0.03 dB on average for 0.8 s each */
 
 typedef struct {
     double barrier;
+    int rotation;          /* rank among its parametrization's rotations, 0 best */
     double psnr;           /* decoded stream against the mesh (dB); 0 if not measured */
     int ok;                /* parametrized, remeshed and coded */
     char err[256];         /* why not */
@@ -41,7 +52,7 @@ typedef struct {
 
 typedef struct {
     float *xyz;            /* the kept candidate's geometry image, go->size^2 xyz */
-    double *sphere;        /* its spherical map, xyz per mesh vertex */
+    double *sphere;        /* its spherical map, xyz per mesh vertex, unrotated */
     uint8_t *stream;       /* its stream */
     size_t len;
     int kept, count;       /* index into cand[], candidates tried */
@@ -49,13 +60,15 @@ typedef struct {
 } sgi_mesh_stream;
 
 /* Encode m with go's image options and cp's coding options, parametrized
- * with each of the nb (1..SGI_MAX_CANDIDATES) barrier weights; with one
- * weight nothing is measured.  go's progress callback sees the first
- * candidate only.  Returns 0 (a failed candidate is reported in its cand[]
- * entry and passed over), or -1 with err when every candidate failed. */
+ * with each of the nb (1..SGI_MAX_BARRIERS) barrier weights, each sampled
+ * under its `rotations` (1..SGI_ORIENT_MAX) best rotations; with one
+ * candidate in all nothing is measured.  go's progress callback sees the
+ * first parametrization only.  Returns 0 (a failed candidate is reported in
+ * its cand[] entry and passed over), or -1 with err when every candidate
+ * failed. */
 int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_encode_params *cp,
-                    const double *barriers, int nb, sgi_mesh_stream *out, char *err,
-                    size_t errlen);
+                    const double *barriers, int nb, int rotations, sgi_mesh_stream *out,
+                    char *err, size_t errlen);
 void sgi_mesh_stream_free(sgi_mesh_stream *s);
 
 #endif

@@ -6,7 +6,7 @@ BIN=${BIN:-build/bin}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 # every check below, counted: a check that is skipped fails the suite too
-PLANNED=125
+PLANNED=130
 pass=0
 fail=0
 
@@ -100,25 +100,36 @@ says "not an sgi stream" "bad magic named"
 # meshes (the CGAL test meshes; MESHES points at them)
 MESHES=${MESHES:-meshes}
 expect 0 "encode a mesh" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow.sgi" --size 65 --bytes 1200 \
-    --write-gim "$T/cow.pfm" --write-sphere "$T/cow-sphere.off" --write-png "$T/cow.png" -v
+    --rotations 3 --write-gim "$T/cow.pfm" --write-sphere "$T/cow-sphere.off" --write-png "$T/cow.png" -v
 says "parametrization" "progress of the long stages"
 says "stretch efficiency" "-v reports the parametrization"
-# two parametrizations, each stream measured against the mesh, the closer kept
-says "barrier 5e-06: [0-9.]* dB; 0.0002: [0-9.]* dB (measured against the mesh); kept" \
-    "both barrier weights measured"
+# two parametrizations under their best rotations, each stream measured
+# against the mesh, the closest kept
+says "barrier 5e-06: [0-9.]*\( / [0-9.]*\)* dB; 0.0002: [0-9.]*\( / [0-9.]*\)* dB (by rotation, measured against the mesh); kept" \
+    "both barrier weights measured under each rotation"
 line=$(grep 'measured against the mesh' "$T/err")
-kept=$(echo "$line" | sed 's/.*kept //')
-best=$(echo "$line" | sed 's/.*barrier 5e-06: \([0-9.]*\) dB; 0.0002: \([0-9.]*\) dB.*/\1 \2/' |
-    awk '{print ($2 > $1) ? "0.0002" : "5e-06"}')
-if [ "$kept" = "$best" ]; then pass=$((pass + 1)); else
-    fail=$((fail + 1)); echo "FAIL: kept barrier $kept, the closer stream was $best: $line"; fi
-# --barrier fixes the weight: one parametrization, and the very stream kept above
+kept=$(echo "$line" | sed 's/.*kept \([^,]*\), rotation \([0-9]\)$/\1 \2/')
+best=$(echo "$line" | sed 's/.*barrier \(.*\) dB (by rotation.*/\1/' | tr ';' '\n' |
+    awk -F: '{w = $1; gsub(/ /, "", w); n = split($2, p, "/"); for (i = 1; i <= n; i++)
+        if (p[i] + 0 > b) { b = p[i] + 0; k = w " " i }} END {print k}')
+if [ -n "$best" ] && [ "$kept" = "$best" ]; then pass=$((pass + 1)); else
+    fail=$((fail + 1)); echo "FAIL: kept $kept, the closest stream was $best: $line"; fi
+if echo "$line" | grep -q '5e-06: [0-9.]* / [0-9.]*'; then pass=$((pass + 1)); else
+    fail=$((fail + 1)); echo "FAIL: one rotation coded where three were asked: $line"; fi
+kw=${kept% *}
+# --barrier fixes the weight (its rotations still compared): the very stream kept above
 expect 0 "encode with the kept barrier alone" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cowk.sgi" \
-    --size 65 --bytes 1200 --barrier "$kept"
+    --size 65 --bytes 1200 --barrier "$kw" --rotations 3
 if cmp -s "$T/cow.sgi" "$T/cowk.sgi"; then pass=$((pass + 1)); else
-    fail=$((fail + 1)); echo "FAIL: --barrier $kept does not give the stream the search kept"; fi
+    fail=$((fail + 1)); echo "FAIL: --barrier $kw does not give the stream the search kept"; fi
+says "barrier $kw: [0-9.]* / [0-9.]*.*kept $kw, rotation ${kept#* }" "--barrier compares its rotations alone"
+# and one rotation of one weight is one candidate: nothing to measure
+expect 0 "encode one candidate" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow1.sgi" \
+    --size 65 --bytes 1200 --barrier "$kw" --rotations 1
 if grep -q 'measured against the mesh' "$T/err"; then
-    fail=$((fail + 1)); echo "FAIL: --barrier still tried more than one weight"; else pass=$((pass + 1)); fi
+    fail=$((fail + 1)); echo "FAIL: --barrier --rotations 1 still measured candidates"; else pass=$((pass + 1)); fi
+expect 2 "too many rotations" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow1.sgi" --rotations 4
+says "rotations takes a count from 1 to 3" "rotation count range named"
 for f in cow.sgi cow.pfm cow-sphere.off cow.png; do
     if [ -s "$T/$f" ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $f not written"; fi
 done

@@ -12,6 +12,7 @@
 #include <cmocka.h>
 
 #include "gim.h"
+#include "density.h"
 #include "gim_stretch.h"
 #include "helpers.h"
 #include "mesh_to_gim.h"
@@ -39,7 +40,9 @@ static void bijective_on_real_meshes(void **state)
 {
     (void)state;
     const char *names[] = {"cow", "camel", "fandisk"};
-    const double floor[] = {0.41, 0.26, 0.81}; /* measured 0.433, 0.278, 0.854 */
+    /* measured 0.421, 0.264, 0.797: below the even-by-area maps' 0.433, 0.278
+     * and 0.854, as the curvature-adapted density (density.h) asks */
+    const double floor[] = {0.40, 0.25, 0.76};
     for (size_t i = 0; i < sizeof names / sizeof *names; i++) {
         sgi_trimesh m = load(names[i]);
         double *s = malloc(sizeof(double) * 3 * (size_t)m.nv);
@@ -102,6 +105,120 @@ static void stretch_sees_slivers(void **state)
     double e = sgi_tri_stretch(a, b, c, a, b, c); /* the identity: L2^2 = 1, times the area */
     double area = 0.5e-4;
     assert_true(fabs(e - area) < 0.01 * area);
+}
+
+/* the analytic shape s as a closed mesh (the geometry image's triangles,
+ * twins welded) */
+static sgi_trimesh shape_mesh(gim_shape s, int n)
+{
+    gim g;
+    sgi_trimesh m;
+    assert_int_equal(gim_make_shape(s, n, &g), 0);
+    assert_int_equal(gim_to_trimesh(&g, &m), 0);
+    gim_free(&g);
+    return m;
+}
+
+/* the vertex of m nearest direction d */
+static int vertex_toward(const sgi_trimesh *m, const double d[3])
+{
+    int best = 0;
+    double bd = -INFINITY;
+    for (int i = 0; i < m->nv; i++) {
+        const double *p = m->v + 3 * i;
+        double c = (p[0] * d[0] + p[1] * d[1] + p[2] * d[2]) / sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+        if (c > bd)
+            bd = c, best = i;
+    }
+    return best;
+}
+
+/* The sampling density follows curvature: even on a sphere, high at a
+ * rounded cube's corners and 1 on its flat faces, never outside
+ * [1, SGI_DENSITY_MAX], and all 1 with exponent 0. */
+static void density_follows_curvature(void **state)
+{
+    (void)state;
+    sgi_trimesh sp = shape_mesh(GIM_SPHERE, 65), cube = shape_mesh(GIM_SUPERQUADRIC, 65);
+    double *rho = malloc(sizeof(double) * (size_t)(sp.nv > cube.nv ? sp.nv : cube.nv));
+    assert_int_equal(sgi_sampling_density(&sp, SGI_DENSITY_EXPONENT, rho), 0);
+    double hi = 0;
+    for (int i = 0; i < sp.nv; i++)
+        hi = fmax(hi, rho[i]);
+    print_message("sphere: density at most %.3f\n", hi);
+    assert_true(hi < 1.2);
+    assert_int_equal(sgi_sampling_density(&cube, SGI_DENSITY_EXPONENT, rho), 0);
+    const double corner[3] = {1, 1, 1}, face[3] = {1, 0, 0};
+    double rc = rho[vertex_toward(&cube, corner)], rf = rho[vertex_toward(&cube, face)];
+    print_message("rounded cube: density %.3f at a corner, %.3f at a face's centre\n", rc, rf);
+    assert_true(rc > 3);
+    assert_true(rf == 1);
+    for (int i = 0; i < cube.nv; i++)
+        assert_true(rho[i] >= 1 && rho[i] <= SGI_DENSITY_MAX);
+    assert_int_equal(sgi_sampling_density(&cube, 0, rho), 0);
+    for (int i = 0; i < cube.nv; i++)
+        assert_true(rho[i] == 1);
+    free(rho);
+    sgi_trimesh_free(&sp);
+    sgi_trimesh_free(&cube);
+}
+
+/* The rotations a remesher offers are proper rotations, distinct, ranked
+ * by the efficiency they report; its first image is the one the one-call
+ * remesh makes, and the others are different images of the same surface. */
+static void rotations_ranked_and_distinct(void **state)
+{
+    (void)state;
+    sgi_trimesh m = load("cow");
+    double *s = malloc(sizeof(double) * 3 * (size_t)m.nv);
+    sgi_gim_options o;
+    sgi_gim_defaults(&o);
+    o.size = 129;
+    sgi_gim_stats st;
+    sgi_remesher r;
+    char err[512];
+    if (sgi_mesh_to_remesher(&m, &o, SGI_ORIENT_MAX, s, &r, &st, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    assert_true(r.rotations >= 2 && r.rotations <= SGI_ORIENT_MAX);
+    size_t bytes = sizeof(float) * 3 * 129 * 129;
+    float *one = malloc(bytes), *img[SGI_ORIENT_MAX];
+    assert_int_equal(sgi_remesh(&m, s, 129, &o.octa, one, NULL, err, sizeof err), 0);
+    for (int i = 0; i < r.rotations; i++) {
+        const double *R = r.R[i];
+        for (int a = 0; a < 3; a++)
+            for (int b = 0; b < 3; b++) {
+                double d = R[a] * R[b] + R[3 + a] * R[3 + b] + R[6 + a] * R[6 + b];
+                assert_true(fabs(d - (a == b)) < 1e-9);
+            }
+        double det = R[0] * (R[4] * R[8] - R[5] * R[7]) - R[1] * (R[3] * R[8] - R[5] * R[6]) +
+                     R[2] * (R[3] * R[7] - R[4] * R[6]);
+        assert_true(fabs(det - 1) < 1e-9);
+        if (i > 0)
+            assert_true(r.efficiency[i] <= r.efficiency[i - 1]);
+        for (int j = 0; j < i; j++) { /* trace(Ri^T Rj) = 1 + 2 cos(angle) */
+            double t = 0;
+            for (int k = 0; k < 9; k++)
+                t += r.R[i][k] * r.R[j][k];
+            assert_true(acos(fmax(-1, fmin(1, (t - 1) / 2))) >= SGI_ORIENT_SAME);
+        }
+        img[i] = malloc(bytes);
+        assert_int_equal(sgi_gim_image(&r, i, img[i], &st, err, sizeof err), 0);
+        assert_memory_equal(st.remesh.rotation, R, sizeof st.remesh.rotation);
+        /* the efficiency reported is the image's own, on its 129 x 129 grid */
+        assert_true(fabs(sgi_gim_stretch_efficiency(img[i], 129) - r.efficiency[i]) < 1e-6);
+        if (i == 0)
+            assert_memory_equal(img[0], one, bytes);
+        else
+            assert_true(memcmp(img[i], img[0], bytes) != 0);
+        print_message("cow: rotation %d, efficiency %.4f\n", i + 1, r.efficiency[i]);
+    }
+    assert_int_equal(sgi_gim_image(&r, r.rotations, one, &st, err, sizeof err), -1);
+    for (int i = 0; i < r.rotations; i++)
+        free(img[i]);
+    free(one);
+    sgi_remesher_free(&r);
+    free(s);
+    sgi_trimesh_free(&m);
 }
 
 typedef struct {
@@ -182,28 +299,30 @@ static result end_to_end(const char *name, size_t bytes, int n)
 static void bunny_end_to_end(void **state)
 {
     (void)state;
-    result r = end_to_end("bunny00", 3000, 513); /* measured 0.702, 93.06 dB, 66.78 dB */
-    assert_true(r.efficiency > 0.67 && r.efficiency < 0.75);
-    assert_true(r.psnr > 92.55 && r.psnr < 96);
+    result r = end_to_end("bunny00", 3000, 513); /* measured 0.661, 94.43 dB, 67.08 dB */
+    assert_true(r.efficiency > 0.64 && r.efficiency < 0.75);
+    assert_true(r.psnr > 93.9 && r.psnr < 97);
     assert_true(r.ba < 1.3 * r.ab);
-    assert_true(r.coded > 66.3 && r.coded < 69.8);
+    assert_true(r.coded > 66.6 && r.coded < 70.1);
 }
 
 static void camel_end_to_end(void **state)
 {
     (void)state;
-    result r = end_to_end("camel", 3000, 513); /* measured 0.316, 84.14 dB, 60.26 dB */
-    assert_true(r.efficiency > 0.30 && r.efficiency < 0.34);
-    assert_true(r.psnr > 83.6 && r.psnr < 87);
+    result r = end_to_end("camel", 3000, 513); /* measured 0.298, 86.15 dB, 60.59 dB */
+    assert_true(r.efficiency > 0.28 && r.efficiency < 0.34);
+    assert_true(r.psnr > 85.6 && r.psnr < 89);
     assert_true(r.ba < 1.3 * r.ab);
-    assert_true(r.coded > 59.8 && r.coded < 63.3);
+    assert_true(r.coded > 60.1 && r.coded < 63.6);
 }
 
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(stretch_sees_slivers),
+        cmocka_unit_test(density_follows_curvature),
         cmocka_unit_test(bijective_on_real_meshes),
+        cmocka_unit_test(rotations_ranked_and_distinct),
         cmocka_unit_test(bunny_end_to_end),
         cmocka_unit_test(camel_end_to_end),
     };

@@ -38,6 +38,12 @@ static void usage(FILE *f)
             "                      compression (0: stretch alone); default: parametrize\n"
             "                      with 5e-6 and with 2e-4 in parallel, code both, keep\n"
             "                      the stream whose decoded surface is closest to the mesh\n"
+            "  --density E         sample the surface more densely where it curves: density\n"
+            "                      (curvature / median)^E, 1 to 8 (default 0.667; 0: even\n"
+            "                      by area)\n"
+            "  --rotations K       code each parametrization under the K (1 to 3, default 1)\n"
+            "                      best turns of its sphere and keep the closest stream;\n"
+            "                      each turn past the first costs about 1 s at 513x513\n"
             "  --write-gim F.pfm   also write the geometry image\n"
             "  --write-sphere F    also write the spherical parametrization (.off .obj .ply)\n"
             "  --write-png F.png   also write the geometry image shaded, as a picture\n"
@@ -68,8 +74,9 @@ typedef struct {
     int domain_set; /* --domain given */
     sgi_encode_params code;
     sgi_gim_options gim;
-    double barriers[SGI_MAX_CANDIDATES]; /* the parametrization's barrier weights to try */
+    double barriers[SGI_MAX_BARRIERS]; /* the parametrization's barrier weights to try */
     int nbarriers;
+    int rotations;                     /* of the sphere, coded per parametrization */
 } options;
 
 /* the long stages, on stderr: the parametrization's vertices as they reach
@@ -109,8 +116,8 @@ static void print_front_end(const sgi_mesh_stream *ms, const sgi_gim_options *go
     fprintf(stderr, "); peak memory %ld MB\n", peak_rss_mb());
 }
 
-/* the parametrizations tried, and which was kept (stderr, always: it is
- * the encoder's main decision) */
+/* the candidates tried, and which was kept (stderr, always: it is the
+ * encoder's main decision): each barrier weight's PSNR under each rotation */
 static void print_candidates(const sgi_mesh_stream *ms)
 {
     if (ms->count < 2)
@@ -118,12 +125,16 @@ static void print_candidates(const sgi_mesh_stream *ms)
     fprintf(stderr, "sgi-encode: barrier");
     for (int i = 0; i < ms->count; i++) {
         const sgi_candidate *c = &ms->cand[i];
+        if (c->rotation == 0)
+            fprintf(stderr, "%s %g:", i ? " dB;" : "", c->barrier);
         if (c->ok)
-            fprintf(stderr, "%s %g: %.2f dB", i ? ";" : "", c->barrier, c->psnr);
+            fprintf(stderr, "%s %.2f", c->rotation ? " /" : "", c->psnr);
         else
-            fprintf(stderr, "%s %g: failed (%s)", i ? ";" : "", c->barrier, c->err);
+            fprintf(stderr, "%s failed (%s)", c->rotation ? " /" : "", c->err);
     }
-    fprintf(stderr, " (measured against the mesh); kept %g\n", ms->cand[ms->kept].barrier);
+    const sgi_candidate *k = &ms->cand[ms->kept];
+    fprintf(stderr, " dB (by rotation, measured against the mesh); kept %g, rotation %d\n",
+            k->barrier, k->rotation + 1);
 }
 
 /* the spherical parametrization as sampled: turned the way the remesher
@@ -167,7 +178,8 @@ static int from_mesh(const options *o, gim *g, uint8_t **s, size_t *len, sgi_enc
     go.param.progress = on_progress;
     go.param.progress_ctx = &sp;
     sgi_mesh_stream ms;
-    int rc = sgi_encode_mesh(&m, &go, &o->code, o->barriers, o->nbarriers, &ms, err, errlen);
+    int rc = sgi_encode_mesh(&m, &go, &o->code, o->barriers, o->nbarriers, o->rotations, &ms, err,
+                             errlen);
     if (rc == 0) {
         if (o->verbose)
             print_front_end(&ms, &go, t1 - t0);
@@ -223,6 +235,7 @@ static int parse_args(int argc, char **argv, options *o)
     o->barriers[0] = o->gim.param.barrier;
     o->barriers[1] = SGI_STRONG_BARRIER;
     o->nbarriers = 2;
+    o->rotations = SGI_ROTATIONS;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         int c;
@@ -270,6 +283,17 @@ static int parse_args(int argc, char **argv, options *o)
             if (number(a, argv[++i], 0, 1, &o->barriers[0]) < 0)
                 return CLI_USAGE;
             o->nbarriers = 1;
+        } else if (!strcmp(a, "--density") && v) {
+            if (number(a, argv[++i], 0, 2, &o->gim.param.density) < 0)
+                return CLI_USAGE;
+        } else if (!strcmp(a, "--rotations") && v) {
+            long k = cli_parse_count(argv[++i], SGI_ORIENT_MAX);
+            if (k < 1) {
+                fprintf(stderr, "sgi-encode: --rotations takes a count from 1 to %d, not '%s'\n",
+                        SGI_ORIENT_MAX, v);
+                return CLI_USAGE;
+            }
+            o->rotations = (int)k;
         } else if (!strcmp(a, "--write-gim") && v) {
             o->write_gim = argv[++i];
         } else if (!strcmp(a, "--write-sphere") && v) {

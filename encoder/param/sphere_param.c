@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "density.h"
 #include "spherical.h"
 #include "sphere_stretch.h"
 #include "timer.h"
@@ -22,6 +23,7 @@ typedef struct {
     int count;
     int *faces;    /* scratch: the current mesh's faces */
     sgi_barrier barrier;
+    double *rho;   /* sampling density asked of each vertex (density.h) */
 } embed;
 
 void sgi_param_defaults(sgi_param_options *o)
@@ -31,6 +33,7 @@ void sgi_param_defaults(sgi_param_options *o)
     o->max_sweeps = 20;
     o->final_sweeps = 3;
     o->barrier = 5e-6;
+    o->density = SGI_DENSITY_EXPONENT;
     o->progress = NULL;
     o->progress_ctx = NULL;
 }
@@ -51,7 +54,10 @@ static double face_energy(const embed *e, const double *a, const double *b, cons
     if (!positive(a, b, c))
         return INFINITY;
     const double *q = e->m->v;
-    return sgi_tri_energy(&e->barrier, a, b, c, q + 3 * ia, q + 3 * ib, q + 3 * ic);
+    /* a face asking for density r wants r times the sphere area its
+     * surface area alone would get, so its energy is weighted by r^2 */
+    double r = (e->rho[ia] + e->rho[ib] + e->rho[ic]) / 3;
+    return r * r * sgi_tri_energy(&e->barrier, a, b, c, q + 3 * ia, q + 3 * ib, q + 3 * ic);
 }
 
 /* energy of the faces around v with v at x (INFINITY if any folds) */
@@ -368,9 +374,10 @@ int sgi_sphere_parametrize(const sgi_trimesh *m, const sgi_param_options *o, dou
         return -1;
     double t1 = sgi_seconds();
     embed e = {m, o, pm, sphere, malloc(sizeof(int) * (size_t)m->nv), 0,
-               malloc(sizeof(int) * 6 * (size_t)m->nv), {o->barrier, 1}};
+               malloc(sizeof(int) * 6 * (size_t)m->nv), {o->barrier, 1},
+               malloc(sizeof(double) * (size_t)m->nv)};
     int rc = -1;
-    if (!e.order || !e.faces)
+    if (!e.order || !e.faces || !e.rho || sgi_sampling_density(m, o->density, e.rho) < 0)
         snprintf(err, errlen, "out of memory");
     else if (embed_all(&e, err, errlen) == 0) {
         if (sgi_sphere_check(m, sphere, stats) < 0)
@@ -386,6 +393,7 @@ int sgi_sphere_parametrize(const sgi_trimesh *m, const sgi_param_options *o, dou
         stats->stretch_efficiency = sgi_sphere_stretch_efficiency(m, sphere);
     free(e.order);
     free(e.faces);
+    free(e.rho);
     sgi_pm_free(pm);
     return rc;
 }

@@ -8,7 +8,8 @@
  * kernel of its spherical 1-ring, so the map stays one-to-one; the L2
  * stretch (Sander et al. 2001) of the sphere-to-surface map, measured as
  * sphere_stretch.h does so that slivers on the sphere cost what they
- * should, is minimised locally after each insertion and globally, until
+ * should, and weighted by the sampling density each face asks for
+ * (density.h), is minimised locally after each insertion and globally, until
  * it settles, each time the vertex count has grown by 1.5x.  Every move
  * keeps every spherical triangle positively oriented.
  */
@@ -33,6 +34,9 @@ typedef struct {
     int final_sweeps; /* and after the last insertion (default 3) */
     double barrier;   /* weight of the barrier against extreme compression
                        * (sphere_stretch.h; default 5e-6, 0: none) */
+    double density;   /* exponent of the sampling density asked of each
+                       * face, from the curvature (density.h; default 2/3,
+                       * 0: even by area) */
     sgi_progress_fn progress; /* NULL: none */
     void *progress_ctx;
 } sgi_param_options;

@@ -141,7 +141,46 @@ static double refine(scorer *S, double R[9], double best)
     return best;
 }
 
-int sgi_orient_sphere(sgi_locator *L, const double *dir, int n, double R[9], sgi_orient_stats *st)
+/* the angle of the rotation that takes A to B */
+static double angle_between(const double A[9], const double B[9])
+{
+    double t = 0; /* trace(A^T B) = 1 + 2 cos(angle) */
+    for (int i = 0; i < 9; i++)
+        t += A[i] * B[i];
+    double c = (t - 1) / 2;
+    return acos(c > 1 ? 1 : c < -1 ? -1 : c);
+}
+
+/* insert R (efficiency e) into the k-long list of distinct rotations sorted
+ * best first; a rotation near one already listed counts once, at the better
+ * efficiency; ties keep the earlier */
+static void list_insert(double (*R)[9], double *eff, int *count, int k, const double C[9], double e)
+{
+    for (int j = 0; j < *count; j++)
+        if (angle_between(R[j], C) < SGI_ORIENT_SAME) {
+            if (e <= eff[j])
+                return;
+            memmove(R + j, R + j + 1, sizeof R[0] * (size_t)(*count - 1 - j));
+            memmove(eff + j, eff + j + 1, sizeof eff[0] * (size_t)(*count - 1 - j));
+            (*count)--;
+            break;
+        }
+    int j = *count;
+    while (j > 0 && e > eff[j - 1])
+        j--;
+    if (j >= k)
+        return;
+    int tail = *count < k ? *count - j : k - 1 - j;
+    memmove(R + j + 1, R + j, sizeof R[0] * (size_t)tail);
+    memmove(eff + j + 1, eff + j, sizeof eff[0] * (size_t)tail);
+    memcpy(R[j], C, sizeof R[0]);
+    eff[j] = e;
+    if (*count < k)
+        (*count)++;
+}
+
+int sgi_orient_sphere(sgi_locator *L, const double *dir, int n, int k, double (*R)[9], double *eff,
+                      sgi_orient_stats *st)
 {
     static const double identity[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
     scorer coarse, fine;
@@ -149,7 +188,8 @@ int sgi_orient_sphere(sgi_locator *L, const double *dir, int n, double R[9], sgi
     memset(&coarse, 0, sizeof coarse);
     memset(&fine, 0, sizeof fine);
     memset(st, 0, sizeof *st);
-    memcpy(R, identity, sizeof identity);
+    if (k < 1 || k > SGI_ORIENT_MAX)
+        return -1;
     if (scorer_init(&coarse, L, dir, n, 65) < 0 || scorer_init(&fine, L, dir, n, 129) < 0)
         goto done;
     /* the best few of the candidates (the identity first) on the coarse image */
@@ -174,18 +214,16 @@ int sgi_orient_sphere(sgi_locator *L, const double *dir, int n, double R[9], sgi
                 break;
             }
     }
+    /* the identity unrefined, then each refined candidate */
     st->before = score(&fine, identity);
-    double best = st->before;
+    rc = 0;
+    list_insert(R, eff, &rc, k, identity, st->before);
     for (int j = 0; j < REFINED; j++) {
         double e = refine(&fine, top[j], score(&fine, top[j]));
-        if (e > best) {
-            best = e;
-            memcpy(R, top[j], sizeof top[j]);
-        }
+        list_insert(R, eff, &rc, k, top[j], e);
     }
-    st->after = best;
+    st->after = eff[0];
     st->evaluations = coarse.evaluations + fine.evaluations;
-    rc = 0;
 done:
     scorer_free(&coarse);
     scorer_free(&fine);

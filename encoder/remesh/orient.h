@@ -10,6 +10,8 @@
  * encoder rotates it to the orientation whose geometry image has the best
  * stretch efficiency (gim_stretch.h): quasi-uniform rotations scored on a
  * 65 x 65 image, the best few refined by a pattern search on 129 x 129.
+ * Rotations of nearly equal efficiency can code a shape up to a dB apart,
+ * so the search returns its best few for the encoder to code and compare.
  */
 #ifndef SGI_ORIENT_H
 #define SGI_ORIENT_H
@@ -21,10 +23,17 @@ typedef struct {
     int evaluations;      /* images scored */
 } sgi_orient_stats;
 
-/* R (row-major) for the n x n grid whose sample (x, y) lies in direction
- * dir[3 (y n + x) ..] on the sphere: sample s is taken at R s.  Returns
- * 0, or -1 (out of memory, or a point could not be located). */
-int sgi_orient_sphere(sgi_locator *L, const double *dir, int n, double R[9], sgi_orient_stats *st);
+#define SGI_ORIENT_MAX 3     /* rotations refined, so the most a search can return */
+#define SGI_ORIENT_SAME 0.05 /* rotations closer than this (radians) count as one */
+
+/* The k (1..SGI_ORIENT_MAX) best distinct rotations R[i] (row-major, best
+ * first) for the n x n grid whose sample (x, y) lies in direction
+ * dir[3 (y n + x) ..] on the sphere: under R[i], sample s is taken at
+ * R[i] s, and the 129 x 129 image has efficiency eff[i].  Returns how many
+ * were found (at least 1), or -1 (out of memory, or a point could not be
+ * located). */
+int sgi_orient_sphere(sgi_locator *L, const double *dir, int n, int k, double (*R)[9], double *eff,
+                      sgi_orient_stats *st);
 
 /* R p */
 void sgi_rotate(const double R[9], const double *p, double *out);

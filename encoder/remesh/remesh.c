@@ -5,51 +5,76 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "orient.h"
 #include "sgi_grid.h"
-#include "sphere_locate.h"
 #include "timer.h"
 
-int sgi_remesh(const sgi_trimesh *m, const double *sphere, int n, const sgi_octa_options *o,
-               float *xyz, sgi_remesh_stats *stats, char *err, size_t errlen)
+int sgi_remesh_check_size(int n, char *err, size_t errlen)
 {
-    sgi_remesh_stats dummy;
-    if (!stats)
-        stats = &dummy;
-    memset(stats, 0, sizeof *stats);
-    double *dir = malloc(sizeof(double) * 3 * (size_t)n * n);
-    double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-    sgi_locator L;
-    int rc = -1;
-    if (sgi_locator_init(&L, m, sphere) < 0) {
-        snprintf(err, errlen, "point location failed: the spherical map is not a triangulation");
-        goto done;
+    if (n >= 65 && n <= 1025 && !((n - 1) & (n - 2)))
+        return 0;
+    snprintf(err, errlen, "size %d: the geometry image is 2^k+1 from 65 to 1025", n);
+    return -1;
+}
+
+int sgi_remesher_init(sgi_remesher *r, const sgi_trimesh *m, const double *sphere, int n,
+                      const sgi_octa_options *o, int rotations, char *err, size_t errlen)
+{
+    static const double identity[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    memset(r, 0, sizeof *r);
+    if (sgi_remesh_check_size(n, err, errlen) < 0)
+        return -1;
+    if (rotations < 1 || rotations > SGI_ORIENT_MAX) {
+        snprintf(err, errlen, "%d rotations: 1 to %d", rotations, SGI_ORIENT_MAX);
+        return -1;
     }
-    if (!dir || sgi_octa_map(n, o, dir, &stats->octa_efficiency) < 0) {
+    r->n = n;
+    r->rotations = 1;
+    memcpy(r->R[0], identity, sizeof identity);
+    if (sgi_locator_init(&r->L, m, sphere) < 0) {
+        snprintf(err, errlen, "point location failed: the spherical map is not a triangulation");
+        goto fail;
+    }
+    r->dir = malloc(sizeof(double) * 3 * (size_t)n * n);
+    if (!r->dir || sgi_octa_map(n, o, r->dir, &r->stats.octa_efficiency) < 0) {
         snprintf(err, errlen, "out of memory");
-        goto done;
+        goto fail;
     }
     if (o->orient) {
         double t0 = sgi_seconds();
         sgi_orient_stats os;
-        if (sgi_orient_sphere(&L, dir, n, R, &os) < 0) {
+        r->rotations = sgi_orient_sphere(&r->L, r->dir, n, rotations, r->R, r->efficiency, &os);
+        if (r->rotations < 1) {
             snprintf(err, errlen, "orienting the sphere failed: out of memory, or a point off the map");
-            goto done;
+            goto fail;
         }
-        stats->orient_before = os.before;
-        stats->orient_after = os.after;
-        stats->seconds_orient = sgi_seconds() - t0;
+        r->stats.orient_before = os.before;
+        r->stats.orient_after = os.after;
+        r->stats.seconds_orient = sgi_seconds() - t0;
     }
-    int hint = -1;
+    return 0;
+fail:
+    sgi_remesher_free(r);
+    return -1;
+}
+
+int sgi_remesher_image(sgi_remesher *r, int i, float *xyz, char *err, size_t errlen)
+{
+    int n = r->n, hint = -1;
+    if (i < 0 || i >= r->rotations) {
+        snprintf(err, errlen, "rotation %d of %d", i, r->rotations);
+        return -1;
+    }
+    const double *R = r->R[i];
+    long steps0 = r->L.steps;
     for (int y = 0; y < n; y++)
         for (int x = 0; x < n; x++) {
             if (sgi_grid_is_copy(n, x, y))
                 continue;
             double s[3], q[3];
-            sgi_rotate(R, dir + 3 * ((size_t)y * n + x), s);
-            if (sgi_locate(&L, s, &hint, q) < 0) {
+            sgi_rotate(R, r->dir + 3 * ((size_t)y * n + x), s);
+            if (sgi_locate(&r->L, s, &hint, q) < 0) {
                 snprintf(err, errlen, "sample (%d, %d) could not be located on the sphere", x, y);
-                goto done;
+                return -1;
             }
             for (int k = 0; k < 3; k++)
                 xyz[3 * ((size_t)y * n + x) + k] = (float)q[k];
@@ -61,11 +86,28 @@ int sgi_remesh(const sgi_trimesh *m, const double *sphere, int n, const sgi_octa
                 sgi_grid_canonical(n, &cx, &cy);
                 memcpy(xyz + 3 * ((size_t)y * n + x), xyz + 3 * ((size_t)cy * n + cx), 3 * sizeof(float));
             }
-    stats->walk_steps = L.steps;
-    memcpy(stats->rotation, R, sizeof R);
-    rc = 0;
-done:
-    sgi_locator_free(&L);
-    free(dir);
+    r->stats.walk_steps = r->L.steps - steps0;
+    memcpy(r->stats.rotation, R, sizeof r->stats.rotation);
+    r->stats.orient_after = r->efficiency[i]; /* 0 when not oriented */
+    return 0;
+}
+
+void sgi_remesher_free(sgi_remesher *r)
+{
+    sgi_locator_free(&r->L);
+    free(r->dir);
+    r->dir = NULL;
+}
+
+int sgi_remesh(const sgi_trimesh *m, const double *sphere, int n, const sgi_octa_options *o,
+               float *xyz, sgi_remesh_stats *stats, char *err, size_t errlen)
+{
+    sgi_remesher r;
+    if (sgi_remesher_init(&r, m, sphere, n, o, 1, err, errlen) < 0)
+        return -1;
+    int rc = sgi_remesher_image(&r, 0, xyz, err, errlen);
+    if (stats)
+        *stats = r.stats;
+    sgi_remesher_free(&r);
     return rc;
 }

@@ -11,7 +11,9 @@
 #include <stddef.h>
 
 #include "octa_map.h"
+#include "orient.h"
 #include "sgi_mesh.h"
+#include "sphere_locate.h"
 
 typedef struct {
     double octa_efficiency; /* stretch efficiency of the grid-to-sphere map */
@@ -21,9 +23,39 @@ typedef struct {
     long walk_steps;        /* point-location steps, all samples */
 } sgi_remesh_stats;
 
-/* n x n geometry image of mesh m whose vertices sit at sphere[] on the unit
- * sphere: xyz[3 (y n + x) ..].  Boundary twins are equal exactly.
- * Returns 0, or -1 with err. */
+/* A spherically parametrized mesh ready to be sampled under any of the
+ * best few rotations of its sphere: the grid's sphere points, the point
+ * locator and the rotations found (orient.h). */
+typedef struct {
+    int n;                  /* samples per side */
+    double *dir;            /* n x n grid directions on the sphere */
+    sgi_locator L;
+    int rotations;          /* found, best first (1 without orientation) */
+    double R[SGI_ORIENT_MAX][9];
+    double efficiency[SGI_ORIENT_MAX]; /* of each, on the 129 x 129 image (0 unoriented) */
+    sgi_remesh_stats stats; /* of the search; rotation and walk of the last image */
+} sgi_remesher;
+
+/* 0 if n x n is a size of geometry image (2^k+1, 65..1025), else -1 with
+ * err */
+int sgi_remesh_check_size(int n, char *err, size_t errlen);
+
+/* Prepare n x n images (2^k+1, 65..1025) of mesh m whose vertices sit at
+ * sphere[] on the unit sphere, with the `rotations` best rotations
+ * (1..SGI_ORIENT_MAX; fewer may be distinct) when o->orient is set.  m and
+ * sphere must outlive r.  Returns 0, or -1 with err (r then needs no free). */
+int sgi_remesher_init(sgi_remesher *r, const sgi_trimesh *m, const double *sphere, int n,
+                      const sgi_octa_options *o, int rotations, char *err, size_t errlen);
+
+/* The image under rotation i (0 .. r->rotations - 1): xyz[3 (y n + x) ..],
+ * boundary twins equal exactly.  r->stats then holds its rotation and its
+ * efficiency as orient_after.  Returns 0, or -1 with err. */
+int sgi_remesher_image(sgi_remesher *r, int i, float *xyz, char *err, size_t errlen);
+
+void sgi_remesher_free(sgi_remesher *r);
+
+/* The image under the best rotation, in one call.  Returns 0, or -1 with
+ * err. */
 int sgi_remesh(const sgi_trimesh *m, const double *sphere, int n, const sgi_octa_options *o,
                float *xyz, sgi_remesh_stats *stats, char *err, size_t errlen);
 
