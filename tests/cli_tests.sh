@@ -6,7 +6,7 @@ BIN=${BIN:-build/bin}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 # every check below, counted: a check that is skipped fails the suite too
-PLANNED=130
+PLANNED=134
 pass=0
 fail=0
 
@@ -128,6 +128,13 @@ expect 0 "encode one candidate" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow1.
     --size 65 --bytes 1200 --barrier "$kw" --rotations 1
 if grep -q 'measured against the mesh' "$T/err"; then
     fail=$((fail + 1)); echo "FAIL: --barrier --rotations 1 still measured candidates"; else pass=$((pass + 1)); fi
+# --density 0: the even-by-area map, a different image from the default's
+expect 0 "encode with the even map" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cowe.sgi" \
+    --size 65 --bytes 1200 --barrier "$kw" --rotations 1 --density 0
+if cmp -s "$T/cow1.sgi" "$T/cowe.sgi"; then
+    fail=$((fail + 1)); echo "FAIL: --density 0 gives the default's stream"; else pass=$((pass + 1)); fi
+expect 2 "density out of range" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cowe.sgi" --density 3
+says "density takes a number from 0 to 2" "density range named"
 expect 2 "too many rotations" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow1.sgi" --rotations 4
 says "rotations takes a count from 1 to 3" "rotation count range named"
 for f in cow.sgi cow.pfm cow-sphere.off cow.png; do

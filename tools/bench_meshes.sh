@@ -157,7 +157,7 @@ for m in "$@"; do
         case " $BUDGETS " in
         *" $b "*) "$BIN/sgi-encode" "$src" -o "$T/o.sgi" --bytes "$b" >/dev/null 2>"$T/enc.log" ||
                 { cat "$T/enc.log" >&2; exit 1; }
-            echo "$m $b $(sed -n 's/.*; kept //p' "$T/enc.log")" >>"$T/kept" ;;
+            echo "$m $b $(sed -n 's/.*; kept \([^,]*\),.*/\1/p' "$T/enc.log")" >>"$T/kept" ;;
         *) "$BIN/sgi-encode" "$T/$m.pfm" -o "$T/o.sgi" --bytes "$b" >/dev/null ;;
         esac
         [ "$b" = 1500 ] && cp "$T/o.sgi" "$T/$m-1500.sgi"
