@@ -99,7 +99,7 @@ says "not an sgi stream" "bad magic named"
 
 # meshes (the CGAL test meshes; MESHES points at them)
 MESHES=${MESHES:-meshes}
-expect 0 "encode a mesh" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow.sgi" --size 65 --bytes 1200 \
+expect 0 "encode a mesh" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow.sgi" --size 65 --bytes 2000 \
     --rotations 3 --write-gim "$T/cow.pfm" --write-sphere "$T/cow-sphere.off" --write-png "$T/cow.png" -v
 says "parametrization" "progress of the long stages"
 says "stretch efficiency" "-v reports the parametrization"
@@ -116,10 +116,12 @@ if [ -n "$best" ] && [ "$kept" = "$best" ]; then pass=$((pass + 1)); else
     fail=$((fail + 1)); echo "FAIL: kept $kept, the closest stream was $best: $line"; fi
 if echo "$line" | grep -q '5e-06: [0-9.]* / [0-9.]*'; then pass=$((pass + 1)); else
     fail=$((fail + 1)); echo "FAIL: one rotation coded where three were asked: $line"; fi
+# (at this budget a rotation other than the first measures closest, so
+# keeping the first would be caught above)
 kw=${kept% *}
 # --barrier fixes the weight (its rotations still compared): the very stream kept above
 expect 0 "encode with the kept barrier alone" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cowk.sgi" \
-    --size 65 --bytes 1200 --barrier "$kw" --rotations 3
+    --size 65 --bytes 2000 --barrier "$kw" --rotations 3
 if cmp -s "$T/cow.sgi" "$T/cowk.sgi"; then pass=$((pass + 1)); else
     fail=$((fail + 1)); echo "FAIL: --barrier $kw does not give the stream the search kept"; fi
 says "barrier $kw: [0-9.]* / [0-9.]*.*kept $kw, rotation ${kept#* }" "--barrier compares its rotations alone"

@@ -163,6 +163,44 @@ static void density_follows_curvature(void **state)
     sgi_trimesh_free(&cube);
 }
 
+/* rotation by angle a about the z axis */
+static void about_z(double a, double R[9])
+{
+    const double M[9] = {cos(a), -sin(a), 0, sin(a), cos(a), 0, 0, 0, 1};
+    memcpy(R, M, sizeof M);
+}
+
+/* The list of rotations keeps them distinct and best first: a rotation
+ * near a listed one replaces it only when better, and the list holds at
+ * most k. */
+static void rotation_list_distinct(void **state)
+{
+    (void)state;
+    double R[3][9], eff[3], C[9];
+    int n = 0;
+    about_z(0, C);
+    sgi_rotation_list_add(R, eff, &n, 3, C, 0.5);
+    about_z(SGI_ORIENT_SAME / 4, C); /* the same rotation, worse: ignored */
+    sgi_rotation_list_add(R, eff, &n, 3, C, 0.4);
+    assert_int_equal(n, 1);
+    assert_true(eff[0] == 0.5 && R[0][1] == 0);
+    about_z(SGI_ORIENT_SAME / 2, C); /* the same rotation, better: replaces it */
+    sgi_rotation_list_add(R, eff, &n, 3, C, 0.6);
+    assert_int_equal(n, 1);
+    assert_true(eff[0] == 0.6 && R[0][1] != 0);
+    about_z(1, C); /* distinct ones, ranked */
+    sgi_rotation_list_add(R, eff, &n, 3, C, 0.55);
+    about_z(2, C);
+    sgi_rotation_list_add(R, eff, &n, 3, C, 0.7);
+    assert_int_equal(n, 3);
+    assert_true(eff[0] == 0.7 && eff[1] == 0.6 && eff[2] == 0.55);
+    about_z(3, C); /* full: a worse one falls off, a better one pushes the last off */
+    sgi_rotation_list_add(R, eff, &n, 3, C, 0.1);
+    sgi_rotation_list_add(R, eff, &n, 3, C, 0.65);
+    assert_int_equal(n, 3);
+    assert_true(eff[0] == 0.7 && eff[1] == 0.65 && eff[2] == 0.6);
+}
+
 /* The rotations a remesher offers are proper rotations, distinct, ranked
  * by the efficiency they report; its first image is the one the one-call
  * remesh makes, and the others are different images of the same surface. */
@@ -322,6 +360,7 @@ int main(void)
         cmocka_unit_test(stretch_sees_slivers),
         cmocka_unit_test(density_follows_curvature),
         cmocka_unit_test(bijective_on_real_meshes),
+        cmocka_unit_test(rotation_list_distinct),
         cmocka_unit_test(rotations_ranked_and_distinct),
         cmocka_unit_test(bunny_end_to_end),
         cmocka_unit_test(camel_end_to_end),

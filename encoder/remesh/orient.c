@@ -151,10 +151,8 @@ static double angle_between(const double A[9], const double B[9])
     return acos(c > 1 ? 1 : c < -1 ? -1 : c);
 }
 
-/* insert R (efficiency e) into the k-long list of distinct rotations sorted
- * best first; a rotation near one already listed counts once, at the better
- * efficiency; ties keep the earlier */
-static void list_insert(double (*R)[9], double *eff, int *count, int k, const double C[9], double e)
+void sgi_rotation_list_add(double (*R)[9], double *eff, int *count, int k, const double C[9],
+                           double e)
 {
     for (int j = 0; j < *count; j++)
         if (angle_between(R[j], C) < SGI_ORIENT_SAME) {
@@ -217,10 +215,10 @@ int sgi_orient_sphere(sgi_locator *L, const double *dir, int n, int k, double (*
     /* the identity unrefined, then each refined candidate */
     st->before = score(&fine, identity);
     rc = 0;
-    list_insert(R, eff, &rc, k, identity, st->before);
+    sgi_rotation_list_add(R, eff, &rc, k, identity, st->before);
     for (int j = 0; j < REFINED; j++) {
         double e = refine(&fine, top[j], score(&fine, top[j]));
-        list_insert(R, eff, &rc, k, top[j], e);
+        sgi_rotation_list_add(R, eff, &rc, k, top[j], e);
     }
     st->after = eff[0];
     st->evaluations = coarse.evaluations + fine.evaluations;

@@ -35,6 +35,12 @@ typedef struct {
 int sgi_orient_sphere(sgi_locator *L, const double *dir, int n, int k, double (*R)[9], double *eff,
                       sgi_orient_stats *st);
 
+/* Add rotation C of efficiency e to R/eff, a best-first list of *count
+ * distinct rotations (at most k): one within SGI_ORIENT_SAME of a listed
+ * rotation counts once, at the better efficiency; ties keep the earlier. */
+void sgi_rotation_list_add(double (*R)[9], double *eff, int *count, int k, const double C[9],
+                           double e);
+
 /* R p */
 void sgi_rotate(const double R[9], const double *p, double *out);
 
