@@ -203,7 +203,8 @@ static void rotation_list_distinct(void **state)
 
 /* The rotations a remesher offers are proper rotations, distinct, ranked
  * by the efficiency they report; its first image is the one the one-call
- * remesh makes, and the others are different images of the same surface. */
+ * front end (sgi_mesh_to_gim) makes, and the others are different images
+ * of the same surface. */
 static void rotations_ranked_and_distinct(void **state)
 {
     (void)state;
@@ -220,7 +221,9 @@ static void rotations_ranked_and_distinct(void **state)
     assert_true(r.rotations >= 2 && r.rotations <= SGI_ORIENT_MAX);
     size_t bytes = sizeof(float) * 3 * 129 * 129;
     float *one = malloc(bytes), *img[SGI_ORIENT_MAX];
-    assert_int_equal(sgi_remesh(&m, s, 129, &o.octa, one, NULL, err, sizeof err), 0);
+    /* the one-call front end (parametrization and remesh again) */
+    if (sgi_mesh_to_gim(&m, &o, one, NULL, NULL, err, sizeof err) != 0)
+        fail_msg("%s", err);
     for (int i = 0; i < r.rotations; i++) {
         const double *R = r.R[i];
         for (int a = 0; a < 3; a++)

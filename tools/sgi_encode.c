@@ -226,6 +226,18 @@ static int number(const char *opt, const char *v, double lo, double hi, double *
     return 0;
 }
 
+/* a count option, 1 to max: 0, or -1 after saying so */
+static int count(const char *opt, const char *v, long max, int *out)
+{
+    long k = cli_parse_count(v, max);
+    if (k < 1) {
+        fprintf(stderr, "sgi-encode: %s takes a count from 1 to %ld, not '%s'\n", opt, max, v);
+        return -1;
+    }
+    *out = (int)k;
+    return 0;
+}
+
 /* The command line into o: CLI_OK to go on, CLI_USAGE (said why), or -1
  * for --help (printed). */
 static int parse_args(int argc, char **argv, options *o)
@@ -288,13 +300,8 @@ static int parse_args(int argc, char **argv, options *o)
             if (number(a, argv[++i], 0, 2, &o->gim.param.density) < 0)
                 return CLI_USAGE;
         } else if (!strcmp(a, "--rotations") && v) {
-            long k = cli_parse_count(argv[++i], SGI_ORIENT_MAX);
-            if (k < 1) {
-                fprintf(stderr, "sgi-encode: --rotations takes a count from 1 to %d, not '%s'\n",
-                        SGI_ORIENT_MAX, v);
+            if (count(a, argv[++i], SGI_ORIENT_MAX, &o->rotations) < 0)
                 return CLI_USAGE;
-            }
-            o->rotations = (int)k;
         } else if (!strcmp(a, "--write-gim") && v) {
             o->write_gim = argv[++i];
         } else if (!strcmp(a, "--write-sphere") && v) {
@@ -308,13 +315,8 @@ static int parse_args(int argc, char **argv, options *o)
                 return CLI_USAGE;
             o->code.search = !c;
         } else if (!strcmp(a, "--layers") && v) {
-            long q = cli_parse_count(argv[++i], SGI_MAX_LAYERS);
-            if (q < 1) {
-                fprintf(stderr, "sgi-encode: --layers takes a count from 1 to %d, not '%s'\n",
-                        SGI_MAX_LAYERS, v);
+            if (count(a, argv[++i], SGI_MAX_LAYERS, &o->code.layers) < 0)
                 return CLI_USAGE;
-            }
-            o->code.layers = (int)q;
         } else if (!strcmp(a, "--normal-weight") && v) {
             if (number(a, argv[++i], -1e9, 1e9, &x) < 0)
                 return CLI_USAGE;

@@ -98,16 +98,3 @@ void sgi_remesher_free(sgi_remesher *r)
     free(r->dir);
     r->dir = NULL;
 }
-
-int sgi_remesh(const sgi_trimesh *m, const double *sphere, int n, const sgi_octa_options *o,
-               float *xyz, sgi_remesh_stats *stats, char *err, size_t errlen)
-{
-    sgi_remesher r;
-    if (sgi_remesher_init(&r, m, sphere, n, o, 1, err, errlen) < 0)
-        return -1;
-    int rc = sgi_remesher_image(&r, 0, xyz, err, errlen);
-    if (stats)
-        *stats = r.stats;
-    sgi_remesher_free(&r);
-    return rc;
-}

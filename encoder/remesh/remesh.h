@@ -54,9 +54,4 @@ int sgi_remesher_image(sgi_remesher *r, int i, float *xyz, char *err, size_t err
 
 void sgi_remesher_free(sgi_remesher *r);
 
-/* The image under the best rotation, in one call.  Returns 0, or -1 with
- * err. */
-int sgi_remesh(const sgi_trimesh *m, const double *sphere, int n, const sgi_octa_options *o,
-               float *xyz, sgi_remesh_stats *stats, char *err, size_t errlen);
-
 #endif
