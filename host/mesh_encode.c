@@ -52,13 +52,21 @@ static double measure(const sgi_trimesh *m, const uint8_t *s, size_t len, int n)
     return psnr;
 }
 
+/* the job's parametrization settings, as a candidate reports them */
+static sgi_param_options settings(const job *j)
+{
+    sgi_param_options p = j->go.param;
+    p.progress = NULL, p.progress_ctx = NULL;
+    return p;
+}
+
 /* image, stream and (if there are others to beat) measure of candidate c
  * under rotation i of r; 0, or -1 with c->err */
 static int code_rotation(job *j, sgi_remesher *r, const sgi_gim_stats *front, int i,
                          sgi_candidate *c, uint8_t **stream, size_t *len)
 {
     int n = j->go.size;
-    c->barrier = j->go.param.barrier;
+    c->param = settings(j);
     c->rotation = i;
     c->gim = *front;
     if (sgi_gim_image(r, i, j->trial, &c->gim, c->err, sizeof c->err) < 0 ||
@@ -82,7 +90,7 @@ static void *run(void *arg)
     sgi_gim_stats front;
     sgi_remesher r;
     j->kept = -1;
-    j->c[0].barrier = j->go.param.barrier;
+    j->c[0].param = settings(j);
     j->xyz = malloc(sizeof(float) * 3 * (size_t)n * (size_t)n);
     j->trial = malloc(sizeof(float) * 3 * (size_t)n * (size_t)n);
     j->sphere = malloc(sizeof(double) * 3 * (size_t)j->m->nv);
@@ -113,19 +121,28 @@ static void *run(void *arg)
     return NULL;
 }
 
+int sgi_default_params(const sgi_param_options *base, sgi_param_options *out)
+{
+    out[0] = out[1] = *base;
+    out[1].barrier = SGI_STRONG_BARRIER;
+    out[1].density = 0;
+    out[1].normals = SGI_STRONG_NORMALS;
+    return 2;
+}
+
 int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_encode_params *cp,
-                    const double *barriers, int nb, int rotations, sgi_mesh_stream *out,
+                    const sgi_param_options *params, int nb, int rotations, sgi_mesh_stream *out,
                     char *err, size_t errlen)
 {
     memset(out, 0, sizeof *out);
-    if (nb < 1 || nb > SGI_MAX_BARRIERS || rotations < 1 || rotations > SGI_ORIENT_MAX) {
-        snprintf(err, errlen, "%d barrier weights and %d rotations: 1 to %d and 1 to %d", nb,
-                 rotations, SGI_MAX_BARRIERS, SGI_ORIENT_MAX);
+    if (nb < 1 || nb > SGI_MAX_PARAMS || rotations < 1 || rotations > SGI_ORIENT_MAX) {
+        snprintf(err, errlen, "%d parametrizations and %d rotations: 1 to %d and 1 to %d", nb,
+                 rotations, SGI_MAX_PARAMS, SGI_ORIENT_MAX);
         return -1;
     }
     job *jobs = calloc((size_t)nb, sizeof *jobs);
-    pthread_t th[SGI_MAX_BARRIERS];
-    int started[SGI_MAX_BARRIERS] = {0};
+    pthread_t th[SGI_MAX_PARAMS];
+    int started[SGI_MAX_PARAMS] = {0};
     if (!jobs) {
         snprintf(err, errlen, "out of memory");
         return -1;
@@ -133,8 +150,11 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
     for (int i = 0; i < nb; i++) {
         jobs[i].m = m, jobs[i].go = *go, jobs[i].cp = cp;
         jobs[i].rotations = rotations, jobs[i].measure_all = nb > 1;
-        jobs[i].go.param.barrier = barriers[i];
-        if (i > 0) /* one progress bar */
+        jobs[i].go.param = params[i];
+        if (i == 0) /* one progress bar */
+            jobs[i].go.param.progress = go->param.progress,
+            jobs[i].go.param.progress_ctx = go->param.progress_ctx;
+        else
             jobs[i].go.param.progress = NULL;
     }
     /* the first parametrization in this thread, the others beside it (in

@@ -3,18 +3,22 @@
  * chosen by the coded result.
  *
  * How strongly the parametrization resists squeezing part of the shape
- * (its barrier weight, sphere_stretch.h) decides how the geometry image
- * samples long extremities, and which weight codes best depends on the
- * mesh: a stronger barrier is worth up to 1.5 dB on shapes with limbs and
- * necks and costs up to 0.7 dB on others.  Where the sphere's rotation
- * puts the image's seams and cone points matters too: the best few
- * rotations (orient.h) sample the surface equally evenly and still code a
- * shape up to a dB apart.  So the mesh is parametrized with each weight of
- * a short list, in parallel, each parametrization is sampled under its best
- * few rotations, each geometry image is coded to the budget, each stream is
- * decoded and measured against the mesh as sgi-metric measures it
- * (symmetric RMS surface distance, area-uniform samples), and the closest
- * is kept.
+ * (its barrier weight, sphere_stretch.h) and what it measures the map's
+ * stretch by (the points, weighted by a sampling density from the
+ * curvature, or the points and their normals: density.h) decide how the
+ * geometry image samples long extremities and creases, and which settings
+ * code best depends on the mesh: the normals alone with a strong barrier
+ * are worth up to 1 dB on shapes with limbs and necks and cost up to 2 dB
+ * on CAD shapes, where the density and the normals with the weak barrier
+ * do better.  Where
+ * the sphere's rotation puts the image's seams and cone points matters too:
+ * the best few rotations (orient.h) sample the surface equally evenly and
+ * still code a shape up to a dB apart.  So the mesh is parametrized with
+ * each settings of a short list, in parallel, each parametrization is
+ * sampled under its best few rotations, each geometry image is coded to the
+ * budget, each stream is decoded and measured against the mesh as
+ * sgi-metric measures it (symmetric RMS surface distance, area-uniform
+ * samples), and the closest is kept.
  */
 #ifndef SGI_MESH_ENCODE_H
 #define SGI_MESH_ENCODE_H
@@ -26,22 +30,25 @@
 #include "sgi_encoder.h"
 #include "sgi_mesh.h"
 
-#define SGI_MAX_BARRIERS 4
-#define SGI_MAX_CANDIDATES (SGI_MAX_BARRIERS * SGI_ORIENT_MAX)
+#define SGI_MAX_PARAMS 4 /* parametrizations tried */
+#define SGI_MAX_CANDIDATES (SGI_MAX_PARAMS * SGI_ORIENT_MAX)
 #define SGI_CHOICE_SAMPLES 100000 /* per direction: repeated seeds agree to ~0.1 dB */
 /* the choice's own samples, apart from sgi-metric's default seed (1), so a
  * benchmark measuring the kept stream does not reuse the points that chose it */
 #define SGI_CHOICE_SEED 1000
 
-/* the weight tried beside the parametrization's default (sgi_param_defaults)
- * when none is given: strong enough to keep limbs and necks from being
- * squeezed */
+/* the parametrization tried beside the default one (sgi_param_defaults)
+ * when none is given: a barrier strong enough to keep limbs and necks from
+ * being squeezed, and the normals alone, without the density (with it, the
+ * shapes with limbs lose up to 0.5 dB), lighter than the default's (of
+ * 0.04-0.35, 0.08 measured best on them) */
 #define SGI_STRONG_BARRIER 2e-4
+#define SGI_STRONG_NORMALS 0.08
 #define SGI_ROTATIONS 1 /* rotations coded per parametrization, by default: more
                         * measured +0.03 dB on average for 0.8 s each */
 
 typedef struct {
-    double barrier;
+    sgi_param_options param; /* the parametrization's settings (progress unset) */
     int rotation;          /* rank among its parametrization's rotations, 0 best */
     double psnr;           /* decoded stream against the mesh (dB); 0 if not measured */
     int ok;                /* parametrized, remeshed and coded */
@@ -59,15 +66,21 @@ typedef struct {
     sgi_candidate cand[SGI_MAX_CANDIDATES];
 } sgi_mesh_stream;
 
+/* The two parametrizations sgi_encode_mesh tries by default: base's
+ * settings, and base's with SGI_STRONG_BARRIER, SGI_STRONG_NORMALS and no
+ * density.  Returns the count, 2. */
+int sgi_default_params(const sgi_param_options *base, sgi_param_options *out);
+
 /* Encode m with go's image options and cp's coding options, parametrized
- * with each of the nb (1..SGI_MAX_BARRIERS) barrier weights, each sampled
- * under its `rotations` (1..SGI_ORIENT_MAX) best rotations; with one
- * candidate in all nothing is measured.  go's progress callback sees the
- * first parametrization only.  Returns 0 (a failed candidate is reported in
+ * with each of the np (1..SGI_MAX_PARAMS) settings in params (go->param
+ * unused but for its progress callback, which sees the first
+ * parametrization only), each sampled under its `rotations`
+ * (1..SGI_ORIENT_MAX) best rotations; with one candidate in all nothing is
+ * measured.  Returns 0 (a failed candidate is reported in
  * its cand[] entry and passed over), or -1 with err when every candidate
  * failed. */
 int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_encode_params *cp,
-                    const double *barriers, int nb, int rotations, sgi_mesh_stream *out,
+                    const sgi_param_options *params, int np, int rotations, sgi_mesh_stream *out,
                     char *err, size_t errlen);
 void sgi_mesh_stream_free(sgi_mesh_stream *s);
 

@@ -104,39 +104,50 @@ expect 0 "encode a mesh" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow.sgi" --s
 says "parametrization" "progress of the long stages"
 says "stretch efficiency" "-v reports the parametrization"
 # two parametrizations under their best rotations, each stream measured
-# against the mesh, the closest kept
-says "barrier 5e-06: [0-9.]*\( / [0-9.]*\)* dB; 0.0002: [0-9.]*\( / [0-9.]*\)* dB (by rotation, measured against the mesh); kept" \
-    "both barrier weights measured under each rotation"
+# against the mesh, the closest kept; each named by the options that ask for it
+P1='--barrier 5e-06 --density 0.667 --normals 0.1'
+P2='--barrier 0.0002 --density 0 --normals 0.08'
+says "$P1: [0-9.]*\( / [0-9.]*\)* dB; $P2: [0-9.]*\( / [0-9.]*\)* dB (by rotation, measured against the mesh); kept" \
+    "both parametrizations measured under each rotation"
 line=$(grep 'measured against the mesh' "$T/err")
-kept=$(echo "$line" | sed 's/.*kept \([^,]*\), rotation \([0-9]\)$/\1 \2/')
-best=$(echo "$line" | sed 's/.*barrier \(.*\) dB (by rotation.*/\1/' | tr ';' '\n' |
-    awk -F: '{w = $1; gsub(/ /, "", w); n = split($2, p, "/"); for (i = 1; i <= n; i++)
+kept=$(echo "$line" | sed 's/.*; kept \([^,]*\), rotation \([0-9]\)$/\1 \2/')
+best=$(echo "$line" | sed 's/^sgi-encode: \(.*\) dB (by rotation.*/\1/' | tr ';' '\n' |
+    awk -F: '{w = $1; gsub(/^ +| +$/, "", w); n = split($2, p, "/"); for (i = 1; i <= n; i++)
         if (p[i] + 0 > b) { b = p[i] + 0; k = w " " i }} END {print k}')
 if [ -n "$best" ] && [ "$kept" = "$best" ]; then pass=$((pass + 1)); else
     fail=$((fail + 1)); echo "FAIL: kept $kept, the closest stream was $best: $line"; fi
-if echo "$line" | grep -q '5e-06: [0-9.]* / [0-9.]*'; then pass=$((pass + 1)); else
+if echo "$line" | grep -q -- '--normals 0.1: [0-9.]* / [0-9.]*'; then pass=$((pass + 1)); else
     fail=$((fail + 1)); echo "FAIL: one rotation coded where three were asked: $line"; fi
 # (at this budget a rotation other than the first measures closest, so
 # keeping the first would be caught above)
-kw=${kept% *}
-# --barrier fixes the weight (its rotations still compared): the very stream kept above
-expect 0 "encode with the kept barrier alone" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cowk.sgi" \
-    --size 65 --bytes 2000 --barrier "$kw" --rotations 3
+kp=${kept% *}
+# the kept options fix the parametrization (its rotations still compared):
+# the very stream kept above
+# shellcheck disable=SC2086 # the options, word by word
+expect 0 "encode with the kept parametrization alone" "$BIN/sgi-encode" "$MESHES/cow.off" \
+    -o "$T/cowk.sgi" --size 65 --bytes 2000 $kp --rotations 3
 if cmp -s "$T/cow.sgi" "$T/cowk.sgi"; then pass=$((pass + 1)); else
-    fail=$((fail + 1)); echo "FAIL: --barrier $kw does not give the stream the search kept"; fi
-says "barrier $kw: [0-9.]* / [0-9.]*.*kept $kw, rotation ${kept#* }" "--barrier compares its rotations alone"
-# and one rotation of one weight is one candidate: nothing to measure
+    fail=$((fail + 1)); echo "FAIL: $kp does not give the stream the search kept"; fi
+says "^sgi-encode: $kp: [0-9.]* / [0-9.]*.*kept $kp, rotation ${kept##* }" "--barrier compares its rotations alone"
+# and one rotation of one parametrization is one candidate: nothing to measure
 expect 0 "encode one candidate" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow1.sgi" \
-    --size 65 --bytes 1200 --barrier "$kw" --rotations 1
+    --size 65 --bytes 1200 --barrier 2e-4 --rotations 1
 if grep -q 'measured against the mesh' "$T/err"; then
     fail=$((fail + 1)); echo "FAIL: --barrier --rotations 1 still measured candidates"; else pass=$((pass + 1)); fi
-# --density 0: the even-by-area map, a different image from the default's
+# --density 0 (the even-by-area map) and --normals (the stretch of the
+# points and normals) each give a different image from the default's
 expect 0 "encode with the even map" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cowe.sgi" \
-    --size 65 --bytes 1200 --barrier "$kw" --rotations 1 --density 0
+    --size 65 --bytes 1200 --barrier 2e-4 --rotations 1 --density 0
 if cmp -s "$T/cow1.sgi" "$T/cowe.sgi"; then
     fail=$((fail + 1)); echo "FAIL: --density 0 gives the default's stream"; else pass=$((pass + 1)); fi
+expect 0 "encode with the points alone" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cown.sgi" \
+    --size 65 --bytes 1200 --barrier 2e-4 --rotations 1 --density 0 --normals 0
+if cmp -s "$T/cowe.sgi" "$T/cown.sgi"; then
+    fail=$((fail + 1)); echo "FAIL: --normals 0 gives the normals' stream"; else pass=$((pass + 1)); fi
 expect 2 "density out of range" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cowe.sgi" --density 3
 says "density takes a number from 0 to 2" "density range named"
+expect 2 "normals out of range" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cowe.sgi" --normals 2
+says "normals takes a number from 0 to 1" "normals range named"
 expect 2 "too many rotations" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow1.sgi" --rotations 4
 says "rotations takes a count from 1 to 3" "rotation count range named"
 for f in cow.sgi cow.pfm cow-sphere.off cow.png; do

@@ -11,10 +11,15 @@
 
 #include <cmocka.h>
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
 #include "gim.h"
 #include "density.h"
 #include "gim_stretch.h"
 #include "helpers.h"
+#include "mesh_encode.h"
 #include "mesh_to_gim.h"
 #include "sgi_encoder.h"
 #include "sgi_grid.h"
@@ -40,9 +45,10 @@ static void bijective_on_real_meshes(void **state)
 {
     (void)state;
     const char *names[] = {"cow", "camel", "fandisk"};
-    /* measured 0.421, 0.264, 0.797: below the even-by-area maps' 0.433, 0.278
-     * and 0.854, as the curvature-adapted density (density.h) asks */
-    const double floor[] = {0.40, 0.25, 0.76};
+    /* measured 0.404, 0.239, 0.764: below the even-by-area maps' 0.433, 0.278
+     * and 0.854, as the curvature-adapted density and the normals (density.h)
+     * ask */
+    const double floor[] = {0.38, 0.22, 0.73};
     for (size_t i = 0; i < sizeof names / sizeof *names; i++) {
         sgi_trimesh m = load(names[i]);
         double *s = malloc(sizeof(double) * 3 * (size_t)m.nv);
@@ -163,6 +169,61 @@ static void density_follows_curvature(void **state)
     sgi_trimesh_free(&cube);
 }
 
+/* The normal signal: on a sphere each vertex's normal is radial and
+ * scale x R long (R the radius of a sphere of the mesh's area); in the
+ * energy, normals that do not turn add nothing, normals that turn add a
+ * term quadratic in their length, and the barrier does not change with
+ * them. */
+static void normals_enter_the_stretch(void **state)
+{
+    (void)state;
+    sgi_trimesh sp = shape_mesh(GIM_SPHERE, 65);
+    double *n = malloc(sizeof(double) * 3 * (size_t)sp.nv), area = 0;
+    for (int f = 0; f < sp.nf; f++) {
+        const int *t = sp.f + 3 * f;
+        double u[3], w[3], c[3];
+        for (int k = 0; k < 3; k++)
+            u[k] = sp.v[3 * t[1] + k] - sp.v[3 * t[0] + k], w[k] = sp.v[3 * t[2] + k] - sp.v[3 * t[0] + k];
+        c[0] = u[1] * w[2] - u[2] * w[1], c[1] = u[2] * w[0] - u[0] * w[2], c[2] = u[0] * w[1] - u[1] * w[0];
+        area += 0.5 * sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    }
+    double len = 0.1 * sqrt(area / (4 * M_PI)), worst = 1;
+    assert_int_equal(sgi_normal_field(&sp, 0.1, n), 0);
+    for (int i = 0; i < sp.nv; i++) {
+        const double *p = sp.v + 3 * i, *q = n + 3 * i;
+        double lp = sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+        double lq = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+        assert_true(fabs(lq - len) < 1e-9 * len);
+        worst = fmin(worst, (p[0] * q[0] + p[1] * q[1] + p[2] * q[2]) / (lp * lq));
+    }
+    print_message("sphere: normals %.4f long, radial to within cos %.6f\n", len, worst);
+    assert_true(worst > 0.999);
+    free(n);
+    sgi_trimesh_free(&sp);
+
+    /* one small spherical triangle onto a flat one, with a barrier */
+    double a[3] = {0, 0, 1}, b[3] = {0.01, 0, 1}, c[3] = {0, 0.01, 1};
+    double *P[3] = {a, b, c};
+    for (int k = 0; k < 3; k++) {
+        double l = sqrt(P[k][0] * P[k][0] + P[k][1] * P[k][1] + P[k][2] * P[k][2]);
+        for (int x = 0; x < 3; x++)
+            P[k][x] /= l;
+    }
+    const double q[3][3] = {{0, 0, 0}, {0.01, 0, 0}, {0, 0.02, 0}};
+    const sgi_barrier B = {1e-3, 1e-4};
+    const double up[3] = {0, 0, 1}, tb[3] = {0.3, 0, 1}; /* b's normal turns towards x */
+    double plain = sgi_tri_energy(&B, a, b, c, q[0], q[1], q[2], NULL, NULL, NULL);
+    double still = sgi_tri_energy(&B, a, b, c, q[0], q[1], q[2], up, up, up);
+    double e1 = sgi_tri_energy(&B, a, b, c, q[0], q[1], q[2], up, tb, up);
+    const double up2[3] = {0, 0, 2}, tb2[3] = {0.6, 0, 2};
+    double e2 = sgi_tri_energy(&B, a, b, c, q[0], q[1], q[2], up2, tb2, up2);
+    print_message("energy %.6g, with still normals %.6g, turning %.6g, twice as long %.6g\n",
+                  plain, still, e1, e2);
+    assert_true(still == plain);
+    assert_true(e1 > 1.5 * plain);
+    assert_true(fabs((e2 - plain) - 4 * (e1 - plain)) < 1e-9 * (e1 - plain));
+}
+
 /* rotation by angle a about the z axis */
 static void about_z(double a, double R[9])
 {
@@ -268,14 +329,17 @@ typedef struct {
     double coded;        /* decoded at `bytes` */
 } result;
 
-/* remesh, measure the image, encode, decode, and measure the surface error
- * (as Metro) */
-static result end_to_end(const char *name, size_t bytes, int n)
+/* remesh with parametrization `which` of sgi_default_params, measure the
+ * image, encode, decode, and measure the surface error (as Metro) */
+static result end_to_end(const char *name, int which, size_t bytes, int n)
 {
     result r;
     sgi_trimesh m = load(name);
     sgi_gim_options o;
+    sgi_param_options ps[SGI_MAX_PARAMS];
     sgi_gim_defaults(&o);
+    assert_true(which < sgi_default_params(&o.param, ps));
+    o.param = ps[which];
     o.size = n;
     gim g = {n, malloc(sizeof(float) * 3 * (size_t)n * n)};
     char err[512];
@@ -326,9 +390,11 @@ static result end_to_end(const char *name, size_t bytes, int n)
     free(s);
     sgi_trimesh_free(&m);
     gim_free(&g);
-    print_message("%s %dx%d: stretch efficiency %.3f, remesh %.2f dB (RMS %.3g to the mesh, %.3g "
-                  "back), %.2f dB at %zu bytes (Metro-style surface PSNR)\n",
-                  name, n, n, r.efficiency, r.psnr, r.ab, r.ba, r.coded, len);
+    print_message("%s %dx%d, barrier %g, density %g, normals %g: stretch efficiency %.3f, remesh "
+                  "%.2f dB (RMS %.3g to the mesh, %.3g back), %.2f dB at %zu bytes (Metro-style "
+                  "surface PSNR)\n",
+                  name, n, n, o.param.barrier, o.param.density, o.param.normals, r.efficiency,
+                  r.psnr, r.ab, r.ba, r.coded, len);
     return r;
 }
 
@@ -340,21 +406,34 @@ static result end_to_end(const char *name, size_t bytes, int n)
 static void bunny_end_to_end(void **state)
 {
     (void)state;
-    result r = end_to_end("bunny00", 3000, 513); /* measured 0.661, 94.43 dB, 67.08 dB */
-    assert_true(r.efficiency > 0.64 && r.efficiency < 0.75);
-    assert_true(r.psnr > 93.9 && r.psnr < 97);
+    /* the parametrization the encoder keeps for the bunny: the normals */
+    result r = end_to_end("bunny00", 1, 3000, 513); /* measured 0.684, 95.04 dB, 67.94 dB */
+    assert_true(r.efficiency > 0.66 && r.efficiency < 0.75);
+    assert_true(r.psnr > 94.5 && r.psnr < 97);
     assert_true(r.ba < 1.3 * r.ab);
-    assert_true(r.coded > 66.6 && r.coded < 70.1);
+    assert_true(r.coded > 67.4 && r.coded < 70.1);
 }
 
 static void camel_end_to_end(void **state)
 {
     (void)state;
-    result r = end_to_end("camel", 3000, 513); /* measured 0.298, 86.15 dB, 60.59 dB */
-    assert_true(r.efficiency > 0.28 && r.efficiency < 0.34);
-    assert_true(r.psnr > 85.6 && r.psnr < 89);
+    /* the parametrization the encoder keeps for the camel: the normals */
+    result r = end_to_end("camel", 1, 3000, 513); /* measured 0.291, 87.30 dB, 62.10 dB */
+    assert_true(r.efficiency > 0.27 && r.efficiency < 0.34);
+    assert_true(r.psnr > 86.8 && r.psnr < 90);
     assert_true(r.ba < 1.3 * r.ab);
-    assert_true(r.coded > 60.1 && r.coded < 63.6);
+    assert_true(r.coded > 61.6 && r.coded < 65);
+}
+
+static void fandisk_end_to_end(void **state)
+{
+    (void)state;
+    /* the one the CAD meshes keep: the density and the normals */
+    result r = end_to_end("fandisk", 0, 3000, 513); /* measured 0.778, 94.38 dB, 71.82 dB */
+    assert_true(r.efficiency > 0.76 && r.efficiency < 0.9);
+    assert_true(r.psnr > 93.8 && r.psnr < 98);
+    assert_true(r.ba < 1.3 * r.ab);
+    assert_true(r.coded > 71.3 && r.coded < 75);
 }
 
 int main(void)
@@ -362,11 +441,13 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(stretch_sees_slivers),
         cmocka_unit_test(density_follows_curvature),
+        cmocka_unit_test(normals_enter_the_stretch),
         cmocka_unit_test(bijective_on_real_meshes),
         cmocka_unit_test(rotation_list_distinct),
         cmocka_unit_test(rotations_ranked_and_distinct),
         cmocka_unit_test(bunny_end_to_end),
         cmocka_unit_test(camel_end_to_end),
+        cmocka_unit_test(fandisk_end_to_end),
     };
     return cmocka_run_group_tests_name("parametrization and remeshing", tests, NULL, NULL);
 }

@@ -34,14 +34,20 @@ static void usage(FILE *f)
             "                      normalised octahedron point)\n"
             "  --orient on|off     turn the sphere under the grid to where the image samples\n"
             "                      the surface most evenly (default on)\n"
-            "  --barrier W         weight of the parametrization's barrier against extreme\n"
-            "                      compression (0: stretch alone); default: parametrize\n"
-            "                      with 5e-6 and with 2e-4 in parallel, code both, keep\n"
-            "                      the stream whose decoded surface is closest to the mesh\n"
+            "  --barrier W         parametrize once, with this weight of the barrier against\n"
+            "                      extreme compression (0: stretch alone); default: twice\n"
+            "                      in parallel, --barrier 5e-6 --density 0.667 --normals\n"
+            "                      0.1 and --barrier 2e-4 --density 0 --normals 0.08;\n"
+            "                      code both, keep the stream whose decoded surface is\n"
+            "                      closest to the mesh\n"
             "  --density E         sample the surface more densely where it curves: each\n"
             "                      vertex asks for (curvature / median curvature)^E times\n"
-            "                      the even density, 1 to 8 times (default 0.667; 0: even\n"
-            "                      by area)\n"
+            "                      the even density, 1 to 8 times (0: even by area)\n"
+            "  --normals S         stretch measured on the surface's points and normals,\n"
+            "                      the normals S times the radius of a sphere of the\n"
+            "                      mesh's area long: samples closer across the ways the\n"
+            "                      surface turns (0 to 1; 0: the points alone); --density\n"
+            "                      and --normals apply to every parametrization tried\n"
             "  --rotations K       code each parametrization under the K (1 to 3, default 1)\n"
             "                      best turns of its sphere and keep the closest stream;\n"
             "                      each turn past the first costs about 1 s at 513x513\n"
@@ -75,8 +81,8 @@ typedef struct {
     int domain_set; /* --domain given */
     sgi_encode_params code;
     sgi_gim_options gim;
-    double barriers[SGI_MAX_BARRIERS]; /* the parametrization's barrier weights to try */
-    int nbarriers;
+    sgi_param_options params[SGI_MAX_PARAMS]; /* the parametrizations to try */
+    int nparams;
     int rotations;                     /* of the sphere, coded per parametrization */
 } options;
 
@@ -117,25 +123,35 @@ static void print_front_end(const sgi_mesh_stream *ms, const sgi_gim_options *go
     fprintf(stderr, "); peak memory %ld MB\n", peak_rss_mb());
 }
 
+/* a parametrization's settings as the options that ask for it */
+static void print_param(const sgi_param_options *p)
+{
+    fprintf(stderr, "--barrier %g --density %g --normals %g", p->barrier, p->density, p->normals);
+}
+
 /* the candidates tried, and which was kept (stderr, always: it is the
- * encoder's main decision): each barrier weight's PSNR under each rotation */
+ * encoder's main decision): each parametrization's PSNR under each rotation */
 static void print_candidates(const sgi_mesh_stream *ms)
 {
     if (ms->count < 2)
         return;
-    fprintf(stderr, "sgi-encode: barrier");
+    fprintf(stderr, "sgi-encode:");
     for (int i = 0; i < ms->count; i++) {
         const sgi_candidate *c = &ms->cand[i];
-        if (c->rotation == 0)
-            fprintf(stderr, "%s %g:", i ? " dB;" : "", c->barrier);
+        if (c->rotation == 0) {
+            fprintf(stderr, "%s ", i ? " dB;" : "");
+            print_param(&c->param);
+            fprintf(stderr, ":");
+        }
         if (c->ok)
             fprintf(stderr, "%s %.2f", c->rotation ? " /" : "", c->psnr);
         else
             fprintf(stderr, "%s failed (%s)", c->rotation ? " /" : "", c->err);
     }
     const sgi_candidate *k = &ms->cand[ms->kept];
-    fprintf(stderr, " dB (by rotation, measured against the mesh); kept %g, rotation %d\n",
-            k->barrier, k->rotation + 1);
+    fprintf(stderr, " dB (by rotation, measured against the mesh); kept ");
+    print_param(&k->param);
+    fprintf(stderr, ", rotation %d\n", k->rotation + 1);
 }
 
 /* the spherical parametrization as sampled: turned the way the remesher
@@ -173,13 +189,13 @@ static int from_mesh(const options *o, gim *g, uint8_t **s, size_t *len, sgi_enc
                 dropped);
     double t1 = sgi_seconds();
     fprintf(stderr, "sgi-encode: %s: %d vertices, %d faces; simplifying to a tetrahedron%s\n",
-            o->in, m.nv, m.nf, o->nbarriers > 1 ? " (two parametrizations in parallel)" : "");
+            o->in, m.nv, m.nf, o->nparams > 1 ? " (two parametrizations in parallel)" : "");
     sgi_gim_options go = o->gim;
     stage_progress sp = {.gim = &o->gim};
     go.param.progress = on_progress;
     go.param.progress_ctx = &sp;
     sgi_mesh_stream ms;
-    int rc = sgi_encode_mesh(&m, &go, &o->code, o->barriers, o->nbarriers, o->rotations, &ms, err,
+    int rc = sgi_encode_mesh(&m, &go, &o->code, o->params, o->nparams, o->rotations, &ms, err,
                              errlen);
     if (rc == 0) {
         if (o->verbose)
@@ -245,9 +261,7 @@ static int parse_args(int argc, char **argv, options *o)
     memset(o, 0, sizeof *o);
     sgi_encode_defaults(&o->code);
     sgi_gim_defaults(&o->gim);
-    o->barriers[0] = o->gim.param.barrier;
-    o->barriers[1] = SGI_STRONG_BARRIER;
-    o->nbarriers = 2;
+    double barrier = -1, density = -1, normals = -1; /* -1: not given */
     o->rotations = SGI_ROTATIONS;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -293,11 +307,13 @@ static int parse_args(int argc, char **argv, options *o)
                 return CLI_USAGE;
             o->gim.octa.orient = !c;
         } else if (!strcmp(a, "--barrier") && v) {
-            if (number(a, argv[++i], 0, 1, &o->barriers[0]) < 0)
+            if (number(a, argv[++i], 0, 1, &barrier) < 0)
                 return CLI_USAGE;
-            o->nbarriers = 1;
         } else if (!strcmp(a, "--density") && v) {
-            if (number(a, argv[++i], 0, 2, &o->gim.param.density) < 0)
+            if (number(a, argv[++i], 0, 2, &density) < 0)
+                return CLI_USAGE;
+        } else if (!strcmp(a, "--normals") && v) {
+            if (number(a, argv[++i], 0, 1, &normals) < 0)
                 return CLI_USAGE;
         } else if (!strcmp(a, "--rotations") && v) {
             if (count(a, argv[++i], SGI_ORIENT_MAX, &o->rotations) < 0)
@@ -328,6 +344,21 @@ static int parse_args(int argc, char **argv, options *o)
             usage(stderr);
             return CLI_USAGE;
         }
+    }
+    /* the parametrizations to try: one with --barrier, else the defaults;
+     * --density and --normals apply to each */
+    if (barrier >= 0) {
+        o->params[0] = o->gim.param;
+        o->params[0].barrier = barrier;
+        o->nparams = 1;
+    } else {
+        o->nparams = sgi_default_params(&o->gim.param, o->params);
+    }
+    for (int k = 0; k < o->nparams; k++) {
+        if (density >= 0)
+            o->params[k].density = density;
+        if (normals >= 0)
+            o->params[k].normals = normals;
     }
     if (!o->domain_set && o->code.wavelet == SGI_WAVELET_BUTTERFLY)
         o->gim.octa.domain = SGI_DOMAIN_OCTA; /* the domain the spherical wavelets are for */

@@ -93,3 +93,42 @@ int sgi_sampling_density(const sgi_trimesh *m, double exponent, double *rho)
     free(n), free(a), free(b);
     return rc;
 }
+
+/* the mesh's area over 4 pi: the squared radius of a sphere of that area */
+static double area_radius2(const sgi_trimesh *m)
+{
+    double a = 0;
+    for (int f = 0; f < m->nf; f++) {
+        const int *t = m->f + 3 * f;
+        a += sg_tri_area(m->v + 3 * t[0], m->v + 3 * t[1], m->v + 3 * t[2]);
+    }
+    return a / (4 * M_PI);
+}
+
+int sgi_normal_field(const sgi_trimesh *m, double scale, double *n)
+{
+    int nv = m->nv;
+    double *c = malloc(sizeof(double) * (size_t)nv), *a = malloc(sizeof(double) * (size_t)nv);
+    double *b = malloc(sizeof(double) * (size_t)nv);
+    int rc = -1;
+    if (c && a && b) {
+        vertex_normals(m, n);
+        for (int x = 0; x < 3; x++) { /* each component smoothed as the curvature is */
+            for (int i = 0; i < nv; i++)
+                c[i] = n[3 * i + x];
+            for (int p = 0; p < SGI_DENSITY_SMOOTHING; p++)
+                smooth(m, c, a, b);
+            for (int i = 0; i < nv; i++)
+                n[3 * i + x] = c[i];
+        }
+        double len = scale * sqrt(area_radius2(m));
+        for (int i = 0; i < nv; i++) {
+            sg_normalize(n + 3 * i);
+            for (int x = 0; x < 3; x++)
+                n[3 * i + x] *= len;
+        }
+        rc = 0;
+    }
+    free(c), free(a), free(b);
+    return rc;
+}

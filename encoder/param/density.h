@@ -21,12 +21,31 @@
 
 #include "sgi_mesh.h"
 
-#define SGI_DENSITY_EXPONENT (2.0 / 3.0) /* the RMS-optimal exponent above */
+#define SGI_DENSITY_EXPONENT 0.667 /* the RMS-optimal 2/3, as sgi-encode prints it */
 #define SGI_DENSITY_MAX 8.0   /* no vertex asks for more than this (creases) */
 #define SGI_DENSITY_SMOOTHING 5 /* passes of neighbour averaging of the curvature */
 
 /* rho[v] for every vertex of m, with the given exponent (0: all 1).
  * Returns 0, or -1 when out of memory. */
 int sgi_sampling_density(const sgi_trimesh *m, double exponent, double *rho);
+
+/*
+ * The anisotropic alternative: the signal the stretch is taken of
+ * (sphere_stretch.h) gets each vertex's normal, scaled by a length, beside
+ * its point.  A density says only how many samples a place wants; the
+ * normal says in which direction: a limb turns around its axis and not
+ * along it.  The normals are the area-weighted ones, smoothed as the
+ * curvature is, unit length times scale times R, R the radius of a sphere
+ * of the mesh's area (so the weight does not depend on the mesh's size).
+ */
+/* with the density and the default barrier (sgi_param_defaults), the
+ * settings the CAD meshes keep: of 0.04, 0.08, 0.1, 0.15, 0.3 and 0.6, 0.15
+ * coded best (by up to 0.5 dB over 0.1) but took fandisk's image
+ * efficiency to 0.746, under the floor of 0.76 that shows a surface sampled
+ * everywhere; 0.1 keeps it at 0.778 */
+#define SGI_NORMAL_SCALE 0.1
+
+/* n[3 v] for every vertex of m.  Returns 0, or -1 when out of memory. */
+int sgi_normal_field(const sgi_trimesh *m, double scale, double *n);
 
 #endif

@@ -24,6 +24,7 @@ typedef struct {
     int *faces;    /* scratch: the current mesh's faces */
     sgi_barrier barrier;
     double *rho;   /* sampling density asked of each vertex (density.h) */
+    double *n;     /* the scaled normal of each vertex, or NULL (o->normals 0) */
 } embed;
 
 void sgi_param_defaults(sgi_param_options *o)
@@ -34,6 +35,7 @@ void sgi_param_defaults(sgi_param_options *o)
     o->final_sweeps = 3;
     o->barrier = 5e-6;
     o->density = SGI_DENSITY_EXPONENT;
+    o->normals = SGI_NORMAL_SCALE;
     o->progress = NULL;
     o->progress_ctx = NULL;
 }
@@ -57,7 +59,10 @@ static double face_energy(const embed *e, const double *a, const double *b, cons
     /* a face asking for density r wants r times the sphere area its
      * surface area alone would get, so its energy is weighted by r^2 */
     double r = (e->rho[ia] + e->rho[ib] + e->rho[ic]) / 3;
-    return r * r * sgi_tri_energy(&e->barrier, a, b, c, q + 3 * ia, q + 3 * ib, q + 3 * ic);
+    const double *n = e->n;
+    return r * r * sgi_tri_energy(&e->barrier, a, b, c, q + 3 * ia, q + 3 * ib, q + 3 * ic,
+                                  n ? n + 3 * ia : NULL, n ? n + 3 * ib : NULL,
+                                  n ? n + 3 * ic : NULL);
 }
 
 /* energy of the faces around v with v at x (INFINITY if any folds) */
@@ -375,9 +380,11 @@ int sgi_sphere_parametrize(const sgi_trimesh *m, const sgi_param_options *o, dou
     double t1 = sgi_seconds();
     embed e = {m, o, pm, sphere, malloc(sizeof(int) * (size_t)m->nv), 0,
                malloc(sizeof(int) * 6 * (size_t)m->nv), {o->barrier, 1},
-               malloc(sizeof(double) * (size_t)m->nv)};
+               malloc(sizeof(double) * (size_t)m->nv),
+               o->normals > 0 ? malloc(sizeof(double) * 3 * (size_t)m->nv) : NULL};
     int rc = -1;
-    if (!e.order || !e.faces || !e.rho || sgi_sampling_density(m, o->density, e.rho) < 0)
+    if (!e.order || !e.faces || !e.rho || sgi_sampling_density(m, o->density, e.rho) < 0 ||
+        (o->normals > 0 && (!e.n || sgi_normal_field(m, o->normals, e.n) < 0)))
         snprintf(err, errlen, "out of memory");
     else if (embed_all(&e, err, errlen) == 0) {
         if (sgi_sphere_check(m, sphere, stats) < 0)
@@ -394,6 +401,7 @@ int sgi_sphere_parametrize(const sgi_trimesh *m, const sgi_param_options *o, dou
     free(e.order);
     free(e.faces);
     free(e.rho);
+    free(e.n);
     sgi_pm_free(pm);
     return rc;
 }

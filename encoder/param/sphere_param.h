@@ -9,7 +9,8 @@
  * stretch (Sander et al. 2001) of the sphere-to-surface map, measured as
  * sphere_stretch.h does so that slivers on the sphere cost what they
  * should, and weighted by the sampling density each face asks for
- * (density.h), is minimised locally after each insertion and globally, until
+ * (density.h), or taken of the map to the points and their normals, is
+ * minimised locally after each insertion and globally, until
  * it settles, each time the vertex count has grown by 1.5x.  Every move
  * keeps every spherical triangle positively oriented.
  */
@@ -37,6 +38,10 @@ typedef struct {
     double density;   /* exponent of the sampling density asked of each
                        * face, from the curvature (density.h; default 2/3,
                        * 0: even by area) */
+    double normals;   /* weight of the surface's turning: the stretch is that
+                       * of the map to (point, normals x R x normal), R the
+                       * radius of a sphere of the mesh's area
+                       * (sphere_stretch.h; default 0.1, 0: points alone) */
     sgi_progress_fn progress; /* NULL: none */
     void *progress_ctx;
 } sgi_param_options;

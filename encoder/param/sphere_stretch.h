@@ -41,14 +41,23 @@ double sgi_tri_stretch(const double *a, const double *b, const double *c, const 
  * Stretch alone lets the optimizer buy a little stretch elsewhere by
  * squeezing a region to nothing, which then samples badly in one
  * direction; the barrier is steep enough to stop that and negligible
- * elsewhere.  It is not part of the reported figure. */
+ * elsewhere.  It is not part of the reported figure.
+ *
+ * With na, nb, nc (else NULL) the stretch is that of the map to the
+ * surface's points and their normals scaled by a length, (q, lambda n) in
+ * R^6, linear over each piece (Sander et al.'s signal-specialised stretch,
+ * the signal being the normal): a face across which the surface turns is
+ * stretched in the direction it turns, and only in that one, so the
+ * optimum samples a limb more finely around it than along it.  The barrier
+ * still measures the map to the points alone. */
 typedef struct {
     double eps; /* 0: no barrier */
     double s2;  /* surface area / 4 pi of the mesh being mapped */
 } sgi_barrier;
 
 double sgi_tri_energy(const sgi_barrier *B, const double *a, const double *b, const double *c,
-                      const double *qa, const double *qb, const double *qc);
+                      const double *qa, const double *qb, const double *qc, const double *na,
+                      const double *nb, const double *nc);
 
 /* The same measured on a k x k subdivision of the chord triangle, each
  * piece by sgi_tri_stretch: a slower reference that converges to the
