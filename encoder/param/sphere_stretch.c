@@ -20,7 +20,9 @@ static double dist2(const double *a, const double *b)
 /* E of the piece (a, b, c) -> (qa, qb, qc), the map taken as the central
  * projection onto the piece's own chord plane, then the affine map:
  * Sander's stretch of the chord-to-surface map, rescaled from chord to
- * spherical area, times the surface area. */
+ * spherical area, times the surface area.  The normals na, nb, nc (or
+ * NULL) count as three more coordinates of the surface points; the
+ * barrier sees the points alone. */
 static double piece(const sgi_barrier *B, const double *a, const double *b, const double *c,
                     const double *qa, const double *qb, const double *qc, const double *na,
                     const double *nb, const double *nc)
