@@ -38,9 +38,54 @@ static sgi_trimesh load(const char *name)
     return m;
 }
 
+/* smaller squared singular value of the map from chord triangle (a, b, c)
+ * to surface triangle (p, q, r), and the surface triangle's area */
+static double squeeze2(const double *a, const double *b, const double *c, const double *p,
+                       const double *q, const double *r, double *area)
+{
+    double e1[3], e2[3], f1[3], f2[3], j1[3], j2[3];
+    for (int k = 0; k < 3; k++)
+        e1[k] = b[k] - a[k], e2[k] = c[k] - a[k], f1[k] = q[k] - p[k], f2[k] = r[k] - p[k];
+    /* chord edges in an orthonormal basis of their plane: (l1, 0), (x2, y2) */
+    double l1 = sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
+    double x2 = (e2[0] * e1[0] + e2[1] * e1[1] + e2[2] * e1[2]) / l1;
+    double y2 = sqrt(fmax(e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2] - x2 * x2, 0));
+    for (int k = 0; k < 3; k++) /* the Jacobian's columns */
+        j1[k] = f1[k] / l1, j2[k] = (f2[k] - x2 * j1[k]) / y2;
+    double g11 = j1[0] * j1[0] + j1[1] * j1[1] + j1[2] * j1[2];
+    double g22 = j2[0] * j2[0] + j2[1] * j2[1] + j2[2] * j2[2];
+    double g12 = j1[0] * j2[0] + j1[1] * j2[1] + j1[2] * j2[2];
+    double tr = g11 + g22, det = g11 * g22 - g12 * g12;
+    double n[3] = {f1[1] * f2[2] - f1[2] * f2[1], f1[2] * f2[0] - f1[0] * f2[2],
+                   f1[0] * f2[1] - f1[1] * f2[0]};
+    *area = 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    return 0.5 * (tr - sqrt(fmax(tr * tr - 4 * det, 0)));
+}
+
+/* the share of m's surface that sphere map sp squeezes, in some direction,
+ * to under a tenth of the even map's scale: g^2 < 0.01 s^2, g the smaller
+ * singular value of the sphere-to-surface map and s^2 = area / 4 pi (the
+ * barrier of sphere_stretch.h keeps this share small) */
+static double squeezed_share(const sgi_trimesh *m, const double *sp)
+{
+    double *g2 = malloc(sizeof(double) * 2 * (size_t)m->nf), total = 0, squeezed = 0;
+    for (int f = 0; f < m->nf; f++) {
+        const int *t = m->f + 3 * f;
+        g2[2 * f] = squeeze2(sp + 3 * t[0], sp + 3 * t[1], sp + 3 * t[2], m->v + 3 * t[0],
+                             m->v + 3 * t[1], m->v + 3 * t[2], &g2[2 * f + 1]);
+        total += g2[2 * f + 1];
+    }
+    for (int f = 0; f < m->nf; f++)
+        if (g2[2 * f] < 0.01 * total / (4 * M_PI))
+            squeezed += g2[2 * f + 1];
+    free(g2);
+    return squeezed / total;
+}
+
 /* The map is a bijection: every spherical triangle positive, areas 4 pi,
- * every vertex on the unit sphere; and its efficiency stays above a floor
- * a few percent under what this code reaches. */
+ * every vertex on the unit sphere; its efficiency stays above a floor a
+ * few percent under what this code reaches; and the barrier keeps it from
+ * squeezing any real part of the surface. */
 static void bijective_on_real_meshes(void **state)
 {
     (void)state;
@@ -64,8 +109,12 @@ static void bijective_on_real_meshes(void **state)
             double r2 = s[3 * v] * s[3 * v] + s[3 * v + 1] * s[3 * v + 1] + s[3 * v + 2] * s[3 * v + 2];
             assert_true(r2 > 1 - 1e-9 && r2 < 1 + 1e-9);
         }
-        print_message("%s: %d vertices, stretch efficiency %.3f\n", names[i], m.nv,
-                      st.stretch_efficiency);
+        double sq = squeezed_share(&m, s);
+        print_message("%s: %d vertices, stretch efficiency %.3f, %.4f of the surface squeezed\n",
+                      names[i], m.nv, st.stretch_efficiency, sq);
+        /* measured 0.0003, 0.0000, 0.0000; without the barrier 0.030 and 0.082
+         * on the cow and the camel */
+        assert_true(sq < 0.005);
         assert_true(st.stretch_efficiency > floor[i]);
         assert_true(st.stretch_efficiency <= 1);
         /* a folded map is caught */
