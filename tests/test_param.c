@@ -24,6 +24,7 @@
 #include "sgi_encoder.h"
 #include "sgi_grid.h"
 #include "sphere_stretch.h"
+#include "spherical.h"
 #include "surface_distance.h"
 
 static sgi_trimesh load(const char *name)
@@ -38,27 +39,32 @@ static sgi_trimesh load(const char *name)
     return m;
 }
 
+/* the surface area of m */
+static double mesh_area(const sgi_trimesh *m)
+{
+    double a = 0;
+    for (int f = 0; f < m->nf; f++) {
+        const int *t = m->f + 3 * f;
+        a += sg_tri_area(m->v + 3 * t[0], m->v + 3 * t[1], m->v + 3 * t[2]);
+    }
+    return a;
+}
+
 /* smaller squared singular value of the map from chord triangle (a, b, c)
- * to surface triangle (p, q, r), and the surface triangle's area */
+ * to surface triangle (p, q, r) */
 static double squeeze2(const double *a, const double *b, const double *c, const double *p,
-                       const double *q, const double *r, double *area)
+                       const double *q, const double *r)
 {
     double e1[3], e2[3], f1[3], f2[3], j1[3], j2[3];
     for (int k = 0; k < 3; k++)
         e1[k] = b[k] - a[k], e2[k] = c[k] - a[k], f1[k] = q[k] - p[k], f2[k] = r[k] - p[k];
     /* chord edges in an orthonormal basis of their plane: (l1, 0), (x2, y2) */
-    double l1 = sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
-    double x2 = (e2[0] * e1[0] + e2[1] * e1[1] + e2[2] * e1[2]) / l1;
-    double y2 = sqrt(fmax(e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2] - x2 * x2, 0));
+    double l1 = sqrt(sg_dot(e1, e1)), x2 = sg_dot(e2, e1) / l1;
+    double y2 = sqrt(fmax(sg_dot(e2, e2) - x2 * x2, 0));
     for (int k = 0; k < 3; k++) /* the Jacobian's columns */
         j1[k] = f1[k] / l1, j2[k] = (f2[k] - x2 * j1[k]) / y2;
-    double g11 = j1[0] * j1[0] + j1[1] * j1[1] + j1[2] * j1[2];
-    double g22 = j2[0] * j2[0] + j2[1] * j2[1] + j2[2] * j2[2];
-    double g12 = j1[0] * j2[0] + j1[1] * j2[1] + j1[2] * j2[2];
+    double g11 = sg_dot(j1, j1), g22 = sg_dot(j2, j2), g12 = sg_dot(j1, j2);
     double tr = g11 + g22, det = g11 * g22 - g12 * g12;
-    double n[3] = {f1[1] * f2[2] - f1[2] * f2[1], f1[2] * f2[0] - f1[0] * f2[2],
-                   f1[0] * f2[1] - f1[1] * f2[0]};
-    *area = 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     return 0.5 * (tr - sqrt(fmax(tr * tr - 4 * det, 0)));
 }
 
@@ -68,17 +74,13 @@ static double squeeze2(const double *a, const double *b, const double *c, const 
  * barrier of sphere_stretch.h keeps this share small) */
 static double squeezed_share(const sgi_trimesh *m, const double *sp)
 {
-    double *g2 = malloc(sizeof(double) * 2 * (size_t)m->nf), total = 0, squeezed = 0;
+    double total = mesh_area(m), s2 = total / (4 * M_PI), squeezed = 0;
     for (int f = 0; f < m->nf; f++) {
         const int *t = m->f + 3 * f;
-        g2[2 * f] = squeeze2(sp + 3 * t[0], sp + 3 * t[1], sp + 3 * t[2], m->v + 3 * t[0],
-                             m->v + 3 * t[1], m->v + 3 * t[2], &g2[2 * f + 1]);
-        total += g2[2 * f + 1];
+        const double *p = m->v + 3 * t[0], *q = m->v + 3 * t[1], *r = m->v + 3 * t[2];
+        if (squeeze2(sp + 3 * t[0], sp + 3 * t[1], sp + 3 * t[2], p, q, r) < 0.01 * s2)
+            squeezed += sg_tri_area(p, q, r);
     }
-    for (int f = 0; f < m->nf; f++)
-        if (g2[2 * f] < 0.01 * total / (4 * M_PI))
-            squeezed += g2[2 * f + 1];
-    free(g2);
     return squeezed / total;
 }
 
@@ -227,23 +229,14 @@ static void normals_enter_the_stretch(void **state)
 {
     (void)state;
     sgi_trimesh sp = shape_mesh(GIM_SPHERE, 65);
-    double *n = malloc(sizeof(double) * 3 * (size_t)sp.nv), area = 0;
-    for (int f = 0; f < sp.nf; f++) {
-        const int *t = sp.f + 3 * f;
-        double u[3], w[3], c[3];
-        for (int k = 0; k < 3; k++)
-            u[k] = sp.v[3 * t[1] + k] - sp.v[3 * t[0] + k], w[k] = sp.v[3 * t[2] + k] - sp.v[3 * t[0] + k];
-        c[0] = u[1] * w[2] - u[2] * w[1], c[1] = u[2] * w[0] - u[0] * w[2], c[2] = u[0] * w[1] - u[1] * w[0];
-        area += 0.5 * sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
-    }
-    double len = 0.1 * sqrt(area / (4 * M_PI)), worst = 1;
+    double *n = malloc(sizeof(double) * 3 * (size_t)sp.nv);
+    double len = 0.1 * sqrt(mesh_area(&sp) / (4 * M_PI)), worst = 1;
     assert_int_equal(sgi_normal_field(&sp, 0.1, n), 0);
     for (int i = 0; i < sp.nv; i++) {
         const double *p = sp.v + 3 * i, *q = n + 3 * i;
-        double lp = sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-        double lq = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+        double lp = sqrt(sg_dot(p, p)), lq = sqrt(sg_dot(q, q));
         assert_true(fabs(lq - len) < 1e-9 * len);
-        worst = fmin(worst, (p[0] * q[0] + p[1] * q[1] + p[2] * q[2]) / (lp * lq));
+        worst = fmin(worst, sg_dot(p, q) / (lp * lq));
     }
     print_message("sphere: normals %.4f long, radial to within cos %.6f\n", len, worst);
     assert_true(worst > 0.999);
@@ -252,12 +245,7 @@ static void normals_enter_the_stretch(void **state)
 
     /* one small spherical triangle onto a flat one, with a barrier */
     double a[3] = {0, 0, 1}, b[3] = {0.01, 0, 1}, c[3] = {0, 0.01, 1};
-    double *P[3] = {a, b, c};
-    for (int k = 0; k < 3; k++) {
-        double l = sqrt(P[k][0] * P[k][0] + P[k][1] * P[k][1] + P[k][2] * P[k][2]);
-        for (int x = 0; x < 3; x++)
-            P[k][x] /= l;
-    }
+    sg_normalize(a), sg_normalize(b), sg_normalize(c);
     const double q[3][3] = {{0, 0, 0}, {0.01, 0, 0}, {0, 0.02, 0}};
     const sgi_barrier B = {1e-3, 1e-4};
     const double up[3] = {0, 0, 1}, tb[3] = {0.3, 0, 1}; /* b's normal turns towards x */
@@ -452,37 +440,46 @@ static result end_to_end(const char *name, int which, size_t bytes, int n)
  * figures), and ceilings a few dB above, to catch a measure that flatters;
  * the remesh error stays nearly symmetric, the signature of a surface
  * sampled everywhere. */
+typedef struct {
+    const char *name;
+    int which;                  /* of sgi_default_params: the one the encoder keeps */
+    double eff_lo, eff_hi;      /* image efficiency */
+    double psnr_lo, psnr_hi;    /* remesh, dB */
+    double coded_lo, coded_hi;  /* at 3000 bytes, dB */
+} expected;
+
+static void check_end_to_end(const expected *x)
+{
+    result r = end_to_end(x->name, x->which, 3000, 513);
+    assert_true(r.efficiency > x->eff_lo && r.efficiency < x->eff_hi);
+    assert_true(r.psnr > x->psnr_lo && r.psnr < x->psnr_hi);
+    assert_true(r.ba < 1.3 * r.ab);
+    assert_true(r.coded > x->coded_lo && r.coded < x->coded_hi);
+}
+
 static void bunny_end_to_end(void **state)
 {
     (void)state;
-    /* the parametrization the encoder keeps for the bunny: the normals */
-    result r = end_to_end("bunny00", 1, 3000, 513); /* measured 0.684, 95.04 dB, 67.94 dB */
-    assert_true(r.efficiency > 0.66 && r.efficiency < 0.75);
-    assert_true(r.psnr > 94.5 && r.psnr < 97);
-    assert_true(r.ba < 1.3 * r.ab);
-    assert_true(r.coded > 67.4 && r.coded < 70.1);
+    /* the normals; measured 0.684, 95.04 dB, 67.94 dB */
+    static const expected x = {"bunny00", 1, 0.66, 0.75, 94.5, 97, 67.4, 70.1};
+    check_end_to_end(&x);
 }
 
 static void camel_end_to_end(void **state)
 {
     (void)state;
-    /* the parametrization the encoder keeps for the camel: the normals */
-    result r = end_to_end("camel", 1, 3000, 513); /* measured 0.291, 87.30 dB, 62.10 dB */
-    assert_true(r.efficiency > 0.27 && r.efficiency < 0.34);
-    assert_true(r.psnr > 86.8 && r.psnr < 90);
-    assert_true(r.ba < 1.3 * r.ab);
-    assert_true(r.coded > 61.6 && r.coded < 65);
+    /* the normals; measured 0.291, 87.30 dB, 62.10 dB */
+    static const expected x = {"camel", 1, 0.27, 0.34, 86.8, 90, 61.6, 65};
+    check_end_to_end(&x);
 }
 
 static void fandisk_end_to_end(void **state)
 {
     (void)state;
-    /* the one the CAD meshes keep: the density and the normals */
-    result r = end_to_end("fandisk", 0, 3000, 513); /* measured 0.778, 94.38 dB, 71.82 dB */
-    assert_true(r.efficiency > 0.76 && r.efficiency < 0.9);
-    assert_true(r.psnr > 93.8 && r.psnr < 98);
-    assert_true(r.ba < 1.3 * r.ab);
-    assert_true(r.coded > 71.3 && r.coded < 75);
+    /* the CAD meshes' one, the density and the normals; measured 0.778,
+     * 94.38 dB, 71.82 dB (0.76: issue 8's floor) */
+    static const expected x = {"fandisk", 0, 0.76, 0.9, 93.8, 98, 71.3, 75};
+    check_end_to_end(&x);
 }
 
 int main(void)
