@@ -25,6 +25,7 @@ void sgi_encode_defaults(sgi_encode_params *p)
     p->layers = 0;
     p->search = 1;
     p->wavelet = SGI_WAVELET_CDF97_FLAT;
+    p->rd_threshold = 1;
 }
 
 /* reconstruction point in an interval, 1/16ths: above the middle measured
@@ -153,6 +154,30 @@ static int analyse(double *img, int n, int levels, int frames, unsigned wavelet)
     return 0;
 }
 
+/* Code every level into pk, thresholded by th (or not: NULL). */
+static int code_levels(const sgi_coef_image *ci, const sgi_threshold *th, size_t cap,
+                       sgi_packet *pk, int np, sgi_encode_stats *st, char *err, size_t errlen)
+{
+    double t0 = sgi_seconds();
+    for (int l = 0; l < np; l++) {
+        sgi_packet_free(&pk[l]);
+        if (sgi_code_packet(ci, l, cap, th, &pk[l]) < 0)
+            return fail(err, errlen, "out of memory coding level %d", l);
+    }
+    st->seconds_coding += sgi_seconds() - t0;
+    return 0;
+}
+
+/* Cut the packets into layers of the given sizes; *slope that of the last. */
+static int allocate(const sgi_packet *pk, int np, const size_t *sizes, int nl, sgi_layout *lo,
+                    double *slope, sgi_encode_stats *st, char *err, size_t errlen)
+{
+    double t0 = sgi_seconds();
+    size_t bytes = sgi_rate_allocate(pk, np, sizes, nl, lo, slope);
+    st->seconds_rate += sgi_seconds() - t0;
+    return bytes ? 0 : fail(err, errlen, "a budget of %zu bytes is too small", sizes[nl - 1]);
+}
+
 /* Code every level, cut the packets into layers, write the stream (time
  * spent added to the stats). */
 static int code_stream(const sgi_coef_image *ci, const sgi_stream_params *sp,
@@ -161,18 +186,24 @@ static int code_stream(const sgi_coef_image *ci, const sgi_stream_params *sp,
                        size_t errlen)
 {
     int np = ci->levels + 1;
-    double t0 = sgi_seconds();
-    for (int l = 0; l < np; l++) {
-        sgi_packet_free(&pk[l]);
-        if (sgi_code_packet(ci, l, prm->max_bytes, &pk[l]) < 0)
-            return fail(err, errlen, "out of memory coding level %d", l);
-    }
-    double t1 = sgi_seconds();
-    st->seconds_coding += t1 - t0;
     size_t sizes[SGI_MAX_LAYERS];
     int nl = sgi_rate_layer_sizes(prm->max_bytes, prm->layers, sizes);
-    if (!sgi_rate_allocate(pk, np, sizes, nl, lo))
-        return fail(err, errlen, "a budget of %zu bytes is too small", prm->max_bytes);
+    double slope;
+    if (code_levels(ci, NULL, prm->max_bytes, pk, np, st, err, errlen) < 0 ||
+        allocate(pk, np, sizes, nl, lo, &slope, st, err, errlen) < 0)
+        return -1;
+    if (prm->rd_threshold && slope > 0) {
+        /* again, thresholded at the cut just made, and cut anew */
+        sgi_threshold th = {{0}, slope / 8};
+        for (int l = 0; l < np; l++) {
+            size_t cut = lo->cut[lo->nlayers - 1][l];
+            th.plane[l] = cut > 0 && cut < pk[l].len ? pk[l].plane_at[cut] : -1;
+        }
+        if (code_levels(ci, &th, prm->max_bytes, pk, np, st, err, errlen) < 0 ||
+            allocate(pk, np, sizes, nl, lo, &slope, st, err, errlen) < 0)
+            return -1;
+    }
+    double t1 = sgi_seconds();
     free(*out);
     *out = sgi_write_stream(sp, pk, lo, out_len);
     st->seconds_rate += sgi_seconds() - t1;

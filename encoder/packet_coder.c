@@ -65,6 +65,7 @@ typedef struct {
     double cum;
     double at; /* reconstruction point, a fraction of the interval */
     double *gain_at; /* indexed by bytes needed */
+    int8_t *plane_at;
     uint64_t cap;
     uint64_t symbols;
 } enc_io;
@@ -105,13 +106,65 @@ static int encode_symbol(void *iop, sgi_ctx *ctx, const sgi_question *q)
     sgi_rc_enc_bit(&io->rc, ctx, bit);
     io->cum += gain;
     io->gain_at[need] = io->cum;
+    io->plane_at[need] = (int8_t)b;
     io->symbols++;
     return bit;
 }
 
-/* Fill truth/real for the level and build each tree's max pyramid. */
-static int prepare(const sgi_coef_image *ci, int level, sgi_scan *sc, uint32_t *truth,
-                   double *real, enc_io *io, double *total, uint32_t *maxmag)
+/* Bits a lone coefficient costs (sgi_threshold): its significance and sign,
+ * and per node it alone turns on the node's flag and its siblings' tests. */
+#define THRESHOLD_LEAF_BITS 2.0
+#define THRESHOLD_NODE_BITS 3.0
+
+/* Code as zero the coefficients of tree t that sgi_threshold says to, at
+ * plane P: leaves is the tree's level-0 pyramid (magnitudes by Morton
+ * index), which is updated with truth.  Returns 0, or -1 when out of memory. */
+static int threshold(const sgi_scan *sc, const sgi_tree *tr, int P, double gain_per_bit, double at,
+                     uint32_t *leaves, uint32_t *truth, const double *real)
+{
+    unsigned R = tr->root;
+    uint32_t lo = 1u << P;
+    /* alone[s][node]: how many leaves under the node reach plane P, capped at 2 */
+    uint8_t *alone[12] = {0};
+    int rc = -1;
+    for (unsigned s = 0; s <= R; s++)
+        if (!(alone[s] = calloc((size_t)1 << (2 * (R - s)), 1)))
+            goto done;
+    for (size_t i = 0; i < (size_t)1 << (2 * R); i++)
+        alone[0][i] = leaves[i] >= lo;
+    for (unsigned s = 1; s <= R; s++)
+        for (size_t i = 0; i < (size_t)1 << (2 * (R - s)); i++) {
+            const uint8_t *c = alone[s - 1] + 4 * i;
+            unsigned n = c[0] + c[1] + c[2] + c[3];
+            alone[s][i] = (uint8_t)(n > 2 ? 2 : n);
+        }
+    for (uint32_t v = 0; v < tr->h; v++)
+        for (uint32_t u = 0; u < tr->w; u++) {
+            uint32_t mi = sgi_morton_part(u) | sgi_morton_part(v) << 1;
+            if (leaves[mi] < lo || leaves[mi] >= 2 * lo)
+                continue; /* not newly significant at P */
+            unsigned k = 0; /* the nodes above it that it alone turns on */
+            while (k < R && alone[k + 1][mi >> (2 * (k + 1))] == 1)
+                k++;
+            uint32_t idx = sgi_scan_index(sc, tr, u, v);
+            double x = real[idx], r = lo * (1 + at);
+            double removed = x * x - (x - r) * (x - r);
+            if (removed < gain_per_bit * (THRESHOLD_LEAF_BITS + THRESHOLD_NODE_BITS * k)) {
+                leaves[mi] = 0;
+                truth[idx] = 0;
+            }
+        }
+    rc = 0;
+done:
+    for (unsigned s = 0; s <= R; s++)
+        free(alone[s]);
+    return rc;
+}
+
+/* Fill truth/real for the level (thresholded by th) and build each tree's
+ * max pyramid. */
+static int prepare(const sgi_coef_image *ci, int level, const sgi_threshold *th, sgi_scan *sc,
+                   uint32_t *truth, double *real, enc_io *io, double *total, uint32_t *maxmag)
 {
     *total = 0;
     *maxmag = 0;
@@ -134,10 +187,15 @@ static int prepare(const sgi_coef_image *ci, int level, sgi_scan *sc, uint32_t *
                 truth[idx] = mag | (x < 0 && mag ? SGI_SM_SIGN : 0);
                 real[idx] = a;
                 *total += a * a;
-                if (mag > *maxmag)
-                    *maxmag = mag;
                 io->pyr[t][0][sgi_morton_part(u) | sgi_morton_part(v) << 1] = mag;
             }
+        if (th && th->plane[level] >= 0 &&
+            threshold(sc, tr, th->plane[level], th->gain_per_bit, ci->recon_q4 / 16.0,
+                      io->pyr[t][0], truth, real) < 0)
+            return -1;
+        for (size_t i = 0; i < (size_t)1 << (2 * R); i++)
+            if (io->pyr[t][0][i] > *maxmag)
+                *maxmag = io->pyr[t][0][i];
         for (unsigned s = 1; s <= R; s++)
             for (size_t i = 0; i < (size_t)1 << (2 * (R - s)); i++) {
                 uint32_t *c = io->pyr[t][s - 1] + 4 * i, m = c[0];
@@ -150,7 +208,8 @@ static int prepare(const sgi_coef_image *ci, int level, sgi_scan *sc, uint32_t *
     return 0;
 }
 
-int sgi_code_packet(const sgi_coef_image *ci, int level, size_t cap, sgi_packet *out)
+int sgi_code_packet(const sgi_coef_image *ci, int level, size_t cap, const sgi_threshold *th,
+                    sgi_packet *out)
 {
     size_t cells = (size_t)ci->n * ci->n * 3;
     int32_t *partial = calloc(cells, sizeof *partial);
@@ -166,7 +225,7 @@ int sgi_code_packet(const sgi_coef_image *ci, int level, size_t cap, sgi_packet 
     if (!partial || !truth || !real)
         goto done;
     level_scan(ci, level, partial, 0, &sc, NULL);
-    if (prepare(ci, level, &sc, truth, real, &io, &out->total, &maxmag) < 0)
+    if (prepare(ci, level, th, &sc, truth, real, &io, &out->total, &maxmag) < 0)
         goto done;
     int nplanes = 0;
     while (nplanes < SGI_MAX_PLANES && (maxmag >> nplanes))
@@ -180,9 +239,10 @@ int sgi_code_packet(const sgi_coef_image *ci, int level, size_t cap, sgi_packet 
     io.cap = cap;
     io.at = ci->recon_q4 / 16.0;
     io.gain_at = calloc(cap + 1, sizeof(double));
+    io.plane_at = calloc(cap + 1, 1);
     for (size_t i = 0; io.gain_at && i <= cap; i++)
         io.gain_at[i] = -1;
-    if (!io.gain_at)
+    if (!io.gain_at || !io.plane_at)
         goto done;
     sgi_rc_enc_init(&io.rc);
     if (nplanes > 0) {
@@ -196,13 +256,18 @@ int sgi_code_packet(const sgi_coef_image *ci, int level, size_t cap, sgi_packet 
     io.rc.buf = NULL;
     out->symbols = io.symbols;
     out->gain = malloc((out->len + 1) * sizeof(double));
-    if (!out->gain)
+    out->plane_at = malloc(out->len + 1);
+    if (!out->gain || !out->plane_at)
         goto done;
     double g = 0;
+    int8_t plane = (int8_t)(nplanes - 1);
     for (size_t t = 0; t <= out->len; t++) {
-        if (io.gain_at[t] >= 0)
+        if (io.gain_at[t] >= 0) {
             g = io.gain_at[t];
+            plane = io.plane_at[t];
+        }
         out->gain[t] = g;
+        out->plane_at[t] = plane;
     }
     rc = 0;
 done:
@@ -210,6 +275,7 @@ done:
         for (unsigned s = 0; s < 12; s++)
             free(io.pyr[t][s]);
     free(io.gain_at);
+    free(io.plane_at);
     sgi_rc_enc_free(&io.rc);
     free(partial);
     free(truth);
@@ -221,5 +287,6 @@ void sgi_packet_free(sgi_packet *p)
 {
     free(p->bytes);
     free(p->gain);
+    free(p->plane_at);
     memset(p, 0, sizeof *p);
 }

@@ -13,6 +13,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "sgi_format.h"
+
 typedef struct {
     uint8_t *bytes;  /* the coded packet */
     size_t len;
@@ -20,6 +22,8 @@ typedef struct {
     double total;    /* error of the level when nothing is decoded */
     int nplanes;
     uint64_t symbols;
+    int8_t *plane_at; /* plane_at[T], T = 0 .. len: the bit plane the scan is in
+                       * when a decoder has T bytes */
 } sgi_packet;
 
 typedef struct {
@@ -39,9 +43,21 @@ double sgi_tree_step(const sgi_coef_image *ci, int level, int band, int normal);
 /* Largest quantised magnitude over all levels (to choose quant_shift). */
 double sgi_max_quantized(const sgi_coef_image *ci);
 
+/* Rate-distortion thresholding: at each level's last bit plane in the file,
+ * a coefficient that becomes significant there alone in its quadtree nodes
+ * is coded as zero when the error it removes is worth less than the bits it
+ * costs.  Its bits buy more elsewhere: in a quadtree scan a lone
+ * coefficient pays for every node it alone turns on. */
+typedef struct {
+    int plane[SGI_MAX_LEVELS + 1]; /* per level: the plane of the file's cut, -1: none */
+    double gain_per_bit;           /* error a bit removes there (the allocation's slope) */
+} sgi_threshold;
+
 /* Code level `level` (0 = low band), stopping once a decoder would need more
- * than cap bytes.  Returns 0, or -1 when out of memory. */
-int sgi_code_packet(const sgi_coef_image *ci, int level, size_t cap, sgi_packet *out);
+ * than cap bytes, thresholded by th (NULL: every coefficient as it is).
+ * Returns 0, or -1 when out of memory. */
+int sgi_code_packet(const sgi_coef_image *ci, int level, size_t cap, const sgi_threshold *th,
+                    sgi_packet *out);
 
 void sgi_packet_free(sgi_packet *p);
 

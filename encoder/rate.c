@@ -115,13 +115,14 @@ static void fill(const layer_job *jb, size_t size, size_t *keep)
 }
 
 /* the best cut within the bounds whose prefix fits `size`; all at the
- * lower bounds when none does */
-static void allocate_layer(const layer_job *jb, size_t size, size_t *keep)
+ * lower bounds when none does.  Returns the slope (error removed per byte)
+ * of the Lagrangian cut: 0 when everything fits. */
+static double allocate_layer(const layer_job *jb, size_t size, size_t *keep)
 {
     for (int p = 0; p < jb->np; p++)
         keep[p] = jb->upper[p];
     if (prefix_bytes(jb, keep) <= size)
-        return;
+        return 0;
     double lo = 0, hi = 1;
     cuts(jb, hi, keep);
     while (prefix_bytes(jb, keep) > size && hi < 1e300) {
@@ -139,6 +140,7 @@ static void allocate_layer(const layer_job *jb, size_t size, size_t *keep)
     cuts(jb, hi, keep);
     if (prefix_bytes(jb, keep) <= size)
         fill(jb, size, keep);
+    return hi;
 }
 
 /* drop layers that add nothing to the one before (the first stays) */
@@ -181,9 +183,10 @@ static size_t top_down(const sgi_packet *pk, int np, const size_t *whole, const 
     return estimate;
 }
 
-/* the layers, with a header of `header` bytes, in at most budget bytes */
+/* the layers, with a header of `header` bytes, in at most budget bytes;
+ * *slope the last layer's */
 static size_t allocate(const sgi_packet *pk, int np, const size_t *whole, const size_t *sizes,
-                       int nlayers, size_t header, sgi_layout *lo)
+                       int nlayers, size_t header, sgi_layout *lo, double *slope)
 {
     size_t budget = sizes[nlayers - 1], last = budget;
     for (int it = 0;; it++) {
@@ -201,13 +204,16 @@ static size_t allocate(const sgi_packet *pk, int np, const size_t *whole, const 
     layer_job jb = {pk, np, below, whole, below, header + sgi_tables_bytes(lo, q - 1)};
     if (prefix_bytes(&jb, lo->cut[q - 1]) > budget)
         return 0;
-    allocate_layer(&jb, budget, lo->cut[q - 1]);
+    *slope = allocate_layer(&jb, budget, lo->cut[q - 1]);
     return header + sgi_layers_bytes(lo, q);
 }
 
 size_t sgi_rate_allocate(const sgi_packet *pk, int np, const size_t *sizes, int nlayers,
-                         sgi_layout *lo)
+                         sgi_layout *lo, double *slope)
 {
+    double unused;
+    if (!slope)
+        slope = &unused;
     /* the header holds the payload's length: size it for the most the
      * payload can be, then again for what it came to (which may free a
      * byte or two); so the file does not depend on how far the budget
@@ -219,16 +225,18 @@ size_t sgi_rate_allocate(const sgi_packet *pk, int np, const size_t *sizes, int 
         most += pk[p].len;
     }
     size_t header = sgi_header_bytes(np, most < budget ? most : budget);
-    size_t bytes = allocate(pk, np, whole, sizes, nlayers, header, lo);
+    size_t bytes = allocate(pk, np, whole, sizes, nlayers, header, lo, slope);
     if (!bytes)
         return 0;
     size_t actual = sgi_header_bytes(np, sgi_layers_bytes(lo, lo->nlayers));
     if (actual < header) {
         sgi_layout again;
-        size_t b2 = allocate(pk, np, whole, sizes, nlayers, actual, &again);
+        double s2;
+        size_t b2 = allocate(pk, np, whole, sizes, nlayers, actual, &again, &s2);
         if (b2 && sgi_header_bytes(np, sgi_layers_bytes(&again, again.nlayers)) == actual) {
             *lo = again;
             bytes = b2;
+            *slope = s2;
         }
     }
     return bytes;

@@ -29,9 +29,11 @@ int sgi_rate_layer_sizes(size_t budget, int nlayers, size_t *sizes);
 
 /* Fill lo (npackets, then cut[j][p] for every layer) so that the file's
  * first j+1 layers take at most sizes[j] bytes.  Layers that would be empty
- * are dropped.  Returns the file size, or 0 when even the smallest file
- * (header and empty layer) exceeds the first size. */
+ * are dropped.  *slope (if not NULL) gets the error a byte removes at the
+ * last layer's cut, where the levels' curves agree.  Returns the file size,
+ * or 0 when even the smallest file (header and empty layer) exceeds the
+ * first size. */
 size_t sgi_rate_allocate(const sgi_packet *pk, int npackets, const size_t *sizes, int nlayers,
-                         sgi_layout *lo);
+                         sgi_layout *lo, double *slope);
 
 #endif

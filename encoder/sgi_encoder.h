@@ -28,6 +28,12 @@ typedef struct {
                            * levels it decodes), and keep the stream whose
                            * estimated surface error is least; 0: the weight
                            * as given, open loop */
+    int rd_threshold;     /* 1 (default): code as zero, at each level's last
+                           * bit plane in the file, the coefficients that
+                           * would be significant there alone in their
+                           * quadtree nodes and remove less error than their
+                           * bits would elsewhere (packet_coder.h); 0: code
+                           * every coefficient */
     unsigned wavelet;     /* SGI_WAVELET_CDF97_FLAT (default: 9/7 image
                            * wavelets), SGI_WAVELET_BUTTERFLY (lifted
                            * Butterfly spherical wavelets, for images of the

@@ -6,7 +6,7 @@ BIN=${BIN:-build/bin}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 # every check below, counted: a check that is skipped fails the suite too
-PLANNED=138
+PLANNED=141
 pass=0
 fail=0
 
@@ -54,6 +54,11 @@ says ", 1 layers," "one layer in the header"
 expect 0 "info of the default stream" "$BIN/sgi-info" "$T/blob.sgi"
 says "^layer 3 " "the default 2500-byte stream has layers at 800, 1000, 1250, 1562, 1953 B"
 expect 2 "bad --search" "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/x.sgi" --search maybe
+# the default thresholds at the file's cut; off codes every coefficient
+expect 0 "no thresholding" "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/plain.sgi" --bytes 2500 --rd-threshold off
+if cmp -s "$T/blob.sgi" "$T/plain.sgi"; then
+    fail=$((fail + 1)); echo "FAIL: --rd-threshold off gives the default's stream"; else pass=$((pass + 1)); fi
+expect 2 "bad --rd-threshold" "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/x.sgi" --rd-threshold maybe
 expect 0 "Butterfly wavelets" "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/bfly.sgi" --bytes 2500 --wavelet butterfly -v
 says "kept butterfly wavelets" "the wavelet kept, named"
 expect 0 "info of a Butterfly stream" "$BIN/sgi-info" "$T/bfly.sgi"

@@ -11,6 +11,7 @@
 #include <cmocka.h>
 
 #include "helpers.h"
+#include "packet_coder.h"
 #include "sgi_encoder.h"
 #include "sgi_grid.h"
 
@@ -23,11 +24,12 @@ static const double measured[GIM_NSHAPES][NB] = {
     /* format 2: on these samples the reconstruction point above the middle
      * costs about 0.15 dB, the layer tables 0.1 to 0.4 dB, and the search,
      * which keeps the stream of least estimated surface error, up to 1 dB
-     * (all three pay on the surface metric of real meshes, BENCHMARKS.md) */
-    {70.04, 77.43, 95.64, 113.73}, /* sphere */
-    {66.59, 74.91, 93.33, 109.24}, /* ellipsoid */
-    {64.69, 71.41, 89.81, 109.91}, /* blob */
-    {61.51, 69.43, 87.69, 108.96}, /* superquadric */
+     * (all three pay on the surface metric of real meshes, BENCHMARKS.md);
+     * the rate-distortion thresholding gained -0.14 to +0.66 dB here */
+    {70.07, 77.90, 95.58, 113.73}, /* sphere */
+    {66.95, 75.01, 93.37, 109.25}, /* ellipsoid */
+    {65.35, 71.49, 89.70, 109.96}, /* blob */
+    {61.37, 70.07, 87.90, 109.07}, /* superquadric */
 };
 
 /* PSNR on the samples rises with the byte budget, and every file fits its
@@ -63,9 +65,10 @@ static void rate_distortion(void **state)
     }
 }
 
-/* blob at 513, search off (fixed weight, open loop), with this wavelet,
- * into *len bytes */
+/* blob at 513, search off (fixed weight, open loop), with this wavelet and
+ * thresholding, into *len bytes */
 static unsigned fixed_wavelet = SGI_WAVELET_CDF97_FLAT;
+static int fixed_threshold = 0;
 
 static uint8_t *blob_fixed(const gim *g, size_t bytes, size_t *len, sgi_encode_stats *st)
 {
@@ -74,6 +77,7 @@ static uint8_t *blob_fixed(const gim *g, size_t bytes, size_t *len, sgi_encode_s
     p.max_bytes = bytes;
     p.search = 0;
     p.wavelet = fixed_wavelet;
+    p.rd_threshold = fixed_threshold;
     uint8_t *out;
     char err[256];
     assert_int_equal(sgi_encode_image(g->xyz, g->n, &p, &out, len, st, err, sizeof err), 0);
@@ -83,7 +87,9 @@ static uint8_t *blob_fixed(const gim *g, size_t bytes, size_t *len, sgi_encode_s
 /* Quality layers: a stream cut where a layer ends decodes to the same
  * samples as a file encoded at that size with the same settings, and
  * better than the cut at the layer before; a cut inside a layer lies
- * between the two. */
+ * between the two.  Without thresholding: a file is thresholded at its own
+ * cut, which a longer file's prefix is not (threshold_gains_files_keeps_prefixes
+ * measures what that costs). */
 static void prefixes_are_good_files(void **state)
 {
     fixed_wavelet = state && *state ? SGI_WAVELET_BUTTERFLY : SGI_WAVELET_CDF97_FLAT;
@@ -142,7 +148,7 @@ static void butterfly_rate_distortion(void **state)
     static const size_t bb[3] = {1500, 3000, 12000};
     static const gim_shape shapes[2] = {GIM_SPHERE, GIM_SUPERQUADRIC};
     /* on these smooth shapes 1.3 to 3.4 dB over the 9/7 table above */
-    static const double bmeasured[2][3] = {{73.40, 81.35, 96.98}, {63.28, 72.15, 91.07}};
+    static const double bmeasured[2][3] = {{73.41, 81.37, 97.37}, {63.72, 72.12, 90.93}};
     for (int s = 0; s < 2; s++) {
         gim ref = th_shape(shapes[s], 513);
         double last = 0;
@@ -168,6 +174,94 @@ static void butterfly_rate_distortion(void **state)
         }
         gim_free(&ref);
     }
+}
+
+/* Thresholding gains on the files and costs their prefixes nothing: at each
+ * layer end of a 12 KB stream, a file of that size gains on average and
+ * loses nowhere by more than 0.1 dB, and the thresholded stream's prefix
+ * decodes as well as the plain stream's (the coefficients it codes as zero
+ * are below every earlier layer's cut).  So a prefix now trails a file of
+ * its size by what the file gains. */
+static void threshold_gains_files_keeps_prefixes(void **state)
+{
+    (void)state;
+    gim ref = th_shape(GIM_BLOB, 513);
+    sgi_encode_stats st;
+    size_t len, plen;
+    fixed_threshold = 1;
+    uint8_t *full = blob_fixed(&ref, 12000, &len, &st);
+    fixed_threshold = 0;
+    uint8_t *plain = blob_fixed(&ref, 12000, &plen, NULL);
+    double sum = 0;
+    for (int j = 0; j < st.layers; j++) {
+        size_t cut = st.layer_end[j];
+        double pre[2], file[2];
+        for (int t = 0; t < 2; t++) {
+            size_t flen;
+            fixed_threshold = t;
+            uint8_t *f = blob_fixed(&ref, cut, &flen, NULL);
+            th_decode_result r = th_decode(t ? full : plain, cut, SGI_LEVEL_FINEST, 0, 0);
+            th_decode_result d = th_decode(f, flen, SGI_LEVEL_FINEST, 0, 0);
+            pre[t] = gim_psnr(&ref, &r.image, 1);
+            file[t] = gim_psnr(&ref, &d.image, 1);
+            th_result_free(&r);
+            th_result_free(&d);
+            free(f);
+        }
+        print_message("%5zu bytes: file %.2f dB thresholded, %.2f plain; prefix %.2f, %.2f\n", cut,
+                      file[1], file[0], pre[1], pre[0]);
+        assert_true(file[1] > file[0] - 0.1);
+        assert_true(pre[1] > pre[0] - 0.05);
+        sum += file[1] - file[0];
+    }
+    print_message("files gain %+.2f dB on average\n", sum / st.layers);
+    assert_true(sum / st.layers > 0.1);
+    fixed_threshold = 0;
+    free(full);
+    free(plain);
+    gim_free(&ref);
+}
+
+/* Thresholding at plane P codes a lone coefficient newly significant at P
+ * as zero when its bits remove too little, and keeps one whose quadtree
+ * nodes other coefficients turn on anyway; at a slope of 0, or a plane
+ * where nothing becomes significant, the packet is the one coded without. */
+static void threshold_codes_lone_coefficients_as_zero(void **state)
+{
+    (void)state;
+    enum { N = 33, P = 4 };
+    double *coef = calloc((size_t)N * N * 3, sizeof *coef);
+    assert_non_null(coef);
+    sgi_coef_image ci = {coef, N, 5, 3, 768, 0, 10, SGI_WAVELET_CDF97_FLAT};
+    /* finest level, HL band (odd x, even y), normal component (2) */
+    double step = sgi_tree_step(&ci, 3, SGI_BAND_HL, 1), x = 1.1 * (1 << P);
+    const int at[5][2] = {{7, 8}, {21, 20}, {23, 20}, {21, 22}, {23, 22}}; /* lone, group */
+    for (int i = 0; i < 5; i++)
+        coef[((size_t)at[i][1] * N + at[i][0]) * 3 + 2] = x * step;
+    /* in units of 4^P: the lone one removes 0.93 and costs 2 + 3 bits a node
+     * (3 nodes), each of the group 0.93 for 2 bits; at 0.2 a bit only the
+     * lone one is not worth its bits */
+    double removed = x * x - (x - (1 << P) * (1 + 10 / 16.0)) * (x - (1 << P) * (1 + 10 / 16.0));
+    sgi_threshold none = {{-1, -1, -1, P}, 0}, flat = {{-1, -1, -1, P}, 0.2 * (1 << 2 * P)};
+    sgi_threshold above = {{-1, -1, -1, P + 1}, 1e9};
+    sgi_packet plain, zero_slope, cut, high;
+    assert_int_equal(sgi_code_packet(&ci, 3, 100000, NULL, &plain), 0);
+    assert_int_equal(sgi_code_packet(&ci, 3, 100000, &none, &zero_slope), 0);
+    assert_int_equal(sgi_code_packet(&ci, 3, 100000, &flat, &cut), 0);
+    assert_int_equal(sgi_code_packet(&ci, 3, 100000, &above, &high), 0);
+    assert_true(plain.len == zero_slope.len && !memcmp(plain.bytes, zero_slope.bytes, plain.len));
+    assert_true(plain.len == high.len && !memcmp(plain.bytes, high.bytes, plain.len));
+    assert_true(cut.len < plain.len && cut.symbols < plain.symbols);
+    /* what the whole packet removes: all but the lone coefficient's share */
+    double left = x - (16 + 1 + 10 / 16.0);  /* x = 17.6 decodes to 17 10/16 */
+    double lone = x * x - left * left;
+    assert_true(fabs(plain.gain[plain.len] - cut.gain[cut.len] - lone) < 1e-9);
+    assert_true(removed < 0.2 * (1 << 2 * P) * (2 + 3 * 3) && removed > 0.2 * (1 << 2 * P) * 2);
+    sgi_packet_free(&plain);
+    sgi_packet_free(&zero_slope);
+    sgi_packet_free(&cut);
+    sgi_packet_free(&high);
+    free(coef);
 }
 
 /* The encoder's estimate of the surface error, on a sphere where the true
@@ -303,6 +397,7 @@ static void parameters_recorded(void **state)
     p.max_bytes = 4000;
     p.levels = 3;
     p.normal_weight = 1.5;
+    p.search = 0; /* which would keep 1, 1.5 or 2 */
     uint8_t *out;
     size_t len;
     char err[256];
@@ -358,6 +453,8 @@ int main(void)
         cmocka_unit_test(prefixes_are_good_files),
         cmocka_unit_test(butterfly_prefixes_are_good_files),
         cmocka_unit_test(butterfly_rate_distortion),
+        cmocka_unit_test(threshold_gains_files_keeps_prefixes),
+        cmocka_unit_test(threshold_codes_lone_coefficients_as_zero),
         cmocka_unit_test(surface_estimate),
         cmocka_unit_test(small_shape_fits_whole),
         cmocka_unit_test(parameters_recorded),

@@ -61,6 +61,10 @@ static void usage(FILE *f)
             "  --search on|off     also code with 2/3 and 4/3 of that weight and with the\n"
             "                      decoder's own frames (closed loop), keep the stream whose\n"
             "                      estimated surface error is least (default on: about 1 s)\n"
+            "  --rd-threshold on|off\n"
+            "                      code as zero the coefficients that would be significant\n"
+            "                      alone in their quadtree nodes at a level's last bit plane,\n"
+            "                      where their bits remove more error elsewhere (default on)\n"
             "  --layers Q          quality layers, 1 to 32 (default: at 800 bytes and each\n"
             "                      1.25 times the one before): any prefix of the file decodes\n"
             "                      to about the best file of its size\n"
@@ -330,6 +334,10 @@ static int parse_args(int argc, char **argv, options *o)
             if ((c = choice(a, argv[++i], "on", "off")) < 0)
                 return CLI_USAGE;
             o->code.search = !c;
+        } else if (!strcmp(a, "--rd-threshold") && v) {
+            if ((c = choice(a, argv[++i], "on", "off")) < 0)
+                return CLI_USAGE;
+            o->code.rd_threshold = !c;
         } else if (!strcmp(a, "--layers") && v) {
             if (count(a, argv[++i], SGI_MAX_LAYERS, &o->code.layers) < 0)
                 return CLI_USAGE;
