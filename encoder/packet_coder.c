@@ -116,7 +116,7 @@ static int encode_symbol(void *iop, sgi_ctx *ctx, const sgi_question *q)
 #define THRESHOLD_LEAF_BITS 2.0
 #define THRESHOLD_NODE_BITS 3.0
 
-/* Code as zero the coefficients of tree t that sgi_threshold says to, at
+/* Code as zero the coefficients of the tree that sgi_threshold says to, at
  * plane P: leaves is the tree's level-0 pyramid (magnitudes by Morton
  * index), which is updated with truth.  Returns 0, or -1 when out of memory. */
 static int threshold(const sgi_scan *sc, const sgi_tree *tr, int P, double gain_per_bit, double at,
@@ -147,7 +147,7 @@ static int threshold(const sgi_scan *sc, const sgi_tree *tr, int P, double gain_
             while (k < R && alone[k + 1][mi >> (2 * (k + 1))] == 1)
                 k++;
             uint32_t idx = sgi_scan_index(sc, tr, u, v);
-            double x = real[idx], r = lo * (1 + at);
+            double x = real[idx], r = lo * (1 + at); /* what a decoder makes of it at P */
             double removed = x * x - (x - r) * (x - r);
             if (removed < gain_per_bit * (THRESHOLD_LEAF_BITS + THRESHOLD_NODE_BITS * k)) {
                 leaves[mi] = 0;

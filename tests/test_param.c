@@ -225,6 +225,37 @@ static void density_follows_curvature(void **state)
  * energy, normals that do not turn add nothing, normals that turn add a
  * term quadratic in their length, and the barrier does not change with
  * them. */
+/* The image efficiency is the product of its two parts, and each part sees
+ * only its own defect: a uniform scale is perfect, a uniform stretch of 2
+ * along one axis loses 0.8 to anisotropy alone, and the conformal map
+ * (x, y) -> e^(ax) (cos ay, sin ay) loses to the uneven share of area alone. */
+static void image_efficiency_parts(void **state)
+{
+    (void)state;
+    enum { N = 17 };
+    static float img[N * N * 3];
+    for (int map = 0; map < 3; map++) {
+        for (int y = 0; y < N; y++)
+            for (int x = 0; x < N; x++) {
+                float *p = img + 3 * (y * N + x);
+                double a = 0.05, e = exp(a * x);
+                p[0] = (float)(map == 0 ? 3 * x : map == 1 ? 2 * x : e * cos(a * y));
+                p[1] = (float)(map == 0 ? 3 * y : map == 1 ? y : e * sin(a * y));
+                p[2] = 0;
+            }
+        double area, shape, eff = sgi_gim_stretch_parts(img, N, &area, &shape);
+        print_message("map %d: efficiency %.4f = %.4f (area) x %.4f (shape)\n", map, eff, area, shape);
+        assert_true(fabs(eff - sgi_gim_stretch_efficiency(img, N)) < 1e-12);
+        assert_true(fabs(eff - area * shape) < 1e-12);
+        if (map == 0)
+            assert_true(fabs(area - 1) < 1e-6 && fabs(shape - 1) < 1e-6);
+        if (map == 1)
+            assert_true(fabs(area - 1) < 1e-6 && fabs(shape - 0.8) < 1e-6);
+        if (map == 2)
+            assert_true(shape > 0.999 && area < 0.97);
+    }
+}
+
 static void normals_enter_the_stretch(void **state)
 {
     (void)state;
@@ -488,6 +519,7 @@ int main(void)
         cmocka_unit_test(stretch_sees_slivers),
         cmocka_unit_test(density_follows_curvature),
         cmocka_unit_test(normals_enter_the_stretch),
+        cmocka_unit_test(image_efficiency_parts),
         cmocka_unit_test(bijective_on_real_meshes),
         cmocka_unit_test(rotation_list_distinct),
         cmocka_unit_test(rotations_ranked_and_distinct),

@@ -434,9 +434,13 @@ int main(int argc, char **argv)
         free(s);
         return CLI_FAIL;
     }
-    if (o.verbose)
-        fprintf(stderr, "sgi-encode: geometry image %dx%d, stretch efficiency %.3f\n", g.n, g.n,
-                sgi_gim_stretch_efficiency(g.xyz, g.n));
+    if (o.verbose) {
+        double area, shape, eff = sgi_gim_stretch_parts(g.xyz, g.n, &area, &shape);
+        fprintf(stderr,
+                "sgi-encode: geometry image %dx%d, stretch efficiency %.3f (%.3f from how evenly "
+                "the surface is shared out, %.3f from the triangles' anisotropy)\n",
+                g.n, g.n, eff, area, shape);
+    }
     rc = mesh ? 0 : sgi_encode_image(g.xyz, g.n, &o.code, &s, &len, &st, err, sizeof err);
     gim_free(&g);
     if (rc < 0) {

@@ -20,4 +20,15 @@
 /* Efficiency of the n x n image xyz (row-major triples); 0 if it has no area. */
 double sgi_gim_stretch_efficiency(const float *xyz, int n);
 
+/* The same, and the two factors it is the product of (either pointer may be
+ * NULL):
+ *
+ *     *area  = (sum A_surf / sum A_dom) / (sum A_surf r(T) / sum A_surf)
+ *     *shape = efficiency / *area
+ *
+ * with r(T) = A_surf(T) / A_dom(T) = G g.  *area is 1 when every triangle
+ * gets the same share of the surface, whatever its shape; *shape is 1 when
+ * every triangle is mapped without anisotropy (G = g), whatever its size. */
+double sgi_gim_stretch_parts(const float *xyz, int n, double *area, double *shape);
+
 #endif
