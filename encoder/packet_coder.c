@@ -56,12 +56,15 @@ double sgi_max_quantized(const sgi_coef_image *ci)
     return mx;
 }
 
+/* node levels of a tree, its leaves included: a band up to 2^11 wide */
+#define NODE_LEVELS 12
+
 typedef struct {
     sgi_rc_enc rc;
     const uint32_t *truth; /* sign-magnitude quantised values */
     const double *real;    /* |value| / step */
     const int32_t *partial;
-    uint32_t *pyr[SGI_MAX_TREES][12]; /* per tree, per node level: max magnitude */
+    uint32_t *pyr[SGI_MAX_TREES][NODE_LEVELS]; /* per tree, per node level: max magnitude */
     double cum;
     double at; /* reconstruction point, a fraction of the interval */
     double *gain_at; /* indexed by bytes needed */
@@ -125,7 +128,7 @@ static int threshold(const sgi_scan *sc, const sgi_tree *tr, int P, double gain_
     unsigned R = tr->root;
     uint32_t lo = 1u << P;
     /* alone[s][node]: how many leaves under the node reach plane P, capped at 2 */
-    uint8_t *alone[12] = {0};
+    uint8_t *alone[NODE_LEVELS] = {0};
     int rc = -1;
     for (unsigned s = 0; s <= R; s++)
         if (!(alone[s] = calloc((size_t)1 << (2 * (R - s)), 1)))
@@ -147,7 +150,7 @@ static int threshold(const sgi_scan *sc, const sgi_tree *tr, int P, double gain_
             while (k < R && alone[k + 1][mi >> (2 * (k + 1))] == 1)
                 k++;
             uint32_t idx = sgi_scan_index(sc, tr, u, v);
-            double x = real[idx], r = lo * (1 + at); /* what a decoder makes of it at P */
+            double x = real[idx], r = recon(lo, P, at); /* what a decoder makes of it at P */
             double removed = x * x - (x - r) * (x - r);
             if (removed < gain_per_bit * (THRESHOLD_LEAF_BITS + THRESHOLD_NODE_BITS * k)) {
                 leaves[mi] = 0;
@@ -190,8 +193,8 @@ static int prepare(const sgi_coef_image *ci, int level, const sgi_threshold *th,
                 io->pyr[t][0][sgi_morton_part(u) | sgi_morton_part(v) << 1] = mag;
             }
         if (th && th->plane[level] >= 0 &&
-            threshold(sc, tr, th->plane[level], th->gain_per_bit, ci->recon_q4 / 16.0,
-                      io->pyr[t][0], truth, real) < 0)
+            threshold(sc, tr, th->plane[level], th->gain_per_bit, io->at, io->pyr[t][0], truth,
+                      real) < 0)
             return -1;
         for (size_t i = 0; i < (size_t)1 << (2 * R); i++)
             if (io->pyr[t][0][i] > *maxmag)
@@ -225,6 +228,7 @@ int sgi_code_packet(const sgi_coef_image *ci, int level, size_t cap, const sgi_t
     if (!partial || !truth || !real)
         goto done;
     level_scan(ci, level, partial, 0, &sc, NULL);
+    io.at = ci->recon_q4 / 16.0;
     if (prepare(ci, level, th, &sc, truth, real, &io, &out->total, &maxmag) < 0)
         goto done;
     int nplanes = 0;
@@ -237,7 +241,6 @@ int sgi_code_packet(const sgi_coef_image *ci, int level, size_t cap, const sgi_t
     io.real = real;
     io.partial = partial;
     io.cap = cap;
-    io.at = ci->recon_q4 / 16.0;
     io.gain_at = calloc(cap + 1, sizeof(double));
     io.plane_at = calloc(cap + 1, 1);
     for (size_t i = 0; io.gain_at && i <= cap; i++)
@@ -272,7 +275,7 @@ int sgi_code_packet(const sgi_coef_image *ci, int level, size_t cap, const sgi_t
     rc = 0;
 done:
     for (unsigned t = 0; t < SGI_MAX_TREES; t++)
-        for (unsigned s = 0; s < 12; s++)
+        for (unsigned s = 0; s < NODE_LEVELS; s++)
             free(io.pyr[t][s]);
     free(io.gain_at);
     free(io.plane_at);

@@ -191,20 +191,30 @@ static void threshold_gains_files_keeps_prefixes(void **state)
     fixed_threshold = 1;
     uint8_t *full = blob_fixed(&ref, 12000, &len, &st);
     fixed_threshold = 0;
-    uint8_t *plain = blob_fixed(&ref, 12000, &plen, NULL);
+    sgi_encode_stats pst;
+    uint8_t *plain = blob_fixed(&ref, 12000, &plen, &pst);
     double sum = 0;
     for (int j = 0; j < st.layers; j++) {
         size_t cut = st.layer_end[j];
         double pre[2], file[2];
+        /* where the plain stream has a layer end at the same byte, its cut
+         * there is the plain file of that size (prefixes_are_good_files) */
+        int at_plain_end = 0;
+        for (int i = 0; i < pst.layers; i++)
+            at_plain_end |= pst.layer_end[i] == cut;
         for (int t = 0; t < 2; t++) {
+            th_decode_result r = th_decode(t ? full : plain, cut, SGI_LEVEL_FINEST, 0, 0);
+            pre[t] = gim_psnr(&ref, &r.image, 1);
+            th_result_free(&r);
+            if (!t && at_plain_end) {
+                file[t] = pre[t];
+                continue;
+            }
             size_t flen;
             fixed_threshold = t;
             uint8_t *f = blob_fixed(&ref, cut, &flen, NULL);
-            th_decode_result r = th_decode(t ? full : plain, cut, SGI_LEVEL_FINEST, 0, 0);
             th_decode_result d = th_decode(f, flen, SGI_LEVEL_FINEST, 0, 0);
-            pre[t] = gim_psnr(&ref, &r.image, 1);
             file[t] = gim_psnr(&ref, &d.image, 1);
-            th_result_free(&r);
             th_result_free(&d);
             free(f);
         }
