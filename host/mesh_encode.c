@@ -7,8 +7,10 @@
 #include <string.h>
 
 #include "gim.h"
+#include "sgi_grid.h"
 #include "sgi_decoder.h"
 #include "surface_distance.h"
+#include "timer.h"
 
 /* one parametrization and the images of its best rotations: the best coded
  * one kept in xyz and stream */
@@ -16,7 +18,7 @@ typedef struct {
     const sgi_trimesh *m;
     sgi_gim_options go;
     const sgi_encode_params *cp;
-    int rotations, measure_all;
+    int rotations, measure_all, passes;
     float *xyz, *trial;
     double *sphere;
     uint8_t *stream;
@@ -25,31 +27,66 @@ typedef struct {
     sgi_candidate c[SGI_ORIENT_MAX];
 } job;
 
-/* the symmetric surface distance from the mesh to the decoded stream, as
- * PSNR; -1 when out of memory */
-static double measure(const sgi_trimesh *m, const uint8_t *s, size_t len, int n)
+/* the stream decoded, as world coordinates; 0, or -1 when out of memory */
+static int decode_image(const uint8_t *s, size_t len, int n, gim *g)
 {
     int32_t *buf = malloc(SGI_DECODER_BUFFER_SIZE((uint32_t)n));
     if (!buf)
         return -1;
     sgi_decoder d;
     sgi_image im;
-    gim g = {0, NULL};
-    sgi_trimesh dm = {0, 0, NULL, NULL};
-    sgi_surface_error e;
-    double psnr = -1;
+    int rc = -1;
+    g->n = 0, g->xyz = NULL;
     if (sgi_decoder_init(&d, buf, SGI_DECODER_BUFFER_SIZE((uint32_t)n), SGI_LEVEL_FINEST) >= 0 &&
         sgi_decoder_feed(&d, s, len) >= 0 && sgi_decoder_finish(&d, &im) >= 0) {
         const sgi_info *in = sgi_decoder_info(&d);
-        if (gim_from_decoded(im.samples, (int)im.grid, in->offset_bits, in->scale_bits, &g) == 0 &&
-            gim_to_trimesh(&g, &dm) == 0 &&
-            sgi_surface_distance(m, &dm, SGI_CHOICE_SAMPLES, SGI_CHOICE_SEED, &e) == 0)
-            psnr = e.psnr;
+        rc = gim_from_decoded(im.samples, (int)im.grid, in->offset_bits, in->scale_bits, g);
     }
-    sgi_trimesh_free(&dm);
-    gim_free(&g);
     free(buf);
+    return rc;
+}
+
+/* the symmetric surface distance from the mesh to a decoded image, as
+ * PSNR; -1 when out of memory */
+static double measure(const sgi_trimesh *m, const gim *g)
+{
+    sgi_trimesh dm = {0, 0, NULL, NULL};
+    sgi_surface_error e;
+    double psnr = -1;
+    if (gim_to_trimesh(g, &dm) == 0 &&
+        sgi_surface_distance(m, &dm, SGI_CHOICE_SAMPLES, SGI_CHOICE_SEED, &e) == 0)
+        psnr = e.psnr;
+    sgi_trimesh_free(&dm);
     return psnr;
+}
+
+/* Each sample of decoded image g moved onto the mesh, to its nearest point,
+ * into xyz: the same surface, sampled where the coded image put its
+ * samples, so that what the coder dropped (the tangential drift of the
+ * samples over the coarse levels it kept) is no longer detail to code.
+ * 0, or -1 when out of memory. */
+static int reproject(const sgi_trimesh *m, const gim *g, float *xyz)
+{
+    int n = g->n;
+    size_t count = (size_t)n * (size_t)n;
+    double *p = malloc(sizeof(double) * 3 * count);
+    if (!p)
+        return -1;
+    for (size_t i = 0; i < 3 * count; i++)
+        p[i] = g->xyz[i];
+    int rc = sgi_closest_points(m, p, (long)count, p);
+    for (size_t i = 0; rc == 0 && i < 3 * count; i++)
+        xyz[i] = (float)p[i];
+    /* boundary twins exactly equal, as the remesher leaves them */
+    for (int y = 0; rc == 0 && y < n; y++)
+        for (int x = 0; x < n; x++)
+            if (sgi_grid_is_copy(n, x, y)) {
+                int cx = x, cy = y;
+                sgi_grid_canonical(n, &cx, &cy);
+                memcpy(xyz + 3 * ((size_t)y * n + x), xyz + 3 * ((size_t)cy * n + cx), 3 * sizeof(float));
+            }
+    free(p);
+    return rc;
 }
 
 /* the job's parametrization settings, as a candidate reports them */
@@ -60,8 +97,58 @@ static sgi_param_options settings(const job *j)
     return p;
 }
 
-/* image, stream and (if there are others to beat) measure of candidate c
- * under rotation i of r; 0, or -1 with c->err */
+/* The candidate's stream measured against the mesh, then coded again from
+ * its reprojected decode, pass after pass (j->passes at most, none with
+ * 0), the closest to the mesh kept; c->psnr its measure.  The
+ * image in j->trial stays the remeshed one: a reprojected image suits the
+ * one budget whose decode made it (the camel's at 3 KB samples the mesh
+ * to 74.7 dB, against 87.3 for the remesh).  0, or -1 with c->err. */
+static int reproject_passes(job *j, sgi_candidate *c, uint8_t **stream, size_t *len)
+{
+    int n = j->go.size, rc = -1;
+    double t0 = sgi_seconds();
+    gim g = {0, NULL};
+    float *img = malloc(sizeof(float) * 3 * (size_t)n * (size_t)n);
+    if (!img || decode_image(*stream, *len, n, &g) < 0 || (c->psnr = measure(j->m, &g)) < 0) {
+        snprintf(c->err, sizeof c->err, "out of memory measuring the decoded stream");
+        goto done;
+    }
+    c->pass_psnr[0] = c->psnr;
+    for (int k = 1; k <= j->passes; k++) {
+        uint8_t *s = NULL;
+        size_t l = 0;
+        sgi_encode_stats st;
+        double psnr = -1;
+        if (reproject(j->m, &g, img) < 0 ||
+            sgi_encode_image(img, n, j->cp, &s, &l, &st, c->err, sizeof c->err) < 0)
+            goto done;
+        gim_free(&g);
+        if (decode_image(s, l, n, &g) < 0 || (psnr = measure(j->m, &g)) < 0) {
+            free(s);
+            snprintf(c->err, sizeof c->err, "out of memory measuring the decoded stream");
+            goto done;
+        }
+        c->pass_psnr[k] = psnr;
+        c->passes = k;
+        if (!(psnr > c->psnr)) { /* no better: the best so far stays */
+            free(s);
+            break;
+        }
+        free(*stream);
+        *stream = s, *len = l;
+        c->psnr = psnr, c->code = st, c->passes_kept = k;
+    }
+    rc = 0;
+done:
+    c->seconds_reproject = sgi_seconds() - t0;
+    gim_free(&g);
+    free(img);
+    return rc;
+}
+
+/* image, stream and (if there are others to beat, or passes to choose
+ * among) measure of candidate c under rotation i of r; 0, or -1 with
+ * c->err */
 static int code_rotation(job *j, sgi_remesher *r, const sgi_gim_stats *front, int i,
                          sgi_candidate *c, uint8_t **stream, size_t *len)
 {
@@ -72,12 +159,9 @@ static int code_rotation(job *j, sgi_remesher *r, const sgi_gim_stats *front, in
     if (sgi_gim_image(r, i, j->trial, &c->gim, c->err, sizeof c->err) < 0 ||
         sgi_encode_image(j->trial, n, j->cp, stream, len, &c->code, c->err, sizeof c->err) < 0)
         return -1;
-    if (j->measure_all || r->rotations > 1) {
-        c->psnr = measure(j->m, *stream, *len, n);
-        if (c->psnr < 0) {
-            snprintf(c->err, sizeof c->err, "out of memory measuring the decoded stream");
+    if (j->passes > 0 || j->measure_all || r->rotations > 1) {
+        if (reproject_passes(j, c, stream, len) < 0)
             return -1;
-        }
     }
     c->ok = 1;
     return 0;
@@ -131,13 +215,15 @@ int sgi_default_params(const sgi_param_options *base, sgi_param_options *out)
 }
 
 int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_encode_params *cp,
-                    const sgi_param_options *params, int nb, int rotations, sgi_mesh_stream *out,
-                    char *err, size_t errlen)
+                    const sgi_param_options *params, int nb, int rotations, int passes,
+                    sgi_mesh_stream *out, char *err, size_t errlen)
 {
     memset(out, 0, sizeof *out);
-    if (nb < 1 || nb > SGI_MAX_PARAMS || rotations < 1 || rotations > SGI_ORIENT_MAX) {
-        snprintf(err, errlen, "%d parametrizations and %d rotations: 1 to %d and 1 to %d", nb,
-                 rotations, SGI_MAX_PARAMS, SGI_ORIENT_MAX);
+    if (nb < 1 || nb > SGI_MAX_PARAMS || rotations < 1 || rotations > SGI_ORIENT_MAX ||
+        passes < 0 || passes > SGI_MAX_PASSES) {
+        snprintf(err, errlen,
+                 "%d parametrizations, %d rotations and %d passes: 1 to %d, 1 to %d and 0 to %d",
+                 nb, rotations, passes, SGI_MAX_PARAMS, SGI_ORIENT_MAX, SGI_MAX_PASSES);
         return -1;
     }
     job *jobs = calloc((size_t)nb, sizeof *jobs);
@@ -149,7 +235,7 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
     }
     for (int i = 0; i < nb; i++) {
         jobs[i].m = m, jobs[i].go = *go, jobs[i].cp = cp;
-        jobs[i].rotations = rotations, jobs[i].measure_all = nb > 1;
+        jobs[i].rotations = rotations, jobs[i].measure_all = nb > 1, jobs[i].passes = passes;
         jobs[i].go.param = params[i];
         if (i == 0) /* one progress bar */
             jobs[i].go.param.progress = go->param.progress,

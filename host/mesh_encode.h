@@ -19,6 +19,15 @@
  * budget, each stream is decoded and measured against the mesh as
  * sgi-metric measures it (symmetric RMS surface distance, area-uniform
  * samples), and the closest is kept.
+ *
+ * Each candidate is then coded again from its own decoded stream: every
+ * decoded sample moved onto the mesh, to its nearest point, makes a new
+ * image of the same surface whose samples lie where the coded image put
+ * them.  The tangential drift of the samples over the levels the coder
+ * kept is then no longer detail, and what is left to code lies along the
+ * normals (as in normal meshes, Guskov et al. 2000): the same bytes code
+ * the shape closer (+0.4 to +1.4 dB at 3 KB).  Passes repeat while the
+ * measured stream improves.
  */
 #ifndef SGI_MESH_ENCODE_H
 #define SGI_MESH_ENCODE_H
@@ -46,11 +55,17 @@
 #define SGI_STRONG_NORMALS 0.08
 #define SGI_ROTATIONS 1 /* rotations coded per parametrization, by default: more
                         * measured +0.03 dB on average for 0.8 s each */
+#define SGI_PASSES 2     /* reprojection passes, by default */
+#define SGI_MAX_PASSES 4
 
 typedef struct {
     sgi_param_options param; /* the parametrization's settings (progress unset) */
     int rotation;          /* rank among its parametrization's rotations, 0 best */
     double psnr;           /* decoded stream against the mesh (dB); 0 if not measured */
+    int passes;            /* reprojection passes coded */
+    int passes_kept;       /* the pass whose stream was kept (0: the image as remeshed) */
+    double pass_psnr[SGI_MAX_PASSES + 1]; /* each pass's stream against the mesh */
+    double seconds_reproject; /* measuring and the passes */
     int ok;                /* parametrized, remeshed and coded */
     char err[256];         /* why not */
     sgi_gim_stats gim;
@@ -58,7 +73,8 @@ typedef struct {
 } sgi_candidate;
 
 typedef struct {
-    float *xyz;            /* the kept candidate's geometry image, go->size^2 xyz */
+    float *xyz;            /* the kept candidate's geometry image, go->size^2 xyz, as
+                            * remeshed (before any reprojection pass) */
     double *sphere;        /* its spherical map, xyz per mesh vertex, unrotated */
     uint8_t *stream;       /* its stream */
     size_t len;
@@ -75,13 +91,14 @@ int sgi_default_params(const sgi_param_options *base, sgi_param_options *out);
  * with each of the np (1..SGI_MAX_PARAMS) settings in params (go->param
  * unused but for its progress callback, which sees the first
  * parametrization only), each sampled under its `rotations`
- * (1..SGI_ORIENT_MAX) best rotations; with one candidate in all nothing is
- * measured.  Returns 0 (a failed candidate is reported in
+ * (1..SGI_ORIENT_MAX) best rotations and coded again from its reprojected
+ * decode up to `passes` (0..SGI_MAX_PASSES) times; with one candidate in
+ * all and no passes nothing is measured.  Returns 0 (a failed candidate is reported in
  * its cand[] entry and passed over), or -1 with err when every candidate
  * failed. */
 int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_encode_params *cp,
-                    const sgi_param_options *params, int np, int rotations, sgi_mesh_stream *out,
-                    char *err, size_t errlen);
+                    const sgi_param_options *params, int np, int rotations, int passes,
+                    sgi_mesh_stream *out, char *err, size_t errlen);
 void sgi_mesh_stream_free(sgi_mesh_stream *s);
 
 #endif

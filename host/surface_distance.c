@@ -23,49 +23,60 @@ static double dot(const double *a, const double *b)
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
-/* squared distance from p to triangle abc (Ericson, Real-Time Collision
- * Detection, 5.1.5) */
-static double dist2_point_triangle(const double *p, const double *a, const double *b,
-                                   const double *c)
+/* squared distance from p to triangle abc, and the closest point (Ericson,
+ * Real-Time Collision Detection, 5.1.5): q is p minus the closest point */
+static double closest_point_triangle(const double *p, const double *a, const double *b,
+                                     const double *c, double *closest)
 {
     double ab[3], ac[3], ap[3], bp[3], cp[3], q[3];
+    double d2;
     sub(b, a, ab), sub(c, a, ac), sub(p, a, ap);
-    double d1 = dot(ab, ap), d2 = dot(ac, ap);
-    if (d1 <= 0 && d2 <= 0)
-        return dot(ap, ap);
+    double d1 = dot(ab, ap), d2a = dot(ac, ap);
+    if (d1 <= 0 && d2a <= 0) {
+        memcpy(q, ap, sizeof q);
+        goto done;
+    }
     sub(p, b, bp);
     double d3 = dot(ab, bp), d4 = dot(ac, bp);
-    if (d3 >= 0 && d4 <= d3)
-        return dot(bp, bp);
-    double vc = d1 * d4 - d3 * d2;
+    if (d3 >= 0 && d4 <= d3) {
+        memcpy(q, bp, sizeof q);
+        goto done;
+    }
+    double vc = d1 * d4 - d3 * d2a;
     if (vc <= 0 && d1 >= 0 && d3 <= 0) {
         double v = d1 / (d1 - d3);
         for (int k = 0; k < 3; k++)
             q[k] = ap[k] - v * ab[k];
-        return dot(q, q);
+        goto done;
     }
     sub(p, c, cp);
     double d5 = dot(ab, cp), d6 = dot(ac, cp);
-    if (d6 >= 0 && d5 <= d6)
-        return dot(cp, cp);
-    double vb = d5 * d2 - d1 * d6;
-    if (vb <= 0 && d2 >= 0 && d6 <= 0) {
-        double w = d2 / (d2 - d6);
+    if (d6 >= 0 && d5 <= d6) {
+        memcpy(q, cp, sizeof q);
+        goto done;
+    }
+    double vb = d5 * d2a - d1 * d6;
+    if (vb <= 0 && d2a >= 0 && d6 <= 0) {
+        double w = d2a / (d2a - d6);
         for (int k = 0; k < 3; k++)
             q[k] = ap[k] - w * ac[k];
-        return dot(q, q);
+        goto done;
     }
     double va = d3 * d6 - d5 * d4;
     if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
         double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
         for (int k = 0; k < 3; k++)
             q[k] = bp[k] - w * (c[k] - b[k]);
-        return dot(q, q);
+        goto done;
     }
     double den = 1.0 / (va + vb + vc), v = vb * den, w = vc * den;
     for (int k = 0; k < 3; k++)
         q[k] = ap[k] - ab[k] * v - ac[k] * w;
-    return dot(q, q);
+done:
+    d2 = dot(q, q);
+    for (int k = 0; k < 3; k++)
+        closest[k] = p[k] - q[k];
+    return d2;
 }
 
 static int cell_index(const tri_grid *g, int x, int y, int z)
@@ -162,9 +173,10 @@ static double box_dist2(const tri_grid *g, const double *p, int x, int y, int z)
     return d2;
 }
 
-/* distance to the nearest triangle: cells in growing shells until the
- * shell is farther than the best distance found */
-static double nearest(const tri_grid *g, const double *p)
+/* distance to the nearest triangle, and the nearest point (into
+ * closest): cells in growing shells until the shell is farther than the
+ * best distance found */
+static double nearest(const tri_grid *g, const double *p, double *closest)
 {
     int c[3];
     cell_of(g, p, c);
@@ -195,9 +207,13 @@ static double nearest(const tri_grid *g, const double *p)
                     int ci = cell_index(g, x, y, z);
                     for (int i = g->start[ci]; i < g->start[ci + 1]; i++) {
                         const int *t = m->f + 3 * g->items[i];
-                        double d = dist2_point_triangle(p, m->v + 3 * t[0], m->v + 3 * t[1], m->v + 3 * t[2]);
-                        if (d < best)
+                        double near[3];
+                        double d = closest_point_triangle(p, m->v + 3 * t[0], m->v + 3 * t[1],
+                                                          m->v + 3 * t[2], near);
+                        if (d < best) {
                             best = d;
+                            memcpy(closest, near, sizeof near);
+                        }
                     }
                 }
     }
@@ -245,7 +261,7 @@ static int one_way(const sgi_trimesh *a, const tri_grid *gb, long samples, unsig
         const int *t = a->f + 3 * lo;
         for (int k = 0; k < 3; k++)
             p[k] = (1 - u) * a->v[3 * t[0] + k] + u * (1 - v) * a->v[3 * t[1] + k] + u * v * a->v[3 * t[2] + k];
-        double d = nearest(gb, p);
+        double q[3], d = nearest(gb, p, q);
         sum += d * d;
         if (d > m)
             m = d;
@@ -260,8 +276,22 @@ int sgi_point_distances(const sgi_trimesh *m, const double *pts, long n, double 
 {
     tri_grid g;
     int rc = grid_build(&g, m);
+    double q[3];
     for (long i = 0; rc == 0 && i < n; i++)
-        d[i] = nearest(&g, pts + 3 * i);
+        d[i] = nearest(&g, pts + 3 * i, q);
+    free(g.start), free(g.items);
+    return rc;
+}
+
+int sgi_closest_points(const sgi_trimesh *m, const double *pts, long n, double *q)
+{
+    tri_grid g;
+    int rc = grid_build(&g, m);
+    for (long i = 0; rc == 0 && i < n; i++) {
+        double c[3];
+        nearest(&g, pts + 3 * i, c);
+        memcpy(q + 3 * i, c, sizeof c);
+    }
     free(g.start), free(g.items);
     return rc;
 }

@@ -28,4 +28,8 @@ int sgi_surface_distance(const sgi_trimesh *a, const sgi_trimesh *b, long sample
  * Returns 0, or -1 when out of memory. */
 int sgi_point_distances(const sgi_trimesh *m, const double *pts, long n, double *d);
 
+/* q[3 i ..]: the point of the surface m nearest to pts[3 i ..], for n
+ * points (q may be pts).  Returns 0, or -1 when out of memory. */
+int sgi_closest_points(const sgi_trimesh *m, const double *pts, long n, double *q);
+
 #endif

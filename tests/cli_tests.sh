@@ -6,7 +6,7 @@ BIN=${BIN:-build/bin}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 # every check below, counted: a check that is skipped fails the suite too
-PLANNED=141
+PLANNED=150
 pass=0
 fail=0
 
@@ -112,16 +112,33 @@ says "stretch efficiency" "-v reports the parametrization"
 # against the mesh, the closest kept; each named by the options that ask for it
 P1='--barrier 5e-06 --density 0.667 --normals 0.1'
 P2='--barrier 0.0002 --density 0 --normals 0.08'
-says "$P1: [0-9.]*\( / [0-9.]*\)* dB; $P2: [0-9.]*\( / [0-9.]*\)* dB (by rotation, measured against the mesh); kept" \
-    "both parametrizations measured under each rotation"
+# (each rotation's stream, then its reprojection passes: "a -> b -> c (pass
+# k kept)", a rotation's figure being its kept pass's)
+R='[0-9.]*\( -> [0-9.]*\)* (pass [0-9] kept)'
+says "$P1: $R\( / $R\)* dB; $P2: $R\( / $R\)* dB (by rotation, then by reprojection pass, measured against the mesh); kept" \
+    "both parametrizations measured under each rotation, and each pass"
 line=$(grep 'measured against the mesh' "$T/err")
 kept=$(echo "$line" | sed 's/.*; kept \([^,]*\), rotation \([0-9]\)$/\1 \2/')
 best=$(echo "$line" | sed 's/^sgi-encode: \(.*\) dB (by rotation.*/\1/' | tr ';' '\n' |
-    awk -F: '{w = $1; gsub(/^ +| +$/, "", w); n = split($2, p, "/"); for (i = 1; i <= n; i++)
-        if (p[i] + 0 > b) { b = p[i] + 0; k = w " " i }} END {print k}')
+    awk -F: '{w = $1; gsub(/^ +| +$/, "", w); n = split($2, p, "/"); for (i = 1; i <= n; i++) {
+        m = split(p[i], q, " -> "); sub(/ .*/, "", q[m]); x = 0
+        for (j = 1; j <= m; j++) { v = q[j]; sub(/ .*/, "", v); if (v + 0 > x) x = v + 0 }
+        if (x > b) { b = x; k = w " " i }}} END {print k}')
+# Each rotation keeps its best pass, and passes go on only while they gain:
+# of the figures a rotation prints (one line each, "v0 v1 ... k", to two
+# decimals), the kept one is the largest and none before the last is
+# below one before it.
+passes_ok() {
+    echo "$1" | sed 's/^sgi-encode: \(.*\) dB (by rotation.*/\1/' | tr ';/' '\n\n' |
+        sed 's/^[^:]*://; s/ -> / /g; s/(pass \([0-9]\) kept)/\1/' | grep '[0-9]' >"$T/passes"
+    awk '{k = $NF; m = $1; for (i = 2; i < NF; i++) { if ($i + 0 < m + 0 && i < NF - 1) exit 1; if ($i + 0 > m + 0) m = $i }
+        if ($(k + 1) + 0 != m + 0) exit 1} END {exit NR < 1}' "$T/passes"
+}
+if passes_ok "$line"; then pass=$((pass + 1)); else
+    fail=$((fail + 1)); echo "FAIL: a pass kept that is not the best, or coded after one that lost: $line"; fi
 if [ -n "$best" ] && [ "$kept" = "$best" ]; then pass=$((pass + 1)); else
     fail=$((fail + 1)); echo "FAIL: kept $kept, the closest stream was $best: $line"; fi
-if echo "$line" | grep -q -- '--normals 0.1: [0-9.]* / [0-9.]*'; then pass=$((pass + 1)); else
+if echo "$line" | grep -q -- "--normals 0.1: $R / $R"; then pass=$((pass + 1)); else
     fail=$((fail + 1)); echo "FAIL: one rotation coded where three were asked: $line"; fi
 # (at this budget a rotation other than the first measures closest, so
 # keeping the first would be caught above)
@@ -133,20 +150,44 @@ expect 0 "encode with the kept parametrization alone" "$BIN/sgi-encode" "$MESHES
     -o "$T/cowk.sgi" --size 65 --bytes 2000 $kp --rotations 3
 if cmp -s "$T/cow.sgi" "$T/cowk.sgi"; then pass=$((pass + 1)); else
     fail=$((fail + 1)); echo "FAIL: $kp does not give the stream the search kept"; fi
-says "^sgi-encode: $kp: [0-9.]* / [0-9.]*.*kept $kp, rotation ${kept##* }" "--barrier compares its rotations alone"
-# and one rotation of one parametrization is one candidate: nothing to measure
-expect 0 "encode one candidate" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow1.sgi" \
-    --size 65 --bytes 1200 --barrier 2e-4 --rotations 1
+says "^sgi-encode: $kp: $R / $R.*kept $kp, rotation ${kept##* }" "--barrier compares its rotations alone"
+# and one rotation of one parametrization, without reprojection, is one
+# candidate: nothing to measure (these on the cow cut to 800 vertices,
+# which parametrizes in half the time)
+expect 0 "a smaller cow" "$BIN/sgi-decimate" "$MESHES/cow.off" "$T/cow800.ply" --vertices 800
+expect 0 "encode one candidate" "$BIN/sgi-encode" "$T/cow800.ply" -o "$T/cow1.sgi" \
+    --size 129 --bytes 2000 --barrier 2e-4 --rotations 1 --reproject 0
 if grep -q 'measured against the mesh' "$T/err"; then
-    fail=$((fail + 1)); echo "FAIL: --barrier --rotations 1 still measured candidates"; else pass=$((pass + 1)); fi
+    fail=$((fail + 1)); echo "FAIL: --barrier --rotations 1 --reproject 0 still measured candidates"; else pass=$((pass + 1)); fi
+# reprojection: the same candidate coded again from its decode; at this
+# budget the first pass gains, so the stream is another one and closer to
+# the mesh (sgi-metric, not the encoder's own measure: +1.05 dB measured)
+expect 0 "encode one candidate, reprojected" "$BIN/sgi-encode" "$T/cow800.ply" -o "$T/cow1r.sgi" \
+    --size 129 --bytes 2000 --barrier 2e-4 --rotations 1 --reproject 1
+says "^sgi-encode: --barrier 0.0002 [^:]*: [0-9.]* -> [0-9.]* (pass 1 kept) dB" "the pass measured and kept"
+"$BIN/sgi-decode" "$T/cow1.sgi" -o "$T/cow1.ply" 2>/dev/null
+"$BIN/sgi-decode" "$T/cow1r.sgi" -o "$T/cow1r.ply" 2>/dev/null
+p0=$("$BIN/sgi-metric" "$T/cow800.ply" "$T/cow1.ply" --samples 50000 2>&1 | awk '{print $(NF-1)}')
+p1=$("$BIN/sgi-metric" "$T/cow800.ply" "$T/cow1r.ply" --samples 50000 2>&1 | awk '{print $(NF-1)}')
+if awk -v a="$p0" -v b="$p1" 'BEGIN {exit !(b > a + 0.5)}'; then pass=$((pass + 1)); else
+    fail=$((fail + 1)); echo "FAIL: reprojected $p1 dB against $p0 dB without"; fi
+# at 400 bytes some passes lose (the decode is too far off the mesh for its
+# nearest points to be a better image): they must not be kept
+expect 0 "encode with four passes" "$BIN/sgi-encode" "$T/cow800.ply" -o "$T/cow4.sgi" \
+    --size 65 --bytes 400 --barrier 2e-4 --rotations 3 --reproject 4
+line=$(grep 'measured against the mesh' "$T/err")
+if passes_ok "$line" && echo "$line" | grep -q 'pass [0-3] kept'; then pass=$((pass + 1)); else
+    fail=$((fail + 1)); echo "FAIL: four passes, a losing one kept (or none lost): $line"; fi
+expect 2 "too many passes" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow1.sgi" --reproject 5
+says "reproject takes 0 to 4 passes" "pass count range named"
 # --density 0 (the even-by-area map) and --normals (the stretch of the
 # points and normals) each give a different image from the default's
-expect 0 "encode with the even map" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cowe.sgi" \
-    --size 65 --bytes 1200 --barrier 2e-4 --rotations 1 --density 0
+expect 0 "encode with the even map" "$BIN/sgi-encode" "$T/cow800.ply" -o "$T/cowe.sgi" \
+    --size 129 --bytes 2000 --barrier 2e-4 --rotations 1 --density 0 --reproject 0
 if cmp -s "$T/cow1.sgi" "$T/cowe.sgi"; then
     fail=$((fail + 1)); echo "FAIL: --density 0 gives the default's stream"; else pass=$((pass + 1)); fi
-expect 0 "encode with the points alone" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cown.sgi" \
-    --size 65 --bytes 1200 --barrier 2e-4 --rotations 1 --density 0 --normals 0
+expect 0 "encode with the points alone" "$BIN/sgi-encode" "$T/cow800.ply" -o "$T/cown.sgi" \
+    --size 129 --bytes 2000 --barrier 2e-4 --rotations 1 --density 0 --normals 0 --reproject 0
 if cmp -s "$T/cowe.sgi" "$T/cown.sgi"; then
     fail=$((fail + 1)); echo "FAIL: --normals 0 gives the normals' stream"; else pass=$((pass + 1)); fi
 expect 2 "density out of range" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cowe.sgi" --density 3

@@ -123,6 +123,20 @@ static void error_map_sees_between_samples(void **state)
     gim_free(&coarse);
 }
 
+/* n points in the cube [-far, far]^3 (the first half) and [-near, near]^3
+ * (the rest), from seed */
+static double *random_points(int n, unsigned long long seed, double far, double near)
+{
+    double *p = malloc(sizeof(double) * 3 * (size_t)n);
+    assert_non_null(p);
+    for (int i = 0; i < 3 * n; i++) {
+        seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+        double u = (double)(seed >> 11) / 9007199254740992.0;
+        p[i] = (i / 3 < n / 2 ? far : near) * (2 * u - 1);
+    }
+    return p;
+}
+
 /* The nearest-triangle search finds what trying every triangle finds, for
  * points near and far: on the surface, inside, outside, beyond the box. */
 static void nearest_is_exact(void **state)
@@ -132,13 +146,7 @@ static void nearest_is_exact(void **state)
     assert_int_equal(gim_make_shape(GIM_BLOB, 17, &g), 0);
     sgi_trimesh m = mesh_of(&g);
     enum { N = 600 };
-    double *pts = malloc(sizeof(double) * 3 * N), *d = malloc(sizeof(double) * N);
-    unsigned long long s = 42;
-    for (int i = 0; i < 3 * N; i++) {
-        s = s * 6364136223846793005ULL + 1442695040888963407ULL;
-        double u = (double)(s >> 11) / 9007199254740992.0;
-        pts[i] = (i / 3 < N / 2 ? 3.0 : 1.4) * (2 * u - 1); /* half far, half near */
-    }
+    double *pts = random_points(N, 42, 3.0, 1.4), *d = malloc(sizeof(double) * N);
     assert_int_equal(sgi_point_distances(&m, pts, N, d), 0);
     for (int i = 0; i < N; i++) {
         double best = INFINITY;
@@ -159,6 +167,34 @@ static void nearest_is_exact(void **state)
     gim_free(&g);
 }
 
+/* The nearest points lie on the surface, as far from their points as the
+ * distance says, and the call works in place. */
+static void closest_points_on_the_surface(void **state)
+{
+    (void)state;
+    gim g;
+    assert_int_equal(gim_make_shape(GIM_BLOB, 17, &g), 0);
+    sgi_trimesh m = mesh_of(&g);
+    enum { N = 400 };
+    double *pts = random_points(N, 7, 2.5, 1.2), *q = malloc(sizeof(double) * 3 * N);
+    double *d = malloc(sizeof(double) * N), *dq = malloc(sizeof(double) * N);
+    assert_int_equal(sgi_point_distances(&m, pts, N, d), 0);
+    assert_int_equal(sgi_closest_points(&m, pts, N, q), 0);
+    assert_int_equal(sgi_point_distances(&m, q, N, dq), 0);
+    for (int i = 0; i < N; i++) {
+        double e[3] = {pts[3 * i] - q[3 * i], pts[3 * i + 1] - q[3 * i + 1], pts[3 * i + 2] - q[3 * i + 2]};
+        double len = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+        if (fabs(len - d[i]) > 1e-12 || dq[i] > 1e-12)
+            fail_msg("point %d: %.9g from its nearest point, distance %.9g, that point %.3g off",
+                     i, len, d[i], dq[i]);
+    }
+    assert_int_equal(sgi_closest_points(&m, pts, N, pts), 0); /* in place */
+    assert_memory_equal(pts, q, sizeof(double) * 3 * N);
+    free(pts), free(q), free(d), free(dq);
+    sgi_trimesh_free(&m);
+    gim_free(&g);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -167,6 +203,7 @@ int main(void)
         cmocka_unit_test(plane_offset_measures_it),
         cmocka_unit_test(error_map_sees_between_samples),
         cmocka_unit_test(nearest_is_exact),
+        cmocka_unit_test(closest_points_on_the_surface),
     };
     return cmocka_run_group_tests_name("surface metric and error map", tests, NULL, NULL);
 }

@@ -51,7 +51,13 @@ static void usage(FILE *f)
             "  --rotations K       code each parametrization under the K (1 to 3, default 1)\n"
             "                      best turns of its sphere and keep the closest stream;\n"
             "                      each turn past the first costs about 1 s at 513x513\n"
-            "  --write-gim F.pfm   also write the geometry image\n"
+            "  --reproject P       code each stream again from its own decode, every sample\n"
+            "                      moved onto the mesh: the coarse levels kept, the rest\n"
+            "                      left along the normals; up to P passes while the\n"
+            "                      stream measured against the mesh improves (0 to 4,\n"
+            "                      default 2; 0: none; meshes only)\n"
+            "  --write-gim F.pfm   also write the geometry image (from a mesh: as remeshed,\n"
+            "                      before any reprojection pass)\n"
             "  --write-sphere F    also write the spherical parametrization (.off .obj .ply)\n"
             "  --write-png F.png   also write the geometry image shaded, as a picture\n"
             "  --bytes N           file size budget in bytes (default 12000); the file is at\n"
@@ -88,6 +94,7 @@ typedef struct {
     sgi_param_options params[SGI_MAX_PARAMS]; /* the parametrizations to try */
     int nparams;
     int rotations;                     /* of the sphere, coded per parametrization */
+    int passes;                        /* reprojection passes */
 } options;
 
 /* the long stages, on stderr: the parametrization's vertices as they reach
@@ -125,6 +132,10 @@ static void print_front_end(const sgi_mesh_stream *ms, const sgi_gim_options *go
         fprintf(stderr, "; turning the sphere took the 129x129 image from %.3f to %.3f in %.2f s",
                 st->remesh.orient_before, st->remesh.orient_after, st->remesh.seconds_orient);
     fprintf(stderr, "); peak memory %ld MB\n", peak_rss_mb());
+    const sgi_candidate *k = &ms->cand[ms->kept];
+    if (k->passes)
+        fprintf(stderr, "sgi-encode: measured and reprojected in %.2f s (%d passes coded, pass %d kept)\n",
+                k->seconds_reproject, k->passes, k->passes_kept);
 }
 
 /* a parametrization's settings as the options that ask for it */
@@ -137,7 +148,7 @@ static void print_param(const sgi_param_options *p)
  * encoder's main decision): each parametrization's PSNR under each rotation */
 static void print_candidates(const sgi_mesh_stream *ms)
 {
-    if (ms->count < 2)
+    if (ms->count < 2 && !ms->cand[0].passes)
         return;
     fprintf(stderr, "sgi-encode:");
     for (int i = 0; i < ms->count; i++) {
@@ -147,13 +158,18 @@ static void print_candidates(const sgi_mesh_stream *ms)
             print_param(&c->param);
             fprintf(stderr, ":");
         }
-        if (c->ok)
-            fprintf(stderr, "%s %.2f", c->rotation ? " /" : "", c->psnr);
+        if (c->ok) {
+            fprintf(stderr, "%s", c->rotation ? " /" : "");
+            for (int k = 0; k <= c->passes; k++)
+                fprintf(stderr, "%s%.2f", k ? " -> " : " ", c->pass_psnr[k]);
+            if (c->passes)
+                fprintf(stderr, " (pass %d kept)", c->passes_kept);
+        }
         else
             fprintf(stderr, "%s failed (%s)", c->rotation ? " /" : "", c->err);
     }
     const sgi_candidate *k = &ms->cand[ms->kept];
-    fprintf(stderr, " dB (by rotation, measured against the mesh); kept ");
+    fprintf(stderr, " dB (by rotation, then by reprojection pass, measured against the mesh); kept ");
     print_param(&k->param);
     fprintf(stderr, ", rotation %d\n", k->rotation + 1);
 }
@@ -199,7 +215,7 @@ static int from_mesh(const options *o, gim *g, uint8_t **s, size_t *len, sgi_enc
     go.param.progress = on_progress;
     go.param.progress_ctx = &sp;
     sgi_mesh_stream ms;
-    int rc = sgi_encode_mesh(&m, &go, &o->code, o->params, o->nparams, o->rotations, &ms, err,
+    int rc = sgi_encode_mesh(&m, &go, &o->code, o->params, o->nparams, o->rotations, o->passes, &ms, err,
                              errlen);
     if (rc == 0) {
         if (o->verbose)
@@ -267,6 +283,7 @@ static int parse_args(int argc, char **argv, options *o)
     sgi_gim_defaults(&o->gim);
     double barrier = -1, density = -1, normals = -1; /* -1: not given */
     o->rotations = SGI_ROTATIONS;
+    o->passes = SGI_PASSES;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         int c;
@@ -319,6 +336,14 @@ static int parse_args(int argc, char **argv, options *o)
         } else if (!strcmp(a, "--normals") && v) {
             if (number(a, argv[++i], 0, 1, &normals) < 0)
                 return CLI_USAGE;
+        } else if (!strcmp(a, "--reproject") && v) {
+            long k = cli_parse_count(argv[++i], SGI_MAX_PASSES);
+            if (k < 0) {
+                fprintf(stderr, "sgi-encode: --reproject takes 0 to %d passes, not '%s'\n",
+                        SGI_MAX_PASSES, v);
+                return CLI_USAGE;
+            }
+            o->passes = (int)k;
         } else if (!strcmp(a, "--rotations") && v) {
             if (count(a, argv[++i], SGI_ORIENT_MAX, &o->rotations) < 0)
                 return CLI_USAGE;
