@@ -161,7 +161,8 @@ if grep -q 'measured against the mesh' "$T/err"; then
     fail=$((fail + 1)); echo "FAIL: --barrier --rotations 1 --reproject 0 still measured candidates"; else pass=$((pass + 1)); fi
 # reprojection: the same candidate coded again from its decode; at this
 # budget the first pass gains, so the stream is another one and closer to
-# the mesh (sgi-metric, not the encoder's own measure: +1.05 dB measured)
+# the mesh (sgi-metric, not the encoder's own measure: 58.09 -> 58.99 dB
+# measured with these 50,000 samples)
 expect 0 "encode one candidate, reprojected" "$BIN/sgi-encode" "$T/cow800.ply" -o "$T/cow1r.sgi" \
     --size 129 --bytes 2000 --barrier 2e-4 --rotations 1 --reproject 1
 says "^sgi-encode: --barrier 0.0002 [^:]*: [0-9.]* -> [0-9.]* (pass 1 kept) dB" "the pass measured and kept"
