@@ -13,7 +13,7 @@ void sgi_octa_defaults(sgi_octa_options *o)
     o->domain = SGI_DOMAIN_FLAT;
     o->optimize = 1;
     o->coarse = 65;
-    o->sweeps = 60;
+    o->sweeps = 6;
     o->orient = 1;
 }
 
@@ -243,19 +243,43 @@ static void interpolate(const grid_mesh *g, sgi_domain dom, double fx, double fy
     sg_normalize(out);
 }
 
+/* g built at size c, optimised coarse to fine: each grid from 9 samples a
+ * side up starts from the one before, interpolated, so that its sweeps have
+ * only its own finer detail left to smooth (Gauss-Seidel alone is slow on
+ * the broad shape) */
+static int optimized_grid(grid_mesh *g, int c, const sgi_octa_options *o)
+{
+    grid_mesh prev;
+    int have = 0;
+    for (int k = o->optimize ? (c < 9 ? c : 9) : c;; k = 2 * k - 1) {
+        if (grid_build(g, k, o->domain) < 0) {
+            if (have)
+                grid_free(&prev);
+            return -1;
+        }
+        for (int y = 0; have && y < k; y++)
+            for (int x = 0; x < k; x++)
+                if (!sgi_grid_is_copy(k, x, y))
+                    interpolate(&prev, o->domain, x * 0.5, y * 0.5, g->s + 3 * g->id[y * k + x]);
+        if (have)
+            grid_free(&prev);
+        double step = 2.0 / (k - 1);
+        for (int s = 0; o->optimize && s < o->sweeps; s++)
+            for (int v = 0; v < g->nv; v++)
+                optimize_vertex(g, v, step);
+        if (k >= c)
+            return 0;
+        prev = *g, have = 1;
+    }
+}
+
 int sgi_octa_map(int n, const sgi_octa_options *o, double *dir, double *eff)
 {
     int c = o->coarse < n ? o->coarse : n;
     grid_mesh g;
-    if (grid_build(&g, c, o->domain) < 0) {
+    if (optimized_grid(&g, c, o) < 0) {
         grid_free(&g);
         return -1;
-    }
-    if (o->optimize) {
-        double step = 2.0 / (c - 1);
-        for (int s = 0; s < o->sweeps; s++)
-            for (int v = 0; v < g.nv; v++)
-                optimize_vertex(&g, v, step);
     }
     if (eff)
         *eff = efficiency(&g);

@@ -19,7 +19,8 @@ typedef struct {
     sgi_domain domain;
     int optimize;    /* 0: the normalised octahedron point */
     int coarse;      /* grid of the optimisation, 2^k+1 (default 65) */
-    int sweeps;      /* optimisation passes (default 60) */
+    int sweeps;      /* optimisation passes at each grid of the coarse-to-fine
+                      * run, 9 x 9 up to coarse (default 6) */
     int orient;      /* rotate the sphere under the grid for the most even
                       * sampling of the surface (orient.h; default 1) */
 } sgi_octa_options;
