@@ -105,7 +105,10 @@ static int grid_build(tri_grid *g, const sgi_trimesh *m)
             hi[k] = fmax(hi[k], m->v[3 * i + k]);
         }
     double ext = fmax(hi[0] - g->lo[0], fmax(hi[1] - g->lo[1], hi[2] - g->lo[2]));
-    double target = cbrt((double)m->nf / 2.0) + 1;
+    /* cells a side: the surface crosses of the order of its square, so a
+     * few triangles a cell (half the side, 0.63 nf^(1/3), took twice the
+     * time per query on the bunny and its geometry image) */
+    double target = 2 * cbrt((double)m->nf / 2.0) + 1;
     g->cell = ext > 0 ? ext / target : 1;
     long cells = 1;
     for (int k = 0; k < 3; k++) {
