@@ -119,11 +119,14 @@ says "$P1: $R\( / $R\)* dB; $P2: $R\( / $R\)* dB (by rotation, then by reproject
     "both parametrizations measured under each rotation, and each pass"
 line=$(grep 'measured against the mesh' "$T/err")
 kept=$(echo "$line" | sed 's/.*; kept \([^,]*\), rotation \([0-9]\)$/\1 \2/')
-best=$(echo "$line" | sed 's/^sgi-encode: \(.*\) dB (by rotation.*/\1/' | tr ';' '\n' |
-    awk -F: '{w = $1; gsub(/^ +| +$/, "", w); n = split($2, p, "/"); for (i = 1; i <= n; i++) {
+# the kept candidate's figure is the largest printed (two may tie at two
+# decimals, the encoder comparing them unrounded)
+closest=$(echo "$line" | sed 's/^sgi-encode: \(.*\) dB (by rotation.*/\1/' | tr ';' '\n' |
+    awk -F: -v kept="$kept" '{w = $1; gsub(/^ +| +$/, "", w); n = split($2, p, "/"); for (i = 1; i <= n; i++) {
         m = split(p[i], q, " -> "); sub(/ .*/, "", q[m]); x = 0
         for (j = 1; j <= m; j++) { v = q[j]; sub(/ .*/, "", v); if (v + 0 > x) x = v + 0 }
-        if (x > b) { b = x; k = w " " i }}} END {print k}')
+        if (x > b) b = x
+        if (w " " i == kept) kx = x }} END {print (kx != "" && kx == b) ? "yes" : "no " b}')
 # Each rotation keeps its best pass, and passes go on only while they gain:
 # of the figures a rotation prints (one line each, "v0 v1 ... k", to two
 # decimals), the kept one is the largest and none before the last is
@@ -136,8 +139,8 @@ passes_ok() {
 }
 if passes_ok "$line"; then pass=$((pass + 1)); else
     fail=$((fail + 1)); echo "FAIL: a pass kept that is not the best, or coded after one that lost: $line"; fi
-if [ -n "$best" ] && [ "$kept" = "$best" ]; then pass=$((pass + 1)); else
-    fail=$((fail + 1)); echo "FAIL: kept $kept, the closest stream was $best: $line"; fi
+if [ "$closest" = yes ]; then pass=$((pass + 1)); else
+    fail=$((fail + 1)); echo "FAIL: kept $kept, not the closest stream ($closest dB): $line"; fi
 if echo "$line" | grep -q -- "--normals 0.1: $R / $R"; then pass=$((pass + 1)); else
     fail=$((fail + 1)); echo "FAIL: one rotation coded where three were asked: $line"; fi
 # (at this budget a rotation other than the first measures closest, so
