@@ -228,7 +228,7 @@ expect 0 "encode on the regular octahedron" "$BIN/sgi-encode" "$MESHES/cow.off" 
     --size 65 --bytes 3000 --domain octa
 expect 0 "decode it" "$BIN/sgi-decode" "$T/octa.sgi" -o "$T/octa.ply"
 p=$("$BIN/sgi-metric" "$MESHES/cow.off" "$T/octa.ply" --samples 20000 2>&1 | awk '{print $(NF-1)}')
-if awk -v p="$p" 'BEGIN {exit !(p > 56.5)}'; then pass=$((pass + 1)); else  # measured 57.37 dB
+if awk -v p="$p" 'BEGIN {exit !(p > 59.5)}'; then pass=$((pass + 1)); else  # measured 60.32 dB
     fail=$((fail + 1)); echo "FAIL: cow on the regular octahedron at 3000 bytes: psnr '$p'"; fi
 expect 0 "render" "$BIN/sgi-render" "$T/cow.ply" "$T/cow-view.png" --size 64 --view side
 if head -c 8 "$T/cow-view.png" | od -An -c | grep -q 'P   N   G'; then pass=$((pass + 1)); else
