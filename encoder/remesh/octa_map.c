@@ -251,16 +251,17 @@ static int optimized_grid(grid_mesh *g, int c, const sgi_octa_options *o)
 {
     grid_mesh prev;
     int have = 0;
-    for (int k = o->optimize ? (c < 9 ? c : 9) : c;; k = 2 * k - 1) {
+    for (int k = o->optimize ? (c < 9 ? c : 9) : c;; k = 2 * k - 1 < c ? 2 * k - 1 : c) {
         if (grid_build(g, k, o->domain) < 0) {
             if (have)
                 grid_free(&prev);
             return -1;
         }
+        double to_prev = have ? (double)(prev.n - 1) / (k - 1) : 0;
         for (int y = 0; have && y < k; y++)
             for (int x = 0; x < k; x++)
                 if (!sgi_grid_is_copy(k, x, y))
-                    interpolate(&prev, o->domain, x * 0.5, y * 0.5, g->s + 3 * g->id[y * k + x]);
+                    interpolate(&prev, o->domain, x * to_prev, y * to_prev, g->s + 3 * g->id[y * k + x]);
         if (have)
             grid_free(&prev);
         double step = 2.0 / (k - 1);
