@@ -3,6 +3,15 @@
 #ifndef SGI_TEST_HELPERS_H
 #define SGI_TEST_HELPERS_H
 
+/* 1 in the tree built under AddressSanitizer (make sanitize): its suites
+ * leave out the costliest repeats of code they run anyway, whose figures
+ * the plain tree checks */
+#ifdef __SANITIZE_ADDRESS__
+#define SANITIZED 1
+#else
+#define SANITIZED 0
+#endif
+
 #include <stddef.h>
 #include <stdint.h>
 

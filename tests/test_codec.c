@@ -33,11 +33,14 @@ static const double measured[GIM_NSHAPES][NB] = {
 };
 
 /* PSNR on the samples rises with the byte budget, and every file fits its
- * budget to within 1%. */
+ * budget to within 1%.  (Under AddressSanitizer, SANITIZED, the blob alone:
+ * the other shapes run the same code.) */
 static void rate_distortion(void **state)
 {
     (void)state;
     for (int s = 0; s < GIM_NSHAPES; s++) {
+        if (SANITIZED && s != GIM_BLOB)
+            continue;
         gim ref = th_shape((gim_shape)s, 513);
         double last = 0;
         char line[256];

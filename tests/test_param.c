@@ -88,16 +88,10 @@ static double squeezed_share(const sgi_trimesh *m, const double *sp)
  * every vertex on the unit sphere; its efficiency stays above a floor a
  * few percent under what this code reaches; and the barrier keeps it from
  * squeezing any real part of the surface. */
-/* Under AddressSanitizer (make sanitize) the camel and the bunny are left
+/* Under AddressSanitizer (SANITIZED) the camel and the bunny are left
  * out: they run the code the cow and the fandisk run (the cli suite runs
  * both parametrizations on the cow), at four to five times the plain
- * tree's cost (four of that tree's eleven minutes), and the plain tree
- * checks their figures. */
-#ifdef __SANITIZE_ADDRESS__
-#define SANITIZED 1
-#else
-#define SANITIZED 0
-#endif
+ * tree's cost (four of that tree's eleven minutes). */
 
 static void bijective_on_real_meshes(void **state)
 {
