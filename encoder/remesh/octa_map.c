@@ -249,28 +249,27 @@ static void interpolate(const grid_mesh *g, sgi_domain dom, double fx, double fy
  * the broad shape) */
 static int optimized_grid(grid_mesh *g, int c, const sgi_octa_options *o)
 {
-    grid_mesh prev;
-    int have = 0;
-    for (int k = o->optimize ? (c < 9 ? c : 9) : c;; k = 2 * k - 1 < c ? 2 * k - 1 : c) {
-        if (grid_build(g, k, o->domain) < 0) {
-            if (have)
-                grid_free(&prev);
-            return -1;
-        }
-        double to_prev = have ? (double)(prev.n - 1) / (k - 1) : 0;
-        for (int y = 0; have && y < k; y++)
-            for (int x = 0; x < k; x++)
-                if (!sgi_grid_is_copy(k, x, y))
-                    interpolate(&prev, o->domain, x * to_prev, y * to_prev, g->s + 3 * g->id[y * k + x]);
-        if (have)
-            grid_free(&prev);
+    int k = o->optimize && c > 9 ? 9 : c;
+    if (grid_build(g, k, o->domain) < 0)
+        return -1;
+    for (;;) {
         double step = 2.0 / (k - 1);
         for (int s = 0; o->optimize && s < o->sweeps; s++)
             for (int v = 0; v < g->nv; v++)
                 optimize_vertex(g, v, step);
         if (k >= c)
             return 0;
-        prev = *g, have = 1;
+        grid_mesh prev = *g;
+        k = 2 * k - 1 < c ? 2 * k - 1 : c;
+        int rc = grid_build(g, k, o->domain);
+        double to_prev = (double)(prev.n - 1) / (k - 1);
+        for (int y = 0; rc == 0 && y < k; y++)
+            for (int x = 0; x < k; x++)
+                if (!sgi_grid_is_copy(k, x, y))
+                    interpolate(&prev, o->domain, x * to_prev, y * to_prev, g->s + 3 * g->id[y * k + x]);
+        grid_free(&prev);
+        if (rc < 0)
+            return -1;
     }
 }
 
