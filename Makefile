@@ -30,7 +30,7 @@ INC_TOOL := $(INC_HOST) -Idecoder/shared -Itools/flash -Itools/usb_emu -Ifirmwar
 INC_TEST := $(INC_TOOL) -I. -Idecoder/shared
 HOST_STD := -std=c11 -D_POSIX_C_SOURCE=200809L $(OPT) $(WARN) $(SAN)
 CFLAGS_DEC := -std=c99 $(OPT) $(WARN) -Wpedantic $(INC_DEC) $(SAN)
-CXXFLAGS_MESH := -std=c++17 $(OPT) -Wall -Wextra -Wno-maybe-uninitialized -Iencoder/mesh $(SAN)
+CXXFLAGS_MESH := -std=c++17 $(OPT) -DNDEBUG -Wall -Wextra -Wno-maybe-uninitialized -Iencoder/mesh $(SAN)
 
 # ---- Debian packages the build and the tests need ------------------------
 DEB_BUILD := build-essential pkg-config libopenmesh-dev libpng-dev libusb-1.0-0-dev \

@@ -8,6 +8,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -16,10 +17,85 @@
 namespace {
 
 typedef sgi_om::Tri Mesh;
-typedef OpenMesh::Decimater::DecimaterT<Mesh> Decimater;
-typedef OpenMesh::Decimater::ModQuadricT<Mesh>::Handle ModQuadric;
-typedef OpenMesh::Decimater::ModProgMeshT<Mesh>::Handle ModProgMesh;
-typedef OpenMesh::Decimater::ModNormalFlippingT<Mesh>::Handle ModFlip;
+
+// The mesh the decimater works on.  Debian builds libOpenMeshCore with its
+// assertions, and every property access there compares type names: the
+// queries the decimater asks for each candidate collapse took half the
+// simplification's time.  These three answer the same, walking halfedges
+// in code compiled here.
+struct DecMesh : Mesh {
+    std::vector<unsigned> mark; // ring membership, by stamp
+    unsigned stamp = 0;
+
+    // TriConnectivity::is_collapse_ok, for closed meshes: the two rings
+    // meet in vl and vr alone (the link condition)
+    bool is_collapse_ok(HalfedgeHandle v0v1)
+    {
+        HalfedgeHandle v1v0 = opposite_halfedge_handle(v0v1);
+        VertexHandle v0 = to_vertex_handle(v1v0), v1 = to_vertex_handle(v0v1);
+        if (status(edge_handle(v0v1)).deleted() || status(v0).deleted() || status(v1).deleted() ||
+            is_boundary(v0v1) || is_boundary(v1v0))
+            return false;
+        VertexHandle vl = to_vertex_handle(next_halfedge_handle(v0v1));
+        VertexHandle vr = to_vertex_handle(next_halfedge_handle(v1v0));
+        if (vl == vr)
+            return false;
+        if (mark.size() < n_vertices())
+            mark.assign(n_vertices(), 0);
+        if (++stamp == 0) { // wrapped: start the marks again
+            std::fill(mark.begin(), mark.end(), 0u);
+            stamp = 1;
+        }
+        each_outgoing(v1, [&](HalfedgeHandle h) {
+            mark[(size_t)to_vertex_handle(h).idx()] = stamp;
+            return true;
+        });
+        return each_outgoing(v0, [&](HalfedgeHandle h) {
+            VertexHandle w = to_vertex_handle(h);
+            return mark[(size_t)w.idx()] != stamp || w == vl || w == vr;
+        });
+    }
+
+    HalfedgeHandle find_halfedge(VertexHandle a, VertexHandle b) const
+    {
+        HalfedgeHandle found;
+        each_outgoing(a, [&](HalfedgeHandle h) {
+            if (to_vertex_handle(h) == b)
+                found = h;
+            return !found.is_valid();
+        });
+        return found;
+    }
+
+    // TriMeshT::calc_face_normal, its corners taken in the same order
+    Normal calc_face_normal(FaceHandle f) const
+    {
+        HalfedgeHandle h0 = halfedge_handle(f), h1 = next_halfedge_handle(h0),
+                       h2 = next_halfedge_handle(h1);
+        return Mesh::PolyMesh::calc_face_normal(point(to_vertex_handle(h0)), point(to_vertex_handle(h1)),
+                                      point(to_vertex_handle(h2)));
+    }
+
+  private:
+    // f on each halfedge out of v while it returns true; false if it stopped
+    template <class F> bool each_outgoing(VertexHandle v, F f) const
+    {
+        HalfedgeHandle start = halfedge_handle(v), h = start;
+        if (!h.is_valid())
+            return true;
+        do {
+            if (!f(h))
+                return false;
+            h = cw_rotated_halfedge_handle(h);
+        } while (h != start);
+        return true;
+    }
+};
+
+typedef OpenMesh::Decimater::DecimaterT<DecMesh> Decimater;
+typedef OpenMesh::Decimater::ModQuadricT<DecMesh>::Handle ModQuadric;
+typedef OpenMesh::Decimater::ModProgMeshT<DecMesh>::Handle ModProgMesh;
+typedef OpenMesh::Decimater::ModNormalFlippingT<DecMesh>::Handle ModFlip;
 
 bool build(Mesh &m, const sgi_trimesh *t)
 {
@@ -82,7 +158,7 @@ struct sgi_pm {
 
 extern "C" sgi_pm *sgi_pm_build(const sgi_trimesh *t, char *err, size_t errlen)
 {
-    Mesh m;
+    DecMesh m;
     if (!build(m, t)) {
         std::snprintf(err, errlen, "the mesh is not a 2-manifold");
         return nullptr;
@@ -148,7 +224,7 @@ extern "C" sgi_pm *sgi_pm_build(const sgi_trimesh *t, char *err, size_t errlen)
 extern "C" int sgi_mesh_decimate(const sgi_trimesh *t, int vertices, sgi_trimesh *out, char *err,
                                  size_t errlen)
 {
-    Mesh m;
+    DecMesh m;
     if (!build(m, t)) {
         std::snprintf(err, errlen, "the mesh is not a 2-manifold");
         return -1;
