@@ -50,28 +50,48 @@ static int positive(const double *a, const double *b, const double *c)
     return o > 0 && o * o > 1e-24 * l;
 }
 
-static double face_energy(const embed *e, const double *a, const double *b, const double *c, int ia,
-                          int ib, int ic)
+/* a vertex's 1-ring, with the surface side of each face around it
+ * (v, ring[i], ring[i + 1]) and its weight: the part of the energy that
+ * moving v does not change */
+typedef struct {
+    int v, n;
+    int ring[MAX_RING];
+    sgi_tri_surface s[MAX_RING];
+    double w[MAX_RING];
+} vertex_ring;
+
+/* the surface side and weight of face (ia, ib, ic): a face asking for
+ * density r wants r times the sphere area its surface area alone would
+ * get, so its energy is weighted by r^2 */
+static double face_surface(const embed *e, int ia, int ib, int ic, sgi_tri_surface *S)
 {
-    if (!positive(a, b, c))
-        return INFINITY;
-    const double *q = e->m->v;
-    /* a face asking for density r wants r times the sphere area its
-     * surface area alone would get, so its energy is weighted by r^2 */
+    const double *q = e->m->v, *n = e->n;
+    sgi_tri_surface_of(q + 3 * ia, q + 3 * ib, q + 3 * ic, n ? n + 3 * ia : NULL,
+                       n ? n + 3 * ib : NULL, n ? n + 3 * ic : NULL, S);
     double r = (e->rho[ia] + e->rho[ib] + e->rho[ic]) / 3;
-    const double *n = e->n;
-    return r * r * sgi_tri_energy(&e->barrier, a, b, c, q + 3 * ia, q + 3 * ib, q + 3 * ic,
-                                  n ? n + 3 * ia : NULL, n ? n + 3 * ib : NULL,
-                                  n ? n + 3 * ic : NULL);
+    return r * r;
 }
 
-/* energy of the faces around v with v at x (INFINITY if any folds) */
-static double vertex_energy(const embed *e, int v, const double *x, const int *ring, int n)
+/* v's ring, or 0 if it has fewer than three vertices */
+static int ring_of(const embed *e, int v, vertex_ring *R)
+{
+    R->v = v;
+    R->n = sgi_pm_ring(e->pm, v, R->ring, MAX_RING);
+    if (R->n < 3)
+        return 0;
+    for (int i = 0; i < R->n; i++)
+        R->w[i] = face_surface(e, v, R->ring[i], R->ring[(i + 1) % R->n], &R->s[i]);
+    return 1;
+}
+
+/* energy of the faces around R's vertex with it at x (INFINITY if any folds) */
+static double vertex_energy(const embed *e, const double *x, const vertex_ring *R)
 {
     double sum = 0;
-    for (int i = 0; i < n && sum < INFINITY; i++) {
-        int a = ring[i], b = ring[(i + 1) % n];
-        sum += face_energy(e, x, e->p + 3 * a, e->p + 3 * b, v, a, b);
+    for (int i = 0; i < R->n && sum < INFINITY; i++) {
+        const double *a = e->p + 3 * R->ring[i], *b = e->p + 3 * R->ring[(i + 1) % R->n];
+        sum += positive(x, a, b) ? R->w[i] * sgi_tri_energy_of(&e->barrier, x, a, b, &R->s[i])
+                                 : INFINITY;
     }
     return sum;
 }
@@ -99,9 +119,10 @@ static void moved(const double *p, const double *t1, const double *t2, double u,
  * plane (gradient and Hessian by finite differences), halved until it
  * lowers the energy; a gradient step where the Hessian is not positive.
  * The energy is infinite outside the kernel, so no step leaves it. */
-static int step_vertex(embed *e, int v, const int *ring, int n, double *e0)
+static int step_vertex(embed *e, const vertex_ring *R, double *e0)
 {
-    double *p = e->p + 3 * v, t1[3], t2[3], x[3];
+    double *p = e->p + 3 * R->v, t1[3], t2[3], x[3];
+    const int *ring = R->ring, n = R->n;
     double len = 0, mn = INFINITY;
     for (int i = 0; i < n; i++) {
         double d = sqrt((e->p[3 * ring[i]] - p[0]) * (e->p[3 * ring[i]] - p[0]) +
@@ -118,7 +139,7 @@ static int step_vertex(embed *e, int v, const int *ring, int n, double *e0)
         for (int s = 0; s < 2; s++) {
             double d = s ? -h : h;
             moved(p, t1, t2, k ? 0 : d, k ? d : 0, x);
-            E[k][s] = vertex_energy(e, v, x, ring, n);
+            E[k][s] = vertex_energy(e, x, R);
         }
     double g[2], H[3] = {0, 0, 0};
     int newton = 1;
@@ -137,7 +158,7 @@ static int step_vertex(embed *e, int v, const int *ring, int n, double *e0)
     double du, dv;
     if (newton) {
         moved(p, t1, t2, h, h, x);
-        double ehh = vertex_energy(e, v, x, ring, n);
+        double ehh = vertex_energy(e, x, R);
         H[1] = (ehh - E[0][0] - E[1][0] + *e0) / (h * h);
         double det = H[0] * H[2] - H[1] * H[1];
         newton = isfinite(ehh) && H[0] > 0 && det > 0;
@@ -157,7 +178,7 @@ static int step_vertex(embed *e, int v, const int *ring, int n, double *e0)
     }
     for (; dl > 1e-7 * mn; dl *= 0.5, du *= 0.5, dv *= 0.5) {
         moved(p, t1, t2, du, dv, x);
-        double e1 = vertex_energy(e, v, x, ring, n);
+        double e1 = vertex_energy(e, x, R);
         if (e1 < *e0) {
             /* the full step helped: a longer one may help more (far from
              * the minimum, as when a sliver opens, Newton steps are short) */
@@ -165,7 +186,7 @@ static int step_vertex(embed *e, int v, const int *ring, int n, double *e0)
             while (dl < 0.25 * len) {
                 dl *= 2, du *= 2, dv *= 2;
                 moved(p, t1, t2, du, dv, xb);
-                double e2 = vertex_energy(e, v, xb, ring, n);
+                double e2 = vertex_energy(e, xb, R);
                 if (!(e2 < e1))
                     break;
                 e1 = e2;
@@ -181,14 +202,13 @@ static int step_vertex(embed *e, int v, const int *ring, int n, double *e0)
 
 static void optimize_vertex(embed *e, int v, int iterations)
 {
-    int ring[MAX_RING];
-    int n = sgi_pm_ring(e->pm, v, ring, MAX_RING);
-    if (n < 3)
+    vertex_ring R;
+    if (!ring_of(e, v, &R))
         return;
-    double e0 = vertex_energy(e, v, e->p + 3 * v, ring, n);
+    double e0 = vertex_energy(e, e->p + 3 * v, &R);
     if (!isfinite(e0))
         return;
-    for (int i = 0; i < iterations && step_vertex(e, v, ring, n, &e0); i++)
+    for (int i = 0; i < iterations && step_vertex(e, &R, &e0); i++)
         ;
 }
 
@@ -280,7 +300,10 @@ static double level_energy(embed *e)
     const double *p = e->p;
     for (int i = 0; i < nf; i++) {
         const int *t = e->faces + 3 * i;
-        sum += face_energy(e, p + 3 * t[0], p + 3 * t[1], p + 3 * t[2], t[0], t[1], t[2]);
+        const double *a = p + 3 * t[0], *b = p + 3 * t[1], *c = p + 3 * t[2];
+        sgi_tri_surface S;
+        double w = face_surface(e, t[0], t[1], t[2], &S);
+        sum += positive(a, b, c) ? w * sgi_tri_energy_of(&e->barrier, a, b, c, &S) : INFINITY;
     }
     return sum;
 }

@@ -17,42 +17,57 @@ static double dist2(const double *a, const double *b)
     return x * x + y * y + z * z;
 }
 
-/* E of the piece (a, b, c) -> (qa, qb, qc), the map taken as the central
+void sgi_tri_surface_of(const double *qa, const double *qb, const double *qc, const double *na,
+                        const double *nb, const double *nc, sgi_tri_surface *S)
+{
+    S->area = sg_tri_area(qa, qb, qc);
+    S->e2[0] = dist2(qb, qc), S->e2[1] = dist2(qc, qa), S->e2[2] = dist2(qa, qb);
+    if (na)
+        S->n2[0] = dist2(nb, nc), S->n2[1] = dist2(nc, na), S->n2[2] = dist2(na, nb);
+    else
+        S->n2[0] = S->n2[1] = S->n2[2] = 0;
+}
+
+/* S with its corners turned by k: corner i of the result is corner i + k */
+static sgi_tri_surface turned(const sgi_tri_surface *S, int k)
+{
+    sgi_tri_surface r = {S->area, {0, 0, 0}, {0, 0, 0}};
+    for (int i = 0; i < 3; i++)
+        r.e2[i] = S->e2[(i + k) % 3], r.n2[i] = S->n2[(i + k) % 3];
+    return r;
+}
+
+/* E of the piece (a, b, c) -> S, given its chord triangle's area and
+ * squared edges L (opposite each corner): the map taken as the central
  * projection onto the piece's own chord plane, then the affine map:
  * Sander's stretch of the chord-to-surface map, rescaled from chord to
- * spherical area, times the surface area.  The normals na, nb, nc (or
- * NULL) count as three more coordinates of the surface points; the
- * barrier sees the points alone. */
+ * spherical area, times the surface area.  The normals' edges count as
+ * three more coordinates of the surface points; the barrier sees the
+ * points alone. */
 static double piece(const sgi_barrier *B, const double *a, const double *b, const double *c,
-                    const double *qa, const double *qb, const double *qc, const double *na,
-                    const double *nb, const double *nc)
+                    const sgi_tri_surface *S, double chord, const double L[3])
 {
-    double srf = sg_tri_area(qa, qb, qc);
+    double srf = S->area;
     if (!(srf > 0))
         return 0;
-    double chord = sg_tri_area(a, b, c);
     if (!(chord > 0))
         return INFINITY;
-    double lab = dist2(a, b), lbc = dist2(b, c), lca = dist2(c, a);
     /* circumradius^2 of the chord triangle: (|ab| |bc| |ca| / 4 A)^2 */
-    double r2 = lab * lbc * lca / (16 * chord * chord), sph;
+    double r2 = L[0] * L[1] * L[2] / (16 * chord * chord), sph;
     if (r2 < SERIES_R2) /* solid angle of the gnomonic image, to O(R^4) */
-        sph = chord * (1 + (lab + lbc + lca) / 8 - r2 / 2);
+        sph = chord * (1 + (L[0] + L[1] + L[2]) / 8 - r2 / 2);
     else
         sph = sg_sphere_area(a, b, c);
     if (!(sph > 0))
         return INFINITY;
     /* sum over corners of (edge vectors' dot product at the corner) times
-     * (opposite surface edge)^2, over 8 A^2: Sander's (a + c) / 2 */
-    const double *d[3] = {a, b, c}, *s[3] = {qa, qb, qc}, *nn[3] = {na, nb, nc};
+     * (opposite surface edge)^2, over 8 A^2: Sander's (a + c) / 2; the dot
+     * product at corner k is (L[k+1] + L[k+2] - L[k]) / 2 */
     double sum = 0, nsum = 0;
     for (int k = 0; k < 3; k++) {
-        const double *dk = d[k], *di = d[(k + 1) % 3], *dj = d[(k + 2) % 3];
-        double uv = (di[0] - dk[0]) * (dj[0] - dk[0]) + (di[1] - dk[1]) * (dj[1] - dk[1]) +
-                    (di[2] - dk[2]) * (dj[2] - dk[2]);
-        sum += uv * dist2(s[(k + 1) % 3], s[(k + 2) % 3]);
-        if (na)
-            nsum += uv * dist2(nn[(k + 1) % 3], nn[(k + 2) % 3]);
+        double uv = 0.5 * (L[(k + 1) % 3] + L[(k + 2) % 3] - L[k]);
+        sum += uv * S->e2[k];
+        nsum += uv * S->n2[k];
     }
     double st2 = sum / (8 * chord * chord) * (chord / sph);
     double e = (st2 + nsum / (8 * chord * chord) * (chord / sph)) * srf;
@@ -66,10 +81,20 @@ static double piece(const sgi_barrier *B, const double *a, const double *b, cons
     return e;
 }
 
-/* the two pieces either side of the foot of a on arc bc (the longest) */
+/* a piece measured from its corners alone */
+static double piece_of(const sgi_barrier *B, const double *a, const double *b, const double *c,
+                       const sgi_tri_surface *S)
+{
+    double L[3] = {dist2(b, c), dist2(c, a), dist2(a, b)};
+    return piece(B, a, b, c, S, sg_tri_area(a, b, c), L);
+}
+
+/* The two pieces either side of the foot of a on arc bc (the longest).
+ * The foot's gnomonic image lies on chord bc at t, so its surface point
+ * is (1 - t) qb + t qc: the pieces' surface areas are t and 1 - t of S's,
+ * and their new edge from qa has Stewart's length. */
 static double split(const sgi_barrier *B, const double *a, const double *b, const double *c,
-                    const double *qa, const double *qb, const double *qc, const double *na,
-                    const double *nb, const double *nc)
+                    const sgi_tri_surface *S)
 {
     /* m = al b + be c: a projected onto the plane of b and c */
     double bc = sg_dot(b, c), ab = sg_dot(a, b), ac = sg_dot(a, c), det = 1 - bc * bc;
@@ -80,65 +105,73 @@ static double split(const sgi_barrier *B, const double *a, const double *b, cons
     be = be > 0 ? be : 0;
     if (!(al + be > 0))
         return INFINITY;
-    /* the foot's gnomonic image lies on chord bc at t: its surface point */
-    double t = be / (al + be), m[3], qm[3], nm[3];
-    for (int k = 0; k < 3; k++) {
+    double t = be / (al + be), u = 1 - t, m[3];
+    for (int k = 0; k < 3; k++)
         m[k] = al * b[k] + be * c[k];
-        qm[k] = (1 - t) * qb[k] + t * qc[k];
-        if (na)
-            nm[k] = (1 - t) * nb[k] + t * nc[k];
-    }
     sg_normalize(m);
-    const double *n = na ? nm : NULL;
-    return piece(B, a, b, m, qa, qb, qm, na, nb, n) + piece(B, a, m, c, qa, qm, qc, na, n, nc);
+    double am = u * S->e2[2] + t * S->e2[1] - t * u * S->e2[0];
+    double an = u * S->n2[2] + t * S->n2[1] - t * u * S->n2[0];
+    sgi_tri_surface s1 = {t * S->area, {t * t * S->e2[0], am > 0 ? am : 0, S->e2[2]},
+                          {t * t * S->n2[0], an > 0 ? an : 0, S->n2[2]}};
+    sgi_tri_surface s2 = {u * S->area, {u * u * S->e2[0], S->e2[1], s1.e2[1]},
+                          {u * u * S->n2[0], S->n2[1], s1.n2[1]}};
+    return piece_of(B, a, b, m, &s1) + piece_of(B, a, m, c, &s2);
 }
 
 static double tri(const sgi_barrier *B, const double *a, const double *b, const double *c,
-                  const double *qa, const double *qb, const double *qc, const double *na,
-                  const double *nb, const double *nc, int depth)
+                  const sgi_tri_surface *S, int depth)
 {
-    const double *P[3] = {a, b, c}, *Q[3] = {qa, qb, qc}, *N[3] = {na, nb, nc};
+    const double *P[3] = {a, b, c};
     double l[3] = {dist2(b, c), dist2(c, a), dist2(a, b)}; /* opposite each corner */
     int k = l[0] >= l[1] && l[0] >= l[2] ? 0 : l[1] >= l[2] ? 1 : 2;
     if (l[k] >= LARGE_CHORD2 && depth > 0) {
         /* the normalised midpoint of an arc projects onto the chord's
-         * midpoint, so the quarters' surface points are exact */
-        double m[3][3], r[3][3], g[3][3];
+         * midpoint, so the quarters' surface edges are half S's: the
+         * corners' in S's order, the middle one's turned */
+        double m[3][3];
         for (int i = 0; i < 3; i++) {
-            for (int x = 0; x < 3; x++) {
+            for (int x = 0; x < 3; x++)
                 m[i][x] = P[i][x] + P[(i + 1) % 3][x];
-                r[i][x] = 0.5 * (Q[i][x] + Q[(i + 1) % 3][x]);
-                g[i][x] = na ? 0.5 * (N[i][x] + N[(i + 1) % 3][x]) : 0;
-            }
             sg_normalize(m[i]);
         }
-        const double *g0 = na ? g[0] : NULL, *g1 = na ? g[1] : NULL, *g2 = na ? g[2] : NULL;
-        return tri(B, a, m[0], m[2], qa, r[0], r[2], na, g0, g2, depth - 1) +
-               tri(B, m[0], b, m[1], r[0], qb, r[1], g0, nb, g1, depth - 1) +
-               tri(B, m[2], m[1], c, r[2], r[1], qc, g2, g1, nc, depth - 1) +
-               tri(B, m[0], m[1], m[2], r[0], r[1], r[2], g0, g1, g2, depth - 1);
+        sgi_tri_surface q = {S->area / 4, {0, 0, 0}, {0, 0, 0}};
+        for (int i = 0; i < 3; i++)
+            q.e2[i] = S->e2[i] / 4, q.n2[i] = S->n2[i] / 4;
+        sgi_tri_surface mid = turned(&q, 2);
+        return tri(B, a, m[0], m[2], &q, depth - 1) + tri(B, m[0], b, m[1], &q, depth - 1) +
+               tri(B, m[2], m[1], c, &q, depth - 1) + tri(B, m[0], m[1], m[2], &mid, depth - 1);
     }
     /* fat and small: the chord triangle is the spherical one when the
      * longest arc's sagitta l^2 / 8 is small against the height 2 A / l,
      * i.e. l^6 < (16 F A)^2 */
-    double fa = 16 * FLAT_SAGITTA * sg_tri_area(a, b, c);
+    double chord = sg_tri_area(a, b, c), fa = 16 * FLAT_SAGITTA * chord;
     if (l[k] * l[k] * l[k] < fa * fa)
-        return piece(B, a, b, c, qa, qb, qc, na, nb, nc);
-    return split(B, P[k], P[(k + 1) % 3], P[(k + 2) % 3], Q[k], Q[(k + 1) % 3], Q[(k + 2) % 3], N[k],
-                 N[(k + 1) % 3], N[(k + 2) % 3]);
+        return piece(B, a, b, c, S, chord, l);
+    sgi_tri_surface r = turned(S, k);
+    return split(B, P[k], P[(k + 1) % 3], P[(k + 2) % 3], &r);
+}
+
+double sgi_tri_energy_of(const sgi_barrier *B, const double *a, const double *b, const double *c,
+                         const sgi_tri_surface *S)
+{
+    return tri(B, a, b, c, S, MAX_DEPTH);
 }
 
 double sgi_tri_stretch(const double *a, const double *b, const double *c, const double *qa,
                        const double *qb, const double *qc)
 {
-    return tri(NULL, a, b, c, qa, qb, qc, NULL, NULL, NULL, MAX_DEPTH);
+    sgi_tri_surface S;
+    sgi_tri_surface_of(qa, qb, qc, NULL, NULL, NULL, &S);
+    return tri(NULL, a, b, c, &S, MAX_DEPTH);
 }
 
 double sgi_tri_energy(const sgi_barrier *B, const double *a, const double *b, const double *c,
                       const double *qa, const double *qb, const double *qc, const double *na,
                       const double *nb, const double *nc)
 {
-    return tri(B, a, b, c, qa, qb, qc, na, nb, nc, MAX_DEPTH);
+    sgi_tri_surface S;
+    sgi_tri_surface_of(qa, qb, qc, na, nb, nc, &S);
+    return tri(B, a, b, c, &S, MAX_DEPTH);
 }
 
 double sgi_tri_stretch_fine(const double *a, const double *b, const double *c, const double *qa,

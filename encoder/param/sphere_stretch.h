@@ -59,6 +59,21 @@ double sgi_tri_energy(const sgi_barrier *B, const double *a, const double *b, co
                       const double *qa, const double *qb, const double *qc, const double *na,
                       const double *nb, const double *nc);
 
+/* What the stretch needs of a surface triangle: its area and, opposite each
+ * corner, the squared length of its edge in points and in normals (0
+ * without normals).  The parametrization computes it once per face of a
+ * ring and measures many trial positions of the ring's vertex against it. */
+typedef struct {
+    double area, e2[3], n2[3];
+} sgi_tri_surface;
+
+void sgi_tri_surface_of(const double *qa, const double *qb, const double *qc, const double *na,
+                        const double *nb, const double *nc, sgi_tri_surface *S);
+
+/* sgi_tri_energy against a precomputed surface side */
+double sgi_tri_energy_of(const sgi_barrier *B, const double *a, const double *b, const double *c,
+                         const sgi_tri_surface *S);
+
 /* The same measured on a k x k subdivision of the chord triangle, each
  * piece by sgi_tri_stretch: a slower reference that converges to the
  * exact integral (used to test the fast one). */
