@@ -238,18 +238,35 @@ static double next01(unsigned long long *s)
     return (double)(*s >> 11) * (1.0 / 9007199254740992.0);
 }
 
-/* RMS and maximum distance of `samples` area-uniform points of a to b */
+typedef struct {
+    int cell;
+    long i;
+} keyed;
+
+static int by_cell(const void *x, const void *y)
+{
+    const keyed *a = x, *b = y;
+    return a->cell != b->cell ? (a->cell < b->cell ? -1 : 1) : (a->i < b->i ? -1 : a->i > b->i);
+}
+
+/* RMS and maximum distance of `samples` area-uniform points of a to b.
+ * The points are drawn first and queried in the order of their cells in
+ * b's grid: neighbouring queries then read the same triangles, which
+ * took the queries from 2.3 to 1 microsecond each on the bunny. */
 static int one_way(const sgi_trimesh *a, const tri_grid *gb, long samples, unsigned seed,
                    double *rms, double *mx)
 {
     double *cdf = malloc(sizeof(double) * (size_t)a->nf);
-    if (!cdf)
+    double *pts = malloc(sizeof(double) * 3 * (size_t)samples);
+    keyed *order = malloc(sizeof(keyed) * (size_t)samples);
+    if (!cdf || !pts || !order) {
+        free(cdf), free(pts), free(order);
         return -1;
+    }
     double acc = 0;
     for (int f = 0; f < a->nf; f++)
         cdf[f] = acc += tri_area(a, f);
     unsigned long long s = 0x9E3779B97F4A7C15ULL ^ seed;
-    double sum = 0, m = 0;
     for (long i = 0; i < samples; i++) {
         double r = next01(&s) * acc;
         int lo = 0, hi = a->nf - 1;
@@ -260,16 +277,23 @@ static int one_way(const sgi_trimesh *a, const tri_grid *gb, long samples, unsig
             else
                 hi = mid;
         }
-        double u = sqrt(next01(&s)), v = next01(&s), p[3];
+        double u = sqrt(next01(&s)), v = next01(&s), *p = pts + 3 * i;
         const int *t = a->f + 3 * lo;
         for (int k = 0; k < 3; k++)
             p[k] = (1 - u) * a->v[3 * t[0] + k] + u * (1 - v) * a->v[3 * t[1] + k] + u * v * a->v[3 * t[2] + k];
-        double q[3], d = nearest(gb, p, q);
+        int c[3];
+        cell_of(gb, p, c);
+        order[i].cell = cell_index(gb, c[0], c[1], c[2]), order[i].i = i;
+    }
+    qsort(order, (size_t)samples, sizeof *order, by_cell);
+    double sum = 0, m = 0;
+    for (long i = 0; i < samples; i++) {
+        double q[3], d = nearest(gb, pts + 3 * order[i].i, q);
         sum += d * d;
         if (d > m)
             m = d;
     }
-    free(cdf);
+    free(cdf), free(pts), free(order);
     *rms = sqrt(sum / (double)samples);
     *mx = m;
     return 0;
