@@ -21,16 +21,11 @@ static int cell_of(const double *s)
  * choosing at random among several (this cannot cycle). */
 static int walk(sgi_locator *L, int f, const double *s)
 {
-    const int *F = L->m->f;
     for (long it = 0; it < 4L * L->m->nf + 100; it++) {
         int out[3], no = 0;
-        for (int i = 0; i < 3; i++) {
-            const double *a = L->p + 3 * F[3 * f + i], *b = L->p + 3 * F[3 * f + (i + 1) % 3];
-            double n[3];
-            sg_cross(a, b, n);
-            if (sg_dot(n, s) < 0)
+        for (int i = 0; i < 3; i++)
+            if (sg_dot(L->edge_n + 9 * f + 3 * i, s) < 0)
                 out[no++] = i;
-        }
         L->steps++;
         if (!no)
             return f;
@@ -47,8 +42,12 @@ int sgi_locator_init(sgi_locator *L, const sgi_trimesh *m, const double *p)
     L->p = p;
     L->rng = 1;
     L->adj = malloc(sizeof(int) * 3 * (size_t)m->nf);
-    if (!L->adj || sgi_trimesh_face_adjacency(m, L->adj) < 0)
+    L->edge_n = malloc(sizeof(double) * 9 * (size_t)m->nf);
+    if (!L->adj || !L->edge_n || sgi_trimesh_face_adjacency(m, L->adj) < 0)
         return -1;
+    for (int f = 0; f < m->nf; f++)
+        for (int i = 0; i < 3; i++)
+            sg_cross(p + 3 * m->f[3 * f + i], p + 3 * m->f[3 * f + (i + 1) % 3], L->edge_n + 9 * f + 3 * i);
     int f = 0;
     for (int i = 0; i < SGI_SEED_LAT; i++)
         for (int j = 0; j < SGI_SEED_LON; j++) {
@@ -65,7 +64,9 @@ int sgi_locator_init(sgi_locator *L, const sgi_trimesh *m, const double *p)
 void sgi_locator_free(sgi_locator *L)
 {
     free(L->adj);
+    free(L->edge_n);
     L->adj = NULL;
+    L->edge_n = NULL;
 }
 
 /* the surface point over sphere point s in face f: central projection

@@ -20,6 +20,8 @@ typedef struct {
     const sgi_trimesh *m;
     const double *p; /* sphere positions of m's vertices */
     int *adj;        /* face across each edge */
+    double *edge_n;  /* a x b for each face's edge (a, b): the great circle
+                      * a point lies beyond when its dot with it is < 0 */
     int seed[SGI_SEED_LAT * SGI_SEED_LON];
     unsigned rng;
     long steps;      /* walk steps so far */
