@@ -8,8 +8,16 @@
 
 #define LARGE_CHORD2 0.25 /* a face with a longer arc is cut into four first */
 #define MAX_DEPTH 4
-#define FLAT_SAGITTA 0.01 /* measured directly when the sagitta is < 1% of the height */
-#define SERIES_R2 1e-3    /* spherical area by series below this circumradius^2 */
+/* A face is measured directly when its longest arc's sagitta is under 3%
+ * of its height, else split in two.  On 200,000 random small faces against
+ * the subdivided reference, the direct measure's worst relative error up to
+ * 3% is 4.5e-4, the split's 6.2e-4 (at 1%: 5e-5 both); most of the
+ * parametrization's faces are split at 1%, and the splits took two thirds
+ * of its time. */
+#define FLAT_SAGITTA 0.03
+/* spherical area by series below this circumradius^2: the same worst
+ * errors as with 1e-3 on those faces, and a tenth of the arctangents */
+#define SERIES_R2 1e-2
 
 static double dist2(const double *a, const double *b)
 {
