@@ -26,6 +26,40 @@ void sgi_rotate(const double R[9], const double *p, double *out)
         out[i] = R[3 * i] * p[0] + R[3 * i + 1] * p[1] + R[3 * i + 2] * p[2];
 }
 
+int sgi_locate_grid(sgi_locator *L, const double R[9], const double *dir, int n, float *xyz,
+                    int bad[2])
+{
+    /* each sample's walk starts from the face of the one before it, each
+     * row's from the face of the row above's first sample (from the row
+     * above's last it crossed the sphere) */
+    int row = -1;
+    for (int y = 0; y < n; y++) {
+        int hint = row, first = 1;
+        for (int x = 0; x < n; x++) {
+            if (sgi_grid_is_copy(n, x, y))
+                continue;
+            double s[3], q[3];
+            sgi_rotate(R, dir + 3 * ((size_t)y * n + x), s);
+            if (sgi_locate(L, s, &hint, q) < 0) {
+                bad[0] = x, bad[1] = y;
+                return -1;
+            }
+            if (first)
+                row = hint, first = 0;
+            for (int k = 0; k < 3; k++)
+                xyz[3 * ((size_t)y * n + x) + k] = (float)q[k];
+        }
+    }
+    for (int y = 0; y < n; y++)
+        for (int x = 0; x < n; x++)
+            if (sgi_grid_is_copy(n, x, y)) {
+                int cx = x, cy = y;
+                sgi_grid_canonical(n, &cx, &cy);
+                memcpy(xyz + 3 * ((size_t)y * n + x), xyz + 3 * ((size_t)cy * n + cx), 3 * sizeof(float));
+            }
+    return 0;
+}
+
 /* unit quaternion (w, x, y, z) to a rotation matrix */
 static void from_quaternion(const double q[4], double R[9])
 {
@@ -95,27 +129,11 @@ static void scorer_free(scorer *S)
  * be located */
 static double score(scorer *S, const double R[9])
 {
-    int m = S->m, hint = -1;
+    int bad[2];
     S->evaluations++;
-    for (int y = 0; y < m; y++)
-        for (int x = 0; x < m; x++) {
-            if (sgi_grid_is_copy(m, x, y))
-                continue;
-            double s[3], q[3];
-            sgi_rotate(R, S->dir + 3 * ((size_t)y * m + x), s);
-            if (sgi_locate(S->L, s, &hint, q) < 0)
-                return -1;
-            for (int k = 0; k < 3; k++)
-                S->xyz[3 * ((size_t)y * m + x) + k] = (float)q[k];
-        }
-    for (int y = 0; y < m; y++)
-        for (int x = 0; x < m; x++)
-            if (sgi_grid_is_copy(m, x, y)) {
-                int cx = x, cy = y;
-                sgi_grid_canonical(m, &cx, &cy);
-                memcpy(S->xyz + 3 * ((size_t)y * m + x), S->xyz + 3 * ((size_t)cy * m + cx), 3 * sizeof(float));
-            }
-    return sgi_gim_stretch_efficiency(S->xyz, m);
+    if (sgi_locate_grid(S->L, R, S->dir, S->m, S->xyz, bad) < 0)
+        return -1;
+    return sgi_gim_stretch_efficiency(S->xyz, S->m);
 }
 
 /* pattern search: small turns about each axis, halving when none helps */

@@ -44,4 +44,11 @@ void sgi_rotation_list_add(double (*R)[9], double *eff, int *count, int k, const
 /* R p */
 void sgi_rotate(const double R[9], const double *p, double *out);
 
+/* The n x n geometry image (xyz float triples) of grid directions dir
+ * turned by R: each sample the surface point over its direction, the
+ * boundary twins copies of their canonical samples.  Returns 0, or -1
+ * with the sample that could not be located in bad (x, y). */
+int sgi_locate_grid(sgi_locator *L, const double R[9], const double *dir, int n, float *xyz,
+                    int bad[2]);
+
 #endif

@@ -59,33 +59,17 @@ fail:
 
 int sgi_remesher_image(sgi_remesher *r, int i, float *xyz, char *err, size_t errlen)
 {
-    int n = r->n, hint = -1;
+    int n = r->n, bad[2];
     if (i < 0 || i >= r->rotations) {
         snprintf(err, errlen, "rotation %d of %d", i, r->rotations);
         return -1;
     }
     const double *R = r->R[i];
     long steps0 = r->L.steps;
-    for (int y = 0; y < n; y++)
-        for (int x = 0; x < n; x++) {
-            if (sgi_grid_is_copy(n, x, y))
-                continue;
-            double s[3], q[3];
-            sgi_rotate(R, r->dir + 3 * ((size_t)y * n + x), s);
-            if (sgi_locate(&r->L, s, &hint, q) < 0) {
-                snprintf(err, errlen, "sample (%d, %d) could not be located on the sphere", x, y);
-                return -1;
-            }
-            for (int k = 0; k < 3; k++)
-                xyz[3 * ((size_t)y * n + x) + k] = (float)q[k];
-        }
-    for (int y = 0; y < n; y++)
-        for (int x = 0; x < n; x++)
-            if (sgi_grid_is_copy(n, x, y)) {
-                int cx = x, cy = y;
-                sgi_grid_canonical(n, &cx, &cy);
-                memcpy(xyz + 3 * ((size_t)y * n + x), xyz + 3 * ((size_t)cy * n + cx), 3 * sizeof(float));
-            }
+    if (sgi_locate_grid(&r->L, R, r->dir, n, xyz, bad) < 0) {
+        snprintf(err, errlen, "sample (%d, %d) could not be located on the sphere", bad[0], bad[1]);
+        return -1;
+    }
     r->stats.walk_steps = r->L.steps - steps0;
     memcpy(r->stats.rotation, R, sizeof r->stats.rotation);
     r->stats.orient_after = r->efficiency[i]; /* 0 when not oriented */
