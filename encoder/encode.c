@@ -293,7 +293,7 @@ typedef struct {
 } coding;
 
 /* Transform with one wavelet and code the candidates: the normal weight
- * asked, and with a search two thirds and four thirds of it (2 and 4
+ * asked, and with a full search two thirds and four thirds of it (2 and 4
  * around the default 3), each open and closed loop. */
 static int code_wavelet(coding *cd, unsigned wavelet, unsigned wq8, search *se)
 {
@@ -308,7 +308,7 @@ static int code_wavelet(coding *cd, unsigned wavelet, unsigned wq8, search *se)
     cd->stats->seconds_transform += sgi_seconds() - t0;
     cd->sp->wavelet = wavelet;
     unsigned weights[3] = {wq8, wq8 * 2 / 3, wq8 * 4 / 3};
-    int searching = cd->prm->search != 0, nw = searching ? 3 : 1;
+    int searching = cd->prm->search != 0, nw = cd->prm->search == 1 ? 3 : 1;
     for (int w = 0; w < nw; w++) {
         if (weights[w] < SGI_MIN_NORMAL_WEIGHT || weights[w] > SGI_MAX_NORMAL_WEIGHT)
             continue;

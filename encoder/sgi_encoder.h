@@ -26,7 +26,8 @@ typedef struct {
                            * and 4/3, and closed-loop frames (the details in
                            * the frames the decoder computes from the coarse
                            * levels it decodes), and keep the stream whose
-                           * estimated surface error is least; 0: the weight
+                           * estimated surface error is least; 2: the weight
+                           * as given, open and closed loop; 0: the weight
                            * as given, open loop */
     int rd_threshold;     /* 1 (default): code as zero, at each level's last
                            * bit plane in the file, the coefficients that

@@ -114,13 +114,20 @@ static int reproject_passes(job *j, sgi_candidate *c, uint8_t **stream, size_t *
         goto done;
     }
     c->pass_psnr[0] = c->psnr;
+    /* the passes code with the normal weight the first coding's search
+     * chose, open and closed loop (against the full search, from bunny00,
+     * camel, armadillo and man at 1.5 / 3 / 12 KB: the same figure in 10 of
+     * 12 files, the other two -0.04 and +0.08 dB; 1.1 s less) */
+    sgi_encode_params pass = *j->cp;
+    if (pass.search)
+        pass.search = 2, pass.normal_weight = c->code.normal_weight;
     for (int k = 1; k <= j->passes; k++) {
         uint8_t *s = NULL;
         size_t l = 0;
         sgi_encode_stats st;
         double psnr = -1;
         if (reproject(j->m, &g, img) < 0 ||
-            sgi_encode_image(img, n, j->cp, &s, &l, &st, c->err, sizeof c->err) < 0)
+            sgi_encode_image(img, n, &pass, &s, &l, &st, c->err, sizeof c->err) < 0)
             goto done;
         gim_free(&g);
         if (decode_image(s, l, n, &g) < 0 || (psnr = measure(j->m, &g)) < 0) {

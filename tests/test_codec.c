@@ -424,6 +424,39 @@ static void parameters_recorded(void **state)
     gim_free(&g);
 }
 
+/* search 2 codes the weight as given, open and closed loop: at the weight
+ * the full search kept it finds the same stream (the winner is among its
+ * candidates), and it never moves the weight */
+static void search_at_one_weight(void **state)
+{
+    (void)state;
+    gim g = th_shape(GIM_BLOB, 129);
+    sgi_encode_params p;
+    sgi_encode_defaults(&p);
+    p.max_bytes = 3000;
+    uint8_t *full, *one;
+    size_t lf, lo;
+    sgi_encode_stats sf, so;
+    char err[256];
+    assert_int_equal(sgi_encode_image(g.xyz, g.n, &p, &full, &lf, &sf, err, sizeof err), 0);
+    p.search = 2;
+    p.normal_weight = sf.normal_weight;
+    assert_int_equal(sgi_encode_image(g.xyz, g.n, &p, &one, &lo, &so, err, sizeof err), 0);
+    assert_true(so.normal_weight == sf.normal_weight);
+    assert_int_equal(so.closed_loop, sf.closed_loop);
+    assert_int_equal(lo, lf);
+    assert_memory_equal(one, full, lf);
+    free(one);
+    /* at another weight it keeps that weight */
+    p.normal_weight = sf.normal_weight * 2 / 3;
+    assert_int_equal(sgi_encode_image(g.xyz, g.n, &p, &one, &lo, &so, err, sizeof err), 0);
+    assert_int_equal((int)lround(so.normal_weight * 256), (int)lround(p.normal_weight * 256));
+    assert_true(so.estimated_psnr > 0);
+    free(one);
+    free(full);
+    gim_free(&g);
+}
+
 static void bad_images_refused(void **state)
 {
     (void)state;
@@ -471,6 +504,7 @@ int main(void)
         cmocka_unit_test(surface_estimate),
         cmocka_unit_test(small_shape_fits_whole),
         cmocka_unit_test(parameters_recorded),
+        cmocka_unit_test(search_at_one_weight),
         cmocka_unit_test(auto_keeps_the_better_wavelet),
         cmocka_unit_test(bad_images_refused),
     };
