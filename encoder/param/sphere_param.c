@@ -72,6 +72,14 @@ static double face_surface(const embed *e, int ia, int ib, int ic, sgi_tri_surfa
     return r * r;
 }
 
+/* the weighted energy of face (a, b, c) against its surface side S
+ * (INFINITY if it folds) */
+static double face_energy(const embed *e, const double *a, const double *b, const double *c,
+                          double w, const sgi_tri_surface *S)
+{
+    return positive(a, b, c) ? w * sgi_tri_energy_of(&e->barrier, a, b, c, S) : INFINITY;
+}
+
 /* v's ring, or 0 if it has fewer than three vertices */
 static int ring_of(const embed *e, int v, vertex_ring *R)
 {
@@ -90,8 +98,7 @@ static double vertex_energy(const embed *e, const double *x, const vertex_ring *
     double sum = 0;
     for (int i = 0; i < R->n && sum < INFINITY; i++) {
         const double *a = e->p + 3 * R->ring[i], *b = e->p + 3 * R->ring[(i + 1) % R->n];
-        sum += positive(x, a, b) ? R->w[i] * sgi_tri_energy_of(&e->barrier, x, a, b, &R->s[i])
-                                 : INFINITY;
+        sum += face_energy(e, x, a, b, R->w[i], &R->s[i]);
     }
     return sum;
 }
@@ -303,7 +310,7 @@ static double level_energy(embed *e)
         const double *a = p + 3 * t[0], *b = p + 3 * t[1], *c = p + 3 * t[2];
         sgi_tri_surface S;
         double w = face_surface(e, t[0], t[1], t[2], &S);
-        sum += positive(a, b, c) ? w * sgi_tri_energy_of(&e->barrier, a, b, c, &S) : INFINITY;
+        sum += face_energy(e, a, b, c, w, &S);
     }
     return sum;
 }
