@@ -6,7 +6,7 @@ BIN=${BIN:-build/bin}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 # every check below, counted: a check that is skipped fails the suite too
-PLANNED=150
+PLANNED=151
 pass=0
 fail=0
 
@@ -104,7 +104,7 @@ says "not an sgi stream" "bad magic named"
 
 # meshes (the CGAL test meshes; MESHES points at them)
 MESHES=${MESHES:-meshes}
-expect 0 "encode a mesh" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow.sgi" --size 65 --bytes 2000 \
+expect 0 "encode a mesh" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow.sgi" --size 65 --bytes 1200 \
     --rotations 3 --write-gim "$T/cow.pfm" --write-sphere "$T/cow-sphere.off" --write-png "$T/cow.png" -v
 says "parametrization" "progress of the long stages"
 says "stretch efficiency" "-v reports the parametrization"
@@ -143,14 +143,22 @@ if [ "$closest" = yes ]; then pass=$((pass + 1)); else
     fail=$((fail + 1)); echo "FAIL: kept $kept, not the closest stream ($closest dB): $line"; fi
 if echo "$line" | grep -q -- "--normals 0.1: $R / $R"; then pass=$((pass + 1)); else
     fail=$((fail + 1)); echo "FAIL: one rotation coded where three were asked: $line"; fi
-# (at this budget a rotation other than the first measures closest, so
-# keeping the first would be caught above)
+# at this budget a rotation other than the first measures closest in some
+# parametrization, so keeping each one's first would be caught above
+later=$(echo "$line" | sed 's/^sgi-encode: \(.*\) dB (by rotation.*/\1/' | tr ';' '\n' |
+    awk -F: '{n = split($2, p, "/"); b = 0; bi = 0; for (i = 1; i <= n; i++) {
+        m = split(p[i], q, " -> "); x = 0
+        for (j = 1; j <= m; j++) { v = q[j]; sub(/ .*/, "", v); if (v + 0 > x) x = v + 0 }
+        if (x > b) { b = x; bi = i } }
+        if (bi > 1) later = 1 } END {print later ? "yes" : "no"}')
+if [ "$later" = yes ]; then pass=$((pass + 1)); else
+    fail=$((fail + 1)); echo "FAIL: the first rotation is every parametrization's closest here, so keeping it would pass: $line"; fi
 kp=${kept% *}
 # the kept options fix the parametrization (its rotations still compared):
 # the very stream kept above
 # shellcheck disable=SC2086 # the options, word by word
 expect 0 "encode with the kept parametrization alone" "$BIN/sgi-encode" "$MESHES/cow.off" \
-    -o "$T/cowk.sgi" --size 65 --bytes 2000 $kp --rotations 3
+    -o "$T/cowk.sgi" --size 65 --bytes 1200 $kp --rotations 3
 if cmp -s "$T/cow.sgi" "$T/cowk.sgi"; then pass=$((pass + 1)); else
     fail=$((fail + 1)); echo "FAIL: $kp does not give the stream the search kept"; fi
 says "^sgi-encode: $kp: $R / $R.*kept $kp, rotation ${kept##* }" "--barrier compares its rotations alone"
