@@ -251,8 +251,8 @@ static int by_cell(const void *x, const void *y)
 
 /* RMS and maximum distance of `samples` area-uniform points of a to b.
  * The points are drawn first and queried in the order of their cells in
- * b's grid: neighbouring queries then read the same triangles, which
- * took the queries from 2.3 to 1 microsecond each on the bunny. */
+ * b's grid: neighbouring queries then read the same triangles (the bunny
+ * against its 3 KB decode, 100,000 samples a way: 0.69 -> 0.45 s). */
 static int one_way(const sgi_trimesh *a, const tri_grid *gb, long samples, unsigned seed,
                    double *rms, double *mx)
 {
