@@ -30,6 +30,8 @@ INC_TOOL := $(INC_HOST) -Idecoder/shared -Itools/flash -Itools/usb_emu -Ifirmwar
 INC_TEST := $(INC_TOOL) -I. -Idecoder/shared
 HOST_STD := -std=c11 -D_POSIX_C_SOURCE=200809L $(OPT) $(WARN) $(SAN)
 CFLAGS_DEC := -std=c99 $(OPT) $(WARN) -Wpedantic $(INC_DEC) $(SAN)
+# the mesh layer without assertions: in OpenMesh's headers each property
+# access asserts a comparison of type names (encoder/mesh/pm.cc)
 CXXFLAGS_MESH := -std=c++17 $(OPT) -DNDEBUG -Wall -Wextra -Wno-maybe-uninitialized -Iencoder/mesh $(SAN)
 
 # ---- Debian packages the build and the tests need ------------------------
