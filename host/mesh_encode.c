@@ -1,6 +1,7 @@
 /* mesh_encode.c - parametrizations tried in parallel, the best coded one kept. */
 #include "mesh_encode.h"
 
+#include <math.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -212,12 +213,24 @@ static void *run(void *arg)
     return NULL;
 }
 
-int sgi_default_params(const sgi_param_options *base, sgi_param_options *out)
+double sgi_normals_for_budget(double s, size_t bytes)
+{
+    double b = (double)bytes;
+    b = b < SGI_NORMALS_LOW_BYTES ? SGI_NORMALS_LOW_BYTES : b > SGI_NORMALS_FULL_BYTES ? SGI_NORMALS_FULL_BYTES : b;
+    /* log-linear: the gain at LOW_BYTES, 1 at FULL_BYTES; to three
+     * decimals, so that the options -v prints ask for this very map */
+    double t = log(SGI_NORMALS_FULL_BYTES / b) / log((double)SGI_NORMALS_FULL_BYTES / SGI_NORMALS_LOW_BYTES);
+    return round(s * pow(SGI_NORMALS_LOW_GAIN, t) * 1000) / 1000;
+}
+
+int sgi_default_params(const sgi_param_options *base, size_t bytes, sgi_param_options *out)
 {
     out[0] = out[1] = *base;
     out[1].barrier = SGI_STRONG_BARRIER;
     out[1].density = 0;
     out[1].normals = SGI_STRONG_NORMALS;
+    for (int i = 0; i < 2; i++)
+        out[i].normals = sgi_normals_for_budget(out[i].normals, bytes);
     return 2;
 }
 

@@ -82,10 +82,26 @@ typedef struct {
     sgi_candidate cand[SGI_MAX_CANDIDATES];
 } sgi_mesh_stream;
 
-/* The two parametrizations sgi_encode_mesh tries by default: base's
- * settings, and base's with SGI_STRONG_BARRIER, SGI_STRONG_NORMALS and no
- * density.  Returns the count, 2. */
-int sgi_default_params(const sgi_param_options *base, sgi_param_options *out);
+/* Under a budget of SGI_NORMALS_FULL_BYTES the default normals' scales
+ * grow, to SGI_NORMALS_LOW_GAIN times at SGI_NORMALS_LOW_BYTES and under:
+ * that little of a stream codes the image's 33 and 65 levels, whose error
+ * where the surface turns falls as the samples crowd across the turn.
+ * Measured from the meshes, defaults, at 1.5 KB: +0.0 to +1.7 dB on all ten
+ * bench meshes, a mean of +0.48; at 3 KB the same gain lost 0.05 on
+ * average (BENCHMARKS.md, "The normals at low budgets"). */
+#define SGI_NORMALS_FULL_BYTES 3000
+#define SGI_NORMALS_LOW_BYTES 1500
+#define SGI_NORMALS_LOW_GAIN 2.828 /* 2^1.5: log-linear in between */
+
+/* normals scale s as the parametrization takes it for a file of `bytes`,
+ * to three decimals */
+double sgi_normals_for_budget(double s, size_t bytes);
+
+/* The two parametrizations sgi_encode_mesh tries by default for a file of
+ * `bytes`: base's settings, and base's with SGI_STRONG_BARRIER,
+ * SGI_STRONG_NORMALS and no density, the normals of both scaled by
+ * sgi_normals_for_budget.  Returns the count, 2. */
+int sgi_default_params(const sgi_param_options *base, size_t bytes, sgi_param_options *out);
 
 /* Encode m with go's image options and cp's coding options, parametrized
  * with each of the np (1..SGI_MAX_PARAMS) settings in params (go->param

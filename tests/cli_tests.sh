@@ -6,7 +6,7 @@ BIN=${BIN:-build/bin}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 # every check below, counted: a check that is skipped fails the suite too
-PLANNED=151
+PLANNED=152
 pass=0
 fail=0
 
@@ -109,9 +109,11 @@ expect 0 "encode a mesh" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow.sgi" --s
 says "parametrization" "progress of the long stages"
 says "stretch efficiency" "-v reports the parametrization"
 # two parametrizations under their best rotations, each stream measured
-# against the mesh, the closest kept; each named by the options that ask for it
-P1='--barrier 5e-06 --density 0.667 --normals 0.1'
-P2='--barrier 0.0002 --density 0 --normals 0.08'
+# against the mesh, the closest kept; each named by the options that ask for
+# it, their normals (0.1 and 0.08 from 3000 bytes up) 2.83 times as long at
+# this budget
+P1='--barrier 5e-06 --density 0.667 --normals 0.283'
+P2='--barrier 0.0002 --density 0 --normals 0.226'
 # (each rotation's stream, then its reprojection passes: "a -> b -> c (pass
 # k kept)", a rotation's figure being its kept pass's)
 R='[0-9.]*\( -> [0-9.]*\)* (pass [0-9] kept)'
@@ -141,7 +143,7 @@ if passes_ok "$line"; then pass=$((pass + 1)); else
     fail=$((fail + 1)); echo "FAIL: a pass kept that is not the best, or coded after one that lost: $line"; fi
 if [ "$closest" = yes ]; then pass=$((pass + 1)); else
     fail=$((fail + 1)); echo "FAIL: kept $kept, not the closest stream ($closest dB): $line"; fi
-if echo "$line" | grep -q -- "--normals 0.1: $R / $R"; then pass=$((pass + 1)); else
+if echo "$line" | grep -q -- "--normals 0.283: $R / $R"; then pass=$((pass + 1)); else
     fail=$((fail + 1)); echo "FAIL: one rotation coded where three were asked: $line"; fi
 # at this budget a rotation other than the first measures closest in some
 # parametrization, so keeping each one's first would be caught above
@@ -167,16 +169,17 @@ says "^sgi-encode: $kp: $R / $R.*kept $kp, rotation ${kept##* }" "--barrier comp
 # which parametrizes in half the time)
 expect 0 "a smaller cow" "$BIN/sgi-decimate" "$MESHES/cow.off" "$T/cow800.ply" --vertices 800
 expect 0 "encode one candidate" "$BIN/sgi-encode" "$T/cow800.ply" -o "$T/cow1.sgi" \
-    --size 129 --bytes 2000 --barrier 2e-4 --rotations 1 --reproject 0
+    --size 129 --bytes 2000 --barrier 2e-4 --normals 0.1 --rotations 1 --reproject 0
 if grep -q 'measured against the mesh' "$T/err"; then
     fail=$((fail + 1)); echo "FAIL: --barrier --rotations 1 --reproject 0 still measured candidates"; else pass=$((pass + 1)); fi
 # reprojection: the same candidate coded again from its decode; at this
 # budget the first pass gains, so the stream is another one and closer to
 # the mesh (sgi-metric, not the encoder's own measure: 58.09 -> 58.99 dB
-# measured with these 50,000 samples)
+# measured with these 50,000 samples; the normals as at 3000 bytes and up,
+# where this budget's 0.184 measured 58.66 -> 59.16)
 expect 0 "encode one candidate, reprojected" "$BIN/sgi-encode" "$T/cow800.ply" -o "$T/cow1r.sgi" \
-    --size 129 --bytes 2000 --barrier 2e-4 --rotations 1 --reproject 1
-says "^sgi-encode: --barrier 0.0002 [^:]*: [0-9.]* -> [0-9.]* (pass 1 kept) dB" "the pass measured and kept"
+    --size 129 --bytes 2000 --barrier 2e-4 --normals 0.1 --rotations 1 --reproject 1
+says "^sgi-encode: --barrier 0.0002 --density 0.667 --normals 0.1: [0-9.]* -> [0-9.]* (pass 1 kept) dB" "the pass measured and kept"
 "$BIN/sgi-decode" "$T/cow1.sgi" -o "$T/cow1.ply" 2>/dev/null
 "$BIN/sgi-decode" "$T/cow1r.sgi" -o "$T/cow1r.ply" 2>/dev/null
 p0=$("$BIN/sgi-metric" "$T/cow800.ply" "$T/cow1.ply" --samples 50000 2>&1 | awk '{print $(NF-1)}')
@@ -190,12 +193,16 @@ expect 0 "encode with four passes" "$BIN/sgi-encode" "$T/cow800.ply" -o "$T/cow4
 line=$(grep 'measured against the mesh' "$T/err")
 if passes_ok "$line" && echo "$line" | grep -q 'pass [0-3] kept'; then pass=$((pass + 1)); else
     fail=$((fail + 1)); echo "FAIL: four passes, a losing one kept (or none lost): $line"; fi
+# --barrier alone keeps the default normals, scaled for the budget as the
+# defaults' are (--normals, above, is taken as given)
+if echo "$line" | grep -q -- '--barrier 0.0002 --density 0.667 --normals 0.283:'; then pass=$((pass + 1)); else
+    fail=$((fail + 1)); echo "FAIL: --barrier at 400 bytes without --normals, not the budget's 0.283: $line"; fi
 expect 2 "too many passes" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow1.sgi" --reproject 5
 says "reproject takes 0 to 4 passes" "pass count range named"
 # --density 0 (the even-by-area map) and --normals (the stretch of the
 # points and normals) each give a different image from the default's
 expect 0 "encode with the even map" "$BIN/sgi-encode" "$T/cow800.ply" -o "$T/cowe.sgi" \
-    --size 129 --bytes 2000 --barrier 2e-4 --rotations 1 --density 0 --reproject 0
+    --size 129 --bytes 2000 --barrier 2e-4 --normals 0.1 --rotations 1 --density 0 --reproject 0
 if cmp -s "$T/cow1.sgi" "$T/cowe.sgi"; then
     fail=$((fail + 1)); echo "FAIL: --density 0 gives the default's stream"; else pass=$((pass + 1)); fi
 expect 0 "encode with the points alone" "$BIN/sgi-encode" "$T/cow800.ply" -o "$T/cown.sgi" \

@@ -440,6 +440,43 @@ typedef struct {
     double coded;        /* decoded at `bytes` */
 } result;
 
+/* The defaults' normals as the budget asks: as set from SGI_NORMALS_FULL_BYTES
+ * up, SGI_NORMALS_LOW_GAIN times from SGI_NORMALS_LOW_BYTES down, growing
+ * in between; the barriers and densities untouched. */
+static void normals_follow_the_budget(void **state)
+{
+    (void)state;
+    const double s = 0.1, gain = SGI_NORMALS_LOW_GAIN;
+    assert_true(sgi_normals_for_budget(s, 12000) == s);
+    assert_true(sgi_normals_for_budget(s, SGI_NORMALS_FULL_BYTES) == s);
+    assert_true(fabs(sgi_normals_for_budget(s, SGI_NORMALS_LOW_BYTES) - gain * s) < 5e-4);
+    assert_true(fabs(sgi_normals_for_budget(s, 200) - gain * s) < 5e-4);
+    /* halfway in log budget, halfway in log scale */
+    double mid = sqrt((double)SGI_NORMALS_FULL_BYTES * SGI_NORMALS_LOW_BYTES);
+    assert_true(fabs(sgi_normals_for_budget(s, (size_t)(mid + 0.5)) - sqrt(gain) * s) < 5e-4);
+    double last = s;
+    for (size_t b = SGI_NORMALS_FULL_BYTES; b >= SGI_NORMALS_LOW_BYTES; b -= 100) {
+        double x = sgi_normals_for_budget(s, b);
+        assert_true(x >= last);
+        /* to three decimals: what -v prints asks for the same map */
+        char text[32];
+        snprintf(text, sizeof text, "%g", x);
+        assert_true(strtod(text, NULL) == x);
+        last = x;
+    }
+    sgi_param_options base, lo[SGI_MAX_PARAMS], hi[SGI_MAX_PARAMS];
+    sgi_param_defaults(&base);
+    assert_int_equal(sgi_default_params(&base, 1500, lo), 2);
+    assert_int_equal(sgi_default_params(&base, 12000, hi), 2);
+    assert_true(hi[0].normals == base.normals && hi[1].normals == SGI_STRONG_NORMALS);
+    for (int i = 0; i < 2; i++) {
+        assert_true(fabs(lo[i].normals - gain * hi[i].normals) < 5e-4);
+        assert_true(lo[i].barrier == hi[i].barrier && lo[i].density == hi[i].density);
+    }
+    assert_true(hi[0].barrier == base.barrier && hi[1].barrier == SGI_STRONG_BARRIER);
+    assert_true(hi[1].density == 0 && hi[0].density == base.density);
+}
+
 /* remesh with parametrization `which` of sgi_default_params, measure the
  * image, encode, decode, and measure the surface error (as Metro) */
 static result end_to_end(const char *name, int which, size_t bytes, int n)
@@ -449,7 +486,7 @@ static result end_to_end(const char *name, int which, size_t bytes, int n)
     sgi_gim_options o;
     sgi_param_options ps[SGI_MAX_PARAMS];
     sgi_gim_defaults(&o);
-    assert_true(which < sgi_default_params(&o.param, ps));
+    assert_true(which < sgi_default_params(&o.param, bytes, ps));
     o.param = ps[which];
     o.size = n;
     gim g = {n, malloc(sizeof(float) * 3 * (size_t)n * n)};
@@ -569,6 +606,7 @@ int main(void)
         cmocka_unit_test(bijective_on_real_meshes),
         cmocka_unit_test(rotation_list_distinct),
         cmocka_unit_test(rotations_ranked_and_distinct),
+        cmocka_unit_test(normals_follow_the_budget),
 #if !SANITIZED
         cmocka_unit_test(bunny_end_to_end),
         cmocka_unit_test(camel_end_to_end),

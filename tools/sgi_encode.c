@@ -47,7 +47,9 @@ static void usage(FILE *f)
             "                      the normals S times the radius of a sphere of the\n"
             "                      mesh's area long: samples closer across the ways the\n"
             "                      surface turns (0 to 1; 0: the points alone); --density\n"
-            "                      and --normals apply to every parametrization tried\n"
+            "                      and --normals apply to every parametrization tried;\n"
+            "                      without --normals, the defaults' grow under 3000 bytes,\n"
+            "                      to 2.83 times at 1500 and under\n"
             "  --rotations K       code each parametrization under the K (1 to 3, default 1)\n"
             "                      best turns of its sphere and keep the closest stream;\n"
             "                      each turn past the first costs about 1 s at 513x513\n"
@@ -378,14 +380,16 @@ static int parse_args(int argc, char **argv, options *o)
             return CLI_USAGE;
         }
     }
-    /* the parametrizations to try: one with --barrier, else the defaults;
-     * --density and --normals apply to each */
+    /* the parametrizations to try: one with --barrier, else the defaults
+     * (their normals scaled for the budget); --density and --normals apply
+     * to each */
     if (barrier >= 0) {
         o->params[0] = o->gim.param;
         o->params[0].barrier = barrier;
+        o->params[0].normals = sgi_normals_for_budget(o->params[0].normals, o->code.max_bytes);
         o->nparams = 1;
     } else {
-        o->nparams = sgi_default_params(&o->gim.param, o->params);
+        o->nparams = sgi_default_params(&o->gim.param, o->code.max_bytes, o->params);
     }
     for (int k = 0; k < o->nparams; k++) {
         if (density >= 0)
