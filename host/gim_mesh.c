@@ -7,6 +7,7 @@
 
 #include "cli.h"
 #include "gim.h"
+#include "grid_twins.h"
 #include "sgi_grid.h"
 
 static void add_tri(gim_mesh *m, const int *id, int n, int a, int b, int c)
@@ -50,13 +51,7 @@ int gim_to_mesh(const gim *g, gim_mesh *m)
                 memcpy(m->v + 3 * m->nv, g->xyz + ((size_t)y * n + x) * 3, 3 * sizeof(float));
                 id[y * n + x] = m->nv++;
             }
-    for (int y = 0; y < n; y++)
-        for (int x = 0; x < n; x++)
-            if (sgi_grid_is_copy(n, x, y)) {
-                int cx = x, cy = y;
-                sgi_grid_canonical(n, &cx, &cy);
-                id[y * n + x] = id[cy * n + cx];
-            }
+    sgi_grid_copy_twins(id, n, sizeof id[0]);
     for (int y = 0; y < n - 1; y++)
         for (int x = 0; x < n - 1; x++) {
             int a = y * n + x, b = a + 1, c = a + n, d = c + 1;

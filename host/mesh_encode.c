@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "gim.h"
+#include "grid_twins.h"
 #include "sgi_grid.h"
 #include "sgi_decoder.h"
 #include "surface_distance.h"
@@ -79,13 +80,8 @@ static int reproject(const sgi_trimesh *m, const gim *g, float *xyz)
     for (size_t i = 0; rc == 0 && i < 3 * count; i++)
         xyz[i] = (float)p[i];
     /* boundary twins exactly equal, as the remesher leaves them */
-    for (int y = 0; rc == 0 && y < n; y++)
-        for (int x = 0; x < n; x++)
-            if (sgi_grid_is_copy(n, x, y)) {
-                int cx = x, cy = y;
-                sgi_grid_canonical(n, &cx, &cy);
-                memcpy(xyz + 3 * ((size_t)y * n + x), xyz + 3 * ((size_t)cy * n + cx), 3 * sizeof(float));
-            }
+    if (rc == 0)
+        sgi_grid_copy_twins(xyz, n, 3 * sizeof(float));
     free(p);
     return rc;
 }

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "grid_twins.h"
 #include "sgi_grid.h"
 #include "spherical.h"
 
@@ -94,13 +95,7 @@ static int grid_build(grid_mesh *g, int n, sgi_domain dom)
                 sg_normalize(s);
                 g->id[y * n + x] = g->nv++;
             }
-    for (int y = 0; y < n; y++)
-        for (int x = 0; x < n; x++)
-            if (sgi_grid_is_copy(n, x, y)) {
-                int cx = x, cy = y;
-                sgi_grid_canonical(n, &cx, &cy);
-                g->id[y * n + x] = g->id[cy * n + cx];
-            }
+    sgi_grid_copy_twins(g->id, n, sizeof g->id[0]);
     for (int y = 0; y < n - 1; y++)
         for (int x = 0; x < n - 1; x++) {
             int t[2][3][2];
@@ -291,13 +286,7 @@ int sgi_octa_map(int n, const sgi_octa_options *o, double *dir, double *eff)
             interpolate(&g, o->domain, x * scale, y * scale, dir + 3 * ((size_t)y * n + x));
         }
     /* twins take their canonical sample's point exactly */
-    for (int y = 0; y < n; y++)
-        for (int x = 0; x < n; x++)
-            if (sgi_grid_is_copy(n, x, y)) {
-                int cx = x, cy = y;
-                sgi_grid_canonical(n, &cx, &cy);
-                memcpy(dir + 3 * ((size_t)y * n + x), dir + 3 * ((size_t)cy * n + cx), 3 * sizeof(double));
-            }
+    sgi_grid_copy_twins(dir, n, 3 * sizeof(double));
     grid_free(&g);
     return 0;
 }

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "gim_stretch.h"
+#include "grid_twins.h"
 #include "sgi_grid.h"
 #include "spherical.h"
 
@@ -50,13 +51,7 @@ int sgi_locate_grid(sgi_locator *L, const double R[9], const double *dir, int n,
                 xyz[3 * ((size_t)y * n + x) + k] = (float)q[k];
         }
     }
-    for (int y = 0; y < n; y++)
-        for (int x = 0; x < n; x++)
-            if (sgi_grid_is_copy(n, x, y)) {
-                int cx = x, cy = y;
-                sgi_grid_canonical(n, &cx, &cy);
-                memcpy(xyz + 3 * ((size_t)y * n + x), xyz + 3 * ((size_t)cy * n + cx), 3 * sizeof(float));
-            }
+    sgi_grid_copy_twins(xyz, n, 3 * sizeof(float));
     return 0;
 }
 
