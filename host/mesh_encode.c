@@ -211,8 +211,9 @@ static void *run(void *arg)
 
 double sgi_normals_for_budget(double s, size_t bytes)
 {
-    double b = (double)bytes;
-    b = b < SGI_NORMALS_LOW_BYTES ? SGI_NORMALS_LOW_BYTES : b > SGI_NORMALS_FULL_BYTES ? SGI_NORMALS_FULL_BYTES : b;
+    if (bytes >= SGI_NORMALS_FULL_BYTES)
+        return s;
+    double b = bytes < SGI_NORMALS_LOW_BYTES ? SGI_NORMALS_LOW_BYTES : (double)bytes;
     /* log-linear: the gain at LOW_BYTES, 1 at FULL_BYTES; to three
      * decimals, so that the options -v prints ask for this very map */
     double t = log(SGI_NORMALS_FULL_BYTES / b) / log((double)SGI_NORMALS_FULL_BYTES / SGI_NORMALS_LOW_BYTES);

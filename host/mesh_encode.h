@@ -86,15 +86,15 @@ typedef struct {
  * grow, to SGI_NORMALS_LOW_GAIN times at SGI_NORMALS_LOW_BYTES and under:
  * that little of a stream codes the image's 33 and 65 levels, whose error
  * where the surface turns falls as the samples crowd across the turn.
- * Measured from the meshes, defaults, at 1.5 KB: +0.0 to +1.7 dB on all ten
- * bench meshes, a mean of +0.48; at 3 KB the same gain lost 0.05 on
+ * Measured from the meshes, defaults, at 1.5 KB: -0.07 to +1.94 dB on the
+ * ten bench meshes, a mean of +0.48; at 3 KB twice the scales lost 0.05 on
  * average (BENCHMARKS.md, "The normals at low budgets"). */
 #define SGI_NORMALS_FULL_BYTES 3000
 #define SGI_NORMALS_LOW_BYTES 1500
 #define SGI_NORMALS_LOW_GAIN 2.828 /* 2^1.5: log-linear in between */
 
-/* normals scale s as the parametrization takes it for a file of `bytes`,
- * to three decimals */
+/* normals scale s as the parametrization takes it for a file of `bytes`:
+ * s itself from SGI_NORMALS_FULL_BYTES up, else grown, to three decimals */
 double sgi_normals_for_budget(double s, size_t bytes);
 
 /* The two parametrizations sgi_encode_mesh tries by default for a file of

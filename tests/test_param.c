@@ -449,6 +449,7 @@ static void normals_follow_the_budget(void **state)
     const double s = 0.1, gain = SGI_NORMALS_LOW_GAIN;
     assert_true(sgi_normals_for_budget(s, 12000) == s);
     assert_true(sgi_normals_for_budget(s, SGI_NORMALS_FULL_BYTES) == s);
+    assert_true(sgi_normals_for_budget(0.0123, 5000) == 0.0123); /* not rounded */
     assert_true(fabs(sgi_normals_for_budget(s, SGI_NORMALS_LOW_BYTES) - gain * s) < 5e-4);
     assert_true(fabs(sgi_normals_for_budget(s, 200) - gain * s) < 5e-4);
     /* halfway in log budget, halfway in log scale */
