@@ -205,7 +205,7 @@ echo "| mesh | sgi at 1500 / 3000 / 12000 B | MeshLab quadric edge collapse + Dr
 echo "|---|---|---|---|---|"
 cat "$T/rd"
 echo
-echo "The parametrization each file kept (of \`--barrier 5e-6 --density 0.667 --normals 0.1\` and \`--barrier 2e-4 --density 0 --normals 0.08\`, by its stream measured against the mesh; named by its barrier weight), at 1500 / 3000 / 12000 B:"
+echo "The parametrization each file kept (of \`--barrier 5e-6 --density 0.667 --normals 0.1\` and \`--barrier 2e-4 --density 0 --normals 0.08\`, their normals grown under 3000 B, 0.283 and 0.226 at 1500 B; by its stream measured against the mesh; named by its barrier weight), at 1500 / 3000 / 12000 B:"
 echo
 awk '{k[$1] = k[$1] (k[$1] == "" ? "" : " / ") $4} !($1 in o) {o[$1] = n++} END {for (m in o) r[o[m]] = m; for (i = 0; i < n; i++) printf "* %s: %s\n", r[i], k[r[i]]}' "$T/kept"
 echo
