@@ -214,10 +214,8 @@ double sgi_normals_for_budget(double s, size_t bytes)
     if (bytes >= SGI_NORMALS_FULL_BYTES)
         return s;
     double b = bytes < SGI_NORMALS_LOW_BYTES ? SGI_NORMALS_LOW_BYTES : (double)bytes;
-    /* log-linear: the gain at LOW_BYTES, 1 at FULL_BYTES; to three
-     * decimals, so that the options -v prints ask for this very map */
-    double t = log(SGI_NORMALS_FULL_BYTES / b) / log((double)SGI_NORMALS_FULL_BYTES / SGI_NORMALS_LOW_BYTES);
-    return round(s * pow(SGI_NORMALS_LOW_GAIN, t) * 1000) / 1000;
+    /* to three decimals, so that the options -v prints ask for this very map */
+    return round(s * pow(SGI_NORMALS_FULL_BYTES / b, SGI_NORMALS_POWER) * 1000) / 1000;
 }
 
 int sgi_default_params(const sgi_param_options *base, size_t bytes, sgi_param_options *out)

@@ -83,7 +83,8 @@ typedef struct {
 } sgi_mesh_stream;
 
 /* Under a budget of SGI_NORMALS_FULL_BYTES the default normals' scales
- * grow, to SGI_NORMALS_LOW_GAIN times at SGI_NORMALS_LOW_BYTES and under:
+ * grow as (SGI_NORMALS_FULL_BYTES / bytes)^SGI_NORMALS_POWER, to 2.83
+ * times at SGI_NORMALS_LOW_BYTES and under:
  * that little of a stream codes the image's 33 and 65 levels, whose error
  * where the surface turns falls as the samples crowd across the turn.
  * Measured from the meshes, defaults, at 1.5 KB: -0.07 to +1.94 dB on the
@@ -91,7 +92,7 @@ typedef struct {
  * average (BENCHMARKS.md, "The normals at low budgets"). */
 #define SGI_NORMALS_FULL_BYTES 3000
 #define SGI_NORMALS_LOW_BYTES 1500
-#define SGI_NORMALS_LOW_GAIN 2.828 /* 2^1.5: log-linear in between */
+#define SGI_NORMALS_POWER 1.5
 
 /* normals scale s as the parametrization takes it for a file of `bytes`:
  * s itself from SGI_NORMALS_FULL_BYTES up, else grown, to three decimals */

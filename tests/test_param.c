@@ -441,12 +441,13 @@ typedef struct {
 } result;
 
 /* The defaults' normals as the budget asks: as set from SGI_NORMALS_FULL_BYTES
- * up, SGI_NORMALS_LOW_GAIN times from SGI_NORMALS_LOW_BYTES down, growing
- * in between; the barriers and densities untouched. */
+ * up, 2.83 times from SGI_NORMALS_LOW_BYTES down, growing in between; the
+ * barriers and densities untouched. */
 static void normals_follow_the_budget(void **state)
 {
     (void)state;
-    const double s = 0.1, gain = SGI_NORMALS_LOW_GAIN;
+    const double s = 0.1, gain = pow((double)SGI_NORMALS_FULL_BYTES / SGI_NORMALS_LOW_BYTES, SGI_NORMALS_POWER);
+    assert_true(fabs(gain - 2.83) < 0.01);
     assert_true(sgi_normals_for_budget(s, 12000) == s);
     assert_true(sgi_normals_for_budget(s, SGI_NORMALS_FULL_BYTES) == s);
     assert_true(sgi_normals_for_budget(0.0123, 5000) == 0.0123); /* not rounded */

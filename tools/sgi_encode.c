@@ -383,13 +383,10 @@ static int parse_args(int argc, char **argv, options *o)
     /* the parametrizations to try: one with --barrier, else the defaults
      * (their normals scaled for the budget); --density and --normals apply
      * to each */
-    if (barrier >= 0) {
-        o->params[0] = o->gim.param;
+    o->nparams = sgi_default_params(&o->gim.param, o->code.max_bytes, o->params);
+    if (barrier >= 0) { /* the first default, with this barrier */
         o->params[0].barrier = barrier;
-        o->params[0].normals = sgi_normals_for_budget(o->params[0].normals, o->code.max_bytes);
         o->nparams = 1;
-    } else {
-        o->nparams = sgi_default_params(&o->gim.param, o->code.max_bytes, o->params);
     }
     for (int k = 0; k < o->nparams; k++) {
         if (density >= 0)
