@@ -63,22 +63,24 @@ static double measure(const sgi_trimesh *m, const gim *g)
 }
 
 /* Each sample of decoded image g moved onto the mesh, to its nearest point,
- * into xyz: the same surface, sampled where the coded image put its
- * samples, so that what the coder dropped (the tangential drift of the
- * samples over the coarse levels it kept) is no longer detail to code.
- * 0, or -1 when out of memory. */
-static int reproject(const sgi_trimesh *m, const gim *g, float *xyz)
+ * and past it by SGI_REPROJECT_OVERSHOOT of the way it came, into xyz: the
+ * same surface, sampled where the coded image put its samples, so that
+ * what the coder dropped (the tangential drift of the samples over the
+ * coarse levels it kept) is no longer detail to code, and the error the
+ * coding left is asked back a little more than in full, as the next coding
+ * will again fall short of it.  0, or -1 when out of memory. */
+int sgi_reproject(const sgi_trimesh *m, const gim *g, float *xyz)
 {
     int n = g->n;
     size_t count = (size_t)n * (size_t)n;
-    double *p = malloc(sizeof(double) * 3 * count);
+    double *p = calloc(3 * count, sizeof(double)); /* calloc: gcc 12 cannot tell the copy below fills it */
     if (!p)
         return -1;
     for (size_t i = 0; i < 3 * count; i++)
         p[i] = g->xyz[i];
     int rc = sgi_closest_points(m, p, (long)count, p);
     for (size_t i = 0; rc == 0 && i < 3 * count; i++)
-        xyz[i] = (float)p[i];
+        xyz[i] = (float)(p[i] + SGI_REPROJECT_OVERSHOOT * (p[i] - g->xyz[i]));
     /* boundary twins exactly equal, as the remesher leaves them */
     if (rc == 0)
         sgi_grid_copy_twins(xyz, n, 3 * sizeof(float));
@@ -123,7 +125,7 @@ static int reproject_passes(job *j, sgi_candidate *c, uint8_t **stream, size_t *
         size_t l = 0;
         sgi_encode_stats st;
         double psnr = -1;
-        if (reproject(j->m, &g, img) < 0 ||
+        if (sgi_reproject(j->m, &g, img) < 0 ||
             sgi_encode_image(img, n, &pass, &s, &l, &st, c->err, sizeof c->err) < 0)
             goto done;
         gim_free(&g);

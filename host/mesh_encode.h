@@ -35,6 +35,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "gim.h"
 #include "mesh_to_gim.h"
 #include "sgi_encoder.h"
 #include "sgi_mesh.h"
@@ -57,6 +58,13 @@
                         * measured +0.03 dB on average for 0.8 s each */
 #define SGI_PASSES 2     /* reprojection passes, by default */
 #define SGI_MAX_PASSES 4
+/* A pass codes each decoded sample's nearest point of the mesh moved on by
+ * this share of the way from the sample to it: the coding falls short of
+ * the detail it is given, and asking a quarter more gained on 18 of the 20
+ * points at 1.5 and 3 KB on the ten bench meshes (means +0.17 / +0.12 dB,
+ * +0.02 at 12 KB); half lost 0.18 dB to it at 3 KB (seven meshes), the
+ * whole way 0.5-1.5 dB (BENCHMARKS.md, "Reprojection") */
+#define SGI_REPROJECT_OVERSHOOT 0.25
 
 typedef struct {
     sgi_param_options param; /* the parametrization's settings (progress unset) */
@@ -97,6 +105,12 @@ typedef struct {
 /* normals scale s as the parametrization takes it for a file of `bytes`:
  * s itself from SGI_NORMALS_FULL_BYTES up, else grown, to three decimals */
 double sgi_normals_for_budget(double s, size_t bytes);
+
+/* Each sample of decoded image g (as world coordinates) moved to its
+ * nearest point of m and on past it by SGI_REPROJECT_OVERSHOOT of the way
+ * from the sample, into xyz (g->n^2 xyz; boundary twins equal): the image
+ * a reprojection pass codes.  0, or -1 when out of memory. */
+int sgi_reproject(const sgi_trimesh *m, const gim *g, float *xyz);
 
 /* The two parametrizations sgi_encode_mesh tries by default for a file of
  * `bytes`: base's settings, and base's with SGI_STRONG_BARRIER,

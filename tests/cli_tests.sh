@@ -104,7 +104,7 @@ says "not an sgi stream" "bad magic named"
 
 # meshes (the CGAL test meshes; MESHES points at them)
 MESHES=${MESHES:-meshes}
-expect 0 "encode a mesh" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow.sgi" --size 65 --bytes 1200 \
+expect 0 "encode a mesh" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow.sgi" --size 65 --bytes 1100 \
     --rotations 3 --write-gim "$T/cow.pfm" --write-sphere "$T/cow-sphere.off" --write-png "$T/cow.png" -v
 says "parametrization" "progress of the long stages"
 says "stretch efficiency" "-v reports the parametrization"
@@ -160,7 +160,7 @@ kp=${kept% *}
 # the very stream kept above
 # shellcheck disable=SC2086 # the options, word by word
 expect 0 "encode with the kept parametrization alone" "$BIN/sgi-encode" "$MESHES/cow.off" \
-    -o "$T/cowk.sgi" --size 65 --bytes 1200 $kp --rotations 3
+    -o "$T/cowk.sgi" --size 65 --bytes 1100 $kp --rotations 3
 if cmp -s "$T/cow.sgi" "$T/cowk.sgi"; then pass=$((pass + 1)); else
     fail=$((fail + 1)); echo "FAIL: $kp does not give the stream the search kept"; fi
 says "^sgi-encode: $kp: $R / $R.*kept $kp, rotation ${kept##* }" "--barrier compares its rotations alone"

@@ -443,6 +443,40 @@ typedef struct {
 /* The defaults' normals as the budget asks: as set from SGI_NORMALS_FULL_BYTES
  * up, 2.83 times from SGI_NORMALS_LOW_BYTES down, growing in between; the
  * barriers and densities untouched. */
+/* A reprojection pass codes the mesh's nearest points, moved on past them
+ * by SGI_REPROJECT_OVERSHOOT of the way from the decoded samples: a sphere
+ * decoded a tenth too small comes back that share of a tenth too large. */
+static void reprojection_overshoots(void **state)
+{
+    (void)state;
+    sgi_trimesh m = shape_mesh(GIM_SPHERE, 129);
+    double r = 0;
+    for (int i = 0; i < m.nv; i++) {
+        const double *v = m.v + 3 * i;
+        r = fmax(r, sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
+    }
+    gim g;
+    assert_int_equal(gim_make_shape(GIM_SPHERE, 33, &g), 0);
+    size_t count = (size_t)g.n * (size_t)g.n;
+    for (size_t i = 0; i < 3 * count; i++)
+        g.xyz[i] *= 0.9f;
+    float *xyz = malloc(sizeof(float) * 3 * count);
+    assert_non_null(xyz);
+    assert_int_equal(sgi_reproject(&m, &g, xyz), 0);
+    double want = r * (1 + SGI_REPROJECT_OVERSHOOT * 0.1), lo = INFINITY, hi = 0;
+    for (size_t i = 0; i < count; i++) {
+        const float *p = xyz + 3 * i;
+        double len = sqrt((double)p[0] * p[0] + (double)p[1] * p[1] + (double)p[2] * p[2]);
+        lo = fmin(lo, len), hi = fmax(hi, len);
+    }
+    print_message("sphere of radius %.4f decoded at 0.9: reprojected to %.4f .. %.4f\n", r, lo, hi);
+    assert_true(lo > r * 1.01); /* past the surface, not onto it */
+    assert_true(fabs(lo - want) < 2e-3 * r && fabs(hi - want) < 2e-3 * r);
+    free(xyz);
+    gim_free(&g);
+    sgi_trimesh_free(&m);
+}
+
 static void normals_follow_the_budget(void **state)
 {
     (void)state;
@@ -609,6 +643,7 @@ int main(void)
         cmocka_unit_test(rotation_list_distinct),
         cmocka_unit_test(rotations_ranked_and_distinct),
         cmocka_unit_test(normals_follow_the_budget),
+        cmocka_unit_test(reprojection_overshoots),
 #if !SANITIZED
         cmocka_unit_test(bunny_end_to_end),
         cmocka_unit_test(camel_end_to_end),
