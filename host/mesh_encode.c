@@ -96,19 +96,20 @@ static sgi_param_options settings(const job *j)
     return p;
 }
 
-/* The candidate's stream measured against the mesh, then coded again from
- * its reprojected decode, pass after pass (j->passes at most, none with
- * 0), the closest to the mesh kept; c->psnr its measure.  The
- * image in j->trial stays the remeshed one: a reprojected image suits the
- * one budget whose decode made it (the camel's at 3 KB samples the mesh
- * to 74.7 dB, against 87.3 for the remesh).  0, or -1 with c->err. */
-static int reproject_passes(job *j, sgi_candidate *c, uint8_t **stream, size_t *len)
+/* The n x n image's stream (coded with cp) measured against surface m,
+ * then coded again from its reprojected decode, pass after pass (`passes`
+ * at most, none with 0), the closest to m kept; c->psnr its measure.  The
+ * image itself is not changed: a reprojected image suits the one budget
+ * whose decode made it (the camel's at 3 KB samples the mesh to 74.7 dB,
+ * against 87.3 for the remesh).  0, or -1 with c->err. */
+static int reproject_passes(const sgi_trimesh *m, int n, const sgi_encode_params *cp, int passes,
+                            sgi_candidate *c, uint8_t **stream, size_t *len)
 {
-    int n = j->go.size, rc = -1;
+    int rc = -1;
     double t0 = sgi_seconds();
     gim g = {0, NULL};
     float *img = malloc(sizeof(float) * 3 * (size_t)n * (size_t)n);
-    if (!img || decode_image(*stream, *len, n, &g) < 0 || (c->psnr = measure(j->m, &g)) < 0) {
+    if (!img || decode_image(*stream, *len, n, &g) < 0 || (c->psnr = measure(m, &g)) < 0) {
         snprintf(c->err, sizeof c->err, "out of memory measuring the decoded stream");
         goto done;
     }
@@ -117,19 +118,19 @@ static int reproject_passes(job *j, sgi_candidate *c, uint8_t **stream, size_t *
      * chose, open and closed loop (against the full search, from bunny00,
      * camel, armadillo and man at 1.5 / 3 / 12 KB: the same figure in 10 of
      * 12 files, the other two -0.04 and +0.08 dB; 1.1 s less) */
-    sgi_encode_params pass = *j->cp;
+    sgi_encode_params pass = *cp;
     if (pass.search)
         pass.search = 2, pass.normal_weight = c->code.normal_weight;
-    for (int k = 1; k <= j->passes; k++) {
+    for (int k = 1; k <= passes; k++) {
         uint8_t *s = NULL;
         size_t l = 0;
         sgi_encode_stats st;
         double psnr = -1;
-        if (sgi_reproject(j->m, &g, img) < 0 ||
+        if (sgi_reproject(m, &g, img) < 0 ||
             sgi_encode_image(img, n, &pass, &s, &l, &st, c->err, sizeof c->err) < 0)
             goto done;
         gim_free(&g);
-        if (decode_image(s, l, n, &g) < 0 || (psnr = measure(j->m, &g)) < 0) {
+        if (decode_image(s, l, n, &g) < 0 || (psnr = measure(m, &g)) < 0) {
             free(s);
             snprintf(c->err, sizeof c->err, "out of memory measuring the decoded stream");
             goto done;
@@ -166,7 +167,7 @@ static int code_rotation(job *j, sgi_remesher *r, const sgi_gim_stats *front, in
         sgi_encode_image(j->trial, n, j->cp, stream, len, &c->code, c->err, sizeof c->err) < 0)
         return -1;
     if (j->passes > 0 || j->measure_all || r->rotations > 1) {
-        if (reproject_passes(j, c, stream, len) < 0)
+        if (reproject_passes(j->m, n, j->cp, j->passes, c, stream, len) < 0)
             return -1;
     }
     c->ok = 1;
@@ -299,6 +300,33 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
         out->stream = k->stream, out->len = k->len;
     }
     free(jobs);
+    return rc;
+}
+
+int sgi_encode_image_reprojected(const float *xyz, int n, int passes, const sgi_encode_params *cp,
+                                 uint8_t **stream, size_t *len, sgi_candidate *c, char *err,
+                                 size_t errlen)
+{
+    memset(c, 0, sizeof *c);
+    *stream = NULL, *len = 0;
+    if (passes < 0 || passes > SGI_MAX_PASSES) {
+        snprintf(err, errlen, "%d passes: 0 to %d", passes, SGI_MAX_PASSES);
+        return -1;
+    }
+    if (sgi_encode_image(xyz, n, cp, stream, len, &c->code, err, errlen) < 0)
+        return -1;
+    if (passes == 0)
+        return 0;
+    /* the image's own surface, as the decoder triangulates it */
+    gim g = {n, (float *)xyz};
+    sgi_trimesh m = {0, 0, NULL, NULL};
+    int rc = gim_to_trimesh(&g, &m) < 0 ? -1 : reproject_passes(&m, n, cp, passes, c, stream, len);
+    if (rc < 0) {
+        snprintf(err, errlen, "%s", c->err[0] ? c->err : "out of memory");
+        free(*stream);
+        *stream = NULL, *len = 0;
+    }
+    sgi_trimesh_free(&m);
     return rc;
 }
 

@@ -132,4 +132,16 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
                     sgi_mesh_stream *out, char *err, size_t errlen);
 void sgi_mesh_stream_free(sgi_mesh_stream *s);
 
+/* A geometry image's stream: the n x n image (xyz triples, boundary twins
+ * equal) coded with cp, then, up to `passes` (0..SGI_MAX_PASSES) times,
+ * coded again from its decode reprojected onto the image's own surface
+ * (its triangles, as the decoder forms them), the stream measured closest
+ * to that surface kept.  The stream then codes the image's shape, not
+ * where on it each sample lies.  c reports the passes (its param, gim and
+ * rotation unset; with 0 passes only c->code).  Returns 0 with *stream
+ * (malloc'd) and *len, or -1 with err. */
+int sgi_encode_image_reprojected(const float *xyz, int n, int passes, const sgi_encode_params *cp,
+                                 uint8_t **stream, size_t *len, sgi_candidate *c, char *err,
+                                 size_t errlen);
+
 #endif

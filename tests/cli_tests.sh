@@ -6,7 +6,7 @@ BIN=${BIN:-build/bin}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 # every check below, counted: a check that is skipped fails the suite too
-PLANNED=152
+PLANNED=159
 pass=0
 fail=0
 
@@ -169,7 +169,8 @@ says "^sgi-encode: $kp: $R / $R.*kept $kp, rotation ${kept##* }" "--barrier comp
 # which parametrizes in half the time)
 expect 0 "a smaller cow" "$BIN/sgi-decimate" "$MESHES/cow.off" "$T/cow800.ply" --vertices 800
 expect 0 "encode one candidate" "$BIN/sgi-encode" "$T/cow800.ply" -o "$T/cow1.sgi" \
-    --size 129 --bytes 2000 --barrier 2e-4 --normals 0.1 --rotations 1 --reproject 0
+    --size 129 --bytes 2000 --barrier 2e-4 --normals 0.1 --rotations 1 --reproject 0 \
+    --write-gim "$T/cow129.pfm"
 if grep -q 'measured against the mesh' "$T/err"; then
     fail=$((fail + 1)); echo "FAIL: --barrier --rotations 1 --reproject 0 still measured candidates"; else pass=$((pass + 1)); fi
 # reprojection: the same candidate coded again from its decode; at this
@@ -199,6 +200,26 @@ if echo "$line" | grep -q -- '--barrier 0.0002 --density 0.667 --normals 0.283:'
     fail=$((fail + 1)); echo "FAIL: --barrier at 400 bytes without --normals, not the budget's 0.283: $line"; fi
 expect 2 "too many passes" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow1.sgi" --reproject 5
 says "reproject takes 0 to 4 passes" "pass count range named"
+# an image is coded as it is by default; --reproject projects its decode
+# onto the image's own surface, which brings the stream closer to the mesh
+# the image samples (58.35 -> 58.91 dB with these 50,000 samples)
+expect 0 "encode an image" "$BIN/sgi-encode" "$T/cow129.pfm" -o "$T/img.sgi" --bytes 2000
+if grep -q 'own surface' "$T/err"; then
+    fail=$((fail + 1)); echo "FAIL: an image reprojected by default"; else pass=$((pass + 1)); fi
+expect 0 "encode an image, no passes" "$BIN/sgi-encode" "$T/cow129.pfm" -o "$T/img0.sgi" --bytes 2000 \
+    --reproject 0
+if cmp -s "$T/img.sgi" "$T/img0.sgi"; then pass=$((pass + 1)); else
+    fail=$((fail + 1)); echo "FAIL: an image's default stream is not its --reproject 0 stream"; fi
+expect 0 "encode an image, reprojected" "$BIN/sgi-encode" "$T/cow129.pfm" -o "$T/img1.sgi" --bytes 2000 \
+    --reproject 1
+says "^sgi-encode: measured against the image's own surface, by reprojection pass: [0-9.]* -> [0-9.]* (pass 1 kept) dB" \
+    "the image's pass measured and kept"
+"$BIN/sgi-decode" "$T/img0.sgi" -o "$T/img0.ply" 2>/dev/null
+"$BIN/sgi-decode" "$T/img1.sgi" -o "$T/img1.ply" 2>/dev/null
+p0=$("$BIN/sgi-metric" "$T/cow800.ply" "$T/img0.ply" --samples 50000 2>&1 | awk '{print $(NF-1)}')
+p1=$("$BIN/sgi-metric" "$T/cow800.ply" "$T/img1.ply" --samples 50000 2>&1 | awk '{print $(NF-1)}')
+if awk -v a="$p0" -v b="$p1" 'BEGIN {exit !(b > a + 0.3)}'; then pass=$((pass + 1)); else
+    fail=$((fail + 1)); echo "FAIL: the image reprojected measures $p1 dB against $p0 dB without"; fi
 # --density 0 (the even-by-area map) and --normals (the stretch of the
 # points and normals) each give a different image from the default's
 expect 0 "encode with the even map" "$BIN/sgi-encode" "$T/cow800.ply" -o "$T/cowe.sgi" \

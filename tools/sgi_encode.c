@@ -57,7 +57,9 @@ static void usage(FILE *f)
             "                      moved onto the mesh and a quarter of the way past it\n"
             "                      (the coder falls short of what it is given); up to P\n"
             "                      passes while the stream measured against the mesh\n"
-            "                      improves (0 to 4, default 2; 0: none; meshes only)\n"
+            "                      improves (0 to 4; default 2 from a mesh, 0 from an\n"
+            "                      image, whose own surface it is then projected onto:\n"
+            "                      the stream keeps its shape, not its samples' places)\n"
             "  --write-gim F.pfm   also write the geometry image (from a mesh: as remeshed,\n"
             "                      before any reprojection pass)\n"
             "  --write-sphere F    also write the spherical parametrization (.off .obj .ply)\n"
@@ -146,6 +148,15 @@ static void print_param(const sgi_param_options *p)
     fprintf(stderr, "--barrier %g --density %g --normals %g", p->barrier, p->density, p->normals);
 }
 
+/* each reprojection pass's figure (" a -> b -> c (pass k kept)") */
+static void print_passes(const sgi_candidate *c)
+{
+    for (int k = 0; k <= c->passes; k++)
+        fprintf(stderr, "%s%.2f", k ? " -> " : " ", c->pass_psnr[k]);
+    if (c->passes)
+        fprintf(stderr, " (pass %d kept)", c->passes_kept);
+}
+
 /* the candidates tried, and which was kept (stderr, always: it is the
  * encoder's main decision): each parametrization's PSNR under each rotation */
 static void print_candidates(const sgi_mesh_stream *ms)
@@ -162,10 +173,7 @@ static void print_candidates(const sgi_mesh_stream *ms)
         }
         if (c->ok) {
             fprintf(stderr, "%s", c->rotation ? " /" : "");
-            for (int k = 0; k <= c->passes; k++)
-                fprintf(stderr, "%s%.2f", k ? " -> " : " ", c->pass_psnr[k]);
-            if (c->passes)
-                fprintf(stderr, " (pass %d kept)", c->passes_kept);
+            print_passes(c);
         }
         else
             fprintf(stderr, "%s failed (%s)", c->rotation ? " /" : "", c->err);
@@ -285,7 +293,7 @@ static int parse_args(int argc, char **argv, options *o)
     sgi_gim_defaults(&o->gim);
     double barrier = -1, density = -1, normals = -1; /* -1: not given */
     o->rotations = SGI_ROTATIONS;
-    o->passes = SGI_PASSES;
+    o->passes = -1; /* not given: SGI_PASSES from a mesh, none from an image */
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         int c;
@@ -433,6 +441,23 @@ static void print_coding(const sgi_encode_stats *st)
     fprintf(stderr, "\n");
 }
 
+/* image -> stream, coded again from its decode reprojected onto the
+ * image's own surface when passes are asked for (mesh_encode.h) */
+static int from_image(const options *o, const gim *g, uint8_t **s, size_t *len, sgi_encode_stats *st,
+                      char *err, size_t errlen)
+{
+    sgi_candidate c;
+    if (sgi_encode_image_reprojected(g->xyz, g->n, o->passes, &o->code, s, len, &c, err, errlen) < 0)
+        return -1;
+    if (o->passes) {
+        fprintf(stderr, "sgi-encode: measured against the image's own surface, by reprojection pass:");
+        print_passes(&c);
+        fprintf(stderr, " dB, in %.2f s\n", c.seconds_reproject);
+    }
+    *st = c.code;
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     options o;
@@ -443,8 +468,10 @@ int main(int argc, char **argv)
     gim g;
     uint8_t *s = NULL;
     size_t len = 0;
-    sgi_encode_stats st;
+    sgi_encode_stats st = {0};
     int mesh = strcmp(cli_ext(o.in), "pfm") != 0;
+    if (o.passes < 0)
+        o.passes = mesh ? SGI_PASSES : 0;
     if (!mesh && gim_read_pfm(o.in, &g, err, sizeof err) < 0) {
         fprintf(stderr, "sgi-encode: %s\n", err);
         return CLI_FAIL;
@@ -467,7 +494,7 @@ int main(int argc, char **argv)
                 "the surface is shared out, %.3f from the triangles' anisotropy)\n",
                 g.n, g.n, eff, area, shape);
     }
-    rc = mesh ? 0 : sgi_encode_image(g.xyz, g.n, &o.code, &s, &len, &st, err, sizeof err);
+    rc = mesh ? 0 : from_image(&o, &g, &s, &len, &st, err, sizeof err);
     gim_free(&g);
     if (rc < 0) {
         fprintf(stderr, "sgi-encode: %s: %s\n", o.in, err);
