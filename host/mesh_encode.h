@@ -20,14 +20,9 @@
  * sgi-metric measures it (symmetric RMS surface distance, area-uniform
  * samples), and the closest is kept.
  *
- * Each candidate is then coded again from its own decoded stream: every
- * decoded sample moved onto the mesh, to its nearest point, makes a new
- * image of the same surface whose samples lie where the coded image put
- * them.  The tangential drift of the samples over the levels the coder
- * kept is then no longer detail, and what is left to code lies along the
- * normals (as in normal meshes, Guskov et al. 2000): the same bytes code
- * the shape closer (+0.4 to +1.4 dB at 3 KB).  Passes repeat while the
- * measured stream improves.
+ * Each candidate is then coded again from its own decode, reprojected onto
+ * the mesh (reproject.h): the same bytes code the shape closer (+0.4 to
+ * +1.4 dB at 3 KB).
  */
 #ifndef SGI_MESH_ENCODE_H
 #define SGI_MESH_ENCODE_H
@@ -37,15 +32,12 @@
 
 #include "gim.h"
 #include "mesh_to_gim.h"
+#include "reproject.h"
 #include "sgi_encoder.h"
 #include "sgi_mesh.h"
 
 #define SGI_MAX_PARAMS 4 /* parametrizations tried */
 #define SGI_MAX_CANDIDATES (SGI_MAX_PARAMS * SGI_ORIENT_MAX)
-#define SGI_CHOICE_SAMPLES 100000 /* per direction: repeated seeds agree to ~0.1 dB */
-/* the choice's own samples, apart from sgi-metric's default seed (1), so a
- * benchmark measuring the kept stream does not reuse the points that chose it */
-#define SGI_CHOICE_SEED 1000
 
 /* the parametrization tried beside the default one (sgi_param_defaults)
  * when none is given: a barrier strong enough to keep limbs and necks from
@@ -56,24 +48,12 @@
 #define SGI_STRONG_NORMALS 0.08
 #define SGI_ROTATIONS 1 /* rotations coded per parametrization, by default: more
                         * measured +0.03 dB on average for 0.8 s each */
-#define SGI_PASSES 2     /* reprojection passes, by default */
-#define SGI_MAX_PASSES 4
-/* A pass codes each decoded sample's nearest point of the mesh moved on by
- * this share of the way from the sample to it: the coding falls short of
- * the detail it is given, and asking a quarter more gained on 18 of the 20
- * points at 1.5 and 3 KB on the ten bench meshes (means +0.17 / +0.12 dB,
- * +0.02 at 12 KB); half lost 0.18 dB to it at 3 KB (seven meshes), the
- * whole way 0.5-1.5 dB (BENCHMARKS.md, "Reprojection") */
-#define SGI_REPROJECT_OVERSHOOT 0.25
 
 typedef struct {
     sgi_param_options param; /* the parametrization's settings (progress unset) */
     int rotation;          /* rank among its parametrization's rotations, 0 best */
-    double psnr;           /* decoded stream against the mesh (dB); 0 if not measured */
-    int passes;            /* reprojection passes coded */
-    int passes_kept;       /* the pass whose stream was kept (0: the image as remeshed) */
-    double pass_psnr[SGI_MAX_PASSES + 1]; /* each pass's stream against the mesh */
-    double seconds_reproject; /* measuring and the passes */
+    sgi_reprojection rp;   /* its stream against the mesh, pass after pass (the
+                            * image as remeshed the first) */
     int ok;                /* parametrized, remeshed and coded */
     char err[256];         /* why not */
     sgi_gim_stats gim;
@@ -106,12 +86,6 @@ typedef struct {
  * s itself from SGI_NORMALS_FULL_BYTES up, else grown, to three decimals */
 double sgi_normals_for_budget(double s, size_t bytes);
 
-/* Each sample of decoded image g (as world coordinates) moved to its
- * nearest point of m and on past it by SGI_REPROJECT_OVERSHOOT of the way
- * from the sample, into xyz (g->n^2 xyz; boundary twins equal): the image
- * a reprojection pass codes.  0, or -1 when out of memory. */
-int sgi_reproject(const sgi_trimesh *m, const gim *g, float *xyz);
-
 /* The two parametrizations sgi_encode_mesh tries by default for a file of
  * `bytes`: base's settings, and base's with SGI_STRONG_BARRIER,
  * SGI_STRONG_NORMALS and no density, the normals of both scaled by
@@ -131,17 +105,5 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
                     const sgi_param_options *params, int np, int rotations, int passes,
                     sgi_mesh_stream *out, char *err, size_t errlen);
 void sgi_mesh_stream_free(sgi_mesh_stream *s);
-
-/* A geometry image's stream: the n x n image (xyz triples, boundary twins
- * equal) coded with cp, then, up to `passes` (0..SGI_MAX_PASSES) times,
- * coded again from its decode reprojected onto the image's own surface
- * (its triangles, as the decoder forms them), the stream measured closest
- * to that surface kept.  The stream then codes the image's shape, not
- * where on it each sample lies.  c reports the passes (its param, gim and
- * rotation unset; with 0 passes only c->code).  Returns 0 with *stream
- * (malloc'd) and *len, or -1 with err. */
-int sgi_encode_image_reprojected(const float *xyz, int n, int passes, const sgi_encode_params *cp,
-                                 uint8_t **stream, size_t *len, sgi_candidate *c, char *err,
-                                 size_t errlen);
 
 #endif

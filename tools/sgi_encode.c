@@ -137,9 +137,9 @@ static void print_front_end(const sgi_mesh_stream *ms, const sgi_gim_options *go
                 st->remesh.orient_before, st->remesh.orient_after, st->remesh.seconds_orient);
     fprintf(stderr, "); peak memory %ld MB\n", peak_rss_mb());
     const sgi_candidate *k = &ms->cand[ms->kept];
-    if (k->passes)
+    if (k->rp.passes)
         fprintf(stderr, "sgi-encode: measured and reprojected in %.2f s (%d passes coded, pass %d kept)\n",
-                k->seconds_reproject, k->passes, k->passes_kept);
+                k->rp.seconds, k->rp.passes, k->rp.passes_kept);
 }
 
 /* a parametrization's settings as the options that ask for it */
@@ -149,19 +149,19 @@ static void print_param(const sgi_param_options *p)
 }
 
 /* each reprojection pass's figure (" a -> b -> c (pass k kept)") */
-static void print_passes(const sgi_candidate *c)
+static void print_passes(const sgi_reprojection *r)
 {
-    for (int k = 0; k <= c->passes; k++)
-        fprintf(stderr, "%s%.2f", k ? " -> " : " ", c->pass_psnr[k]);
-    if (c->passes)
-        fprintf(stderr, " (pass %d kept)", c->passes_kept);
+    for (int k = 0; k <= r->passes; k++)
+        fprintf(stderr, "%s%.2f", k ? " -> " : " ", r->pass_psnr[k]);
+    if (r->passes)
+        fprintf(stderr, " (pass %d kept)", r->passes_kept);
 }
 
 /* the candidates tried, and which was kept (stderr, always: it is the
  * encoder's main decision): each parametrization's PSNR under each rotation */
 static void print_candidates(const sgi_mesh_stream *ms)
 {
-    if (ms->count < 2 && !ms->cand[0].passes)
+    if (ms->count < 2 && !ms->cand[0].rp.passes)
         return;
     fprintf(stderr, "sgi-encode:");
     for (int i = 0; i < ms->count; i++) {
@@ -173,7 +173,7 @@ static void print_candidates(const sgi_mesh_stream *ms)
         }
         if (c->ok) {
             fprintf(stderr, "%s", c->rotation ? " /" : "");
-            print_passes(c);
+            print_passes(&c->rp);
         }
         else
             fprintf(stderr, "%s failed (%s)", c->rotation ? " /" : "", c->err);
@@ -442,19 +442,18 @@ static void print_coding(const sgi_encode_stats *st)
 }
 
 /* image -> stream, coded again from its decode reprojected onto the
- * image's own surface when passes are asked for (mesh_encode.h) */
+ * image's own surface when passes are asked for (reproject.h) */
 static int from_image(const options *o, const gim *g, uint8_t **s, size_t *len, sgi_encode_stats *st,
                       char *err, size_t errlen)
 {
-    sgi_candidate c;
-    if (sgi_encode_image_reprojected(g->xyz, g->n, o->passes, &o->code, s, len, &c, err, errlen) < 0)
+    sgi_reprojection r;
+    if (sgi_encode_image_reprojected(g->xyz, g->n, o->passes, &o->code, s, len, &r, st, err, errlen) < 0)
         return -1;
     if (o->passes) {
         fprintf(stderr, "sgi-encode: measured against the image's own surface, by reprojection pass:");
-        print_passes(&c);
-        fprintf(stderr, " dB, in %.2f s\n", c.seconds_reproject);
+        print_passes(&r);
+        fprintf(stderr, " dB, in %.2f s\n", r.seconds);
     }
-    *st = c.code;
     return 0;
 }
 

@@ -1,0 +1,77 @@
+/*
+ * reproject.h - a shape coded again from its own decode.
+ *
+ * A geometry image codes two things: where the surface is, and where on it
+ * each sample sits.  The second is arbitrary, yet at a few kilobytes the
+ * coder spends part of its bytes on it.  So a stream is decoded, every
+ * decoded sample moved onto the surface (its nearest point, and a little
+ * past it), and that image, the same surface sampled where the decoder
+ * already puts its samples, is coded again: the tangential drift over the
+ * levels the coder kept is no longer detail, and what is left lies along
+ * the normals (as in normal meshes, Guskov et al. 2000).  Passes repeat
+ * while the stream, measured against the surface as sgi-metric measures
+ * it, comes closer.  The surface is the mesh when there is one
+ * (mesh_encode.h), else the image's own triangles.
+ */
+#ifndef SGI_REPROJECT_H
+#define SGI_REPROJECT_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "gim.h"
+#include "sgi_encoder.h"
+#include "sgi_mesh.h"
+
+#define SGI_PASSES 2     /* reprojection passes, by default from a mesh */
+#define SGI_MAX_PASSES 4
+/* A pass codes each decoded sample's nearest point of the surface moved on
+ * by this share of the way from the sample to it: the coding falls short
+ * of the detail it is given, and asking a quarter more gained on 18 of the
+ * 20 points at 1.5 and 3 KB on the ten bench meshes (means +0.17 / +0.12
+ * dB, +0.02 at 12 KB); half lost 0.18 dB to it at 3 KB (seven meshes), the
+ * whole way 0.5-1.5 dB (BENCHMARKS.md, "Reprojection") */
+#define SGI_REPROJECT_OVERSHOOT 0.25
+#define SGI_CHOICE_SAMPLES 100000 /* per direction: repeated seeds agree to ~0.1 dB */
+/* the choice's own samples, apart from sgi-metric's default seed (1), so a
+ * benchmark measuring the kept stream does not reuse the points that chose it */
+#define SGI_CHOICE_SEED 1000
+
+typedef struct {
+    double psnr;           /* the kept stream against the surface (dB); 0 if not measured */
+    int passes;            /* passes coded */
+    int passes_kept;       /* the pass whose stream was kept (0: the image as given) */
+    double pass_psnr[SGI_MAX_PASSES + 1]; /* each pass's stream against the surface */
+    double seconds;        /* measuring and the passes */
+} sgi_reprojection;
+
+/* Each sample of decoded image g (as world coordinates) moved to its
+ * nearest point of m and on past it by SGI_REPROJECT_OVERSHOOT of the way
+ * from the sample, into xyz (g->n^2 xyz; boundary twins equal): the image
+ * a pass codes.  0, or -1 when out of memory. */
+int sgi_reproject(const sgi_trimesh *m, const gim *g, float *xyz);
+
+/* The n x n image's stream *stream (coded with cp; *code its coding)
+ * measured against surface m, then coded again from its reprojected
+ * decode, pass after pass (`passes` at most, none with 0), the closest to
+ * m kept in *stream, *len and *code; r reports the passes.  The image
+ * itself is not needed: a reprojected image suits the one budget whose
+ * decode made it (the camel's at 3 KB samples the mesh to 74.7 dB,
+ * against 87.3 for the remesh).  0, or -1 with err (the kept stream
+ * stays). */
+int sgi_reproject_passes(const sgi_trimesh *m, int n, const sgi_encode_params *cp, int passes,
+                         sgi_reprojection *r, sgi_encode_stats *code, uint8_t **stream, size_t *len,
+                         char *err, size_t errlen);
+
+/* A geometry image's stream: the n x n image (xyz triples, boundary twins
+ * equal) coded with cp, then, up to `passes` (0..SGI_MAX_PASSES) times,
+ * coded again from its decode reprojected onto the image's own surface
+ * (its triangles, as the decoder forms them), the stream measured closest
+ * to that surface kept.  The stream then codes the image's shape, not
+ * where on it each sample lies.  Returns 0 with *stream (malloc'd), *len,
+ * *code and r, or -1 with err. */
+int sgi_encode_image_reprojected(const float *xyz, int n, int passes, const sgi_encode_params *cp,
+                                 uint8_t **stream, size_t *len, sgi_reprojection *r,
+                                 sgi_encode_stats *code, char *err, size_t errlen);
+
+#endif
