@@ -187,16 +187,32 @@ static double nearest(const tri_grid *g, const double *p, double *closest)
     const sgi_trimesh *m = g->m;
     int maxr = g->g[0] + g->g[1] + g->g[2];
     for (int r = 0; r <= maxr; r++) {
-        /* shell r lies outside the box of shells 0..r-1: no closer than
-         * p's distance to that box's faces */
+        /* each cell of shell r lies r cells from p's along some axis k, on
+         * a side where the grid has cells, and inside the grid's box along
+         * the others: no closer than p's distance to that side's face of
+         * the box of shells 0..r-1 along k, and to the grid's box along the
+         * others (without the second part, or with sides outside the grid,
+         * a point off the grid searched every cell of it for every query) */
         if (r > 0) {
-            double reach = INFINITY;
+            double out2[3], all2 = 0, reach2 = INFINITY;
             for (int k = 0; k < 3; k++) {
-                double lo = g->lo[k] + (c[k] - r + 1) * g->cell, hi = g->lo[k] + (c[k] + r) * g->cell;
-                reach = fmin(reach, fmin(p[k] - lo, hi - p[k]));
+                double lo = g->lo[k], hi = lo + g->g[k] * g->cell;
+                double d = p[k] < lo ? lo - p[k] : p[k] > hi ? p[k] - hi : 0;
+                out2[k] = d * d, all2 += out2[k];
             }
-            if (reach > 0 && reach * reach > best)
-                break;
+            for (int k = 0; k < 3; k++) {
+                double rest = all2 - out2[k], d;
+                if (c[k] - r >= 0) {
+                    d = fmax(0, p[k] - (g->lo[k] + (c[k] - r + 1) * g->cell));
+                    reach2 = fmin(reach2, rest + d * d);
+                }
+                if (c[k] + r < g->g[k]) {
+                    d = fmax(0, g->lo[k] + (c[k] + r) * g->cell - p[k]);
+                    reach2 = fmin(reach2, rest + d * d);
+                }
+            }
+            if (reach2 > best)
+                break; /* no cell left (INFINITY), or none closer */
         }
         for (int z = c[2] - r; z <= c[2] + r; z++)
             for (int y = c[1] - r; y <= c[1] + r; y++)

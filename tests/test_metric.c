@@ -82,6 +82,29 @@ static void concentric_spheres_measure_their_gap(void **state)
     gim_free(&b);
 }
 
+/* Two unit spheres 20 apart, each outside the other's grid: a point at
+ * x = p.c/20 on one is sqrt(401 - 40 x) - 1 from the other, x uniform on
+ * [-1, 1] for area-uniform samples, so the RMS is sqrt(401 - 2 * 2402/120 + 1)
+ * = 19.0254 each way.  (Points outside the grid once searched every cell
+ * for every query.) */
+static void far_apart_spheres(void **state)
+{
+    (void)state;
+    gim a = sphere(33, 1), b = sphere(33, 1);
+    for (long i = 0; i < 33L * 33; i++)
+        b.xyz[3 * i] += 20;
+    sgi_trimesh ma = mesh_of(&a), mb = mesh_of(&b);
+    sgi_surface_error e;
+    assert_int_equal(sgi_surface_distance(&ma, &mb, 20000, 1, &e), 0);
+    double want = sqrt(401 - 2 * 2402 / 120.0 + 1);
+    print_message("20 apart: rms %.4f / %.4f, want %.4f\n", e.rms_ab, e.rms_ba, want);
+    assert_true(fabs(e.rms_ab - want) < 0.03 && fabs(e.rms_ba - want) < 0.03);
+    sgi_trimesh_free(&ma);
+    sgi_trimesh_free(&mb);
+    gim_free(&a);
+    gim_free(&b);
+}
+
 /* Two parallel squares h apart: every point of one is h from the other
  * (its nearest point straight across), so the RMS is h each way. */
 static void plane_offset_measures_it(void **state)
@@ -201,6 +224,7 @@ int main(void)
         cmocka_unit_test(identical_meshes_measure_zero),
         cmocka_unit_test(concentric_spheres_measure_their_gap),
         cmocka_unit_test(plane_offset_measures_it),
+        cmocka_unit_test(far_apart_spheres),
         cmocka_unit_test(error_map_sees_between_samples),
         cmocka_unit_test(nearest_is_exact),
         cmocka_unit_test(closest_points_on_the_surface),
