@@ -54,8 +54,8 @@ int sgi_reproject(const sgi_trimesh *m, const gim *g, float *xyz);
 /* The n x n image's stream *stream (coded with cp; *code its coding)
  * measured against surface m, then coded again from its reprojected
  * decode, pass after pass (`passes` at most, none with 0), the closest to
- * m kept in *stream, *len and *code; r reports the passes.  The image
- * itself is not needed: a reprojected image suits the one budget whose
+ * m kept in *stream, *len and *code; r reports the passes.  The caller's
+ * image is left as it is: a reprojected image suits only the budget whose
  * decode made it (the camel's at 3 KB samples the mesh to 74.7 dB,
  * against 87.3 for the remesh).  0, or -1 with err (the kept stream
  * stays). */
