@@ -78,7 +78,7 @@ static void *run(void *arg)
         size_t len = 0;
         sgi_candidate *c = &j->c[i];
         if (code_rotation(j, &r, &front, i, c, &s, &len) < 0 ||
-            (j->kept >= 0 && c->rp.psnr <= j->c[j->kept].rp.psnr)) {
+            (j->kept >= 0 && sgi_reprojection_psnr(&c->rp) <= sgi_reprojection_psnr(&j->c[j->kept].rp))) {
             free(s);
             continue;
         }
@@ -156,7 +156,8 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
     out->kept = -1;
     for (int i = 0; i < nb; i++) {
         job *j = &jobs[i];
-        int best = j->kept >= 0 && (out->kept < 0 || j->c[j->kept].rp.psnr > out->cand[out->kept].rp.psnr);
+        int best = j->kept >= 0 && (out->kept < 0 || sgi_reprojection_psnr(&j->c[j->kept].rp) >
+                                          sgi_reprojection_psnr(&out->cand[out->kept].rp));
         if (best)
             out->kept = out->count + j->kept, k = j;
         memcpy(out->cand + out->count, j->c, sizeof j->c[0] * (size_t)j->count);

@@ -75,11 +75,11 @@ int sgi_reproject_passes(const sgi_trimesh *m, int n, const sgi_encode_params *c
     double t0 = sgi_seconds();
     gim g = {0, NULL};
     float *img = malloc(sizeof(float) * 3 * (size_t)n * (size_t)n);
-    if (!img || decode_image(*stream, *len, n, &g) < 0 || (c->psnr = measure(m, &g)) < 0) {
+    c->passes = c->passes_kept = 0;
+    if (!img || decode_image(*stream, *len, n, &g) < 0 || (c->pass_psnr[0] = measure(m, &g)) < 0) {
         snprintf(err, errlen, "out of memory measuring the decoded stream");
         goto done;
     }
-    c->pass_psnr[0] = c->psnr;
     /* the passes code with the normal weight the first coding's search
      * chose, open and closed loop (against the full search, from bunny00,
      * camel, armadillo and man at 1.5 / 3 / 12 KB: the same figure in 10 of
@@ -103,13 +103,13 @@ int sgi_reproject_passes(const sgi_trimesh *m, int n, const sgi_encode_params *c
         }
         c->pass_psnr[k] = psnr;
         c->passes = k;
-        if (!(psnr > c->psnr)) { /* no better: the best so far stays */
+        if (!(psnr > sgi_reprojection_psnr(c))) { /* no better: the best so far stays */
             free(s);
             break;
         }
         free(*stream);
         *stream = s, *len = l;
-        c->psnr = psnr, *code = st, c->passes_kept = k;
+        *code = st, c->passes_kept = k;
     }
     rc = 0;
 done:

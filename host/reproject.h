@@ -38,12 +38,17 @@
 #define SGI_CHOICE_SEED 1000
 
 typedef struct {
-    double psnr;           /* the kept stream against the surface (dB); 0 if not measured */
     int passes;            /* passes coded */
     int passes_kept;       /* the pass whose stream was kept (0: the image as given) */
     double pass_psnr[SGI_MAX_PASSES + 1]; /* each pass's stream against the surface */
     double seconds;        /* measuring and the passes */
 } sgi_reprojection;
+
+/* the kept stream against the surface (dB); 0 if not measured */
+static inline double sgi_reprojection_psnr(const sgi_reprojection *r)
+{
+    return r->pass_psnr[r->passes_kept];
+}
 
 /* Each sample of decoded image g (as world coordinates) moved to its
  * nearest point of m and on past it by SGI_REPROJECT_OVERSHOOT of the way

@@ -167,6 +167,16 @@ says "^sgi-encode: $kp: $R / $R.*kept $kp, rotation ${kept##* }" "--barrier comp
 # and one rotation of one parametrization, without reprojection, is one
 # candidate: nothing to measure (these on the cow cut to 800 vertices,
 # which parametrizes in half the time)
+# closer_by M A B WHAT: stream B.sgi decodes more than M dB closer to the
+# 800-vertex cow than stream A.sgi (sgi-metric, 50,000 samples each way)
+closer_by() {
+    "$BIN/sgi-decode" "$2.sgi" -o "$2.ply" 2>/dev/null
+    "$BIN/sgi-decode" "$3.sgi" -o "$3.ply" 2>/dev/null
+    p0=$("$BIN/sgi-metric" "$T/cow800.ply" "$2.ply" --samples 50000 2>&1 | awk '{print $(NF-1)}')
+    p1=$("$BIN/sgi-metric" "$T/cow800.ply" "$3.ply" --samples 50000 2>&1 | awk '{print $(NF-1)}')
+    if awk -v a="$p0" -v b="$p1" -v m="$1" 'BEGIN {exit !(b > a + m)}'; then pass=$((pass + 1)); else
+        fail=$((fail + 1)); echo "FAIL: $4: $p1 dB against $p0 dB without"; fi
+}
 expect 0 "a smaller cow" "$BIN/sgi-decimate" "$MESHES/cow.off" "$T/cow800.ply" --vertices 800
 expect 0 "encode one candidate" "$BIN/sgi-encode" "$T/cow800.ply" -o "$T/cow1.sgi" \
     --size 129 --bytes 2000 --barrier 2e-4 --normals 0.1 --rotations 1 --reproject 0 \
@@ -181,12 +191,7 @@ if grep -q 'measured against the mesh' "$T/err"; then
 expect 0 "encode one candidate, reprojected" "$BIN/sgi-encode" "$T/cow800.ply" -o "$T/cow1r.sgi" \
     --size 129 --bytes 2000 --barrier 2e-4 --normals 0.1 --rotations 1 --reproject 1
 says "^sgi-encode: --barrier 0.0002 --density 0.667 --normals 0.1: [0-9.]* -> [0-9.]* (pass 1 kept) dB" "the pass measured and kept"
-"$BIN/sgi-decode" "$T/cow1.sgi" -o "$T/cow1.ply" 2>/dev/null
-"$BIN/sgi-decode" "$T/cow1r.sgi" -o "$T/cow1r.ply" 2>/dev/null
-p0=$("$BIN/sgi-metric" "$T/cow800.ply" "$T/cow1.ply" --samples 50000 2>&1 | awk '{print $(NF-1)}')
-p1=$("$BIN/sgi-metric" "$T/cow800.ply" "$T/cow1r.ply" --samples 50000 2>&1 | awk '{print $(NF-1)}')
-if awk -v a="$p0" -v b="$p1" 'BEGIN {exit !(b > a + 0.5)}'; then pass=$((pass + 1)); else
-    fail=$((fail + 1)); echo "FAIL: reprojected $p1 dB against $p0 dB without"; fi
+closer_by 0.5 "$T/cow1" "$T/cow1r" "reprojected"
 # at 400 bytes some passes lose (the decode is too far off the mesh for its
 # nearest points to be a better image): they must not be kept
 expect 0 "encode with four passes" "$BIN/sgi-encode" "$T/cow800.ply" -o "$T/cow4.sgi" \
@@ -214,12 +219,7 @@ expect 0 "encode an image, reprojected" "$BIN/sgi-encode" "$T/cow129.pfm" -o "$T
     --reproject 1
 says "^sgi-encode: measured against the image's own surface, by reprojection pass: [0-9.]* -> [0-9.]* (pass 1 kept) dB" \
     "the image's pass measured and kept"
-"$BIN/sgi-decode" "$T/img0.sgi" -o "$T/img0.ply" 2>/dev/null
-"$BIN/sgi-decode" "$T/img1.sgi" -o "$T/img1.ply" 2>/dev/null
-p0=$("$BIN/sgi-metric" "$T/cow800.ply" "$T/img0.ply" --samples 50000 2>&1 | awk '{print $(NF-1)}')
-p1=$("$BIN/sgi-metric" "$T/cow800.ply" "$T/img1.ply" --samples 50000 2>&1 | awk '{print $(NF-1)}')
-if awk -v a="$p0" -v b="$p1" 'BEGIN {exit !(b > a + 0.3)}'; then pass=$((pass + 1)); else
-    fail=$((fail + 1)); echo "FAIL: the image reprojected measures $p1 dB against $p0 dB without"; fi
+closer_by 0.3 "$T/img0" "$T/img1" "the image reprojected"
 # --density 0 (the even-by-area map) and --normals (the stretch of the
 # points and normals) each give a different image from the default's
 expect 0 "encode with the even map" "$BIN/sgi-encode" "$T/cow800.ply" -o "$T/cowe.sgi" \
