@@ -67,16 +67,88 @@ int sgi_reproject(const sgi_trimesh *m, const gim *g, float *xyz)
     return rc;
 }
 
+/* A stream, its decode and how close that is to the surface. */
+typedef struct {
+    uint8_t *s;
+    size_t len;
+    sgi_encode_stats code;
+    gim dec;
+    double psnr;
+} coded;
+
+static void coded_free(coded *c)
+{
+    free(c->s);
+    gim_free(&c->dec);
+    memset(c, 0, sizeof *c);
+}
+
+/* One pass: the image moved onto m from decode `from`, coded into *t,
+ * decoded and measured; 0, or -1 with err (*t for coded_free). */
+static int code_pass(const sgi_trimesh *m, const gim *from, int n, const sgi_encode_params *cp,
+                     float *img, coded *t, char *err, size_t errlen)
+{
+    if (sgi_reproject(m, from, img) < 0) {
+        snprintf(err, errlen, "out of memory reprojecting the decoded stream");
+        return -1;
+    }
+    if (sgi_encode_image(img, n, cp, &t->s, &t->len, &t->code, err, errlen) < 0)
+        return -1;
+    if (decode_image(t->s, t->len, n, &t->dec) < 0 || (t->psnr = measure(m, &t->dec)) < 0) {
+        snprintf(err, errlen, "out of memory measuring the decoded stream");
+        return -1;
+    }
+    return 0;
+}
+
+/* The passes from one start after pass 0 (zero): each projects the decode
+ * of the closest stream so far, but the half start's first projects the
+ * decode of the first half of zero's stream and is gone on from whatever
+ * it measures.  The passes stop when one comes no closer.  Returns the
+ * passes coded, with the closest stream in *out (its pass in *kept, none
+ * when zero stays the closest), or -1 with err. */
+static int passes_from(const sgi_trimesh *m, int n, const sgi_encode_params *cp, int passes,
+                       int start, const coded *zero, coded *out, int *kept, double *psnr,
+                       float *img, char *err, size_t errlen)
+{
+    const coded *cur = zero;
+    *kept = 0;
+    for (int k = 1; k <= passes; k++) {
+        coded t = {0};
+        gim half = {0, NULL};
+        int first_half = start == SGI_START_HALF && k == 1;
+        if (first_half && decode_image(zero->s, (size_t)(zero->len * SGI_REPROJECT_HALF), n, &half) < 0) {
+            snprintf(err, errlen, "out of memory decoding half the stream");
+            return -1;
+        }
+        int rc = code_pass(m, first_half ? &half : &cur->dec, n, cp, img, &t, err, errlen);
+        gim_free(&half);
+        if (rc < 0) {
+            coded_free(&t);
+            return -1;
+        }
+        psnr[k] = t.psnr;
+        if (!first_half && !(t.psnr > cur->psnr)) { /* no closer: the best so far stays */
+            coded_free(&t);
+            return k;
+        }
+        coded_free(out);
+        *out = t, cur = out, *kept = k;
+    }
+    return passes;
+}
+
 int sgi_reproject_passes(const sgi_trimesh *m, int n, const sgi_encode_params *cp, int passes,
                          sgi_reprojection *c, sgi_encode_stats *code, uint8_t **stream, size_t *len,
                          char *err, size_t errlen)
 {
     int rc = -1;
     double t0 = sgi_seconds();
-    gim g = {0, NULL};
+    coded zero = {*stream, *len, *code, {0, NULL}, 0}, out[SGI_STARTS];
+    memset(out, 0, sizeof out);
+    memset(c, 0, sizeof *c);
     float *img = malloc(sizeof(float) * 3 * (size_t)n * (size_t)n);
-    c->passes = c->passes_kept = 0;
-    if (!img || decode_image(*stream, *len, n, &g) < 0 || (c->pass_psnr[0] = measure(m, &g)) < 0) {
+    if (!img || decode_image(*stream, *len, n, &zero.dec) < 0 || (zero.psnr = measure(m, &zero.dec)) < 0) {
         snprintf(err, errlen, "out of memory measuring the decoded stream");
         goto done;
     }
@@ -87,34 +159,32 @@ int sgi_reproject_passes(const sgi_trimesh *m, int n, const sgi_encode_params *c
     sgi_encode_params pass = *cp;
     if (pass.search)
         pass.search = 2, pass.normal_weight = code->normal_weight;
-    for (int k = 1; k <= passes; k++) {
-        uint8_t *s = NULL;
-        size_t l = 0;
-        sgi_encode_stats st;
-        double psnr = -1;
-        if (sgi_reproject(m, &g, img) < 0 ||
-            sgi_encode_image(img, n, &pass, &s, &l, &st, err, errlen) < 0)
+    int kept[SGI_STARTS] = {0};
+    for (int s = 0; s < SGI_STARTS; s++) {
+        c->pass_psnr[s][0] = zero.psnr;
+        c->passes[s] = passes_from(m, n, &pass, passes, s, &zero, &out[s], &kept[s],
+                                   c->pass_psnr[s], img, err, errlen);
+        if (c->passes[s] < 0)
             goto done;
-        gim_free(&g);
-        if (decode_image(s, l, n, &g) < 0 || (psnr = measure(m, &g)) < 0) {
-            free(s);
-            snprintf(err, errlen, "out of memory measuring the decoded stream");
-            goto done;
-        }
-        c->pass_psnr[k] = psnr;
-        c->passes = k;
-        if (!(psnr > sgi_reprojection_psnr(c))) { /* no better: the best so far stays */
-            free(s);
-            break;
-        }
+    }
+    /* the closer start; the whole start's kept stream is never farther than zero */
+    c->start_kept = c->pass_psnr[SGI_START_HALF][kept[SGI_START_HALF]] >
+                            c->pass_psnr[SGI_START_WHOLE][kept[SGI_START_WHOLE]]
+                        ? SGI_START_HALF
+                        : SGI_START_WHOLE;
+    c->passes_kept = kept[c->start_kept];
+    if (c->passes_kept) {
+        coded *k = &out[c->start_kept];
         free(*stream);
-        *stream = s, *len = l;
-        *code = st, c->passes_kept = k;
+        *stream = k->s, *len = k->len, *code = k->code;
+        k->s = NULL;
     }
     rc = 0;
 done:
     c->seconds = sgi_seconds() - t0;
-    gim_free(&g);
+    gim_free(&zero.dec);
+    for (int s = 0; s < SGI_STARTS; s++)
+        coded_free(&out[s]);
     free(img);
     return rc;
 }

@@ -37,17 +37,28 @@
  * benchmark measuring the kept stream does not reuse the points that chose it */
 #define SGI_CHOICE_SEED 1000
 
+/* A second start: its first pass projects the decode of the stream's first
+ * half, the passes after it the whole stream's decode.  That first pass
+ * moves the samples where a coarser decode puts them; it often measures
+ * worse by itself, and the next pass then gains much more than a second
+ * pass from the whole decode does (the bunny at 3 KB: 68.76 -> 69.88 dB,
+ * against 68.93 -> 69.02).  Both starts are coded and the closer kept. */
+#define SGI_REPROJECT_HALF 0.5
+enum { SGI_START_WHOLE, SGI_START_HALF, SGI_STARTS };
+
 typedef struct {
-    int passes;            /* passes coded */
-    int passes_kept;       /* the pass whose stream was kept (0: the image as given) */
-    double pass_psnr[SGI_MAX_PASSES + 1]; /* each pass's stream against the surface */
+    int passes[SGI_STARTS]; /* passes coded from each start */
+    int start_kept;        /* SGI_START_WHOLE or SGI_START_HALF */
+    int passes_kept;       /* the pass of that start whose stream was kept (0: the image as given) */
+    double pass_psnr[SGI_STARTS][SGI_MAX_PASSES + 1]; /* each pass's stream against the
+                                                         surface; [s][0]: the image as given */
     double seconds;        /* measuring and the passes */
 } sgi_reprojection;
 
 /* the kept stream against the surface (dB); 0 if not measured */
 static inline double sgi_reprojection_psnr(const sgi_reprojection *r)
 {
-    return r->pass_psnr[r->passes_kept];
+    return r->pass_psnr[r->start_kept][r->passes_kept];
 }
 
 /* Each sample of decoded image g (as world coordinates) moved to its
@@ -58,8 +69,8 @@ int sgi_reproject(const sgi_trimesh *m, const gim *g, float *xyz);
 
 /* The n x n image's stream *stream (coded with cp; *code its coding)
  * measured against surface m, then coded again from its reprojected
- * decode, pass after pass (`passes` at most, none with 0), the closest to
- * m kept in *stream, *len and *code; r reports the passes.  The caller's
+ * decode, pass after pass (`passes` at most from each start, none with 0),
+ * the closest to m kept in *stream, *len and *code; r reports the passes.  The caller's
  * image is left as it is: a reprojected image suits only the budget whose
  * decode made it (the camel's at 3 KB samples the mesh to 74.7 dB,
  * against 87.3 for the remesh).  0, or -1 with err (the kept stream

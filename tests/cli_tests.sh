@@ -6,7 +6,7 @@ BIN=${BIN:-build/bin}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 # every check below, counted: a check that is skipped fails the suite too
-PLANNED=159
+PLANNED=162
 pass=0
 fail=0
 
@@ -114,9 +114,10 @@ says "stretch efficiency" "-v reports the parametrization"
 # this budget
 P1='--barrier 5e-06 --density 0.667 --normals 0.283'
 P2='--barrier 0.0002 --density 0 --normals 0.226'
-# (each rotation's stream, then its reprojection passes: "a -> b -> c (pass
-# k kept)", a rotation's figure being its kept pass's)
-R='[0-9.]*\( -> [0-9.]*\)* (pass [0-9] kept)'
+# (each rotation's stream, then its reprojection passes from its two
+# starts: "a -> b -> c, from the half -> d -> e (pass k [from the half]
+# kept)", a rotation's figure being its kept pass's)
+R='[0-9.]*\( -> [0-9.]*\)*\(, from the half\( -> [0-9.]*\)*\)\? (pass [0-9]\( from the half\)\? kept)'
 says "$P1: $R\( / $R\)* dB; $P2: $R\( / $R\)* dB (by rotation, then by reprojection pass, measured against the mesh); kept" \
     "both parametrizations measured under each rotation, and each pass"
 line=$(grep 'measured against the mesh' "$T/err")
@@ -130,17 +131,33 @@ closest=$(echo "$line" | sed 's/^sgi-encode: \(.*\) dB (by rotation.*/\1/' | tr 
         if (x > b) b = x
         if (w " " i == kept) kx = x }} END {print (kx != "" && kx == b) ? "yes" : "no " b}')
 # Each rotation keeps its best pass, and passes go on only while they gain:
-# of the figures a rotation prints (one line each, "v0 v1 ... k", to two
-# decimals), the kept one is the largest and none before the last is
-# below one before it.
+# of the figures a rotation prints (one line each, to two decimals), the
+# kept one is the largest, and in each start's list none before the last is
+# below one before it (the half start's list begins at its first pass,
+# which may measure below the image as given).
 passes_ok() {
     echo "$1" | sed 's/^sgi-encode: \(.*\) dB (by rotation.*/\1/' | tr ';/' '\n\n' |
-        sed 's/^[^:]*://; s/ -> / /g; s/(pass \([0-9]\) kept)/\1/' | grep '[0-9]' >"$T/passes"
-    awk '{k = $NF; m = $1; for (i = 2; i < NF; i++) { if ($i + 0 < m + 0 && i < NF - 1) exit 1; if ($i + 0 > m + 0) m = $i }
-        if ($(k + 1) + 0 != m + 0) exit 1} END {exit NR < 1}' "$T/passes"
+        sed 's/^[^:]*://' | grep '[0-9]' >"$T/passes"
+    awk 'function gains(l,   n, v, i, m) { n = split(l, v, / -> /); m = v[1]
+            for (i = 2; i <= n; i++) { if (v[i] + 0 < m + 0 && i < n) return 0; if (v[i] + 0 > m + 0) m = v[i] }
+            return 1 }
+        function top(l,   n, v, i, m) { n = split(l, v, / -> /); m = v[1]
+            for (i = 2; i <= n; i++) if (v[i] + 0 > m + 0) m = v[i]
+            return m + 0 }
+        { half = $0 ~ /from the half kept/; k = $0; sub(/.*\(pass /, "", k); sub(/ .*/, "", k)
+          l = $0; sub(/ *\(pass.*/, "", l); sub(/^ +/, "", l); w = l; h = ""; i = index(l, ", from the half -> ")
+          if (i) { w = substr(l, 1, i - 1); h = substr(l, i + 19) }
+          split(w, wv, / -> /); split(h, hv, / -> /); kept = half ? hv[k] + 0 : wv[k + 1] + 0
+          best = top(w); if (h != "" && top(h) > best) best = top(h)
+          if (!gains(w) || (h != "" && !gains(h)) || kept != best || (half && h == "")) bad = 1 }
+        END {exit bad || NR < 1}' "$T/passes"
 }
 if passes_ok "$line"; then pass=$((pass + 1)); else
     fail=$((fail + 1)); echo "FAIL: a pass kept that is not the best, or coded after one that lost: $line"; fi
+# here the half start's first pass measures below the image as given, and
+# its passes go on from it all the same
+if echo "$line" | grep -q 'from the half -> [0-9.]* -> [0-9.]*'; then pass=$((pass + 1)); else
+    fail=$((fail + 1)); echo "FAIL: the half start stopped after its first pass: $line"; fi
 if [ "$closest" = yes ]; then pass=$((pass + 1)); else
     fail=$((fail + 1)); echo "FAIL: kept $kept, not the closest stream ($closest dB): $line"; fi
 if echo "$line" | grep -q -- "--normals 0.283: $R / $R"; then pass=$((pass + 1)); else
@@ -190,19 +207,28 @@ if grep -q 'measured against the mesh' "$T/err"; then
 # where this budget's 0.184 measured 58.66 -> 59.16)
 expect 0 "encode one candidate, reprojected" "$BIN/sgi-encode" "$T/cow800.ply" -o "$T/cow1r.sgi" \
     --size 129 --bytes 2000 --barrier 2e-4 --normals 0.1 --rotations 1 --reproject 1
-says "^sgi-encode: --barrier 0.0002 --density 0.667 --normals 0.1: [0-9.]* -> [0-9.]* (pass 1 kept) dB" "the pass measured and kept"
+says "^sgi-encode: --barrier 0.0002 --density 0.667 --normals 0.1: [0-9.]* -> [0-9.]*, from the half -> [0-9.]* (pass 1 kept) dB" "the pass measured and kept"
 closer_by 0.5 "$T/cow1" "$T/cow1r" "reprojected"
 # at 400 bytes some passes lose (the decode is too far off the mesh for its
 # nearest points to be a better image): they must not be kept
 expect 0 "encode with four passes" "$BIN/sgi-encode" "$T/cow800.ply" -o "$T/cow4.sgi" \
-    --size 65 --bytes 400 --barrier 2e-4 --rotations 3 --reproject 4
+    --size 65 --bytes 400 --barrier 2e-4 --rotations 1 --reproject 4
 line=$(grep 'measured against the mesh' "$T/err")
-if passes_ok "$line" && echo "$line" | grep -q 'pass [0-3] kept'; then pass=$((pass + 1)); else
+if passes_ok "$line" && echo "$line" | grep -q 'pass [0-3]\( from the half\)\? kept'; then pass=$((pass + 1)); else
     fail=$((fail + 1)); echo "FAIL: four passes, a losing one kept (or none lost): $line"; fi
 # --barrier alone keeps the default normals, scaled for the budget as the
 # defaults' are (--normals, above, is taken as given)
 if echo "$line" | grep -q -- '--barrier 0.0002 --density 0.667 --normals 0.283:'; then pass=$((pass + 1)); else
     fail=$((fail + 1)); echo "FAIL: --barrier at 400 bytes without --normals, not the budget's 0.283: $line"; fi
+# the half start: its first pass projects the decode of the stream's first
+# half and measures below the whole start's, the pass after it above every
+# pass of the whole start (68.45 -> 69.04 against 68.58 here), and that
+# stream is kept
+expect 0 "encode from the half start" "$BIN/sgi-encode" "$T/cow800.ply" -o "$T/cowh.sgi" \
+    --size 257 --bytes 8000 --barrier 2e-4 --normals 0.1 --rotations 1
+line=$(grep 'measured against the mesh' "$T/err")
+if passes_ok "$line" && echo "$line" | grep -q 'pass 2 from the half kept'; then pass=$((pass + 1)); else
+    fail=$((fail + 1)); echo "FAIL: the half start's second pass not kept: $line"; fi
 expect 2 "too many passes" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow1.sgi" --reproject 5
 says "reproject takes 0 to 4 passes" "pass count range named"
 # an image is coded as it is by default; --reproject projects its decode
@@ -217,7 +243,7 @@ if cmp -s "$T/img.sgi" "$T/img0.sgi"; then pass=$((pass + 1)); else
     fail=$((fail + 1)); echo "FAIL: an image's default stream is not its --reproject 0 stream"; fi
 expect 0 "encode an image, reprojected" "$BIN/sgi-encode" "$T/cow129.pfm" -o "$T/img1.sgi" --bytes 2000 \
     --reproject 1
-says "^sgi-encode: measured against the image's own surface, by reprojection pass: [0-9.]* -> [0-9.]* (pass 1 kept) dB" \
+says "^sgi-encode: measured against the image's own surface, by reprojection pass: [0-9.]* -> [0-9.]*, from the half -> [0-9.]* (pass 1 kept) dB" \
     "the image's pass measured and kept"
 closer_by 0.3 "$T/img0" "$T/img1" "the image reprojected"
 # --density 0 (the even-by-area map) and --normals (the stretch of the

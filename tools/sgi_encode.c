@@ -57,7 +57,9 @@ static void usage(FILE *f)
             "                      moved onto the mesh and a quarter of the way past it\n"
             "                      (the coder falls short of what it is given); up to P\n"
             "                      passes while the stream measured against the mesh\n"
-            "                      improves (0 to 4; default 2 from a mesh, 0 from an\n"
+            "                      improves, once from the stream's decode and once\n"
+            "                      starting from the decode of its first half, the\n"
+            "                      closer kept (0 to 4; default 2 from a mesh, 0 from an\n"
             "                      image, whose own surface it is then projected onto:\n"
             "                      the stream keeps its shape, not its samples' places)\n"
             "  --write-gim F.pfm   also write the geometry image (from a mesh: as remeshed,\n"
@@ -137,9 +139,11 @@ static void print_front_end(const sgi_mesh_stream *ms, const sgi_gim_options *go
                 st->remesh.orient_before, st->remesh.orient_after, st->remesh.seconds_orient);
     fprintf(stderr, "); peak memory %ld MB\n", peak_rss_mb());
     const sgi_candidate *k = &ms->cand[ms->kept];
-    if (k->rp.passes)
-        fprintf(stderr, "sgi-encode: measured and reprojected in %.2f s (%d passes coded, pass %d kept)\n",
-                k->rp.seconds, k->rp.passes, k->rp.passes_kept);
+    if (k->rp.passes[SGI_START_WHOLE])
+        fprintf(stderr, "sgi-encode: measured and reprojected in %.2f s (%d + %d passes coded, "
+                        "pass %d from the %s stream's decode kept)\n",
+                k->rp.seconds, k->rp.passes[SGI_START_WHOLE], k->rp.passes[SGI_START_HALF],
+                k->rp.passes_kept, k->rp.start_kept == SGI_START_HALF ? "half" : "whole");
 }
 
 /* a parametrization's settings as the options that ask for it */
@@ -148,20 +152,26 @@ static void print_param(const sgi_param_options *p)
     fprintf(stderr, "--barrier %g --density %g --normals %g", p->barrier, p->density, p->normals);
 }
 
-/* each reprojection pass's figure (" a -> b -> c (pass k kept)") */
+/* each start's passes (" a -> b -> c, from the half -> d -> e (pass 2
+ * from the half kept)") */
 static void print_passes(const sgi_reprojection *r)
 {
-    for (int k = 0; k <= r->passes; k++)
-        fprintf(stderr, "%s%.2f", k ? " -> " : " ", r->pass_psnr[k]);
-    if (r->passes)
-        fprintf(stderr, " (pass %d kept)", r->passes_kept);
+    for (int s = 0; s < SGI_STARTS; s++) {
+        if (s && r->passes[s])
+            fprintf(stderr, ", from the half");
+        for (int k = s; k <= r->passes[s]; k++)
+            fprintf(stderr, "%s%.2f", k ? " -> " : " ", r->pass_psnr[s][k]);
+    }
+    if (r->passes[SGI_START_WHOLE])
+        fprintf(stderr, " (pass %d%s kept)", r->passes_kept,
+                r->start_kept == SGI_START_HALF ? " from the half" : "");
 }
 
 /* the candidates tried, and which was kept (stderr, always: it is the
  * encoder's main decision): each parametrization's PSNR under each rotation */
 static void print_candidates(const sgi_mesh_stream *ms)
 {
-    if (ms->count < 2 && !ms->cand[0].rp.passes)
+    if (ms->count < 2 && !ms->cand[0].rp.passes[SGI_START_WHOLE])
         return;
     fprintf(stderr, "sgi-encode:");
     for (int i = 0; i < ms->count; i++) {
