@@ -139,11 +139,15 @@ static void print_front_end(const sgi_mesh_stream *ms, const sgi_gim_options *go
                 st->remesh.orient_before, st->remesh.orient_after, st->remesh.seconds_orient);
     fprintf(stderr, "); peak memory %ld MB\n", peak_rss_mb());
     const sgi_candidate *k = &ms->cand[ms->kept];
-    if (k->rp.passes[SGI_START_WHOLE])
-        fprintf(stderr, "sgi-encode: measured and reprojected in %.2f s (%d + %d passes coded, "
-                        "pass %d from the %s stream's decode kept)\n",
-                k->rp.seconds, k->rp.passes[SGI_START_WHOLE], k->rp.passes[SGI_START_HALF],
-                k->rp.passes_kept, k->rp.start_kept == SGI_START_HALF ? "half" : "whole");
+    if (!k->rp.passes[SGI_START_WHOLE])
+        return;
+    fprintf(stderr, "sgi-encode: measured and reprojected in %.2f s (%d + %d passes coded, ",
+            k->rp.seconds, k->rp.passes[SGI_START_WHOLE], k->rp.passes[SGI_START_HALF]);
+    if (k->rp.passes_kept)
+        fprintf(stderr, "pass %d from the %s stream's decode kept)\n", k->rp.passes_kept,
+                k->rp.start_kept == SGI_START_HALF ? "half" : "whole");
+    else
+        fprintf(stderr, "the image as remeshed kept)\n");
 }
 
 /* a parametrization's settings as the options that ask for it */
