@@ -167,11 +167,13 @@ $(BIN)/gen_step_table: $(OBJ)/tools/gen_step_table.o $(HOST_LIBS)
 check: $(addprefix $(BIN)/tests/,$(TESTS)) $(addprefix $(BIN)/,$(TOOLS)) $(BIN)/gen_step_table | meshes
 	@BIN=$(BIN) sh tests/run_tests.sh $(TESTS)
 
-# The whole suite again under AddressSanitizer and UBSan, in its own tree.
+# The whole suite again under AddressSanitizer and UBSan, in its own tree,
+# at -O2: a third less time than -O1 for the encodes (SANITIZED leaves a few
+# checks of the encoder's choices to the default tree, tests/cli_tests.sh).
 # (umockdev's preload library comes before the ASan runtime in the USB tests.)
 sanitize: | deps
-	@SKIP_INSTALL_TEST=1 ASAN_OPTIONS=verify_asan_link_order=0 \
-	  $(MAKE) --no-print-directory BUILD=build/asan OPT="-O1 -g" \
+	@SKIP_INSTALL_TEST=1 SANITIZED=1 ASAN_OPTIONS=verify_asan_link_order=0 \
+	  $(MAKE) --no-print-directory BUILD=build/asan OPT="-O2 -g" \
 	  SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" \
 	  USB_MODES=host check usb-test
 

@@ -5,8 +5,12 @@ set -u
 BIN=${BIN:-build/bin}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
-# every check below, counted: a check that is skipped fails the suite too
-PLANNED=162
+# every check below, counted: a check that is skipped fails the suite too.
+# Under the sanitizers (SANITIZED=1, make sanitize) two encodes that check
+# what the encoder chooses, whose code the other mesh encodes run as well,
+# are left to the default tree: they cost a minute there.
+PLANNED=$([ -n "${SANITIZED:-}" ] && echo 157 || echo 162)
+chooses() { [ -z "${SANITIZED:-}" ]; }
 pass=0
 fail=0
 
@@ -175,12 +179,14 @@ if [ "$later" = yes ]; then pass=$((pass + 1)); else
 kp=${kept% *}
 # the kept options fix the parametrization (its rotations still compared):
 # the very stream kept above
-# shellcheck disable=SC2086 # the options, word by word
-expect 0 "encode with the kept parametrization alone" "$BIN/sgi-encode" "$MESHES/cow.off" \
-    -o "$T/cowk.sgi" --size 65 --bytes 1100 $kp --rotations 3
-if cmp -s "$T/cow.sgi" "$T/cowk.sgi"; then pass=$((pass + 1)); else
-    fail=$((fail + 1)); echo "FAIL: $kp does not give the stream the search kept"; fi
-says "^sgi-encode: $kp: $R / $R.*kept $kp, rotation ${kept##* }" "--barrier compares its rotations alone"
+if chooses; then
+    # shellcheck disable=SC2086 # the options, word by word
+    expect 0 "encode with the kept parametrization alone" "$BIN/sgi-encode" "$MESHES/cow.off" \
+        -o "$T/cowk.sgi" --size 65 --bytes 1100 $kp --rotations 3
+    if cmp -s "$T/cow.sgi" "$T/cowk.sgi"; then pass=$((pass + 1)); else
+        fail=$((fail + 1)); echo "FAIL: $kp does not give the stream the search kept"; fi
+    says "^sgi-encode: $kp: $R / $R.*kept $kp, rotation ${kept##* }" "--barrier compares its rotations alone"
+fi
 # and one rotation of one parametrization, without reprojection, is one
 # candidate: nothing to measure (these on the cow cut to 800 vertices,
 # which parametrizes in half the time)
@@ -224,11 +230,13 @@ if echo "$line" | grep -q -- '--barrier 0.0002 --density 0.667 --normals 0.283:'
 # half and measures below the whole start's, the pass after it above every
 # pass of the whole start (68.45 -> 69.04 against 68.58 here), and that
 # stream is kept
-expect 0 "encode from the half start" "$BIN/sgi-encode" "$T/cow800.ply" -o "$T/cowh.sgi" \
-    --size 257 --bytes 8000 --barrier 2e-4 --normals 0.1 --rotations 1
-line=$(grep 'measured against the mesh' "$T/err")
-if passes_ok "$line" && echo "$line" | grep -q 'pass 2 from the half kept'; then pass=$((pass + 1)); else
-    fail=$((fail + 1)); echo "FAIL: the half start's second pass not kept: $line"; fi
+if chooses; then
+    expect 0 "encode from the half start" "$BIN/sgi-encode" "$T/cow800.ply" -o "$T/cowh.sgi" \
+        --size 257 --bytes 8000 --barrier 2e-4 --normals 0.1 --rotations 1
+    line=$(grep 'measured against the mesh' "$T/err")
+    if passes_ok "$line" && echo "$line" | grep -q 'pass 2 from the half kept'; then pass=$((pass + 1)); else
+        fail=$((fail + 1)); echo "FAIL: the half start's second pass not kept: $line"; fi
+fi
 expect 2 "too many passes" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow1.sgi" --reproject 5
 says "reproject takes 0 to 4 passes" "pass count range named"
 # an image is coded as it is by default; --reproject projects its decode
