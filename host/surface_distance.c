@@ -6,12 +6,34 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* A bounding-box tree over the triangles, for the points the grid finds
+ * no triangle near: node i's children are 2i+1 and 2i+2 of a complete
+ * binary tree over the triangles sorted along it, leaves of up to
+ * TREE_LEAF triangles. */
+enum { TREE_LEAF = 4 };
+typedef struct {
+    double lo[3], hi[3];
+} box;
+typedef struct {
+    int *tri;     /* triangle indices, in the tree's order */
+    box *node;    /* complete binary tree, node 0 the root */
+    int nodes;    /* node count: 2 leaves - 1 */
+    int leaves;   /* a power of two, each leaf TREE_LEAF triangles or fewer */
+    int built;    /* 0: not yet (built at the first far point), -1: out of memory */
+} tri_tree;
+
 typedef struct {
     const sgi_trimesh *m;
     double lo[3], cell;
     int g[3];
     int *start, *items; /* CSR: triangles per cell */
+    tri_tree tree;
 } tri_grid;
+
+/* shells of grid cells searched around a point before the tree takes over
+ * (a point r cells off the surface searched O(r^3) cells: the camel
+ * against the bunny's decode took 69 s for 20,000 samples) */
+enum { GRID_SHELLS = 3 };
 
 static void sub(const double *a, const double *b, double *c)
 {
@@ -176,10 +198,167 @@ static double box_dist2(const tri_grid *g, const double *p, int x, int y, int z)
     return d2;
 }
 
+/* ---- the tree, for points far from the surface --------------------------- */
+
+static double point_box2(const box *b, const double *p)
+{
+    double d2 = 0;
+    for (int k = 0; k < 3; k++) {
+        double d = p[k] < b->lo[k] ? b->lo[k] - p[k] : p[k] > b->hi[k] ? p[k] - b->hi[k] : 0;
+        d2 += d * d;
+    }
+    return d2;
+}
+
+/* triangles [a, b) of leaf j: the leaves share the triangles out evenly */
+static long leaf_first(const tri_tree *t, int nf, long j)
+{
+    return j * nf / t->leaves;
+}
+
+/* reorder tri[a, b) so that the k - a with the least key come first
+ * (Hoare's selection) */
+static void select_keys(int *tri, double *key, long a, long b, long k)
+{
+    while (b - a > 1) {
+        double pivot = key[(a + b) / 2];
+        long i = a, j = b - 1;
+        while (i <= j) {
+            while (key[i] < pivot)
+                i++;
+            while (key[j] > pivot)
+                j--;
+            if (i <= j) {
+                double kt = key[i];
+                int tt = tri[i];
+                key[i] = key[j], tri[i] = tri[j], key[j] = kt, tri[j] = tt;
+                i++, j--;
+            }
+        }
+        if (k <= j)
+            b = j + 1;
+        else if (k >= i)
+            a = i;
+        else
+            return;
+    }
+}
+
+/* node i over leaves [la, lb): split at the middle leaf along the longest
+ * side of its triangles' centroids */
+static void tree_node(tri_tree *t, const sgi_trimesh *m, const double *cent, double *key, int i,
+                      long la, long lb)
+{
+    long a = leaf_first(t, m->nf, la), b = leaf_first(t, m->nf, lb);
+    box *bx = &t->node[i];
+    if (lb - la == 1) {
+        for (int k = 0; k < 3; k++)
+            bx->lo[k] = INFINITY, bx->hi[k] = -INFINITY;
+        for (long f = a; f < b; f++)
+            for (int j = 0; j < 3; j++)
+                for (int k = 0; k < 3; k++) {
+                    double v = m->v[3 * m->f[3 * t->tri[f] + j] + k];
+                    bx->lo[k] = fmin(bx->lo[k], v), bx->hi[k] = fmax(bx->hi[k], v);
+                }
+        return;
+    }
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (long f = a; f < b; f++)
+        for (int k = 0; k < 3; k++)
+            lo[k] = fmin(lo[k], cent[3 * t->tri[f] + k]), hi[k] = fmax(hi[k], cent[3 * t->tri[f] + k]);
+    int axis = 0;
+    for (int k = 1; k < 3; k++)
+        if (hi[k] - lo[k] > hi[axis] - lo[axis])
+            axis = k;
+    for (long f = a; f < b; f++)
+        key[f] = cent[3 * t->tri[f] + axis];
+    long lm = (la + lb) / 2;
+    select_keys(t->tri, key, a, b, leaf_first(t, m->nf, lm));
+    tree_node(t, m, cent, key, 2 * i + 1, la, lm);
+    tree_node(t, m, cent, key, 2 * i + 2, lm, lb);
+    for (int k = 0; k < 3; k++) {
+        bx->lo[k] = fmin(t->node[2 * i + 1].lo[k], t->node[2 * i + 2].lo[k]);
+        bx->hi[k] = fmax(t->node[2 * i + 1].hi[k], t->node[2 * i + 2].hi[k]);
+    }
+}
+
+/* the tree, built the first time a point needs it; 0, or -1 when out of
+ * memory (the grid then searches on alone) */
+static int tree_ready(tri_grid *g)
+{
+    tri_tree *t = &g->tree;
+    const sgi_trimesh *m = g->m;
+    if (t->built || m->nf == 0)
+        return t->built > 0 ? 0 : -1;
+    t->built = -1;
+    t->leaves = 1;
+    while ((long)t->leaves * TREE_LEAF < m->nf)
+        t->leaves *= 2;
+    t->nodes = 2 * t->leaves - 1;
+    t->tri = malloc(sizeof(int) * (size_t)m->nf);
+    t->node = malloc(sizeof(box) * (size_t)t->nodes);
+    double *cent = malloc(sizeof(double) * 3 * (size_t)m->nf);
+    double *key = malloc(sizeof(double) * (size_t)m->nf);
+    if (t->tri && t->node && cent && key) {
+        for (int f = 0; f < m->nf; f++) {
+            t->tri[f] = f;
+            for (int k = 0; k < 3; k++)
+                cent[3 * f + k] = (m->v[3 * m->f[3 * f] + k] + m->v[3 * m->f[3 * f + 1] + k] +
+                                   m->v[3 * m->f[3 * f + 2] + k]) / 3;
+        }
+        tree_node(t, m, cent, key, 0, 0, t->leaves);
+        t->built = 1;
+    }
+    free(cent), free(key);
+    return t->built > 0 ? 0 : -1;
+}
+
+/* the nearest triangle closer than best (a squared distance), its
+ * squared distance returned and its nearest point put into closest;
+ * nearer child first, boxes farther than the best skipped */
+static double tree_nearest(const tri_grid *g, const double *p, double best, double *closest)
+{
+    const tri_tree *t = &g->tree;
+    const sgi_trimesh *m = g->m;
+    int stack[64], sp = 0; /* one entry more a level at most: 31 levels for 2^31 leaves */
+    stack[sp++] = 0;
+    while (sp) {
+        int i = stack[--sp];
+        if (point_box2(&t->node[i], p) > best)
+            continue;
+        int leaf = i - (t->nodes - t->leaves);
+        if (leaf >= 0) {
+            for (long f = leaf_first(t, m->nf, leaf); f < leaf_first(t, m->nf, leaf + 1); f++) {
+                const int *v = m->f + 3 * t->tri[f];
+                double near[3];
+                double d = closest_point_triangle(p, m->v + 3 * v[0], m->v + 3 * v[1],
+                                                  m->v + 3 * v[2], near);
+                if (d < best) {
+                    best = d;
+                    memcpy(closest, near, sizeof near);
+                }
+            }
+            continue;
+        }
+        int l = 2 * i + 1, r = 2 * i + 2;
+        int nearer = point_box2(&t->node[l], p) <= point_box2(&t->node[r], p) ? l : r;
+        stack[sp++] = nearer == l ? r : l;
+        stack[sp++] = nearer;
+    }
+    return best;
+}
+
+static void grid_free(tri_grid *g)
+{
+    free(g->start), free(g->items), free(g->tree.tri), free(g->tree.node);
+}
+
+/* ---- the nearest point ------------------------------------------------------ */
+
 /* distance to the nearest triangle, and the nearest point (into
  * closest): cells in growing shells until the shell is farther than the
- * best distance found */
-static double nearest(const tri_grid *g, const double *p, double *closest)
+ * best distance found, or the tree after GRID_SHELLS shells */
+static double nearest(tri_grid *g, const double *p, double *closest)
 {
     int c[3];
     cell_of(g, p, c);
@@ -213,6 +392,8 @@ static double nearest(const tri_grid *g, const double *p, double *closest)
             }
             if (reach2 > best)
                 break; /* no cell left (INFINITY), or none closer */
+            if (r > GRID_SHELLS && tree_ready(g) == 0)
+                return sqrt(tree_nearest(g, p, best, closest));
         }
         for (int z = c[2] - r; z <= c[2] + r; z++)
             for (int y = c[1] - r; y <= c[1] + r; y++)
@@ -269,7 +450,7 @@ static int by_cell(const void *x, const void *y)
  * The points are drawn first and queried in the order of their cells in
  * b's grid: neighbouring queries then read the same triangles (the bunny
  * against its 3 KB decode, 100,000 samples a way: 0.69 -> 0.45 s). */
-static int one_way(const sgi_trimesh *a, const tri_grid *gb, long samples, unsigned seed,
+static int one_way(const sgi_trimesh *a, tri_grid *gb, long samples, unsigned seed,
                    double *rms, double *mx)
 {
     double *cdf = malloc(sizeof(double) * (size_t)a->nf);
@@ -322,7 +503,7 @@ int sgi_point_distances(const sgi_trimesh *m, const double *pts, long n, double 
     double q[3];
     for (long i = 0; rc == 0 && i < n; i++)
         d[i] = nearest(&g, pts + 3 * i, q);
-    free(g.start), free(g.items);
+    grid_free(&g);
     return rc;
 }
 
@@ -335,7 +516,7 @@ int sgi_closest_points(const sgi_trimesh *m, const double *pts, long n, double *
         nearest(&g, pts + 3 * i, c);
         memcpy(q + 3 * i, c, sizeof c);
     }
-    free(g.start), free(g.items);
+    grid_free(&g);
     return rc;
 }
 
@@ -344,12 +525,13 @@ int sgi_surface_distance(const sgi_trimesh *a, const sgi_trimesh *b, long sample
 {
     tri_grid ga, gb;
     int rc = -1;
+    memset(&ga, 0, sizeof ga), memset(&gb, 0, sizeof gb); /* both freed whichever build fails */
     memset(out, 0, sizeof *out);
     if (grid_build(&ga, a) == 0 && grid_build(&gb, b) == 0 &&
         one_way(a, &gb, samples, seed, &out->rms_ab, &out->max_ab) == 0 &&
         one_way(b, &ga, samples, seed + 1, &out->rms_ba, &out->max_ba) == 0)
         rc = 0;
-    free(ga.start), free(ga.items), free(gb.start), free(gb.items);
+    grid_free(&ga), grid_free(&gb);
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (int i = 0; i < a->nv; i++)
         for (int k = 0; k < 3; k++)

@@ -2,7 +2,8 @@
  * surface_distance.h - surface-to-surface error, measured as Metro does:
  * points sampled uniformly by area on one surface, each one's exact
  * distance to the other surface (closest point on a triangle, found through
- * a uniform grid), in both directions.
+ * a uniform grid, and a bounding-box tree for points far from the surface),
+ * in both directions.
  */
 #ifndef SGI_SURFACE_DISTANCE_H
 #define SGI_SURFACE_DISTANCE_H
