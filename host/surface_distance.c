@@ -198,6 +198,20 @@ static double box_dist2(const tri_grid *g, const double *p, int x, int y, int z)
     return d2;
 }
 
+/* triangle f against the best squared distance so far: nearer, it becomes
+ * the best, its nearest point put into closest */
+static void try_triangle(const sgi_trimesh *m, int f, const double *p, double *best,
+                         double *closest)
+{
+    const int *t = m->f + 3 * f;
+    double near[3];
+    double d = closest_point_triangle(p, m->v + 3 * t[0], m->v + 3 * t[1], m->v + 3 * t[2], near);
+    if (d < *best) {
+        *best = d;
+        memcpy(closest, near, sizeof near);
+    }
+}
+
 /* ---- the tree, for points far from the surface --------------------------- */
 
 static double point_box2(const box *b, const double *p)
@@ -328,16 +342,8 @@ static double tree_nearest(const tri_grid *g, const double *p, double best, doub
             continue;
         int leaf = i - (t->nodes - t->leaves);
         if (leaf >= 0) {
-            for (long f = leaf_first(t, m->nf, leaf); f < leaf_first(t, m->nf, leaf + 1); f++) {
-                const int *v = m->f + 3 * t->tri[f];
-                double near[3];
-                double d = closest_point_triangle(p, m->v + 3 * v[0], m->v + 3 * v[1],
-                                                  m->v + 3 * v[2], near);
-                if (d < best) {
-                    best = d;
-                    memcpy(closest, near, sizeof near);
-                }
-            }
+            for (long f = leaf_first(t, m->nf, leaf); f < leaf_first(t, m->nf, leaf + 1); f++)
+                try_triangle(m, t->tri[f], p, &best, closest);
             continue;
         }
         int l = 2 * i + 1, r = 2 * i + 2;
@@ -405,16 +411,8 @@ static double nearest(tri_grid *g, const double *p, double *closest)
                     if (box_dist2(g, p, x, y, z) > best)
                         continue;
                     int ci = cell_index(g, x, y, z);
-                    for (int i = g->start[ci]; i < g->start[ci + 1]; i++) {
-                        const int *t = m->f + 3 * g->items[i];
-                        double near[3];
-                        double d = closest_point_triangle(p, m->v + 3 * t[0], m->v + 3 * t[1],
-                                                          m->v + 3 * t[2], near);
-                        if (d < best) {
-                            best = d;
-                            memcpy(closest, near, sizeof near);
-                        }
-                    }
+                    for (int i = g->start[ci]; i < g->start[ci + 1]; i++)
+                        try_triangle(m, g->items[i], p, &best, closest);
                 }
     }
     return sqrt(best);
