@@ -1,5 +1,5 @@
-/* rate.c - nested Lagrangian truncation of the packets, then greedy
- * filling, one layer after another. */
+/* rate.c - Lagrangian truncation of the packets, then greedy filling, one
+ * layer after another from the first. */
 #include "rate.h"
 
 #include <math.h>
@@ -31,27 +31,19 @@ int sgi_rate_layer_sizes(size_t budget, int nlayers, size_t *sizes)
     return n;
 }
 
-/* One cut being chosen: each packet's cut lies in lower .. upper, and the
- * prefix it ends counts `fixed` bytes (header, other tables) before its own
- * table (exact from `table_from` when given, else estimated). */
+/* One layer's cut being chosen: each packet's cut lies in lower .. upper
+ * (lower: the layers below), and the prefix it ends counts `fixed` bytes
+ * (the header, the tables below) before its own table. */
 typedef struct {
     const sgi_packet *pk;
     int np;
-    const size_t *lower, *upper, *table_from;
+    const size_t *lower, *upper;
     size_t fixed;
 } layer_job;
 
-/* about what a layer's table costs: its span byte and a byte a level */
-static size_t table_estimate(int np)
-{
-    return 1 + (size_t)np;
-}
-
 static size_t prefix_bytes(const layer_job *jb, const size_t *keep)
 {
-    size_t s = jb->fixed;
-    s += jb->table_from ? sgi_layer_table_bytes(jb->np, jb->table_from, keep)
-                        : table_estimate(jb->np);
+    size_t s = jb->fixed + sgi_layer_table_bytes(jb->np, jb->lower, keep);
     for (int p = 0; p < jb->np; p++)
         s += keep[p];
     return s;
@@ -143,69 +135,38 @@ static double allocate_layer(const layer_job *jb, size_t size, size_t *keep)
     return hi;
 }
 
-/* drop layers that add nothing to the one before (the first stays) */
-static void drop_empty(sgi_layout *lo)
-{
-    int n = 1;
-    for (int j = 1; j < lo->nlayers; j++) {
-        int grew = 0;
-        for (int p = 0; p < lo->npackets; p++)
-            grew |= lo->cut[j][p] > lo->cut[n - 1][p];
-        if (grew) {
-            for (int p = 0; p < lo->npackets; p++)
-                lo->cut[n][p] = lo->cut[j][p];
-            n++;
-        }
-    }
-    lo->nlayers = n;
-}
-
-/* no lower bound: the cuts of the top-down pass */
-static const size_t none[SGI_MAX_LEVELS + 1];
-
-/* The cuts from the last layer down: the whole file gets the best cut for
- * its budget, and each layer below it the best cut inside the one above.
- * whole[p] = pk[p].len.  Returns the last layer's size as estimated. */
-static size_t top_down(const sgi_packet *pk, int np, const size_t *whole, const size_t *sizes,
-                       int nlayers, size_t header, size_t last_size, sgi_layout *lo)
-{
-    lo->npackets = np;
-    lo->nlayers = nlayers;
-    size_t estimate = 0;
-    for (int j = nlayers - 1; j >= 0; j--) {
-        const size_t *upper = j == nlayers - 1 ? whole : lo->cut[j + 1];
-        layer_job jb = {pk, np, none, upper, NULL, header + (size_t)j * table_estimate(np)};
-        allocate_layer(&jb, j == nlayers - 1 ? last_size : sizes[j], lo->cut[j]);
-        if (j == nlayers - 1)
-            estimate = prefix_bytes(&jb, lo->cut[j]);
-    }
-    drop_empty(lo);
-    return estimate;
-}
-
-/* the layers, with a header of `header` bytes, in at most budget bytes;
- * *slope the last layer's */
+/* The layers from the first up: each the best cut for its size that holds
+ * the layer below it, its own table and every table below counted exactly.
+ * A file of any ladder size is then this stream's prefix to that size: its
+ * layers are chosen from the same ones before it.  A layer that would add
+ * nothing (its size taken by the layers below and a table) is left out.
+ * whole[p] = pk[p].len.  Returns the file's bytes, or 0 when even the first
+ * layer cannot fit; *slope gets the slope at the budget. */
 static size_t allocate(const sgi_packet *pk, int np, const size_t *whole, const size_t *sizes,
                        int nlayers, size_t header, sgi_layout *lo, double *slope)
 {
-    size_t budget = sizes[nlayers - 1], last = budget;
-    for (int it = 0;; it++) {
-        size_t estimate = top_down(pk, np, whole, sizes, nlayers, header, last, lo);
-        size_t bytes = header + sgi_layers_bytes(lo, lo->nlayers);
-        if (bytes <= budget)
-            break;
-        if (bytes - budget >= estimate || it == 64)
-            return 0;
-        last = estimate - (bytes - budget); /* the tables came to more than estimated */
+    lo->npackets = np;
+    lo->nlayers = 0;
+    for (int j = 0; j < nlayers; j++) {
+        int q = lo->nlayers, last = j == nlayers - 1;
+        size_t size = sizes[j];
+        const size_t *below = sgi_layout_below(lo, q);
+        layer_job jb = {pk, np, below, whole, header + sgi_tables_bytes(lo, q)};
+        double s = allocate_layer(&jb, size, lo->cut[q]);
+        if (prefix_bytes(&jb, lo->cut[q]) > size) {
+            if (q == 0)
+                return 0;
+            continue; /* no room for one more table: the file ends below */
+        }
+        int grew = 0;
+        for (int p = 0; p < np; p++)
+            grew |= lo->cut[q][p] > below[p];
+        if (grew || q == 0)
+            lo->nlayers = q + 1;
+        if (grew || q == 0 || last)
+            *slope = s;
     }
-    /* the last layer takes what is left, its table counted exactly */
-    int q = lo->nlayers;
-    const size_t *below = sgi_layout_below(lo, q - 1);
-    layer_job jb = {pk, np, below, whole, below, header + sgi_tables_bytes(lo, q - 1)};
-    if (prefix_bytes(&jb, lo->cut[q - 1]) > budget)
-        return 0;
-    *slope = allocate_layer(&jb, budget, lo->cut[q - 1]);
-    return header + sgi_layers_bytes(lo, q);
+    return header + sgi_layers_bytes(lo, lo->nlayers);
 }
 
 size_t sgi_rate_allocate(const sgi_packet *pk, int np, const size_t *sizes, int nlayers,

@@ -12,6 +12,7 @@
 
 #include "helpers.h"
 #include "packet_coder.h"
+#include "rate.h"
 #include "sgi_encoder.h"
 #include "sgi_grid.h"
 
@@ -133,6 +134,53 @@ static void prefixes_are_good_files(void **state)
     free(full);
     gim_free(&ref);
     fixed_wavelet = SGI_WAVELET_CDF97_FLAT;
+}
+
+/* The allocator's layers nest at any ladder: allocated for the first j + 1
+ * sizes of a ladder 1.1 apart, the layers are the first layers of the
+ * allocation for all 32 sizes (the blob's 1.25 ladder above is too coarse
+ * to tell: an allocation from the top down, each layer the best cut inside
+ * the one above, passed there and failed here).  Packets: concave curves
+ * of error removed, with steps, so the greedy filling has work to do. */
+static void layers_nest_at_any_ratio(void **state)
+{
+    (void)state;
+    enum { NP = 6, LEN = 3000 };
+    sgi_packet pk[NP];
+    memset(pk, 0, sizeof pk);
+    for (int p = 0; p < NP; p++) {
+        pk[p].len = LEN - 400 * (size_t)p;
+        pk[p].gain = malloc((pk[p].len + 1) * sizeof(double));
+        assert_non_null(pk[p].gain);
+        double g = 0;
+        for (size_t t = 0; t <= pk[p].len; t++) {
+            if (t % (7 + 3 * p) == 0) /* a symbol's worth arrives in steps */
+                g = 1e6 / (p + 1) * (1 - exp(-(double)t / (300.0 + 150 * p)));
+            pk[p].gain[t] = g;
+        }
+    }
+    size_t sizes[SGI_MAX_LAYERS];
+    double s = 300;
+    for (int j = 0; j < SGI_MAX_LAYERS; j++, s *= 1.1)
+        sizes[j] = (size_t)s;
+    sgi_layout *all = malloc(sizeof *all), *some = malloc(sizeof *some);
+    assert_non_null(all);
+    assert_non_null(some);
+    assert_true(sgi_rate_allocate(pk, NP, sizes, SGI_MAX_LAYERS, all, NULL) > 0);
+    assert_true(all->nlayers >= 20);
+    for (int j = 1; j < SGI_MAX_LAYERS - 1; j++) {
+        assert_true(sgi_rate_allocate(pk, NP, sizes, j + 1, some, NULL) > 0);
+        assert_true(some->nlayers <= all->nlayers);
+        for (int i = 0; i < some->nlayers; i++)
+            for (int p = 0; p < NP; p++)
+                if (some->cut[i][p] != all->cut[i][p])
+                    fail_msg("%d of %d sizes: layer %d, packet %d cut at %zu, at %zu in the whole "
+                             "ladder's", j + 1, SGI_MAX_LAYERS, i, p, some->cut[i][p], all->cut[i][p]);
+    }
+    free(all);
+    free(some);
+    for (int p = 0; p < NP; p++)
+        free(pk[p].gain);
 }
 
 /* The same for the Butterfly wavelets (state non-NULL) */
@@ -498,6 +546,7 @@ int main(void)
         cmocka_unit_test(rate_distortion),
         cmocka_unit_test(prefixes_are_good_files),
         cmocka_unit_test(butterfly_prefixes_are_good_files),
+        cmocka_unit_test(layers_nest_at_any_ratio),
         cmocka_unit_test(butterfly_rate_distortion),
         cmocka_unit_test(threshold_gains_files_keeps_prefixes),
         cmocka_unit_test(threshold_codes_lone_coefficients_as_zero),
