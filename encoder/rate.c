@@ -109,8 +109,22 @@ static void fill(const layer_job *jb, size_t size, size_t *keep)
 /* the best cut within the bounds whose prefix fits `size`; all at the
  * lower bounds when none does.  Returns the slope (error removed per byte)
  * of the Lagrangian cut: 0 when everything fits. */
-static double allocate_layer(const layer_job *jb, size_t size, size_t *keep)
+static double allocate_layer(const layer_job *whole_job, size_t size, size_t *keep)
 {
+    /* No packet can grow by more than the room the layer has, so its cut
+     * is sought within that room (and a byte past it, which overruns): the
+     * cuts scan the room, not the whole packets, and a slope at which a
+     * packet's best cut lay out of reach now takes the best within reach
+     * (files within -0.04 / +0.03 dB, BENCHMARKS.md) */
+    layer_job bounded = *whole_job, *jb = &bounded;
+    size_t upper[SGI_MAX_LEVELS + 1], base = prefix_bytes(whole_job, whole_job->lower);
+    size_t room = size > base ? size - base : 0;
+    for (int p = 0; p < jb->np; p++) {
+        upper[p] = jb->upper[p];
+        if (upper[p] - jb->lower[p] > room + 1)
+            upper[p] = jb->lower[p] + room + 1;
+    }
+    jb->upper = upper;
     for (int p = 0; p < jb->np; p++)
         keep[p] = jb->upper[p];
     if (prefix_bytes(jb, keep) <= size)
