@@ -32,8 +32,9 @@ int sgi_rate_layer_sizes(size_t budget, int nlayers, size_t *sizes)
 }
 
 /* One layer's cut being chosen: each packet's cut lies in lower .. upper
- * (lower: the layers below), and the prefix it ends counts `fixed` bytes
- * (the header, the tables below) before its own table. */
+ * (lower: the layers below; upper: allocate_layer's), and the prefix
+ * it ends counts `fixed` bytes (the header, the tables below) before its
+ * own table. */
 typedef struct {
     const sgi_packet *pk;
     int np;
@@ -109,18 +110,18 @@ static void fill(const layer_job *jb, size_t size, size_t *keep)
 /* the best cut within the bounds whose prefix fits `size`; all at the
  * lower bounds when none does.  Returns the slope (error removed per byte)
  * of the Lagrangian cut: 0 when everything fits. */
-static double allocate_layer(const layer_job *whole_job, size_t size, size_t *keep)
+static double allocate_layer(const layer_job *job, size_t size, size_t *keep)
 {
     /* No packet can grow by more than the room the layer has, so its cut
-     * is sought within that room (and a byte past it, which overruns): the
-     * cuts scan the room, not the whole packets, and a slope at which a
-     * packet's best cut lay out of reach now takes the best within reach
-     * (files within -0.04 / +0.03 dB, BENCHMARKS.md) */
-    layer_job bounded = *whole_job, *jb = &bounded;
-    size_t upper[SGI_MAX_LEVELS + 1], base = prefix_bytes(whole_job, whole_job->lower);
+     * is sought within that room (and a byte past it, which overruns) or
+     * to its end: the cuts scan the room, not the whole packets, and a
+     * slope at which a packet's best cut lay out of reach now takes the
+     * best within reach (files within -0.04 / +0.03 dB, BENCHMARKS.md) */
+    layer_job bounded = *job, *jb = &bounded;
+    size_t upper[SGI_MAX_LEVELS + 1], base = prefix_bytes(jb, jb->lower);
     size_t room = size > base ? size - base : 0;
     for (int p = 0; p < jb->np; p++) {
-        upper[p] = jb->upper[p];
+        upper[p] = jb->pk[p].len;
         if (upper[p] - jb->lower[p] > room + 1)
             upper[p] = jb->lower[p] + room + 1;
     }
@@ -154,10 +155,10 @@ static double allocate_layer(const layer_job *whole_job, size_t size, size_t *ke
  * A file of any ladder size is then this stream's prefix to that size: its
  * layers are chosen from the same ones before it.  A layer that would add
  * nothing (its size taken by the layers below and a table) is left out.
- * whole[p] = pk[p].len.  Returns the file's bytes, or 0 when even the first
- * layer cannot fit; *slope gets the slope at the budget. */
-static size_t allocate(const sgi_packet *pk, int np, const size_t *whole, const size_t *sizes,
-                       int nlayers, size_t header, sgi_layout *lo, double *slope)
+ * Returns the file's bytes, or 0 when even the first layer cannot fit;
+ * *slope gets the slope at the budget. */
+static size_t allocate(const sgi_packet *pk, int np, const size_t *sizes, int nlayers,
+                       size_t header, sgi_layout *lo, double *slope)
 {
     lo->npackets = np;
     lo->nlayers = 0;
@@ -165,7 +166,7 @@ static size_t allocate(const sgi_packet *pk, int np, const size_t *whole, const 
         int q = lo->nlayers, last = j == nlayers - 1;
         size_t size = sizes[j];
         const size_t *below = sgi_layout_below(lo, q);
-        layer_job jb = {pk, np, below, whole, header + sgi_tables_bytes(lo, q)};
+        layer_job jb = {pk, np, below, NULL, header + sgi_tables_bytes(lo, q)};
         double s = allocate_layer(&jb, size, lo->cut[q]);
         if (prefix_bytes(&jb, lo->cut[q]) > size) {
             if (q == 0)
@@ -193,21 +194,18 @@ size_t sgi_rate_allocate(const sgi_packet *pk, int np, const size_t *sizes, int 
      * payload can be, then again for what it came to (which may free a
      * byte or two); so the file does not depend on how far the budget
      * exceeds what the image needs */
-    size_t whole[SGI_MAX_LEVELS + 1];
     size_t most = (size_t)nlayers * SGI_LAYER_MAX_TABLE, budget = sizes[nlayers - 1];
-    for (int p = 0; p < np; p++) {
-        whole[p] = pk[p].len;
+    for (int p = 0; p < np; p++)
         most += pk[p].len;
-    }
     size_t header = sgi_header_bytes(np, most < budget ? most : budget);
-    size_t bytes = allocate(pk, np, whole, sizes, nlayers, header, lo, slope);
+    size_t bytes = allocate(pk, np, sizes, nlayers, header, lo, slope);
     if (!bytes)
         return 0;
     size_t actual = sgi_header_bytes(np, sgi_layers_bytes(lo, lo->nlayers));
     if (actual < header) {
         sgi_layout again;
         double s2;
-        size_t b2 = allocate(pk, np, whole, sizes, nlayers, actual, &again, &s2);
+        size_t b2 = allocate(pk, np, sizes, nlayers, actual, &again, &s2);
         if (b2 && sgi_header_bytes(np, sgi_layers_bytes(&again, again.nlayers)) == actual) {
             *lo = again;
             bytes = b2;
