@@ -101,22 +101,28 @@ static int code_pass(const sgi_trimesh *m, const gim *from, int n, const sgi_enc
     return 0;
 }
 
-/* The passes from one start after pass 0 (zero): each projects the decode
- * of the closest stream so far, but the half start's first projects the
- * decode of the first half of zero's stream and is gone on from whatever
- * it measures.  The passes stop when one comes no closer.  Returns the
- * passes coded, with the closest stream in *out (its pass in *kept, none
- * when zero stays the closest), or -1 with err. */
-static int passes_from(const sgi_trimesh *m, int n, const sgi_encode_params *cp, int passes,
-                       int start, const coded *zero, coded *out, int *kept, double *psnr,
-                       float *img, char *err, size_t errlen)
+/* One start's passes after pass 0 (zero): each projects the decode of the
+ * closest stream so far (zero or *out), but the half start's first
+ * projects the decode of the first half of zero's stream and is gone on
+ * from whatever it measures.  st->passes counts those coded, st->kept the
+ * one in *out (0: zero stays the closest), st->done says a pass came no
+ * closer and the start is over. */
+typedef struct {
+    coded out;
+    int passes, kept, done;
+} start_state;
+
+/* passes st->passes + 1 .. last from start s; 0, or -1 with err */
+static int passes_from(const sgi_trimesh *m, int n, const sgi_encode_params *cp, int last, int s,
+                       const coded *zero, start_state *st, double *psnr, float *img, char *err,
+                       size_t errlen)
 {
-    const coded *cur = zero;
-    *kept = 0;
-    for (int k = 1; k <= passes; k++) {
+    while (!st->done && st->passes < last) {
+        int k = ++st->passes;
+        const coded *cur = st->kept ? &st->out : zero;
         coded t = {0};
         gim half = {0, NULL};
-        int first_half = start == SGI_START_HALF && k == 1;
+        int first_half = s == SGI_START_HALF && k == 1;
         if (first_half && decode_image(zero->s, (size_t)(zero->len * SGI_REPROJECT_HALF), n, &half) < 0) {
             snprintf(err, errlen, "out of memory decoding half the stream");
             return -1;
@@ -130,12 +136,23 @@ static int passes_from(const sgi_trimesh *m, int n, const sgi_encode_params *cp,
         psnr[k] = t.psnr;
         if (!first_half && !(t.psnr > cur->psnr)) { /* no closer: the best so far stays */
             coded_free(&t);
-            return k;
+            st->done = 1;
+            break;
         }
-        coded_free(out);
-        *out = t, cur = out, *kept = k;
+        coded_free(&st->out);
+        st->out = t, st->kept = k;
     }
-    return passes;
+    return 0;
+}
+
+/* the start whose kept stream is closer; the whole start's is never
+ * farther than zero */
+static int closer_start(const sgi_reprojection *c, const start_state *st)
+{
+    return c->pass_psnr[SGI_START_HALF][st[SGI_START_HALF].kept] >
+                   c->pass_psnr[SGI_START_WHOLE][st[SGI_START_WHOLE].kept]
+               ? SGI_START_HALF
+               : SGI_START_WHOLE;
 }
 
 int sgi_reproject_passes(const sgi_trimesh *m, int n, const sgi_encode_params *cp, int passes,
@@ -144,8 +161,9 @@ int sgi_reproject_passes(const sgi_trimesh *m, int n, const sgi_encode_params *c
 {
     int rc = -1;
     double t0 = sgi_seconds();
-    coded zero = {*stream, *len, *code, {0, NULL}, 0}, out[SGI_STARTS];
-    memset(out, 0, sizeof out);
+    coded zero = {*stream, *len, *code, {0, NULL}, 0};
+    start_state st[SGI_STARTS];
+    memset(st, 0, sizeof st);
     memset(c, 0, sizeof *c);
     float *img = malloc(sizeof(float) * 3 * (size_t)n * (size_t)n);
     if (!img || decode_image(*stream, *len, n, &zero.dec) < 0 || (zero.psnr = measure(m, &zero.dec)) < 0) {
@@ -159,22 +177,22 @@ int sgi_reproject_passes(const sgi_trimesh *m, int n, const sgi_encode_params *c
     sgi_encode_params pass = *cp;
     if (pass.search)
         pass.search = 2, pass.normal_weight = code->normal_weight;
-    int kept[SGI_STARTS] = {0};
+    int race = passes < SGI_RACE_PASSES ? passes : SGI_RACE_PASSES;
     for (int s = 0; s < SGI_STARTS; s++) {
         c->pass_psnr[s][0] = zero.psnr;
-        c->passes[s] = passes_from(m, n, &pass, passes, s, &zero, &out[s], &kept[s],
-                                   c->pass_psnr[s], img, err, errlen);
-        if (c->passes[s] < 0)
+        if (passes_from(m, n, &pass, race, s, &zero, &st[s], c->pass_psnr[s], img, err, errlen) < 0)
             goto done;
     }
-    /* the closer start; the whole start's kept stream is never farther than zero */
-    c->start_kept = c->pass_psnr[SGI_START_HALF][kept[SGI_START_HALF]] >
-                            c->pass_psnr[SGI_START_WHOLE][kept[SGI_START_WHOLE]]
-                        ? SGI_START_HALF
-                        : SGI_START_WHOLE;
-    c->passes_kept = kept[c->start_kept];
+    /* the closer start goes on alone */
+    c->start_kept = closer_start(c, st);
+    if (passes_from(m, n, &pass, passes, c->start_kept, &zero, &st[c->start_kept],
+                    c->pass_psnr[c->start_kept], img, err, errlen) < 0)
+        goto done;
+    for (int s = 0; s < SGI_STARTS; s++)
+        c->passes[s] = st[s].passes;
+    c->passes_kept = st[c->start_kept].kept;
     if (c->passes_kept) {
-        coded *k = &out[c->start_kept];
+        coded *k = &st[c->start_kept].out;
         free(*stream);
         *stream = k->s, *len = k->len, *code = k->code;
         k->s = NULL;
@@ -184,7 +202,7 @@ done:
     c->seconds = sgi_seconds() - t0;
     gim_free(&zero.dec);
     for (int s = 0; s < SGI_STARTS; s++)
-        coded_free(&out[s]);
+        coded_free(&st[s].out);
     free(img);
     return rc;
 }

@@ -23,7 +23,7 @@
 #include "sgi_encoder.h"
 #include "sgi_mesh.h"
 
-#define SGI_PASSES 2     /* reprojection passes, by default from a mesh */
+#define SGI_PASSES 3     /* reprojection passes, by default from a mesh */
 #define SGI_MAX_PASSES 4
 /* A pass codes each decoded sample's nearest point of the surface moved on
  * by this share of the way from the sample to it: the coding falls short
@@ -45,6 +45,10 @@
  * against 68.93 -> 69.02).  Both starts are coded and the closer kept. */
 #define SGI_REPROJECT_HALF 0.5
 enum { SGI_START_WHOLE, SGI_START_HALF, SGI_STARTS };
+/* passes coded from both starts; the closer start then goes on alone (the
+ * third pass from both starts kept the same streams on ten meshes at 1.5 /
+ * 3 / 12 KB, for a pass more per candidate) */
+#define SGI_RACE_PASSES 2
 
 typedef struct {
     int passes[SGI_STARTS]; /* passes coded from each start */
@@ -69,8 +73,9 @@ int sgi_reproject(const sgi_trimesh *m, const gim *g, float *xyz);
 
 /* The n x n image's stream *stream (coded with cp; *code its coding)
  * measured against surface m, then coded again from its reprojected
- * decode, pass after pass (`passes` at most from each start, none with 0),
- * the closest to m kept in *stream, *len and *code; r reports the passes.  The caller's
+ * decode, pass after pass (up to SGI_RACE_PASSES from each start, then up
+ * to `passes` from the closer one; none with 0), the closest to m kept in
+ * *stream, *len and *code; r reports the passes.  The caller's
  * image is left as it is: a reprojected image suits only the budget whose
  * decode made it (the camel's at 3 KB samples the mesh to 74.7 dB,
  * against 87.3 for the remesh).  0, or -1 with err (the kept stream

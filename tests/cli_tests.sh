@@ -9,7 +9,7 @@ trap 'rm -rf "$T"' EXIT
 # Under the sanitizers (SANITIZED=1, make sanitize) two encodes that check
 # what the encoder chooses, whose code the other mesh encodes run as well,
 # are left to the default tree: they cost a minute there.
-PLANNED=$([ -n "${SANITIZED:-}" ] && echo 157 || echo 162)
+PLANNED=$([ -n "${SANITIZED:-}" ] && echo 157 || echo 163)
 chooses() { [ -z "${SANITIZED:-}" ]; }
 pass=0
 fail=0
@@ -228,14 +228,20 @@ if echo "$line" | grep -q -- '--barrier 0.0002 --density 0.667 --normals 0.283:'
     fail=$((fail + 1)); echo "FAIL: --barrier at 400 bytes without --normals, not the budget's 0.283: $line"; fi
 # the half start: its first pass projects the decode of the stream's first
 # half and measures below the whole start's, the pass after it above every
-# pass of the whole start (68.45 -> 69.04 against 68.58 here), and that
-# stream is kept
+# pass of the whole start (63.67 -> 64.19 against 63.87 -> 63.99 here); it
+# is then the closer start and goes on alone, and its third pass is kept.
+# The whole start stops at the two passes both starts code, though its
+# second still gained.
 if chooses; then
     expect 0 "encode from the half start" "$BIN/sgi-encode" "$T/cow800.ply" -o "$T/cowh.sgi" \
-        --size 257 --bytes 8000 --barrier 2e-4 --normals 0.1 --rotations 1
+        --size 257 --bytes 4000 --barrier 2e-4 --normals 0.1 --rotations 1
     line=$(grep 'measured against the mesh' "$T/err")
-    if passes_ok "$line" && echo "$line" | grep -q 'pass 2 from the half kept'; then pass=$((pass + 1)); else
-        fail=$((fail + 1)); echo "FAIL: the half start's second pass not kept: $line"; fi
+    if passes_ok "$line" && echo "$line" | grep -q 'pass 3 from the half kept'; then pass=$((pass + 1)); else
+        fail=$((fail + 1)); echo "FAIL: the half start's third pass not kept: $line"; fi
+    whole=$(echo "$line" | sed 's/^sgi-encode: [^:]*: \(.*\), from the half.*/\1/' |
+        awk -F' -> ' '{print (NF == 3 && $3 + 0 > $2 + 0) ? "yes" : "no"}')
+    if [ "$whole" = yes ]; then pass=$((pass + 1)); else
+        fail=$((fail + 1)); echo "FAIL: the farther start not two passes, still gaining: $line"; fi
 fi
 expect 2 "too many passes" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow1.sgi" --reproject 5
 says "reproject takes 0 to 4 passes" "pass count range named"
