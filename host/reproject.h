@@ -45,9 +45,9 @@
  * against 68.93 -> 69.02).  Both starts are coded and the closer kept. */
 #define SGI_REPROJECT_HALF 0.5
 enum { SGI_START_WHOLE, SGI_START_HALF, SGI_STARTS };
-/* passes coded from both starts; the closer start then goes on alone (the
- * third pass from both starts kept the same streams on ten meshes at 1.5 /
- * 3 / 12 KB, for a pass more per candidate) */
+/* passes coded from both starts; the closer start then goes on alone (a
+ * third pass from both starts gave the same streams on the ten bench
+ * meshes at 1.5 / 3 / 12 KB, for a pass more per candidate) */
 #define SGI_RACE_PASSES 2
 
 typedef struct {
