@@ -102,7 +102,7 @@ static int code_pass(const sgi_trimesh *m, const gim *from, int n, const sgi_enc
 }
 
 /* One start's passes after pass 0 (zero): each projects the decode of the
- * closest stream so far (zero or *out), but the half start's first
+ * closest stream so far (zero or st->out), but the half start's first
  * projects the decode of the first half of zero's stream and is gone on
  * from whatever it measures.  st->passes counts those coded, st->kept the
  * one in *out (0: zero stays the closest), st->done says a pass came no
