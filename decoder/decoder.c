@@ -345,8 +345,9 @@ static void dequantize(state *s, unsigned l)
         q[t].step = sgi_step_q16(in->wavelet, depth, tr->band);
         if (tr->cls)
             q[t].step = sgi_step_normal_q16((uint32_t)q[t].step, in->normal_weight_q8);
-        q[t].before = cur->done ? 0 : t < cur->t ? cur->plane : cur->plane + 1;
-        q[t].split = !cur->done && t == cur->t;
+        /* pass 1 refines nothing: pass 0 refined every old coefficient */
+        q[t].before = cur->done ? 0 : cur->pass || t < cur->t ? cur->plane : cur->plane + 1;
+        q[t].split = !cur->done && !cur->pass && t == cur->t;
     }
     for (uint32_t y = 0; y < sc->m; y++)
         for (unsigned t = 0; t < sc->ntrees; t += 3) { /* a band's three trees */

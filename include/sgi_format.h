@@ -39,7 +39,7 @@ static inline void sgi_put32(uint8_t *p, uint32_t v)
 #define SGI_MAGIC0 'S'
 #define SGI_MAGIC1 'G'
 #define SGI_MAGIC2 'I'
-#define SGI_VERSION 2 /* format version this code writes and reads */
+#define SGI_VERSION 3 /* format version this code writes and reads */
 
 #define SGI_WAVELET_CDF97_FLAT 1 /* 9/7 image wavelet on the flat octahedron */
 #define SGI_WAVELET_BUTTERFLY 2  /* lifted Butterfly spherical wavelets (octahedron) */

@@ -10,8 +10,10 @@
 # every run gives the same count.  Streams: the 513x513 blob at 3 and 12 KB,
 # both wavelets, decoded to the 129x129 level.  With BASE (a git revision),
 # the decoder of that revision is measured the same way beside it (stages it
-# cannot mark are counted in the last one it marks); the checksums of both
-# must be equal to sgi-decode's.
+# cannot mark are counted in the last one it marks), on the same stream, or
+# where it cannot read this tree's format on the stream its own encoder
+# makes of the same image and budget; each checksum must equal sgi-decode's
+# (that revision's for its own stream).
 set -eu
 BIN=${1:-build/bin}
 BASE=${2:-}
@@ -33,7 +35,10 @@ image() {
 image . "$T/new.elf"
 if [ -n "$BASE" ]; then
     mkdir "$T/base"
-    git archive "$BASE" decoder include | tar -x -C "$T/base"
+    git archive "$BASE" | tar -x -C "$T/base"
+    echo "building the encoder and decoder of $BASE for comparison..." >&2
+    make -s -C "$T/base" BUILD=build build/bin/sgi-encode build/bin/sgi-decode build/bin/sgi-info \
+        >>"$T/build.log" 2>&1 || { cat "$T/build.log" >&2; exit 1; }
     # a base without the profiling hook gets it planted after the same calls
     # (and a last one before the image is handed out, for what they miss)
     grep -q SGI_PROFILE "$T/base/decoder/decoder.c" || sed -i \
@@ -57,12 +62,17 @@ echo "| decoder | stream | setup | scan | dequantize | frames | boundary | lifti
 echo "|---|---|---|---|---|---|---|---|---|---|"
 for wavelet in cdf97 butterfly; do
     for bytes in 3000 12000; do
-        "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/s.sgi" --bytes $bytes --wavelet $wavelet >/dev/null
-        level=$("$BIN/sgi-info" "$T/s.sgi" | sed -n "s/^grid .*, \([0-9]*\) levels.*/\1/p")
-        level=$((level - 2))
-        want=$("$BIN/sgi-decode" "$T/s.sgi" -o "$T/d.pfm" --level "$level" --checksum | awk '{print $NF}')
         for which in new base; do
             [ -f "$T/$which.elf" ] || continue
+            bin=$BIN
+            "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/s.sgi" --bytes $bytes --wavelet $wavelet >/dev/null
+            if [ $which = base ] && ! "$T/base/build/bin/sgi-info" "$T/s.sgi" >/dev/null 2>&1; then
+                bin=$T/base/build/bin # another format: the base's own stream
+                "$bin/sgi-encode" "$T/blob.pfm" -o "$T/s.sgi" --bytes $bytes --wavelet $wavelet >/dev/null
+            fi
+            level=$("$bin/sgi-info" "$T/s.sgi" | sed -n "s/^grid .*, \([0-9]*\) levels.*/\1/p")
+            level=$((level - 2))
+            want=$("$bin/sgi-decode" "$T/s.sgi" -o "$T/d.pfm" --level "$level" --checksum | awk '{print $NF}')
             run "$T/$which.elf" s.sgi "$level" >"$T/out" 2>&1 || { cat "$T/out" >&2; exit 1; }
             got=$(awk '/^checksum/ {print $2}' "$T/out")
             [ "$got" = "$want" ] || { echo "bench_m4: $which decoder's checksum $got, sgi-decode's $want" >&2; exit 1; }

@@ -5,7 +5,8 @@
 # The machine is shared and its speed drifts, so a time alone says little:
 # BASE's bench_decode is built in a scratch copy of that revision, and the
 # two are run in turn, three rounds of 30 decodes each, on the same streams
-# (both encoders make the same bytes; the checksums are compared).  The
+# (each bench_decode encodes its own; where BASE reads this tree's format
+# version, the two decoders' outputs on this tree's stream are compared).  The
 # table gives the best time of each over all rounds, and their ratio.
 set -eu
 BIN=${1:-build/bin}
@@ -18,9 +19,11 @@ if ! git rev-parse -q --verify "$BASE^{commit}" >/dev/null 2>&1; then
 fi
 echo "building the decoder of $BASE for comparison..." >&2
 git archive "$BASE" | tar -x -C "$T"
-make -s -C "$T" BUILD=build build/bin/bench_decode build/bin/sgi-decode >"$T/build.log" 2>&1 ||
+make -s -C "$T" BUILD=build build/bin/bench_decode build/bin/sgi-decode build/bin/sgi-encode >"$T/build.log" 2>&1 ||
     { cat "$T/build.log" >&2; exit 1; }
 OLD=$T/build/bin
+# version STREAM: its format version (header byte 3)
+version() { od -An -tu1 -j3 -N1 "$1" | tr -d ' '; }
 # best BIN BYTES WAVELET: the best 513x513 and 129x129 times of one run
 best() {
     "$1/bench_decode" "$2" 30 blob "$3" |
@@ -37,9 +40,12 @@ for wavelet in cdf97 butterfly; do
         done
         "$BIN/sgi-shape" blob -n 513 -o "$T/blob.pfm" >/dev/null
         "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/s.sgi" --bytes $bytes --wavelet $wavelet >/dev/null
-        a=$("$OLD/sgi-decode" "$T/s.sgi" -o "$T/d.pfm" --checksum 2>/dev/null)
-        b=$("$BIN/sgi-decode" "$T/s.sgi" -o "$T/d.pfm" --checksum 2>/dev/null)
-        [ "$a" = "$b" ] || { echo "bench_speed: the decoders differ on $wavelet $bytes B: $a / $b" >&2; exit 1; }
+        "$OLD/sgi-encode" "$T/blob.pfm" -o "$T/o.sgi" --bytes $bytes --wavelet $wavelet >/dev/null
+        if [ "$(version "$T/s.sgi")" = "$(version "$T/o.sgi")" ]; then # both read it: the same bits out
+            a=$("$OLD/sgi-decode" "$T/s.sgi" -o "$T/d.pfm" --checksum 2>/dev/null)
+            b=$("$BIN/sgi-decode" "$T/s.sgi" -o "$T/d.pfm" --checksum 2>/dev/null)
+            [ "$a" = "$b" ] || { echo "bench_speed: the decoders differ on $wavelet $bytes B: $a / $b" >&2; exit 1; }
+        fi
         awk -v s="$wavelet, $bytes B" '
             { if (!($1 in f) || $2 < f[$1]) f[$1] = $2; if (!($1 in l) || $3 < l[$1]) l[$1] = $3 }
             END { printf "| %s | %.2f ms | %.2f ms | %.2f | %.2f ms | %.2f ms | %.2f |\n", s,
@@ -47,4 +53,4 @@ for wavelet in cdf97 butterfly; do
     done
 done
 echo
-echo "(best of 3 x 30 decodes each, alternating; \`sh tools/bench_speed.sh $BIN $BASE\`; the output of both is the same, checked by checksum)"
+echo "(best of 3 x 30 decodes each, alternating; \`sh tools/bench_speed.sh $BIN $BASE\`; each decodes its own encoder's stream of the blob at that budget, and where the two formats are the same both outputs of this tree's stream are checked equal by checksum)"

@@ -66,6 +66,7 @@ void sgi_scan_start(sgi_scan *sc)
     }
     c->plane = (int8_t)(sc->nplanes - 1);
     c->t = 0;
+    c->pass = 0;
     c->s = sc->tree[0].root;
     c->morton = 0;
     c->pending_sign = 0;

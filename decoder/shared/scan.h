@@ -4,10 +4,16 @@
  * A packet holds one wavelet level: the low band of the coarsest level
  * (three trees: x, y, z) or the three detail bands of a finer level (nine
  * trees: HL, LH, HH, each with its normal, then its two tangential
- * components).  From the top bit plane down, each tree is walked as a
- * quadtree in Morton order: a node not yet known to hold a significant
- * coefficient costs one "significant now?" symbol and is skipped if not; a
- * leaf costs a significance symbol (then a sign) or a refinement symbol.
+ * components).  From the top bit plane down, each plane in two passes over
+ * the trees, each tree walked as a quadtree in Morton order (as EBCOT's
+ * fractional bit planes, so that a cut inside a plane keeps the bits worth
+ * most): pass 0 codes the 2x2 groups of leaves that already hold a
+ * significant coefficient (refinements, and significances likely to be
+ * 1), pass 1 finds the rest through the quadtree, where a node not yet
+ * known to hold a significant coefficient costs one "significant now?"
+ * symbol and is skipped if not.  A symbol whose answer is implied (the
+ * last of four siblings when the other three said no) is not coded
+ * (docs/FORMAT.md, 4.2).
  *
  * During the scan the coefficient buffer holds sign-magnitude values: bit 31
  * the sign, bit 30 a quadtree node flag (each node owns one coefficient to
@@ -68,6 +74,7 @@ typedef struct {
 typedef struct {
     int8_t plane;
     uint8_t t;
+    uint8_t pass; /* within the plane: 0 the old groups, 1 the rest (scan_walk.h) */
     uint8_t s;
     uint8_t pending_sign;
     uint8_t done;

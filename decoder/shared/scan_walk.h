@@ -131,11 +131,65 @@ SGI_ALWAYS_INLINE unsigned sgi_walk_refine_context(const sgi_walk_tree *g, uint3
     return SGI_CTX_REF + (first * 2 + sgi_walk_any_neighbour(g, u, v, inside, c)) * 2 + g->cls;
 }
 
+/* Whether the 2x2 group of leaves holding (u, v) has a coefficient that was
+ * significant before plane `plane` (its magnitude has a bit above it): an
+ * old group.  A plane codes the old groups first (pass 0: the refinements
+ * and the likeliest significances), then the rest through the quadtree
+ * (pass 1).  No coefficient becomes old during a plane, so both passes,
+ * and a walk resumed inside either, agree on it.  (A group with a flag is
+ * old exactly when its flag was set at an earlier plane, which is how the
+ * walk tells it where it arrives at the group's node.) */
+SGI_ALWAYS_INLINE int sgi_walk_group_old(const sgi_walk_tree *g, uint32_t u, uint32_t v, int plane)
+{
+    uint32_t u0 = u & ~1u, v0 = v & ~1u;
+    const int32_t *c = g->buf + g->base + u0 * g->du + v0 * g->dv;
+    uint32_t any = (uint32_t)c[0];
+    int r = u0 + 1 < g->w, d = v0 + 1 < g->h;
+    if (r)
+        any |= (uint32_t)c[g->du];
+    if (d)
+        any |= (uint32_t)c[g->dv];
+    if (r && d)
+        any |= (uint32_t)c[g->du + g->dv];
+    return ((any & SGI_SM_MAG) >> (plane + 1)) != 0;
+}
+
 /* The walk's position: the node's Morton index, level and first leaf */
 typedef struct {
     uint32_t morton, u, v;
     unsigned s;
 } sgi_walk_pos;
+
+/* A node keeps its flag in its top-right child's first coefficient, else
+ * its bottom-left one's (distinct for all nodes); a node with neither
+ * inside the band has no flag and is always entered. */
+#define SGI_WALK_NO_FLAG 0xFFFFFFFFu
+SGI_ALWAYS_INLINE uint32_t sgi_walk_flag_at(const sgi_walk_tree *g, uint32_t u, uint32_t v,
+                                           unsigned s)
+{
+    uint32_t half = 1u << (s - 1);
+    if (u + half < g->w)
+        return g->base + (u + half) * g->du + v * g->dv;
+    if (v + half < g->h)
+        return g->base + u * g->du + (v + half) * g->dv;
+    return SGI_WALK_NO_FLAG;
+}
+
+/* Whether the node at p is the last of its parent's four and the other
+ * three are not flagged.  In pass 1 the parent holds a coefficient
+ * significant at this plane (it was flagged in this pass, or earlier with
+ * a flagged child already), so then that node is flagged without a symbol.
+ * The three lie up and left of it, inside the band, each with a flag. */
+SGI_ALWAYS_INLINE int sgi_walk_node_is_known(const sgi_walk_tree *g, const sgi_walk_pos *p)
+{
+    if (p->s >= g->root || ((p->morton >> (2u * p->s)) & 3u) != 3u)
+        return 0;
+    uint32_t h = 1u << p->s, u = p->u, v = p->v;
+    uint32_t any = (uint32_t)g->buf[sgi_walk_flag_at(g, u - h, v - h, p->s)] |
+                   (uint32_t)g->buf[sgi_walk_flag_at(g, u, v - h, p->s)] |
+                   (uint32_t)g->buf[sgi_walk_flag_at(g, u - h, v, p->s)];
+    return !(any & SGI_SM_FLAG);
+}
 
 /* Past the subtree at p to the next node in pre-order: the Morton index
  * steps by 4^s, its base-4 digits carry upwards; the next node's level is
@@ -156,13 +210,27 @@ SGI_ALWAYS_INLINE void sgi_walk_skip(sgi_walk_pos *p, unsigned root)
     p->s = k;
 }
 
+/* Whether the leaf at (u, v), c, is the last of its 2x2 group and the
+ * other three are insignificant.  Every group pass 1 codes was just found
+ * to hold a coefficient significant at this plane (a group found at an
+ * earlier plane is old, and pass 1 leaves it alone), so that leaf is
+ * significant without a symbol. */
+SGI_ALWAYS_INLINE int sgi_walk_last_is_known(const sgi_walk_tree *g, uint32_t u, uint32_t v,
+                                            const int32_t *c)
+{
+    if (!(u & v & 1u))
+        return 0;
+    int32_t du = (int32_t)g->du, dv = (int32_t)g->dv;
+    return (((uint32_t)c[-du] | (uint32_t)c[-dv] | (uint32_t)c[-du - dv]) & SGI_SM_MAG) == 0;
+}
+
 /* One leaf at (u, v): its refinement bit, or its significance and then its
  * sign; 0 when done with it, -1 when fn stopped (*pending then says
  * whether between significance and sign).  q->s and q->morton are the
  * caller's to set. */
 SGI_SPEED_INLINE int sgi_walk_leaf(const sgi_scan *sc, const sgi_tree *tr, const sgi_walk_tree *g,
-                                    uint32_t u, uint32_t v, int plane, int *pending, sgi_ctx *ctx,
-                                    sgi_symbol_fn fn, void *io, sgi_question *q)
+                                    uint32_t u, uint32_t v, int plane, unsigned pass, int *pending,
+                                    sgi_ctx *ctx, sgi_symbol_fn fn, void *io, sgi_question *q)
 {
     int inside = sgi_walk_inside(g, u, v);
     /* boundary copies lie on the band's edges */
@@ -181,7 +249,7 @@ SGI_SPEED_INLINE int sgi_walk_leaf(const sgi_scan *sc, const sgi_tree *tr, const
         *c = (int32_t)(x | ((uint32_t)bit << plane)); /* no branch: the bit is as good as random */
         return 0;
     }
-    if (!*pending) {
+    if (!*pending && !(pass && sgi_walk_last_is_known(g, u, v, c))) {
         q->kind = SGI_Q_SIG;
         bit = fn(io, &ctx[sgi_walk_sig_context(g, u, v, inside, c, tr->comp)], q);
         if (bit <= 0)
@@ -206,7 +274,7 @@ SGI_ALWAYS_INLINE int sgi_scan_walk(sgi_scan *sc, sgi_symbol_fn fn, void *io)
         return 1;
     sgi_ctx *ctx = cur->ctx;
     int plane = cur->plane, pending = cur->pending_sign;
-    unsigned t = cur->t;
+    unsigned t = cur->t, pass = cur->pass;
     sgi_walk_pos p = {cur->morton, sgi_morton_compact(cur->morton),
                       sgi_morton_compact(cur->morton >> 1), cur->s};
     const sgi_tree *tr = &sc->tree[t];
@@ -215,9 +283,10 @@ SGI_ALWAYS_INLINE int sgi_scan_walk(sgi_scan *sc, sgi_symbol_fn fn, void *io)
     sgi_question q;
     for (;;) {
         if (p.morton >> (2u * g.root)) { /* the tree is done: the next, or the next plane */
-            if (++t == sc->ntrees) {
+            if (++t == sc->ntrees) { /* the plane's next pass, or the next plane */
                 t = 0;
-                if (--plane < 0)
+                pass ^= 1u;
+                if (!pass && --plane < 0)
                     break;
             }
             tr = &sc->tree[t];
@@ -236,41 +305,49 @@ SGI_ALWAYS_INLINE int sgi_scan_walk(sgi_scan *sc, sgi_symbol_fn fn, void *io)
         q.plane = (int8_t)plane;
         q.morton = p.morton;
         if (p.s == 0) { /* a leaf (the first of a group only where a walk resumes) */
-            if (sgi_walk_leaf(sc, tr, &g, u0, v0, plane, &pending, ctx, fn, io, &q) < 0)
+            if (sgi_walk_group_old(&g, u0, v0, plane) == (int)pass) { /* the other pass's */
+                sgi_walk_skip(&p, g.root);
+                continue;
+            }
+            if (sgi_walk_leaf(sc, tr, &g, u0, v0, plane, pass, &pending, ctx, fn, io, &q) < 0)
                 break;
             sgi_walk_skip(&p, g.root);
             continue;
         }
-        /* a node keeps its flag in its top-right child's first coefficient,
-         * else its bottom-left one's (distinct for all nodes); a node with
-         * neither inside the band has no flag and is always entered */
-        uint32_t half = 1u << (p.s - 1), fi;
-        if (u0 + half < g.w)
-            fi = g.base + (u0 + half) * g.du + v0 * g.dv;
-        else if (v0 + half < g.h)
-            fi = g.base + u0 * g.du + (v0 + half) * g.dv;
-        else {
+        uint32_t fi = sgi_walk_flag_at(&g, u0, v0, p.s);
+        if (fi == SGI_WALK_NO_FLAG) { /* always entered */
             p.s--;
             continue;
         }
         uint32_t flag = (uint32_t)g.buf[fi];
         if (!(flag & SGI_SM_FLAG)) {
-            q.kind = SGI_Q_NODE;
-            q.index = fi;
-            int bit = fn(io, &ctx[SGI_CTX_NODE + (p.s > 10 ? 10 : p.s) * 2 + g.cls], &q);
-            if (bit < 0)
-                break;
-            if (!bit) {
+            if (!pass) { /* pass 0 only enters what earlier planes found */
                 sgi_walk_skip(&p, g.root);
                 continue;
             }
+            if (!sgi_walk_node_is_known(&g, &p)) {
+                q.kind = SGI_Q_NODE;
+                q.index = fi;
+                int bit = fn(io, &ctx[SGI_CTX_NODE + (p.s > 10 ? 10 : p.s) * 2 + g.cls], &q);
+                if (bit < 0)
+                    break;
+                if (!bit) {
+                    sgi_walk_skip(&p, g.root);
+                    continue;
+                }
+            }
             g.buf[fi] = (int32_t)(flag | SGI_SM_FLAG);
+        } else if (pass && p.s == 1) { /* a group found at an earlier plane: old */
+            sgi_walk_skip(&p, g.root);
+            continue;
         }
         if (p.s > 1 || v0 + 1 >= g.h || u0 + 1 >= g.w) {
             p.s--; /* enter */
             continue;
         }
-        /* a node of four leaves, all in the band: them in turn, then past it */
+        /* a node of four leaves, all in the band: them in turn, then past it
+         * (in pass 0 it was flagged at an earlier plane: old; in pass 1 just
+         * now: not old) */
         q.s = 0;
         unsigned j = 0;
         uint32_t u = u0, v = v0;
@@ -278,7 +355,7 @@ SGI_ALWAYS_INLINE int sgi_scan_walk(sgi_scan *sc, sgi_symbol_fn fn, void *io)
             q.morton = p.morton + j;
             u = u0 + (j & 1u);
             v = v0 + (j >> 1);
-            if (sgi_walk_leaf(sc, tr, &g, u, v, plane, &pending, ctx, fn, io, &q) < 0)
+            if (sgi_walk_leaf(sc, tr, &g, u, v, plane, pass, &pending, ctx, fn, io, &q) < 0)
                 break;
         }
         if (j < 4) { /* stopped at leaf j */
@@ -293,6 +370,7 @@ SGI_ALWAYS_INLINE int sgi_scan_walk(sgi_scan *sc, sgi_symbol_fn fn, void *io)
     int stopped = plane >= 0;
     cur->plane = (int8_t)(stopped ? plane : -1);
     cur->t = (uint8_t)t;
+    cur->pass = (uint8_t)pass;
     cur->s = (uint8_t)p.s;
     cur->morton = p.morton;
     cur->pending_sign = (uint8_t)pending;
