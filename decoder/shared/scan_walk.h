@@ -265,6 +265,64 @@ SGI_SPEED_INLINE int sgi_walk_leaf(const sgi_scan *sc, const sgi_tree *tr, const
     return 0;
 }
 
+/* The four groups of the height-2 node at p, which lies inside the band,
+ * in one loop instead of four turns of the walk's (the same symbols in the
+ * same order as the walk's own steps would ask).  Returns 0 when done with
+ * them, -1 when fn stopped, with p where the walk then stands (a group's
+ * node, or a leaf). */
+SGI_SPEED_INLINE int sgi_walk_four_groups(const sgi_scan *sc, const sgi_tree *tr,
+                                          const sgi_walk_tree *g, sgi_walk_pos *p, int plane,
+                                          unsigned pass, int *pending, sgi_ctx *ctx,
+                                          sgi_symbol_fn fn, void *io, sgi_question *q)
+{
+    uint32_t u0 = p->u, v0 = p->v, flagged = 0;
+    for (unsigned j = 0; j < 4; j++) {
+        uint32_t cu = u0 + 2u * (j & 1u), cv = v0 + (j & 2u), m = p->morton + 4u * j;
+        uint32_t fi = g->base + (cu + 1u) * g->du + cv * g->dv;
+        uint32_t flag = (uint32_t)g->buf[fi];
+        if (flag & SGI_SM_FLAG) { /* found at an earlier plane: old */
+            flagged = 1;
+            if (pass)
+                continue;
+        } else {
+            if (!pass)
+                continue;
+            /* the last group when the other three said no: known */
+            if (j < 3 || flagged) {
+                q->kind = SGI_Q_NODE;
+                q->s = 1;
+                q->morton = m;
+                q->index = fi;
+                int bit = fn(io, &ctx[SGI_CTX_NODE + 2 + g->cls], q);
+                if (bit < 0) {
+                    p->morton = m;
+                    p->u = cu;
+                    p->v = cv;
+                    p->s = 1;
+                    return -1;
+                }
+                if (!bit)
+                    continue;
+            }
+            flagged = 1;
+            g->buf[fi] = (int32_t)(flag | SGI_SM_FLAG);
+        }
+        q->s = 0;
+        for (unsigned k = 0; k < 4; k++) {
+            q->morton = m + k;
+            uint32_t u = cu + (k & 1u), v = cv + (k >> 1);
+            if (sgi_walk_leaf(sc, tr, g, u, v, plane, pass, pending, ctx, fn, io, q) < 0) {
+                p->morton = m + k;
+                p->u = u;
+                p->v = v;
+                p->s = 0;
+                return -1;
+            }
+        }
+    }
+    return 0;
+}
+
 /* Walk until the stream ends (returns 1) or fn stops (0), from the cursor,
  * which holds where the walk stands when it returns. */
 SGI_ALWAYS_INLINE int sgi_scan_walk(sgi_scan *sc, sgi_symbol_fn fn, void *io)
@@ -338,6 +396,12 @@ SGI_ALWAYS_INLINE int sgi_scan_walk(sgi_scan *sc, sgi_symbol_fn fn, void *io)
             }
             g.buf[fi] = (int32_t)(flag | SGI_SM_FLAG);
         } else if (pass && p.s == 1) { /* a group found at an earlier plane: old */
+            sgi_walk_skip(&p, g.root);
+            continue;
+        }
+        if (p.s == 2 && u0 + 4 <= g.w && v0 + 4 <= g.h) {
+            if (sgi_walk_four_groups(sc, tr, &g, &p, plane, pass, &pending, ctx, fn, io, &q) < 0)
+                break;
             sgi_walk_skip(&p, g.root);
             continue;
         }
