@@ -329,8 +329,9 @@ static void dequantize_row(const state *s, const sgi_tree *tree, const tree_quan
  * components for the detail bands); boundary copies become 0.  A value's
  * lowest bit plane is the cursor's for the coefficients the cursor has
  * passed (earlier tree, or same tree and smaller Morton index), one more for
- * the others.  Row by row of the level grid, all the bands' coefficients on
- * a row while it is in the cache. */
+ * the others; in a plane's second pass, the cursor's for all (the first
+ * refined every old coefficient).  Row by row of the level grid, all the
+ * bands' coefficients on a row while it is in the cache. */
 static void dequantize(state *s, unsigned l)
 {
     sgi_scan *sc = &s->scan;
