@@ -265,6 +265,29 @@ SGI_SPEED_INLINE int sgi_walk_leaf(const sgi_scan *sc, const sgi_tree *tr, const
     return 0;
 }
 
+/* The four leaves of the group whose first leaf is (u0, v0), Morton index
+ * m, all inside the band; 0 when done, -1 when fn stopped, with *p at the
+ * leaf where the walk then stands. */
+SGI_ALWAYS_INLINE int sgi_walk_group(const sgi_scan *sc, const sgi_tree *tr, const sgi_walk_tree *g,
+                                     sgi_walk_pos *p, uint32_t m, uint32_t u0, uint32_t v0,
+                                     int plane, unsigned pass, int *pending, sgi_ctx *ctx,
+                                     sgi_symbol_fn fn, void *io, sgi_question *q)
+{
+    q->s = 0;
+    for (unsigned j = 0; j < 4; j++) {
+        q->morton = m + j;
+        uint32_t u = u0 + (j & 1u), v = v0 + (j >> 1);
+        if (sgi_walk_leaf(sc, tr, g, u, v, plane, pass, pending, ctx, fn, io, q) < 0) {
+            p->morton = m + j;
+            p->u = u;
+            p->v = v;
+            p->s = 0;
+            return -1;
+        }
+    }
+    return 0;
+}
+
 /* The four groups of the height-2 node at p, which lies inside the band,
  * in one loop instead of four turns of the walk's (the same symbols in the
  * same order as the walk's own steps would ask).  Returns 0 when done with
@@ -307,18 +330,8 @@ SGI_SPEED_INLINE int sgi_walk_four_groups(const sgi_scan *sc, const sgi_tree *tr
             flagged = 1;
             g->buf[fi] = (int32_t)(flag | SGI_SM_FLAG);
         }
-        q->s = 0;
-        for (unsigned k = 0; k < 4; k++) {
-            q->morton = m + k;
-            uint32_t u = cu + (k & 1u), v = cv + (k >> 1);
-            if (sgi_walk_leaf(sc, tr, g, u, v, plane, pass, pending, ctx, fn, io, q) < 0) {
-                p->morton = m + k;
-                p->u = u;
-                p->v = v;
-                p->s = 0;
-                return -1;
-            }
-        }
+        if (sgi_walk_group(sc, tr, g, p, m, cu, cv, plane, pass, pending, ctx, fn, io, q) < 0)
+            return -1;
     }
     return 0;
 }
@@ -412,23 +425,8 @@ SGI_ALWAYS_INLINE int sgi_scan_walk(sgi_scan *sc, sgi_symbol_fn fn, void *io)
         /* a node of four leaves, all in the band: them in turn, then past it
          * (in pass 0 it was flagged at an earlier plane: old; in pass 1 just
          * now: not old) */
-        q.s = 0;
-        unsigned j = 0;
-        uint32_t u = u0, v = v0;
-        for (; j < 4; j++) {
-            q.morton = p.morton + j;
-            u = u0 + (j & 1u);
-            v = v0 + (j >> 1);
-            if (sgi_walk_leaf(sc, tr, &g, u, v, plane, pass, &pending, ctx, fn, io, &q) < 0)
-                break;
-        }
-        if (j < 4) { /* stopped at leaf j */
-            p.morton += j;
-            p.u = u;
-            p.v = v;
-            p.s = 0;
+        if (sgi_walk_group(sc, tr, &g, &p, p.morton, u0, v0, plane, pass, &pending, ctx, fn, io, &q) < 0)
             break;
-        }
         sgi_walk_skip(&p, g.root);
     }
     int stopped = plane >= 0;
