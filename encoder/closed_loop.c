@@ -104,3 +104,30 @@ int sgi_decoder_frames(double *img, const double *wave, const uint8_t *stream, s
     free(icoarse);
     return 0;
 }
+
+int sgi_decoded_extent(const double *orig, const uint8_t *stream, size_t len, int n, double ratio[3])
+{
+    int32_t *buf = malloc(SGI_DECODER_BUFFER_SIZE(n));
+    if (!buf)
+        return -1;
+    sgi_decoder d;
+    sgi_image im;
+    sgi_decoder_init(&d, buf, SGI_DECODER_BUFFER_SIZE(n), SGI_LEVEL_FINEST);
+    sgi_decoder_feed(&d, stream, len);
+    sgi_decoder_finish(&d, &im);
+    double lo[2][3], hi[2][3];
+    for (int c = 0; c < 3; c++)
+        lo[0][c] = lo[1][c] = INFINITY, hi[0][c] = hi[1][c] = -INFINITY;
+    for (size_t i = 0; i < (size_t)n * (size_t)n; i++)
+        for (int c = 0; c < 3; c++) {
+            double o = orig[3 * i + (size_t)c], v = im.samples[3 * i + (size_t)c];
+            lo[0][c] = fmin(lo[0][c], o), hi[0][c] = fmax(hi[0][c], o);
+            lo[1][c] = fmin(lo[1][c], v), hi[1][c] = fmax(hi[1][c], v);
+        }
+    for (int c = 0; c < 3; c++) {
+        double e = hi[0][c] - lo[0][c];
+        ratio[c] = e > 0 ? (hi[1][c] - lo[1][c]) / e : 1;
+    }
+    free(buf);
+    return 0;
+}

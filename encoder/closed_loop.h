@@ -20,6 +20,12 @@
  * memory. */
 double sgi_surface_error(const double *orig, const uint8_t *stream, size_t len, int n);
 
+/* The extent of `stream`'s decode along each axis, as a fraction of the
+ * extent of `orig` (the image in coordinate units): what tells a shape
+ * from the point or segment a too small budget decodes to.  0, or -1 when
+ * out of memory. */
+int sgi_decoded_extent(const double *orig, const uint8_t *stream, size_t len, int n, double ratio[3]);
+
 /* Closed-loop frames: img = wave (the transform with its details in x, y,
  * z) with every detail put into the frame a decoder of `stream` computes
  * from the coarse level it decodes, instead of the exact coarse level's

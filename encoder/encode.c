@@ -338,8 +338,10 @@ static int code_wavelet(coding *cd, unsigned wavelet, unsigned wq8, search *se)
     return 0;
 }
 
-int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint8_t **out,
-                     size_t *out_len, sgi_encode_stats *stats, char *err, size_t errlen)
+/* The coding of one image to one budget (sgi_encode_image checks what it
+ * decodes to); *orig_out, if not NULL, gets the image in coordinate units. */
+static int encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint8_t **out,
+                        size_t *out_len, sgi_encode_stats *stats, double **orig_out, char *err, size_t errlen)
 {
     sgi_encode_stats dummy;
     if (!stats)
@@ -407,6 +409,10 @@ int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint
     *out = se.best;
     *out_len = se.best_len;
     se.best = NULL;
+    if (orig_out) {
+        *orig_out = orig;
+        orig = NULL;
+    }
     rc = 0;
 done:
     for (int l = 0; l < np; l++)
@@ -418,4 +424,82 @@ done:
     free(wave);
     free(img);
     return rc;
+}
+
+/* a budget decodes to a shape when it keeps this much of its extent along
+ * every axis; far below, it is a point or a segment */
+#define MIN_EXTENT 0.5
+
+static int keeps_extent(const double r[3])
+{
+    return r[0] >= MIN_EXTENT && r[1] >= MIN_EXTENT && r[2] >= MIN_EXTENT;
+}
+
+/* whether a budget codes the image to a shape, coded as plainly as the
+ * encoder can (no search): 1, 0, or -1 with err */
+static int budget_works(const float *xyz, int n, const sgi_encode_params *prm, size_t bytes, char *err,
+                        size_t errlen)
+{
+    sgi_encode_params p = *prm;
+    p.max_bytes = bytes;
+    p.search = 0;
+    uint8_t *s = NULL;
+    size_t len;
+    double *orig = NULL, r[3];
+    sgi_encode_stats st;
+    char e[256];
+    int rc = encode_image(xyz, n, &p, &s, &len, &st, &orig, e, sizeof e);
+    if (rc == 0)
+        rc = sgi_decoded_extent(orig, s, len, n, r) < 0 ? fail(err, errlen, "out of memory") : keeps_extent(r);
+    else
+        rc = 0; /* below the header: does not work */
+    free(s);
+    free(orig);
+    return rc;
+}
+
+/* The smallest budget past `below` (which does not work) that codes the
+ * image to a shape: up by a fifth until one works, then halved back. */
+static size_t smallest_budget(const float *xyz, int n, const sgi_encode_params *prm, size_t below)
+{
+    size_t lo = below, hi = below;
+    int w = 0;
+    char err[256];
+    while (!w && hi < SGI_MAX_PAYLOAD_BYTES / 2) {
+        lo = hi;
+        hi = hi + hi / 5 + 4;
+        if ((w = budget_works(xyz, n, prm, hi, err, sizeof err)) < 0)
+            return 0;
+    }
+    while (w && hi - lo > 1) {
+        size_t mid = lo + (hi - lo) / 2;
+        if ((w = budget_works(xyz, n, prm, mid, err, sizeof err)) < 0)
+            return 0;
+        *(w ? &hi : &lo) = mid;
+        w = 1;
+    }
+    return hi;
+}
+
+int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint8_t **out,
+                     size_t *out_len, sgi_encode_stats *stats, char *err, size_t errlen)
+{
+    double *orig = NULL, r[3];
+    if (encode_image(xyz, n, prm, out, out_len, stats, &orig, err, errlen) < 0)
+        return -1;
+    int rc = sgi_decoded_extent(orig, *out, *out_len, n, r);
+    free(orig);
+    if (rc < 0)
+        return fail(err, errlen, "out of memory");
+    if (keeps_extent(r))
+        return 0;
+    free(*out);
+    *out = NULL;
+    size_t need = smallest_budget(xyz, n, prm, prm->max_bytes);
+    int axes = (r[0] >= MIN_EXTENT) + (r[1] >= MIN_EXTENT) + (r[2] >= MIN_EXTENT);
+    return fail(err, errlen,
+                "a budget of %zu bytes decodes this shape to %s (%.2f, %.2f and %.2f of its extent along x, "
+                "y and z); the smallest budget that keeps half its extent along every axis is %zu bytes",
+                prm->max_bytes, axes == 0 ? "a point" : axes == 1 ? "a segment" : "a flat patch", r[0], r[1], r[2],
+                need);
 }

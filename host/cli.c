@@ -5,7 +5,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <signal.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "sgi_decoder.h"
 
@@ -34,65 +36,218 @@ int cli_need_in_out(const char *tool, const char *in, const char *out, void (*us
     return cli_refuse_overwrite(tool, in, out) ? CLI_USAGE : 0;
 }
 
-uint8_t *cli_read_file(const char *path, size_t *len, size_t max, char *err, size_t errlen)
+uint8_t *cli_read_stream(const char *path, size_t *len, char *err, size_t errlen)
 {
     FILE *f = fopen(path, "rb");
     if (!f) {
         snprintf(err, errlen, "%s: %s", path, strerror(errno));
         return NULL;
     }
-    size_t cap = 65536, n = 0;
-    uint8_t *buf = malloc(cap);
-    while (buf) {
-        size_t got = fread(buf + n, 1, cap - n, f);
-        n += got;
-        if (got == 0)
-            break;
-        if (n > max) {
-            snprintf(err, errlen, "%s: larger than %zu bytes", path, max);
-            free(buf);
-            fclose(f);
-            return NULL;
-        }
-        if (n == cap) {
-            uint8_t *nb = realloc(buf, cap * 2);
-            if (!nb) {
-                free(buf);
-                buf = NULL;
-                break;
-            }
-            buf = nb;
-            cap *= 2;
-        }
-    }
-    if (!buf || ferror(f)) {
-        snprintf(err, errlen, "%s: %s", path, buf ? strerror(errno) : "out of memory");
-        free(buf);
+    /* the head: the header is at most this long, and says how long the
+     * stream is; no more than that is read */
+    uint8_t head[SGI_HDR_MAX_SIZE];
+    size_t n = fread(head, 1, sizeof head, f), want = n;
+    sgi_info info;
+    sgi_status st = sgi_read_header(head, n, &info);
+    if (st == SGI_OK)
+        want = (size_t)info.header_bytes + info.payload_bytes;
+    else if (st != SGI_NEED_MORE || n == sizeof head) {
+        snprintf(err, errlen, "%s: %s", path, sgi_status_str(st));
         fclose(f);
         return NULL;
     }
+    /* one byte more than declared, to see trailing bytes */
+    uint8_t *buf = malloc(want + 1);
+    if (!buf) {
+        snprintf(err, errlen, "%s: out of memory", path);
+        fclose(f);
+        return NULL;
+    }
+    memcpy(buf, head, n < want + 1 ? n : want + 1);
+    if (n < want + 1)
+        n += fread(buf + n, 1, want + 1 - n, f);
+    int bad = ferror(f);
     fclose(f);
+    if (bad) {
+        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+        free(buf);
+        return NULL;
+    }
     *len = n;
     return buf;
 }
 
+/* ---- outputs: written beside their path, renamed onto it when complete ----
+ * Each output is a temporary file in its own directory (so that rename is
+ * atomic) until it is whole; a failure, an exit before the commit or a
+ * fatal signal removes it, and an existing file at the path stays as it
+ * was.  The table is static so that a signal handler can walk it. */
+enum { MAX_OUTPUTS = 8, PATH_BYTES = 4096 };
+typedef struct {
+    FILE *f;
+    int waiting; /* complete, waiting for cli_commit_outputs */
+    char path[PATH_BYTES], tmp[PATH_BYTES + 256];
+} output;
+static output outputs[MAX_OUTPUTS];
+static volatile sig_atomic_t noutputs;
+static int deferred;
+
+static void remove_unfinished(void)
+{
+    for (int i = 0; i < noutputs; i++)
+        if (outputs[i].tmp[0])
+            unlink(outputs[i].tmp);
+}
+
+static void on_fatal_signal(int sig)
+{
+    remove_unfinished();
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+static void guard_outputs(void)
+{
+    static int done;
+    if (done++)
+        return;
+    atexit(remove_unfinished);
+    static const int fatal[] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE};
+    for (size_t i = 0; i < sizeof fatal / sizeof fatal[0]; i++)
+        signal(fatal[i], on_fatal_signal);
+    /* past a file size limit a write fails (EFBIG) rather than killing us */
+    signal(SIGXFSZ, SIG_IGN);
+}
+
+/* the directory of path, into dir */
+static void dir_of(const char *path, char *dir, size_t len)
+{
+    const char *slash = strrchr(path, '/');
+    if (!slash)
+        snprintf(dir, len, ".");
+    else if (slash == path)
+        snprintf(dir, len, "/");
+    else
+        snprintf(dir, len, "%.*s", (int)(slash - path), path);
+}
+
+int cli_check_output(const char *path, char *err, size_t errlen)
+{
+    char dir[PATH_BYTES];
+    struct stat st;
+    if (strlen(path) + 16 >= PATH_BYTES) {
+        snprintf(err, errlen, "%.64s...: path too long", path);
+        return -1;
+    }
+    dir_of(path, dir, sizeof dir);
+    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
+        snprintf(err, errlen, "%s: the directory %s does not exist", path, dir);
+        return -1;
+    }
+    if (access(dir, W_OK | X_OK) != 0) {
+        snprintf(err, errlen, "%s: cannot write in %s: %s", path, dir, strerror(errno));
+        return -1;
+    }
+    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {
+        snprintf(err, errlen, "%s: is a directory", path);
+        return -1;
+    }
+    return 0;
+}
+
 FILE *cli_create(const char *path, char *err, size_t errlen)
 {
-    FILE *f = fopen(path, "wb");
-    if (!f)
+    guard_outputs();
+    if (cli_check_output(path, err, errlen) < 0)
+        return NULL;
+    if (noutputs == MAX_OUTPUTS) {
+        snprintf(err, errlen, "%s: too many outputs", path);
+        return NULL;
+    }
+    output *o = &outputs[noutputs];
+    char dir[PATH_BYTES];
+    dir_of(path, dir, sizeof dir);
+    const char *base = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
+    snprintf(o->tmp, sizeof o->tmp, "%s/.%.200s.XXXXXX", dir, base);
+    snprintf(o->path, sizeof o->path, "%s", path);
+    o->waiting = 0;
+    noutputs++; /* before the file exists, so that a signal finds its name */
+    int fd = mkstemp(o->tmp);
+    mode_t mask = umask(0);
+    umask(mask);
+    if (fd < 0 || fchmod(fd, 0666 & ~mask) != 0 || !(o->f = fdopen(fd, "wb"))) {
         snprintf(err, errlen, "%s: %s", path, strerror(errno));
-    return f;
+        if (fd >= 0)
+            close(fd);
+        if (fd >= 0)
+            unlink(o->tmp);
+        o->tmp[0] = 0;
+        return NULL;
+    }
+    return o->f;
+}
+
+static output *output_of(FILE *f)
+{
+    for (int i = 0; i < noutputs; i++)
+        if (outputs[i].f == f)
+            return &outputs[i];
+    return NULL;
+}
+
+/* the temporary file onto its path; 0 or -1 */
+static int commit(output *o, char *err, size_t errlen)
+{
+    if (rename(o->tmp, o->path) != 0) {
+        snprintf(err, errlen, "%s: %s", o->path, strerror(errno));
+        unlink(o->tmp);
+        o->tmp[0] = 0;
+        return -1;
+    }
+    o->tmp[0] = 0;
+    o->waiting = 0;
+    return 0;
 }
 
 int cli_close_written(FILE *f, int ok, const char *path, char *err, size_t errlen)
 {
-    if (fclose(f) != 0)
+    output *o = output_of(f);
+    if (fflush(f) != 0 || ferror(f))
         ok = 0;
+    int saved = errno;
+    if (fclose(f) != 0)
+        ok = 0, saved = errno;
+    if (o)
+        o->f = NULL;
     if (!ok) {
-        snprintf(err, errlen, "%s: write failed: %s", path, strerror(errno));
+        snprintf(err, errlen, "%s: write failed: %s", path, strerror(saved ? saved : EIO));
+        if (o && o->tmp[0]) {
+            unlink(o->tmp);
+            o->tmp[0] = 0;
+        }
         return -1;
     }
-    return 0;
+    if (!o)
+        return 0;
+    if (deferred) {
+        o->waiting = 1;
+        return 0;
+    }
+    return commit(o, err, errlen);
+}
+
+void cli_defer_outputs(void)
+{
+    deferred = 1;
+}
+
+int cli_commit_outputs(char *err, size_t errlen)
+{
+    int rc = 0;
+    for (int i = 0; i < noutputs; i++)
+        if (outputs[i].waiting && outputs[i].tmp[0] && commit(&outputs[i], err, errlen) < 0)
+            rc = -1;
+    return rc;
 }
 
 int cli_write_file(const char *path, const uint8_t *data, size_t len, char *err, size_t errlen)

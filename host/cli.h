@@ -18,14 +18,30 @@ int cli_same_file(const char *a, const char *b);
  * would overwrite the input `in`. */
 int cli_refuse_overwrite(const char *tool, const char *in, const char *out);
 
-/* Read a whole file (malloc'd); NULL with a message in err. */
-uint8_t *cli_read_file(const char *path, size_t *len, size_t max, char *err, size_t errlen);
+/* Read an sgi stream: its header first, then no more than the header
+ * declares and one byte (to show trailing bytes), so that a huge or
+ * endless file is refused at its head.  A file shorter than its header
+ * says is returned as it is (a prefix).  NULL with a message in err. */
+uint8_t *cli_read_stream(const char *path, size_t *len, char *err, size_t errlen);
 
-/* Open a file for writing (NULL with a message in err), and close one
- * after writing it: `ok` says whether every write succeeded; returns 0, or
- * -1 with a message when a write or the close failed. */
+/* Outputs.  cli_create opens a temporary file beside `path` (NULL with a
+ * message in err); cli_close_written closes it, `ok` saying whether every
+ * write succeeded, and renames it onto `path` (0), or removes it (-1 with
+ * a message).  Until the rename, an existing file at `path` stays as it
+ * was; an exit or a fatal signal before it removes the temporary file; a
+ * file size limit fails the write rather than killing the tool. */
 FILE *cli_create(const char *path, char *err, size_t errlen);
 int cli_close_written(FILE *f, int ok, const char *path, char *err, size_t errlen);
+
+/* From now on, outputs closed whole wait for cli_commit_outputs, which
+ * renames them all onto their paths: a tool with several outputs leaves
+ * none of them when it fails. 0, or -1 with a message. */
+void cli_defer_outputs(void);
+int cli_commit_outputs(char *err, size_t errlen);
+
+/* 0 when `path` can be written (its directory exists and is writable, it
+ * is not a directory), before any work; -1 with a message in err. */
+int cli_check_output(const char *path, char *err, size_t errlen);
 
 /* Write a whole file; -1 with a message in err. */
 int cli_write_file(const char *path, const uint8_t *data, size_t len, char *err, size_t errlen);

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli.h"
 #include "gim.h"
 #include "sgi_grid.h"
 
@@ -41,19 +42,16 @@ static void shade(const gim *g, int x, int y, unsigned char rgb[3])
 static int write_rgb(const char *path, int w, int h, void (*row)(const void *ctx, int y, unsigned char *out),
                      const void *ctx, char *err, size_t errlen)
 {
-    FILE *f = fopen(path, "wb");
-    if (!f) {
-        snprintf(err, errlen, "%s: %s", path, strerror(errno));
+    FILE *f = cli_create(path, err, errlen);
+    if (!f)
         return -1;
-    }
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
     png_infop info = png ? png_create_info_struct(png) : NULL;
     unsigned char *buf = malloc((size_t)w * 3);
     if (!png || !info || !buf || setjmp(png_jmpbuf(png))) {
         png_destroy_write_struct(&png, &info);
         free(buf);
-        fclose(f);
-        snprintf(err, errlen, "%s: PNG write failed", path);
+        cli_close_written(f, 0, path, err, errlen);
         return -1;
     }
     png_init_io(png, f);
@@ -67,11 +65,7 @@ static int write_rgb(const char *path, int w, int h, void (*row)(const void *ctx
     png_write_end(png, NULL);
     png_destroy_write_struct(&png, &info);
     free(buf);
-    if (fclose(f) != 0) {
-        snprintf(err, errlen, "%s: write failed: %s", path, strerror(errno));
-        return -1;
-    }
-    return 0;
+    return cli_close_written(f, 1, path, err, errlen);
 }
 
 static void shaded_row(const void *ctx, int y, unsigned char *out)

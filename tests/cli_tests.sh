@@ -317,8 +317,8 @@ says "genus 3" "genus named"
 expect 1 "boundaries refused" "$BIN/sgi-encode" "$MESHES/head.off" -o "$T/h.sgi"
 says "boundary loops" "boundaries named"
 expect 2 "bad domain" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/x.sgi" --domain cube
-expect 1 "bad size" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/x.sgi" --size 100
-says "2^k+1" "size rule named"
+expect 2 "bad size" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/x.sgi" --size 100
+says "65, 129, 257, 513 or 1025" "size rule named"
 
 echo "cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ] || exit 1

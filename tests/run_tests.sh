@@ -7,6 +7,7 @@ for t in "$@"; do
     if "$BIN/tests/$t"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAILED: $t"; fi
 done
 if BIN="$BIN" sh tests/cli_tests.sh; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAILED: cli_tests"; fi
+if BIN="$BIN" sh tests/robust_tests.sh; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAILED: robust_tests"; fi
 if sh tests/pinned_tests.sh "$BIN"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAILED: pinned_tests"; fi
 # the format's step table is what its program computes
 if "$BIN/gen_step_table" | cmp -s - include/sgi_step_table.inc; then pass=$((pass + 1)); else

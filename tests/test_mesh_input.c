@@ -91,6 +91,12 @@ static void good_formats(void **state)
                         "facet normal 1 1 1\nouter loop\nvertex 1 0 0\nvertex 0 1 0\nvertex 0 0 1\nendloop\nendfacet\n"
                         "endsolid t\n"),
              4, 4);
+    /* comments anywhere, and the counts on the keyword's line */
+    accepted(write_file("comments.off", "# a tetrahedron\nOFF\n# counts next\n4 4 0 # v f e\n0 0 0\n1 0 0 # x\n"
+                                        "\n0 1 0\n0 0 1\n# the faces\n" TETRA_F "# end\n\n"),
+             4, 4);
+    accepted(write_file("oneline.off", "OFF 4 4 0\n" TETRA_V TETRA_F), 4, 4);
+    accepted(write_file("oneline_c.off", "OFF 4 4 0 # counts\n" TETRA_V TETRA_F), 4, 4);
     /* binary PLY */
     accepted(tetra_ply("tetra.ply", 0), 4, 4);
     /* a vertex no face uses is dropped, and counted */
@@ -110,7 +116,7 @@ static void bad_inputs(void **state)
     (void)state;
     refused(th_tmp("does_not_exist.off"), "No such file");
     refused(write_file("empty.off", ""), "empty file");
-    refused(write_file("garbage.off", "this is not a mesh\n"), "cannot be read");
+    refused(write_file("garbage.off", "this is not a mesh\n"), "not an OFF file");
     refused(write_file("mesh.xyz", "1 2 3\n"), "unknown mesh format");
     refused(write_file("novert.off", "OFF\n0 0 0\n"), "empty");
     refused(write_file("open.off", "OFF\n4 3 0\n" TETRA_V "3 0 2 1\n3 0 1 3\n3 0 3 2\n"),
@@ -143,9 +149,50 @@ static void bad_inputs(void **state)
             "vertex 3 has the coordinate 'inf'");
     /* a face index past the vertex list */
     refused(write_file("index.off", "OFF\n4 4 0\n" TETRA_V "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 9\n"),
-            "1 face refers to a vertex that does not exist");
+            "face 3 (line 10) refers to vertex '9'; the header declares 4 vertices");
     refused(write_file("repeat.off", "OFF\n4 4 0\n" TETRA_V "3 0 2 1\n3 0 1 3\n3 0 3 3\n3 1 2 3\n"),
             "repeated vertex");
+    /* what a header declares, against what the file holds (issue 37):
+     * refused before anything is allocated for it */
+    refused(write_file("neg.off", "OFF\n-4 4 0\n" TETRA_V TETRA_F), "negative count (-4 vertices");
+    refused(write_file("negf.off", "OFF\n4 -4 0\n" TETRA_V TETRA_F), "negative count (4 vertices, -4 faces)");
+    refused(write_file("bigv.off", "OFF\n2000000000 4 0\n" TETRA_V TETRA_F), "which need 12000000032 bytes or more");
+    refused(write_file("bigf.off", "OFF\n4 2000000000 0\n" TETRA_V TETRA_F), "which need 16000000024 bytes or more");
+    refused(write_file("counts.off", "OFF\nfour 4 0\n" TETRA_V TETRA_F), "counts are not");
+    refused(write_file("nocounts.off", "OFF\n# only a comment\n"), "ends before its counts");
+    refused(write_file("extra.off", "OFF\n4 3 0\n" TETRA_V TETRA_F),
+            "line 10 comes after the 4 vertices and 3 faces the OFF header declares");
+    refused(write_file("short.off", "OFF\n4 4 0\n" TETRA_V "3 0 2 1\n3 0 1 3\n3 0 3 2\n"),
+            "declares 4 vertices and 4 faces; the file holds 4 and 3");
+    /* a face line reads as the missing vertex, and a face is then missing */
+    refused(write_file("fewv.off", "OFF\n5 4 0\n" TETRA_V TETRA_F), "declares 5 vertices and 4 faces; the file holds 5 and 3");
+    refused(write_file("corners.off", "OFF\n4 4 0\n" TETRA_V "2 0 2\n3 0 1 3\n3 0 3 2\n3 1 2 3\n"),
+            "line 7 should be face 0");
+    refused(write_file("negidx.off", "OFF\n4 4 0\n" TETRA_V "3 0 -2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n"),
+            "face 0 (line 7) refers to vertex '-2'");
+    refused(write_file("bigv.ply", "ply\nformat ascii 1.0\nelement vertex 2000000000\nproperty float x\n"
+                                   "end_header\n0\n"),
+            "does not declare a count from 0 to");
+    refused(write_file("negv.ply", "ply\nformat ascii 1.0\nelement vertex -4\nproperty float x\nend_header\n0\n"),
+            "'element vertex -4' does not declare a count");
+    refused(write_file("bigf.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\n"
+                                   "property float y\nproperty float z\nelement face 100000000\n"
+                                   "property list uchar int vertex_indices\nend_header\n"),
+            "declares 4 vertices and 100000000 faces, which need 100000048 bytes or more after it; the file has 0");
+    refused(write_file("noend.ply", "ply\nformat ascii 1.0\nelement vertex 4\n"), "no end_header");
+    /* a binary STL's triangle count, against its size */
+    {
+        unsigned char stl[84 + 50] = {0};
+        stl[80] = 0x40, stl[83] = 0x7f; /* about 2.1e9 triangles */
+        snprintf(path, sizeof path, "%s", th_tmp("big.stl"));
+        FILE *f = fopen(path, "wb");
+        fwrite(stl, 1, sizeof stl, f);
+        fclose(f);
+        refused(path, "a binary STL of 2130706496 triangles has 106535324884 bytes; the file has 134");
+    }
+    /* a device or a directory has no size to hold counts against */
+    refused("/dev/zero", "not a regular file");
+    refused(th_tmp(""), "not a regular file");
     /* the real meshes the issue names */
     char p[512];
     snprintf(p, sizeof p, "%s/elephant.off", meshes());

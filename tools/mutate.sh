@@ -1,23 +1,28 @@
 #!/bin/sh
 # mutate.sh [NAME...] - `make mutate`: plants each mutation of
 # tests/mutations.txt (or the ones named) in a scratch copy of the tree, one
-# at a time, rebuilds, runs the suites the mutation names and says which of
-# them caught it.  Fails if a mutation survives, does not apply exactly
-# once, or does not build.  Two scratch copies share the work on two cores.
+# at a time, rebuilds, runs the suites the mutation names until one catches
+# it, and says which.  Fails if a mutation survives, does not apply, or does
+# not build.  Two scratch copies share the work on two cores.
+# MUTATE_LIST=FILE runs the blocks of another list (`make mutate-gen`: the
+# generated mutants of tools/mutgen.pl, whose `line:` field says where the
+# `find:` text must stand); MUTATE_OUT=DIR works there.
 set -u
-LIST=tests/mutations.txt
-OUT=build/mutate
+LIST=${MUTATE_LIST:-tests/mutations.txt}
+OUT=${MUTATE_OUT:-build/mutate}
 JOBS=${MUTATE_JOBS:-2}
 T0=$(date +%s)
 rm -rf "$OUT"
 mkdir -p "$OUT"
 
-# the mutations as one line each: name<TAB>file<TAB>tests<TAB>find<TAB>replace<TAB>what
+# the mutations as one line each:
+# name<TAB>file<TAB>tests<TAB>find<TAB>replace<TAB>what<TAB>line (0: anywhere)
 awk -F': ' '
-    /^name: / {name = substr($0, 7)} /^what: / {what = substr($0, 7)}
+    /^name: / {name = substr($0, 7); line = 0} /^what: / {what = substr($0, 7)}
     /^file: / {file = substr($0, 7)} /^find: / {find = substr($0, 7)}
+    /^line: / {line = substr($0, 7) + 0}
     /^replace: / {rep = substr($0, 10)}
-    /^tests: / {print name "\t" file "\t" substr($0, 8) "\t" find "\t" rep "\t" what}' "$LIST" >"$OUT/all"
+    /^tests: / {print name "\t" file "\t" substr($0, 8) "\t" find "\t" rep "\t" what "\t" line}' "$LIST" >"$OUT/all"
 if [ $# -gt 0 ]; then
     for n in "$@"; do awk -F'\t' -v n="$n" '$1 == n' "$OUT/all"; done >"$OUT/chosen"
 else
@@ -36,14 +41,16 @@ copy() {
 build() { # in a scratch copy
     make -s all $(for t in $TESTS; do echo build/bin/tests/$t; done) >build.log 2>&1
 }
+# a suite that runs past MUTATE_TIMEOUT seconds (a mutant that hangs) fails
+TMO=${MUTATE_TIMEOUT:-600}
 suite() { # SUITE: 0 if it passes
     case $1 in
-    unit:*) timeout 600 "build/bin/tests/${1#unit:}" ;;
-    cli) BIN=build/bin timeout 600 sh tests/cli_tests.sh ;;
-    pinned) timeout 600 sh tests/pinned_tests.sh build/bin ;;
-    usb) timeout 600 sh tests/usb_tests.sh build/bin ;;
-    qemu) timeout 900 sh tests/qemu_tests.sh build/bin ;;
-    arm) timeout 600 sh tests/check_arm.sh ;;
+    unit:*) timeout "$TMO" "build/bin/tests/${1#unit:}" ;;
+    cli) BIN=build/bin timeout "$TMO" sh tests/cli_tests.sh ;;
+    pinned) timeout "$TMO" sh tests/pinned_tests.sh build/bin ;;
+    usb) timeout "$TMO" sh tests/usb_tests.sh build/bin ;;
+    qemu) timeout $((TMO * 3 / 2)) sh tests/qemu_tests.sh build/bin ;;
+    arm) timeout "$TMO" sh tests/check_arm.sh ;;
     *) echo "mutate: unknown suite $1" >&2; return 0 ;;
     esac
 }
@@ -53,24 +60,27 @@ worker() {
     dir=$OUT/src$1
     copy "$dir"
     (cd "$dir" && build) || { echo "mutate: the unmutated tree does not build" >"$OUT/result$1"; return; }
-    awk -F'\t' -v k="$1" -v j="$JOBS" 'NR % j == k % j' "$OUT/chosen" | while IFS='	' read -r name file tests find rep what; do
+    awk -F'\t' -v k="$1" -v j="$JOBS" 'NR % j == k % j' "$OUT/chosen" | while IFS='	' read -r name file tests find rep what line; do
         (
             cd "$dir" || exit
             cp "$file" "$file.orig"
-            n=$(FIND="$find" awk 'BEGIN {f = ENVIRON["FIND"]} {s = $0; while ((i = index(s, f)) > 0) {c++; s = substr(s, i + length(f))}} END {print c + 0}' "$file")
+            # where the text stands: anywhere in the file, or on its line
+            n=$(FIND="$find" awk -v at="$line" 'BEGIN {f = ENVIRON["FIND"]}
+                at == 0 || NR == at {s = $0; while ((i = index(s, f)) > 0) {c++; s = substr(s, i + length(f))}}
+                END {print c + 0}' "$file")
             if [ "$n" -ne 1 ]; then
-                echo "ERROR $name: the text to replace occurs $n times in $file"
+                echo "ERROR $name: the text to replace occurs $n times in $file${line:+ (line $line)}"
                 exit
             fi
-            FIND="$find" REP="$rep" awk 'BEGIN {f = ENVIRON["FIND"]; r = ENVIRON["REP"]}
-                {i = index($0, f); if (i) $0 = substr($0, 1, i - 1) r substr($0, i + length(f)); print}' \
-                "$file.orig" >"$file"
+            FIND="$find" REP="$rep" awk -v at="$line" 'BEGIN {f = ENVIRON["FIND"]; r = ENVIRON["REP"]}
+                at == 0 || NR == at {i = index($0, f); if (i) $0 = substr($0, 1, i - 1) r substr($0, i + length(f))}
+                {print}' "$file.orig" >"$file"
             if ! build </dev/null; then
                 echo "ERROR $name: does not build ($(grep -m1 error build.log))"
             else
                 killers=""
                 for s in $tests; do
-                    suite "$s" >"suite.log" 2>&1 </dev/null || killers="$killers $s"
+                    suite "$s" >"suite.log" 2>&1 </dev/null || { killers=" $s"; break; }
                 done
                 if [ -n "$killers" ]; then echo "KILLED $name:$killers"; else echo "SURVIVED $name ($what)"; fi
             fi
@@ -92,4 +102,9 @@ survived=$(grep -c '^SURVIVED' "$OUT/results")
 errors=$(grep -vc '^KILLED\|^SURVIVED' "$OUT/results")
 echo "mutate: $total mutations: $killed killed, $survived survived, $errors errors" \
     "($(( ($(date +%s) - T0 + 59) / 60 )) min)"
+# by part, for names gen-PART-NNN (the generated mutants)
+awk '{n = $2; sub(/:.*/, "", n); if (n !~ /^gen-/) next; sub(/^gen-/, "", n); sub(/-[0-9]+$/, "", n)
+      t[n]++; if ($1 == "KILLED") k[n]++; if ($1 == "SURVIVED") s[n]++}
+     END {for (p in t) printf "mutate: %-9s %3d mutants, %3d killed, %3d survived, %3d not built (%.0f%% of those built killed)\n",
+          p, t[p], k[p], s[p], t[p] - k[p] - s[p], 100 * k[p] / (k[p] + s[p] > 0 ? k[p] + s[p] : 1)}' "$OUT/results" | sort
 [ "$killed" -eq "$total" ]

@@ -112,8 +112,12 @@ int main(int argc, char **argv)
     if (cli_refuse_overwrite("sgi-decode", in, out))
         return CLI_USAGE;
     char err[512];
+    if (out && cli_check_output(out, err, sizeof err) < 0) {
+        fprintf(stderr, "sgi-decode: %s\n", err);
+        return CLI_FAIL;
+    }
     size_t len;
-    uint8_t *s = cli_read_file(in, &len, (size_t)1 << 30, err, sizeof err);
+    uint8_t *s = cli_read_stream(in, &len, err, sizeof err);
     if (!s) {
         fprintf(stderr, "sgi-decode: %s\n", err);
         return CLI_FAIL;

@@ -328,7 +328,12 @@ static int parse_args(int argc, char **argv, options *o)
             }
             o->code.max_bytes = (size_t)b;
         } else if (!strcmp(a, "--size") && v) {
-            o->gim.size = (int)cli_parse_count(argv[++i], 4096);
+            long n = cli_parse_count(argv[++i], 1025);
+            if (n < 65 || ((n - 1) & (n - 2))) {
+                fprintf(stderr, "sgi-encode: --size takes 65, 129, 257, 513 or 1025, not '%s'\n", v);
+                return CLI_USAGE;
+            }
+            o->gim.size = (int)n;
         } else if (!strcmp(a, "--domain") && v) {
             if ((c = choice(a, argv[++i], "flat", "octa")) < 0)
                 return CLI_USAGE;
@@ -379,7 +384,8 @@ static int parse_args(int argc, char **argv, options *o)
         } else if (!strcmp(a, "--write-png") && v) {
             o->write_png = argv[++i];
         } else if (!strcmp(a, "--levels") && v) {
-            o->code.levels = (int)cli_parse_count(argv[++i], 99);
+            if (count(a, argv[++i], SGI_MAX_LEVELS, &o->code.levels) < 0)
+                return CLI_USAGE;
         } else if (!strcmp(a, "--search") && v) {
             if ((c = choice(a, argv[++i], "on", "off")) < 0)
                 return CLI_USAGE;
@@ -425,9 +431,16 @@ static int parse_args(int argc, char **argv, options *o)
         return CLI_USAGE;
     }
     const char *outs[] = {o->out, o->write_gim, o->write_sphere, o->write_png};
-    for (int k = 0; k < 4; k++)
+    char err[512];
+    for (int k = 0; k < 4; k++) {
         if (cli_refuse_overwrite("sgi-encode", o->in, outs[k]))
             return CLI_USAGE;
+        /* a path that cannot be written is said before the work, not after */
+        if (outs[k] && cli_check_output(outs[k], err, sizeof err) < 0) {
+            fprintf(stderr, "sgi-encode: %s\n", err);
+            return CLI_FAIL;
+        }
+    }
     return CLI_OK;
 }
 
@@ -481,6 +494,8 @@ int main(int argc, char **argv)
     char err[1024];
     gim g;
     uint8_t *s = NULL;
+    /* the side outputs and the stream appear together, or none of them */
+    cli_defer_outputs();
     size_t len = 0;
     sgi_encode_stats st = {0};
     int mesh = strcmp(cli_ext(o.in), "pfm") != 0;
@@ -514,7 +529,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "sgi-encode: %s: %s\n", o.in, err);
         return CLI_FAIL;
     }
-    if (cli_write_file(o.out, s, len, err, sizeof err) < 0) {
+    if (cli_write_file(o.out, s, len, err, sizeof err) < 0 || cli_commit_outputs(err, sizeof err) < 0) {
         fprintf(stderr, "sgi-encode: %s\n", err);
         free(s);
         return CLI_FAIL;

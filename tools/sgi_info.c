@@ -59,7 +59,7 @@ int main(int argc, char **argv)
     }
     char err[512];
     size_t len;
-    uint8_t *s = cli_read_file(argv[1], &len, (size_t)1 << 30, err, sizeof err);
+    uint8_t *s = cli_read_stream(argv[1], &len, err, sizeof err);
     if (!s) {
         fprintf(stderr, "sgi-info: %s\n", err);
         return CLI_FAIL;

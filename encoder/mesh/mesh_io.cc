@@ -3,6 +3,7 @@
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
 
+#include "mesh_head.hh"
 #include "om_mesh.hh"
 
 #include <cerrno>
@@ -14,6 +15,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <sys/stat.h>
 
 namespace {
 
@@ -302,9 +305,14 @@ static int read_file(const char *path, sgi_trimesh *m, int *dropped, std::vector
         say(err, errlen, std::string(path) + ": " + std::strerror(errno));
         return -1;
     }
-    std::fseek(probe, 0, SEEK_END);
-    long size = std::ftell(probe);
+    struct stat st;
+    bool regular = fstat(fileno(probe), &st) == 0 && S_ISREG(st.st_mode);
     std::fclose(probe);
+    if (!regular) { // a device or a pipe has no size to check its counts against
+        say(err, errlen, std::string(path) + ": not a regular file");
+        return -1;
+    }
+    long size = (long)st.st_size;
     if (size == 0) {
         say(err, errlen, std::string(path) + ": empty file");
         return -1;
@@ -318,6 +326,14 @@ static int read_file(const char *path, sgi_trimesh *m, int *dropped, std::vector
                              "' (OFF, OBJ, PLY or STL)");
         return -1;
     }
+    // what the file declares, against what it has, before anything is
+    // allocated for it (mesh_head.hh)
+    sgi_head::head head;
+    std::string why;
+    if (!sgi_head::check(path, ext, size, head, why)) {
+        say(err, errlen, std::string(path) + ": " + why);
+        return -1;
+    }
     Poly mesh;
     mesh.request_vertex_status();
     mesh.request_face_status();
@@ -328,7 +344,14 @@ static int read_file(const char *path, sgi_trimesh *m, int *dropped, std::vector
     ::omlog().disable();
     std::streambuf *saved = std::cerr.rdbuf(log.rdbuf());
     OpenMesh::IO::Options opt;
-    bool ok = OpenMesh::IO::read_mesh(mesh, path, opt);
+    bool ok;
+    if (head.rewritten) { // a text OFF without its comments
+        std::istringstream text(head.text);
+        head.text.clear();
+        ok = OpenMesh::IO::read_mesh(mesh, text, ".off", opt);
+    } else {
+        ok = OpenMesh::IO::read_mesh(mesh, path, opt);
+    }
     ::omerr().flush();
     std::cerr.rdbuf(saved);
     // a coordinate OpenMesh cannot read derails it: say which, not what it saw next
@@ -344,6 +367,16 @@ static int read_file(const char *path, sgi_trimesh *m, int *dropped, std::vector
             why.pop_back();
         say(err, errlen, std::string(path) + ": cannot be read as " + ext +
                              (why.empty() ? "" : " (" + why + ")"));
+        return -1;
+    }
+    // fewer than declared: the reader stopped at something it could not parse
+    if ((head.vertices >= 0 && (long long)mesh.n_vertices() < head.vertices) ||
+        (head.faces >= 0 && (long long)mesh.n_faces() + count_of(log.str(), "equal vertices") +
+                                    count_of(log.str(), "invalid vertex") < head.faces)) {
+        say(err, errlen, std::string(path) + ": the header declares " + std::to_string(head.vertices) +
+                             " vertices and " + std::to_string(head.faces) + " faces; " + ext +
+                             " reading stopped at " + std::to_string(mesh.n_vertices()) + " and " +
+                             std::to_string(mesh.n_faces()) + " (the file is damaged or cut short)");
         return -1;
     }
     int repeated = count_of(log.str(), "equal vertices"), bad = count_of(log.str(), "invalid vertex");

@@ -173,7 +173,7 @@ static int cmd_write(fw_client *c, const options *o, const char *path)
     char err[512];
     size_t len;
     sgi_info si;
-    uint8_t *s = cli_read_file(path, &len, (size_t)1 << 30, err, sizeof err);
+    uint8_t *s = cli_read_stream(path, &len, err, sizeof err);
     if (!s) {
         fprintf(stderr, "sgi-flash: %s\n", err);
         return EX_REFUSED;
