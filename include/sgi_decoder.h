@@ -105,7 +105,9 @@ typedef union sgi_decoder {
 } sgi_decoder;
 
 /* Prepare to decode into `buffer` (4-byte aligned, buffer_bytes long) at
- * `level`: 0 (coarsest) .. levels, SGI_LEVEL_FINEST or SGI_LEVEL_FIT. */
+ * `level`: 0 (coarsest) .. levels, SGI_LEVEL_FINEST or SGI_LEVEL_FIT.
+ * SGI_ERR_ARG for a bad argument; that decoder then answers every call
+ * with it.  Any error of any call sticks the same way. */
 sgi_status sgi_decoder_init(sgi_decoder *d, void *buffer, size_t buffer_bytes, unsigned level);
 
 /* Take the next len bytes of the stream.  SGI_NEED_MORE while the stream
@@ -122,7 +124,8 @@ sgi_status sgi_read_header(const uint8_t *data, size_t len, sgi_info *info);
 
 /* Parse the table of layer `index` from the first len bytes at data,
  * `left` payload bytes before the end of the stream: SGI_OK,
- * SGI_NEED_MORE or SGI_ERR_LAYER.  With sgi_read_header it walks a stream's
+ * SGI_NEED_MORE or SGI_ERR_LAYER (SGI_ERR_ARG for a NULL pointer or an
+ * index past the stream's layers).  With sgi_read_header it walks a stream's
  * layout (sgi-info does). */
 sgi_status sgi_read_layer(const uint8_t *data, size_t len, const sgi_info *info, unsigned index,
                           uint32_t left, sgi_layer *layer);

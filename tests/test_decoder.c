@@ -483,6 +483,10 @@ static void layer_tables(void **state)
     assert_int_equal(ly.bytes, 4 + 5 + 0 + 7);
     assert_int_equal(ly.piece_bytes[2], 7);
     assert_int_equal(sgi_read_layer(cases[1].bytes, 4, &in, in.layers, 100, &ly), SGI_ERR_ARG);
+    /* each pointer checked on its own */
+    assert_int_equal(sgi_read_layer(NULL, 4, &in, 0, 100, &ly), SGI_ERR_ARG);
+    assert_int_equal(sgi_read_layer(cases[1].bytes, 4, NULL, 0, 100, &ly), SGI_ERR_ARG);
+    assert_int_equal(sgi_read_layer(cases[1].bytes, 4, &in, 0, 100, NULL), SGI_ERR_ARG);
     /* in a stream: layer 1's table names a level past the stream's */
     uint8_t *s = malloc(stream_len);
     uint32_t end[SGI_MAX_LAYERS];
@@ -507,6 +511,9 @@ static void api_misuse(void **state)
     assert_int_equal(sgi_decoder_init(&d, NULL, sizeof buf, 0), SGI_ERR_ARG);
     assert_int_equal(sgi_decoder_init(&d, (char *)buf + 1, 100, 0), SGI_ERR_ARG);
     assert_int_equal(sgi_decoder_init(&d, buf, sizeof buf, 200), SGI_ERR_ARG);
+    /* a failed init's error sticks: that decoder answers with it */
+    assert_int_equal(sgi_decoder_feed(&d, stream, 10), SGI_ERR_ARG);
+    assert_int_equal(sgi_decoder_finish(&d, &img), SGI_ERR_ARG);
     assert_int_equal(sgi_decoder_init(&d, buf, sizeof buf, 0), SGI_OK);
     assert_int_equal(sgi_decoder_finish(&d, &img), SGI_ERR_TRUNCATED);
     assert_int_equal(sgi_decoder_feed(&d, stream, 10), SGI_ERR_TRUNCATED);

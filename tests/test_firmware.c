@@ -376,6 +376,164 @@ static void bad_streams_refused(void **state)
     power_off();
 }
 
+/* flip one bit of the flash file at `at`, the device off */
+static void damage(long at)
+{
+    FILE *f = fopen(FLASH, "r+b");
+    assert_non_null(f);
+    assert_int_equal(fseek(f, at, SEEK_SET), 0);
+    int c = fgetc(f);
+    assert_int_equal(fseek(f, at, SEEK_SET), 0);
+    fputc(c ^ 0x10, f);
+    fclose(f);
+}
+
+/* A stream damaged at rest in flash (a bit of its data, or of its commit
+ * record) no longer counts: after a restart the other slot's stream is
+ * the active one, and decodes; with both damaged, none is. */
+static void damage_at_rest(void **state)
+{
+    (void)state;
+    uint32_t want_a = host_checksum(stream_a, len_a, 255), want_b = host_checksum(stream_b, len_b, 255);
+    const long data1 = FLASH_SIZE / 2 + SECTOR, record1 = FLASH_SIZE / 2;
+    long hits[] = {data1, data1 + (long)len_b - 1, record1 + 4, record1 + 8, record1 + 19};
+    for (size_t i = 0; i < sizeof hits / sizeof *hits; i++) {
+        boot(1);
+        assert_int_equal(flash_stream(stream_a, len_a), FW_OK);
+        assert_int_equal(flash_stream(stream_b, len_b), FW_OK);
+        assert_int_equal(active(), 1);
+        power_off();
+        boot(0); /* whole after a restart */
+        assert_int_equal(active(), 1);
+        assert_int_equal(device_checksum(255), want_b);
+        power_off();
+        damage(hits[i]);
+        boot(0);
+        if (active() != 0)
+            fail_msg("damage at byte %ld: slot %d active, want 0", hits[i], active());
+        assert_int_not_equal(resp[6 + 4], 2);          /* slot 1 is not valid (at most a */
+        assert_int_equal(sgi_get32(resp + 6 + 16), 0); /* transfer to resume), with no length */
+        assert_int_equal(device_checksum(255), want_a);
+        power_off();
+    }
+    damage(SECTOR + (long)len_a / 2); /* slot 0's data too: nothing is left */
+    boot(0);
+    assert_int_equal(active(), -1);
+    uint8_t fit = 255;
+    assert_int_equal(cmd(FW_CMD_DECODE, &fit, 1), FW_E_NO_ACTIVE);
+    /* a new stream goes in and decodes */
+    assert_int_equal(flash_stream(stream_b, len_b), FW_OK);
+    assert_int_equal(device_checksum(255), want_b);
+    power_off();
+}
+
+/* Each command's bounds, at them and one past: the length of every
+ * payload, WRITE's offsets against what arrived and the announced length,
+ * READ's against the decoded image, ERASE's slots, BEGIN's capacity. */
+static void command_bounds(void **state)
+{
+    (void)state;
+    boot(1);
+    uint8_t p[FW_MAX_PAYLOAD + 8] = {0};
+    /* payload sizes: each fixed one exact */
+    assert_int_equal(cmd(FW_CMD_INFO, p, 1), FW_E_LENGTH);
+    assert_int_equal(cmd(FW_CMD_BEGIN, p, 7), FW_E_LENGTH);
+    assert_int_equal(cmd(FW_CMD_BEGIN, p, 9), FW_E_LENGTH);
+    assert_int_equal(cmd(FW_CMD_WRITE, p, 3), FW_E_LENGTH);
+    assert_int_equal(cmd(FW_CMD_ACTIVATE, p, 1), FW_E_LENGTH);
+    assert_int_equal(cmd(FW_CMD_DECODE, p, 0), FW_E_LENGTH);
+    assert_int_equal(cmd(FW_CMD_DECODE, p, 2), FW_E_LENGTH);
+    assert_int_equal(cmd(FW_CMD_READ, p, 5), FW_E_LENGTH);
+    assert_int_equal(cmd(FW_CMD_READ, p, 7), FW_E_LENGTH);
+    assert_int_equal(cmd(FW_CMD_ERASE, p, 0), FW_E_LENGTH);
+    assert_int_equal(cmd(FW_CMD_ERASE, p, 2), FW_E_LENGTH);
+    /* a message's own length field against its size */
+    uint8_t req[8] = {FW_CMD_INFO, 7, 1, 0, 0}, r[FW_RESP_HEADER + FW_MAX_PAYLOAD];
+    assert_int_equal(fw_handle(&fw, req, 4, r, sizeof r), FW_RESP_HEADER);
+    assert_int_equal(r[2], FW_E_LENGTH);
+    assert_int_equal(fw_handle(&fw, req, 3, r, sizeof r), FW_RESP_HEADER);
+    assert_int_equal(r[2], FW_E_LENGTH);
+    assert_int_equal(fw_handle(&fw, req, 4, r, sizeof r - 1), 0); /* no room for an answer */
+    /* ERASE: slots 0, 1 and 255 */
+    for (int slot = 0; slot < 256; slot++) {
+        uint8_t e = (uint8_t)slot;
+        int want = slot == 0 || slot == 1 || slot == 255 ? FW_OK : FW_E_LENGTH;
+        if (cmd(FW_CMD_ERASE, &e, 1) != want)
+            fail_msg("ERASE %d: status %d, want %d", slot, resp[2], want);
+    }
+    /* BEGIN: a slot's capacity exactly, not a byte more */
+    uint32_t cap = fw_slot_capacity(&board);
+    assert_int_equal(begin(cap + 1, 0), FW_E_TOO_LARGE);
+    assert_int_equal(begin(cap, 0), FW_OK);
+    /* WRITE: in order from 0, again over what arrived, never past the
+     * announced length */
+    assert_int_equal(begin((uint32_t)len_a, sgi_crc32(0, stream_a, len_a)), FW_OK);
+    uint8_t q[4 + 700];
+    memcpy(q + 4, stream_a, 700);
+    sgi_put32(q, 1);
+    assert_int_equal(cmd(FW_CMD_WRITE, q, 4 + 10), FW_E_OFFSET); /* past what arrived (0) */
+    sgi_put32(q, 0);
+    assert_int_equal(cmd(FW_CMD_WRITE, q, 4 + 700), FW_OK);
+    assert_int_equal(cmd(FW_CMD_INFO, NULL, 0), FW_OK);
+    assert_int_equal(sgi_get32(resp + 6 + 24), 700);
+    sgi_put32(q, 701);
+    assert_int_equal(cmd(FW_CMD_WRITE, q, 4 + 10), FW_E_OFFSET);
+    sgi_put32(q, 100); /* a retried chunk inside what arrived */
+    memcpy(q + 4, stream_a + 100, 10);
+    assert_int_equal(cmd(FW_CMD_WRITE, q, 4 + 10), FW_OK);
+    assert_int_equal(cmd(FW_CMD_INFO, NULL, 0), FW_OK);
+    assert_int_equal(sgi_get32(resp + 6 + 24), 700); /* not moved back */
+    assert_int_equal(cmd(FW_CMD_ACTIVATE, NULL, 0), FW_E_INCOMPLETE);
+    assert_int_equal(write_from(stream_a, len_a - 1, 700), FW_OK);
+    assert_int_equal(cmd(FW_CMD_ACTIVATE, NULL, 0), FW_E_INCOMPLETE); /* one byte short */
+    /* the last byte, then one past the end */
+    sgi_put32(q, (uint32_t)len_a - 1);
+    q[4] = stream_a[len_a - 1];
+    q[5] = 0;
+    assert_int_equal(cmd(FW_CMD_WRITE, q, 4 + 2), FW_E_OFFSET);
+    assert_int_equal(cmd(FW_CMD_WRITE, q, 4 + 1), FW_OK);
+    sgi_put32(q, (uint32_t)len_a);
+    assert_int_equal(cmd(FW_CMD_WRITE, q, 4 + 1), FW_E_OFFSET);
+    assert_int_equal(cmd(FW_CMD_ACTIVATE, NULL, 0), FW_OK);
+    assert_int_equal(cmd(FW_CMD_ACTIVATE, NULL, 0), FW_E_STATE); /* the transfer is over */
+    assert_int_equal(cmd(FW_CMD_WRITE, q, 4 + 1), FW_E_STATE);
+    /* READ: nothing before a decode, then inside the image only */
+    uint8_t rd[6] = {0, 0, 0, 0, 0, 1};
+    assert_int_equal(cmd(FW_CMD_READ, rd, 6), FW_E_STATE);
+    uint32_t bytes = 129 * 129 * 12;
+    uint8_t fit = 255;
+    assert_int_equal(cmd(FW_CMD_DECODE, &fit, 1), FW_OK);
+    assert_int_equal(sgi_get32(resp + 6 + 36), bytes);
+    struct {
+        uint32_t off, len;
+        int st;
+    } reads[] = {{0, FW_MAX_PAYLOAD, FW_OK}, {0, FW_MAX_PAYLOAD + 1, FW_E_OFFSET}, {bytes - 4, 4, FW_OK},
+                 {bytes - 4, 5, FW_E_OFFSET}, {bytes, 0, FW_OK},  {bytes + 1, 0, FW_E_OFFSET},
+                 {0xFFFFFFFFu, 2, FW_E_OFFSET}, {bytes - 1, 1, FW_OK}};
+    for (size_t i = 0; i < sizeof reads / sizeof *reads; i++) {
+        sgi_put32(rd, reads[i].off);
+        rd[4] = (uint8_t)reads[i].len, rd[5] = (uint8_t)(reads[i].len >> 8);
+        int st = cmd(FW_CMD_READ, rd, 6);
+        if (st != reads[i].st)
+            fail_msg("READ %u + %u: status %d, want %d", reads[i].off, reads[i].len, st, reads[i].st);
+        if (st == FW_OK) {
+            assert_int_equal(resp[4] | resp[5] << 8, reads[i].len);
+            assert_memory_equal(resp + 6, (uint8_t *)ram + reads[i].off, reads[i].len);
+        }
+    }
+    /* DECODE: a level past the stream's is the decoder's refusal */
+    uint8_t lv = 6; /* 129 x 129 has 5 levels */
+    assert_int_equal(cmd(FW_CMD_DECODE, &lv, 1), FW_E_MEMORY);
+    assert_int_equal((int8_t)resp[6 + 3], SGI_ERR_ARG);
+    lv = 5;
+    assert_int_equal(cmd(FW_CMD_DECODE, &lv, 1), FW_OK);
+    /* ERASE forgets the decode */
+    uint8_t e = 0;
+    assert_int_equal(cmd(FW_CMD_ERASE, &e, 1), FW_OK);
+    assert_int_equal(cmd(FW_CMD_READ, rd, 6), FW_E_STATE);
+    power_off();
+}
+
 /* with little RAM the device decodes the finest level that fits */
 static void small_ram(void **state)
 {
@@ -403,6 +561,8 @@ int main(void)
         cmocka_unit_test(foreign_flash_file_kept),
         cmocka_unit_test(bad_streams_refused),
         cmocka_unit_test(small_ram),
+        cmocka_unit_test(damage_at_rest),
+        cmocka_unit_test(command_bounds),
     };
     return cmocka_run_group_tests_name("firmware core", tests, setup, teardown);
 }

@@ -142,6 +142,47 @@ static void pfm_files(void **state)
     assert_int_equal(gim_read_pfm(pfm, &h, err, sizeof err), -1);
     assert_non_null(strstr(err, "truncated"));
     assert_int_equal(gim_read_pfm("/nonexistent/x.pfm", &h, err, sizeof err), -1);
+    /* a big-endian file (positive scale) reads as the same floats */
+    f = fopen(pfm, "wb");
+    fputs("PF\n17 17\n1.0\n", f);
+    for (int y = 16; y >= 0; y--)
+        for (int i = 0; i < 17 * 3; i++) {
+            uint32_t u;
+            memcpy(&u, &g.xyz[(size_t)y * 17 * 3 + (size_t)i], 4);
+            unsigned char be[4] = {(unsigned char)(u >> 24), (unsigned char)(u >> 16), (unsigned char)(u >> 8),
+                                   (unsigned char)u};
+            fwrite(be, 1, 4, f);
+        }
+    fclose(f);
+    assert_int_equal(gim_read_pfm(pfm, &h, err, sizeof err), 0);
+    assert_memory_equal(g.xyz, h.xyz, 17 * 17 * 3 * sizeof(float));
+    gim_free(&h);
+    /* the header's limits, each side of them */
+    static const struct {
+        const char *head;
+        int w, ok;
+        const char *why;
+    } heads[] = {
+        {"PF\n5 5\n-1.0\n", 5, 1, ""},       {"PF\n4 4\n-1.0\n", 4, 0, "5..1025"},
+        {"PF\n1025 1025\n-1.0\n", 1025, 1, ""}, {"PF\n1026 1026\n-1.0\n", 1026, 0, "5..1025"},
+        {"PF\n17 16\n-1.0\n", 17, 0, "square"}, {"PF\n17 17\n0\n", 17, 0, "scale 0"},
+        {"Pf\n17 17\n-1.0\n", 17, 0, "3-channel"}, {"PF\n17\n", 17, 0, "bad header"},
+    };
+    for (size_t i = 0; i < sizeof heads / sizeof heads[0]; i++) {
+        f = fopen(pfm, "wb");
+        fputs(heads[i].head, f);
+        float zero[3] = {0, 0, 0};
+        for (int k = 0; k < heads[i].w * heads[i].w; k++)
+            fwrite(zero, 4, 3, f);
+        fclose(f);
+        int rc = gim_read_pfm(pfm, &h, err, sizeof err);
+        if (heads[i].ok ? rc != 0 || h.n != heads[i].w : rc != -1 || !strstr(err, heads[i].why))
+            fail_msg("PFM head %zu: rc %d, n %d, '%s'", i, rc, rc ? 0 : h.n, rc ? err : "");
+        if (rc == 0)
+            gim_free(&h);
+        else
+            assert_null(h.xyz);
+    }
     remove(pfm);
     gim_free(&g);
 }

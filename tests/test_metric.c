@@ -124,6 +124,56 @@ static void plane_offset_measures_it(void **state)
     assert_true(fabs(e.psnr - 20 * log10(sqrt(2.0) / h)) < 1e-9);
 }
 
+/* A unit square against one twice as long: A's points all lie on B, B's
+ * points past x = 1 are x - 1 from A's edge.  So one way is zero and the
+ * other sqrt(1/6) (RMS) and 1 (maximum): the symmetric figures are the
+ * larger ones whichever way round, and the diagonal is the first mesh's. */
+static void one_sided_distances(void **state)
+{
+    (void)state;
+    double va[12] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0}, vb[12] = {0, 0, 0, 2, 0, 0, 2, 1, 0, 0, 1, 0};
+    int f[6] = {0, 1, 2, 0, 2, 3};
+    sgi_trimesh a = {4, 2, va, f}, b = {4, 2, vb, f};
+    sgi_surface_error e, r;
+    assert_int_equal(sgi_surface_distance(&a, &b, 50000, 5, &e), 0);
+    assert_int_equal(sgi_surface_distance(&b, &a, 50000, 5, &r), 0);
+    print_message("square in a long one: %g / %g (max %g / %g); reversed %g / %g\n", e.rms_ab, e.rms_ba,
+                  e.max_ab, e.max_ba, r.rms_ab, r.rms_ba);
+    assert_true(e.rms_ab < 1e-12 && e.max_ab < 1e-12);
+    assert_true(fabs(e.rms_ba - sqrt(1 / 6.0)) < 0.01 && fabs(e.max_ba - 1) < 0.01);
+    assert_true(e.rms == e.rms_ba && e.hausdorff == e.max_ba);
+    assert_true(fabs(r.rms_ab - sqrt(1 / 6.0)) < 0.01 && r.rms_ba < 1e-12);
+    assert_true(r.rms == r.rms_ab && r.hausdorff == r.max_ab);
+    assert_true(fabs(e.diagonal - sqrt(2.0)) < 1e-12 && fabs(r.diagonal - sqrt(5.0)) < 1e-12);
+    assert_true(fabs(r.psnr - 20 * log10(sqrt(5.0) / r.rms)) < 1e-9);
+}
+
+/* A square against the same square tilted to z = t x: the distance grows
+ * across it, and differs each way.  From A, the tilted plane is
+ * t x / sqrt(1 + t^2) away (RMS that over sqrt 3, maximum at x = 1); from
+ * B, A is t x below (RMS t / sqrt 3, maximum t). */
+static void distance_that_varies(void **state)
+{
+    (void)state;
+    const double t = 0.5, c = sqrt(1 + t * t);
+    double va[12] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0}, vb[12] = {0, 0, 0, 1, 0, t, 1, 1, t, 0, 1, 0};
+    int f[6] = {0, 1, 2, 0, 2, 3};
+    sgi_trimesh a = {4, 2, va, f}, b = {4, 2, vb, f};
+    sgi_surface_error e;
+    assert_int_equal(sgi_surface_distance(&a, &b, 100000, 7, &e), 0);
+    print_message("tilted: rms %g / %g, max %g / %g\n", e.rms_ab, e.rms_ba, e.max_ab, e.max_ba);
+    assert_true(fabs(e.rms_ab - t / c / sqrt(3.0)) < 0.005 * t);
+    assert_true(fabs(e.rms_ba - t / sqrt(3.0)) < 0.005 * t);
+    assert_true(fabs(e.max_ab - t / c) < 0.005 * t && e.max_ab <= t / c + 1e-12);
+    assert_true(fabs(e.max_ba - t) < 0.005 * t && e.max_ba <= t + 1e-12);
+    assert_true(e.rms == e.rms_ba && e.hausdorff == e.max_ba);
+    /* and the points' own distances, exactly */
+    double pts[9] = {1, 0.5, 0, 0.5, 0.5, 0, 0.25, 0.75, 0}, d[3];
+    assert_int_equal(sgi_point_distances(&b, pts, 3, d), 0);
+    for (int i = 0; i < 3; i++)
+        assert_true(fabs(d[i] - t * pts[3 * i] / c) < 1e-12);
+}
+
 /* A coarse image of the sphere against a fine one: its samples lie on the
  * sphere, its flat triangles inside it, deepest at their centroids: the map
  * is larger between samples than the samples' own distance. */
@@ -224,6 +274,8 @@ int main(void)
         cmocka_unit_test(identical_meshes_measure_zero),
         cmocka_unit_test(concentric_spheres_measure_their_gap),
         cmocka_unit_test(plane_offset_measures_it),
+        cmocka_unit_test(one_sided_distances),
+        cmocka_unit_test(distance_that_varies),
         cmocka_unit_test(far_apart_spheres),
         cmocka_unit_test(error_map_sees_between_samples),
         cmocka_unit_test(nearest_is_exact),
