@@ -60,7 +60,7 @@ TESTS := test_rc test_wavelet test_decoder test_codec test_mesh test_mesh_input 
 # keep the objects the pattern rules chain through
 .SECONDARY:
 
-.PHONY: all deps deps-bench install-debs demo device-demo test usb-test qemu-test check sanitize fuzz fuzz-replay arm bench install clean help meshes mutate layers
+.PHONY: all deps deps-bench install-debs demo device-demo test usb-test qemu-test check sanitize fuzz fuzz-replay arm bench install clean help meshes mutate mutate-gen layers
 all: $(addprefix $(BIN)/,$(TOOLS)) $(LIB)/libsgidec.a
 
 help:
@@ -71,6 +71,7 @@ help:
 	@echo "make test      every test: unit, codec, USB device path, sanitizers, Cortex-M, fuzz replay"
 	@echo "make bench     benchmarks (results in BENCHMARKS.md)"
 	@echo "make mutate    plant each bug of tests/mutations.txt and check a test catches it"
+	@echo "make mutate-gen  the same for mutants a program writes (MUTGEN_SEED=1), docs/TESTING.md"
 	@echo "make fuzz      fuzz the decoder (FUZZ_SECONDS=60)"
 	@echo "make install   PREFIX=/usr/local: tools, headers, libsgidec.a, sgidec.pc"
 	@echo "make meshes    fetch the test meshes (Debian libcgal-demo) into meshes/"
@@ -230,6 +231,17 @@ test: layers check usb-test sanitize arm qemu-test fuzz-replay
 # time, and fail if a suite does not catch one (not part of make test).
 mutate: all | deps meshes
 	@sh tools/mutate.sh
+
+# Mutants written by a program (tools/mutgen.pl: every source file of every
+# part, sampled with the seed), each run against the suites of its part;
+# fails on a survivor that tests/mutgen_triage.txt does not explain as an
+# equivalent mutant (docs/TESTING.md has the last run's table).
+MUTGEN_SEED ?= 1
+mutate-gen: all | deps meshes
+	@mkdir -p $(BUILD)/mutgen
+	@perl tools/mutgen.pl --seed $(MUTGEN_SEED) >$(BUILD)/mutgen/mutants.txt
+	@MUTATE_LIST=$(BUILD)/mutgen/mutants.txt MUTATE_OUT=$(BUILD)/mutgen/run MUTATE_TIMEOUT=240 \
+	  MUTATE_TRIAGE=tests/mutgen_triage.txt sh tools/mutate.sh
 
 # ---- the main job -----------------------------------------------------------
 # Encode the CGAL bunny into 3,000 bytes, decode it, report size and quality.

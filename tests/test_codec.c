@@ -551,6 +551,62 @@ static void small_shape_fits_whole(void **state)
     free(st);
 }
 
+/* Budgets at and either side of every size where the stream's layout
+ * changes (the payload length's LEB128 bytes at 128 and 16,384, the
+ * ladder's layers at 800, 1,000, 1,250 ...) and at the largest the tool
+ * takes: each file is at most its budget and within 1 % of it unless it
+ * is the whole stream, holds a layer per ladder size under its budget,
+ * decodes whole, and is no worse than the file of a smaller budget. */
+static void budgets_across_boundaries(void **state)
+{
+    (void)state;
+    gim g = th_shape(GIM_BLOB, 129);
+    sgi_encode_params p;
+    sgi_encode_defaults(&p);
+    p.search = 0;
+    uint8_t *whole;
+    size_t whole_len;
+    char err[512];
+    p.max_bytes = (size_t)1 << 30;
+    assert_int_equal(sgi_encode_image(g.xyz, g.n, &p, &whole, &whole_len, NULL, err, sizeof err), 0);
+    print_message("the whole stream: %zu bytes\n", whole_len);
+    assert_true(whole_len > 16385);
+    static const size_t cuts[] = {127, 128, 129, 799, 800, 801, 999, 1000, 1001, 1249, 1250, 1251,
+                                     16383, 16384, 16385};
+    double last = 0;
+    for (size_t i = 0; i <= sizeof cuts / sizeof cuts[0]; i++) {
+        size_t b = i < sizeof cuts / sizeof cuts[0] ? cuts[i] : whole_len + 1, len;
+        uint8_t *s;
+        p.max_bytes = b;
+        if (sgi_encode_image(g.xyz, g.n, &p, &s, &len, NULL, err, sizeof err) != 0)
+            fail_msg("budget %zu: %s", b, err);
+        if (len > b || (len < b - b / 100 && len != whole_len))
+            fail_msg("budget %zu: %zu bytes", b, len);
+        sgi_info info;
+        assert_int_equal(sgi_read_header(s, len, &info), SGI_OK);
+        assert_int_equal(info.header_bytes + info.payload_bytes, len);
+        unsigned ladder = 1;
+        for (double l = SGI_RATE_FIRST_LAYER; l < (double)b; l *= SGI_RATE_LAYER_RATIO)
+            ladder++;
+        /* (a last ladder size too close to the budget for a layer table
+         * of its own merges into the budget's layer) */
+        if ((unsigned)info.layers != ladder && (unsigned)info.layers + 1 != ladder)
+            fail_msg("budget %zu: %u layers, the ladder has %u", b, info.layers, ladder);
+        th_decode_result r = th_decode(s, len, SGI_LEVEL_FINEST, 0, 0);
+        assert_int_equal(r.status, SGI_OK);
+        double q = gim_psnr(&g, &r.image, 1);
+        if (q < last - 0.01)
+            fail_msg("budget %zu: %.2f dB, under the smaller budget's %.2f", b, q, last);
+        last = q;
+        th_result_free(&r);
+        if (b > whole_len)
+            assert_memory_equal(s, whole, len);
+        free(s);
+    }
+    free(whole);
+    gim_free(&g);
+}
+
 /* The normal weight and the level count are honoured and recorded. */
 /* --wavelet auto codes with both and keeps the stream of the better
  * estimate: the same estimate as the better single-wavelet encode, its
@@ -700,6 +756,7 @@ int main(void)
         cmocka_unit_test(surface_estimate),
         cmocka_unit_test(scan_passes_and_known_symbols),
         cmocka_unit_test(small_shape_fits_whole),
+        cmocka_unit_test(budgets_across_boundaries),
         cmocka_unit_test(parameters_recorded),
         cmocka_unit_test(search_at_one_weight),
         cmocka_unit_test(auto_keeps_the_better_wavelet),

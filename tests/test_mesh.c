@@ -10,6 +10,7 @@
 #include <cmocka.h>
 
 #include "helpers.h"
+#include "remesh.h"
 #include "sgi_mesh.h"
 
 typedef struct {
@@ -187,12 +188,26 @@ static void pfm_files(void **state)
     gim_free(&g);
 }
 
+/* The remesher's grid sizes: 2^k+1 from 65 to 1025, nothing else. */
+static void grid_sizes(void **state)
+{
+    (void)state;
+    char err[256];
+    for (int n = -1; n <= 2100; n++) {
+        int want = n == 65 || n == 129 || n == 257 || n == 513 || n == 1025 ? 0 : -1;
+        if (sgi_remesh_check_size(n, err, sizeof err) != want)
+            fail_msg("size %d: %s, want %s", n, want ? "accepted" : "refused", want ? "refused" : "accepted");
+    }
+    assert_non_null(strstr(err, "2^k+1 from 65 to 1025"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(decoded_mesh_is_watertight),
         cmocka_unit_test(outward_and_written),
         cmocka_unit_test(pfm_files),
+        cmocka_unit_test(grid_sizes),
     };
     return cmocka_run_group_tests_name("mesh", tests, NULL, NULL);
 }

@@ -17,7 +17,7 @@ MODE=${USB_MODE:-host}
 T=$(mktemp -d /tmp/sgi-usb.XXXXXX)
 trap 'rm -rf "$T"' EXIT
 # every check below, counted: a check that is skipped fails the suite too
-PLANNED=$([ "$MODE" = qemu ] && echo 68 || echo 78)
+PLANNED=$([ "$MODE" = qemu ] && echo 83 || echo 93)
 pass=0
 fail=0
 ok() { pass=$((pass + 1)); }
@@ -82,6 +82,10 @@ setup "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/a.sgi" --bytes 6000 >/dev/null
 setup "$BIN/sgi-encode" "$T/sq.pfm" -o "$T/b.sgi" --bytes 9000 >/dev/null
 setup "$BIN/sgi-encode" "$T/big.pfm" -o "$T/c.sgi" --bytes 20000 >/dev/null
 setup "$BIN/sgi-encode" "$T/big.pfm" -o "$T/huge.sgi" --bytes 40000 >/dev/null
+# a slot of a 64 KiB flash holds 28672 bytes: a stream of exactly that, and one byte more
+setup "$BIN/sgi-encode" "$T/big.pfm" -o "$T/cap.sgi" --bytes 28672 >/dev/null
+setup "$BIN/sgi-encode" "$T/big.pfm" -o "$T/cap1.sgi" --bytes 28673 >/dev/null
+[ "$(wc -c <"$T/cap.sgi")" -eq 28672 ] && [ "$(wc -c <"$T/cap1.sgi")" -eq 28673 ] || setup false
 setup head -c 3000 "$T/a.sgi" >"$T/cut.sgi"
 setup cp "$T/b.sgi" "$T/flip.sgi"
 printf '\001' | dd of="$T/flip.sgi" bs=1 seek=5000 conv=notrunc 2>/dev/null || setup false
@@ -196,6 +200,41 @@ active_is "$T/b.sgi" "after timeouts"
 dev --fault slow=40 -- --timeout 1000 write "$T/a.sgi"
 expect 0 "verified and active" "slow device, long enough timeout"
 active_is "$T/a.sgi" "written to a slow device"
+
+# the retries: exactly as many stalls as retries pass, one more fails
+dev --fault stall=3x3 -- write "$T/b.sgi"
+expect 0 "retrying (3 of 3)" "three stalls, three retries"
+active_is "$T/b.sgi" "after three retried stalls"
+dev --fault stall=3x4 -- write --restart "$T/a.sgi"
+expect 4 "stalled the endpoint" "four stalls, three retries"
+dev --fault stall=3 -- --retries 0 write --restart "$T/a.sgi"
+expect 4 "stalled the endpoint" "--retries 0: a stall is final"
+grep -q retrying "$T/out" && bad "--retries 0 retried" || ok
+dev -- write "$T/a.sgi"
+expect 0 "verified and active" "written after the stalls"
+
+# a cut transfer resumes only for the same stream: another one, or one of
+# the same length with other bytes, starts again from byte 0
+dev --fault unplug=3500 -- write "$T/b.sgi"
+expect 4 "disconnected" "unplug before another stream"
+dev -- write --force "$T/flip.sgi"
+expect 1 "own CRC-32 fails" "the same length with other bytes is sent whole, and refused"
+grep -q resuming "$T/out" && bad "resumed a transfer of other bytes" || ok
+dev --fault unplug=3500 -- write "$T/b.sgi"
+expect 4 "disconnected" "unplug again"
+dev -- write "$T/a.sgi"
+expect 0 "verified and active" "another stream after a cut transfer"
+grep -q resuming "$T/out" && bad "resumed a transfer of another stream" || ok
+active_is "$T/a.sgi" "another stream, sent whole"
+
+# a slot's capacity, to the byte: the tool sends a stream of exactly that
+# size and refuses one byte more
+FLASH=$T/exact.bin
+dev --flash-size 65536 -- write "$T/cap.sgi"
+expect 0 "verified and active" "a stream of exactly a slot's capacity"
+dev --flash-size 65536 -- write "$T/cap1.sgi"
+expect 1 "is 28673 bytes; the device's slot holds 28672 bytes" "one byte over a slot's capacity"
+FLASH=$T/flash.bin
 
 # ---- a stream sent whole in one run, activated in a later one (the device
 # restarted in between)

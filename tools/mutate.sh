@@ -107,4 +107,17 @@ awk '{n = $2; sub(/:.*/, "", n); if (n !~ /^gen-/) next; sub(/^gen-/, "", n); su
       t[n]++; if ($1 == "KILLED") k[n]++; if ($1 == "SURVIVED") s[n]++}
      END {for (p in t) printf "mutate: %-9s %3d mutants, %3d killed, %3d survived, %3d not built (%.0f%% of those built killed)\n",
           p, t[p], k[p], s[p], t[p] - k[p] - s[p], 100 * k[p] / (k[p] + s[p] > 0 ? k[p] + s[p] : 1)}' "$OUT/results" | sort
+# MUTATE_TRIAGE=FILE (the generated run): a survivor passes only when the
+# file names it as equivalent, with the reason; a mutant that does not
+# build is the compiler's kill
+if [ -n "${MUTATE_TRIAGE:-}" ]; then
+    unexplained=$(grep '^SURVIVED' "$OUT/results" | awk '{print $2}' | while read -r n; do
+        grep -q "^$n	equivalent	" "$MUTATE_TRIAGE" || echo "$n"; done)
+    if [ -n "$unexplained" ]; then
+        echo "mutate: survivors that $MUTATE_TRIAGE does not explain:" $unexplained
+        exit 1
+    fi
+    echo "mutate: every survivor is an equivalent mutant of $MUTATE_TRIAGE"
+    exit 0
+fi
 [ "$killed" -eq "$total" ]
