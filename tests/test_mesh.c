@@ -90,6 +90,36 @@ static void outward_and_written(void **state)
                 a[2] * (b[0] * c[1] - b[1] * c[0])) / 6.0;
     }
     assert_true(vol > 4.0 && vol < 4.19);
+    /* outward whatever the image's handedness and wherever the shape is:
+     * mirrored, and far from the origin along each axis (where the volume
+     * of a wrong orientation test is no longer the shape's) */
+    for (int c = 0; c < 7; c++) {
+        gim h = th_shape(GIM_SPHERE, 33);
+        for (long i = 0; i < 33L * 33; i++) {
+            if (c % 2)
+                h.xyz[3 * i] = -h.xyz[3 * i];
+            if (c > 0)
+                h.xyz[3 * i + (c - 1) / 2] += c % 4 == 1 ? 40.0f : -25.0f;
+        }
+        gim_mesh hm;
+        assert_int_equal(gim_to_mesh(&h, &hm), 0);
+        double v = 0, o[3] = {0, 0, 0};
+        for (int i = 0; i < hm.nv; i++)
+            for (int k = 0; k < 3; k++)
+                o[k] += hm.v[3 * i + k] / hm.nv;
+        for (int i = 0; i < hm.nf; i++) { /* about the centroid: exact in doubles */
+            double a[3], b[3], q[3];
+            for (int k = 0; k < 3; k++)
+                a[k] = hm.v[3 * hm.f[3 * i] + k] - o[k], b[k] = hm.v[3 * hm.f[3 * i + 1] + k] - o[k],
+                q[k] = hm.v[3 * hm.f[3 * i + 2] + k] - o[k];
+            v += (a[0] * (b[1] * q[2] - b[2] * q[1]) - a[1] * (b[0] * q[2] - b[2] * q[0]) +
+                  a[2] * (b[0] * q[1] - b[1] * q[0])) / 6.0;
+        }
+        if (!(v > 3.9 && v < 4.19))
+            fail_msg("case %d: volume %g, want about 4/3 pi", c, v);
+        gim_mesh_free(&hm);
+        gim_free(&h);
+    }
     char err[1024], path[1024];
     const char *names[] = {"mesh.ply", "mesh.obj", "mesh.off"};
     for (int i = 0; i < 3; i++) {

@@ -135,6 +135,8 @@ static void bad_inputs(void **state)
     refused(write_file("flat.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n2 0 0\n0 1 1\n"
                                    "3 0 1 2\n3 0 3 1\n3 1 3 2\n3 2 3 0\n"),
             "1 zero-area faces");
+    /* every vertex in one point: no extent to measure an area against */
+    refused(write_file("point.off", "OFF\n4 4 0\n1 1 1\n1 1 1\n1 1 1\n1 1 1\n" TETRA_F), "4 zero-area faces");
     refused(tetra_ply("nan.ply", 0.0f / 0.0f), "NaN");
     refused(tetra_ply("inf.ply", 1.0f / 0.0f), "infinite");
     /* text coordinates that are not finite numbers, named with their vertex */
@@ -201,11 +203,36 @@ static void bad_inputs(void **state)
     refused(p, "boundary loops");
 }
 
+/* A mesh given as arrays gets the same checks: an index past either end
+ * of the vertex list, each corner of a face in turn, is refused. */
+static void arrays_checked(void **state)
+{
+    (void)state;
+    double v[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+    int good[12] = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3}, f[12];
+    sgi_trimesh m = {4, 4, v, f};
+    char err[512];
+    memcpy(f, good, sizeof f);
+    assert_int_equal(sgi_mesh_validate(&m, err, sizeof err), 0);
+    const int bad[] = {-1, 4, 1000000, -2147483647 - 1};
+    for (int c = 0; c < 12; c++)
+        for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+            memcpy(f, good, sizeof f);
+            f[c] = bad[i];
+            if (sgi_mesh_validate(&m, err, sizeof err) == 0 || !strstr(err, "refers to a vertex that does not exist"))
+                fail_msg("corner %d = %d: '%s'", c, bad[i], err);
+        }
+    sgi_trimesh empty = {0, 0, v, f};
+    assert_int_equal(sgi_mesh_validate(&empty, err, sizeof err), -1);
+    assert_non_null(strstr(err, "empty"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(good_formats),
         cmocka_unit_test(bad_inputs),
+        cmocka_unit_test(arrays_checked),
     };
     return cmocka_run_group_tests_name("mesh input", tests, NULL, NULL);
 }

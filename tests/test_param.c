@@ -335,6 +335,41 @@ static void octahedron_map_converged(void **state)
     free(dir);
 }
 
+/* On a grid finer than the optimised one the map interpolates the coarse
+ * map inside each cell (bilinear on the flat octahedron, over the cell's
+ * two triangles on the regular one), so a sample halfway between two
+ * along a row, in the same triangle, is the midpoint of theirs, on the
+ * sphere: up to second order in the spacing. */
+static void octahedron_map_interpolates(void **state)
+{
+    (void)state;
+    int n = 257;
+    double *dir = malloc(sizeof(double) * 3 * (size_t)n * n);
+    for (int d = 0; d < 2; d++) {
+        sgi_octa_options o;
+        sgi_octa_defaults(&o);
+        o.domain = d ? SGI_DOMAIN_OCTA : SGI_DOMAIN_FLAT;
+        assert_int_equal(sgi_octa_map(n, &o, dir, NULL), 0);
+        double worst = 0;
+        for (int y = 2; y < n - 2; y += 2)
+            for (int x = 1; x < n - 1; x += 2) {
+                const double *l = dir + 3 * ((size_t)y * n + x - 1), *r = l + 6, *p = l + 3;
+                double m[3] = {l[0] + r[0], l[1] + r[1], l[2] + r[2]}, lr[3], mp[3];
+                double ml = sqrt(sg_dot(m, m));
+                for (int k = 0; k < 3; k++)
+                    m[k] /= ml;
+                for (int k = 0; k < 3; k++)
+                    lr[k] = l[k] - r[k], mp[k] = m[k] - p[k];
+                double off = sqrt(sg_dot(mp, mp) / sg_dot(lr, lr));
+                worst = off > worst ? off : worst;
+            }
+        print_message("%s octahedron at %d: a row's midpoints within %.2g of its spacing\n",
+                      d ? "regular" : "flat", n, worst);
+        assert_true(worst < 0.02);
+    }
+    free(dir);
+}
+
 /* rotation by angle a about the z axis */
 static void about_z(double a, double R[9])
 {
@@ -639,6 +674,7 @@ int main(void)
         cmocka_unit_test(normals_enter_the_stretch),
         cmocka_unit_test(image_efficiency_parts),
         cmocka_unit_test(octahedron_map_converged),
+        cmocka_unit_test(octahedron_map_interpolates),
         cmocka_unit_test(bijective_on_real_meshes),
         cmocka_unit_test(rotation_list_distinct),
         cmocka_unit_test(rotations_ranked_and_distinct),
