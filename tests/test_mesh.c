@@ -218,6 +218,46 @@ static void pfm_files(void **state)
     gim_free(&g);
 }
 
+/* A picture frames the shape wherever it is: its silhouette spans 92 % of
+ * the picture along its longer side, centred, from every view, and a
+ * translated copy draws the same silhouette. */
+static void render_frames_the_shape(void **state)
+{
+    (void)state;
+    gim g = th_shape(GIM_ELLIPSOID, 33);
+    gim_mesh gm;
+    assert_int_equal(gim_to_mesh(&g, &gm), 0);
+    enum { W = 200 };
+    double *v = malloc(sizeof(double) * 3 * (size_t)gm.nv);
+    unsigned char *img = malloc(3 * W * W);
+    const double shift[2][3] = {{0, 0, 0}, {37, -12, 5}};
+    for (int view = 0; view < 3; view++) {
+        long covered[2];
+        for (int t = 0; t < 2; t++) {
+            for (int i = 0; i < 3 * gm.nv; i++)
+                v[i] = gm.v[i] + shift[t][i % 3];
+            assert_int_equal(gim_render(v, gm.nv, gm.f, gm.nf, NULL, (gim_view)view, W, img), 0);
+            int lo[2] = {W, W}, hi[2] = {-1, -1};
+            covered[t] = 0;
+            for (int y = 0; y < W; y++)
+                for (int x = 0; x < W; x++)
+                    if (img[3 * (y * W + x)] | img[3 * (y * W + x) + 1] | img[3 * (y * W + x) + 2]) {
+                        covered[t]++;
+                        lo[0] = x < lo[0] ? x : lo[0], hi[0] = x > hi[0] ? x : hi[0];
+                        lo[1] = y < lo[1] ? y : lo[1], hi[1] = y > hi[1] ? y : hi[1];
+                    }
+            int span = hi[0] - lo[0] > hi[1] - lo[1] ? hi[0] - lo[0] : hi[1] - lo[1];
+            if (abs(span + 1 - 184) > 3 || abs(lo[0] + hi[0] - W) > 4 || abs(lo[1] + hi[1] - W) > 4)
+                fail_msg("view %d, shift %d: silhouette x %d..%d, y %d..%d", view, t, lo[0], hi[0], lo[1], hi[1]);
+        }
+        assert_true(labs(covered[0] - covered[1]) < covered[0] / 100);
+    }
+    free(v);
+    free(img);
+    gim_mesh_free(&gm);
+    gim_free(&g);
+}
+
 /* The remesher's grid sizes: 2^k+1 from 65 to 1025, nothing else. */
 static void grid_sizes(void **state)
 {
@@ -238,6 +278,7 @@ int main(void)
         cmocka_unit_test(outward_and_written),
         cmocka_unit_test(pfm_files),
         cmocka_unit_test(grid_sizes),
+        cmocka_unit_test(render_frames_the_shape),
     };
     return cmocka_run_group_tests_name("mesh", tests, NULL, NULL);
 }

@@ -41,16 +41,27 @@ copy() {
 build() { # in a scratch copy
     make -s all $(for t in $TESTS; do echo build/bin/tests/$t; done) >build.log 2>&1
 }
+# asan:SUITE runs SUITE in the sanitizer tree (built on demand in the
+# scratch copy, as `make sanitize` builds it): for the mutants whose bug is
+# a read or write out of bounds or a leak, which only the sanitizers see
+asan_build() {
+    make -s BUILD=build/asan OPT="-O1 -g" \
+        SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" \
+        all $(for t in $TESTS; do echo build/asan/bin/tests/$t; done) >asan.log 2>&1
+}
 # a suite that runs past MUTATE_TIMEOUT seconds (a mutant that hangs) fails
 TMO=${MUTATE_TIMEOUT:-600}
 suite() { # SUITE: 0 if it passes
     case $1 in
     unit:*) timeout "$TMO" "build/bin/tests/${1#unit:}" ;;
     cli) BIN=build/bin timeout "$TMO" sh tests/cli_tests.sh ;;
+    robust) BIN=build/bin timeout "$TMO" sh tests/robust_tests.sh ;;
     pinned) timeout "$TMO" sh tests/pinned_tests.sh build/bin ;;
     usb) timeout "$TMO" sh tests/usb_tests.sh build/bin ;;
     qemu) timeout $((TMO * 3 / 2)) sh tests/qemu_tests.sh build/bin ;;
     arm) timeout "$TMO" sh tests/check_arm.sh ;;
+    asan:unit:*) asan_build && ASAN_OPTIONS=verify_asan_link_order=0 timeout "$TMO" "build/asan/bin/tests/${1#asan:unit:}" ;;
+    asan:cli) asan_build && SANITIZED=1 ASAN_OPTIONS=verify_asan_link_order=0 BIN=build/asan/bin timeout "$TMO" sh tests/cli_tests.sh ;;
     *) echo "mutate: unknown suite $1" >&2; return 0 ;;
     esac
 }
@@ -103,7 +114,7 @@ errors=$(grep -vc '^KILLED\|^SURVIVED' "$OUT/results")
 echo "mutate: $total mutations: $killed killed, $survived survived, $errors errors" \
     "($(( ($(date +%s) - T0 + 59) / 60 )) min)"
 # by part, for names gen-PART-NNN (the generated mutants)
-awk '{n = $2; sub(/:.*/, "", n); if (n !~ /^gen-/) next; sub(/^gen-/, "", n); sub(/-[0-9]+$/, "", n)
+awk '{n = $2; sub(/:.*/, "", n); if (n !~ /^gen-[a-z_]+-[0-9]+$/) next; sub(/^gen-/, "", n); sub(/-[0-9]+$/, "", n)
       t[n]++; if ($1 == "KILLED") k[n]++; if ($1 == "SURVIVED") s[n]++}
      END {for (p in t) printf "mutate: %-9s %3d mutants, %3d killed, %3d survived, %3d not built (%.0f%% of those built killed)\n",
           p, t[p], k[p], s[p], t[p] - k[p] - s[p], 100 * k[p] / (k[p] + s[p] > 0 ? k[p] + s[p] : 1)}' "$OUT/results" | sort
