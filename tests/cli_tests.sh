@@ -9,7 +9,7 @@ trap 'rm -rf "$T"' EXIT
 # Under the sanitizers (SANITIZED=1, make sanitize) two encodes that check
 # what the encoder chooses, whose code the other mesh encodes run as well,
 # are left to the default tree: they cost a minute there.
-PLANNED=$([ -n "${SANITIZED:-}" ] && echo 157 || echo 163)
+PLANNED=$([ -n "${SANITIZED:-}" ] && echo 167 || echo 173)
 chooses() { [ -z "${SANITIZED:-}" ]; }
 pass=0
 fail=0
@@ -34,6 +34,7 @@ for t in sgi-encode sgi-decode sgi-info sgi-shape sgi-compare sgi-metric sgi-dec
     says usage "$t --help prints usage"
     # sgi-usb-emu passes on its command's status; its own errors are 125
     expect "$([ $t = sgi-usb-emu ] && echo 125 || echo 2)" "$t without arguments" "$BIN/$t"
+    says usage "$t without arguments prints usage"
 done
 
 expect 0 "make a shape" "$BIN/sgi-shape" blob -n 129 -o "$T/blob.pfm"

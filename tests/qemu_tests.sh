@@ -10,7 +10,7 @@ OUT=build/arm
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 # every check below, counted: a check that is skipped fails the suite too
-PLANNED=31
+PLANNED=45
 pass=0
 fail=0
 ok() { pass=$((pass + 1)); }
@@ -91,6 +91,10 @@ for ram in 262144 1048576; do
         want=$(host_checksum "$1" "$lvl")
         got=$(echo "$line" | sed -n 's/.* checksum \([0-9a-f]*\) .*/\1/p')
         if [ "$got" = "$want" ]; then ok; else bad "$ram: $f: device checksum $got, host $want"; fi
+        # the bounding box: three minima, then three maxima not below them
+        set -- $(echo "$line" | sed -n 's/.* bbox \(.*\) checksum .*/\1/p')
+        if [ $# -eq 6 ] && [ "$1" -lt "$4" ] && [ "$2" -lt "$5" ] && [ "$3" -lt "$6" ]; then ok; else
+            bad "$ram: $f: bounding box '$*'"; fi
         n=$((n + 1))
     done
     # with 256 KiB the 513 stream decodes at 129x129, with 1 MiB at 257x257
