@@ -17,7 +17,7 @@ MODE=${USB_MODE:-host}
 T=$(mktemp -d /tmp/sgi-usb.XXXXXX)
 trap 'rm -rf "$T"' EXIT
 # every check below, counted: a check that is skipped fails the suite too
-PLANNED=$([ "$MODE" = qemu ] && echo 83 || echo 93)
+PLANNED=$([ "$MODE" = qemu ] && echo 85 || echo 96)
 pass=0
 fail=0
 ok() { pass=$((pass + 1)); }
@@ -99,7 +99,9 @@ expect 2 "unknown command" "unknown command"
 "$BIN/sgi-flash" info >"$T/out" 2>&1; echo $? >"$T/rc"
 expect 3 "no sgi device found" "no device"
 "$BIN/sgi-flash" list >"$T/out" 2>&1; echo $? >"$T/rc"
-expect 3 "no sgi device found" "list without a device"
+expect 3 "no sgi device found (looked for 1209:0001)" "list without a device"
+"$BIN/sgi-flash" -x info >"$T/out" 2>&1; echo $? >"$T/rc"
+expect 2 "unknown option '-x'" "a one-dash unknown option"
 fi
 
 # ---- flash, activate, decode ---------------------------------------------------
@@ -107,6 +109,8 @@ dev -- list
 expect 0 "1209:0001 bus 1 device 1" "list"
 dev -- info
 expect 0 "active       none" "info on a fresh device"
+grep -q "decodes grids up to 129x129" "$T/out" && ok ||
+    bad "info: the largest grid of 256 KiB of RAM is 129 x 129"
 dev -- --serial EMU0001 info
 expect 0 "serial EMU0001" "--serial picks the device"
 dev -- --serial NOPE info
@@ -120,6 +124,16 @@ expect 0 "verified and active in slot 0" "write"
 dev -- info
 expect 0 "slot 0       valid, 6000 bytes (active)" "info after write"
 active_is "$T/a.sgi" "write"
+# the bounding box the device reports is the host decode's, at its level
+lvl=$(sed -n 's/^grid .*(level \([0-9]*\))/\1/p' "$T/out")
+setup "$BIN/sgi-decode" "$T/a.sgi" --level "$lvl" -o "$T/lvl.off" 2>/dev/null
+awk 'NR == 2 {nv = $1} NR > 2 && NR <= nv + 2 {for (k = 1; k <= 3; k++) {
+         if (NR == 3 || $k < lo[k]) lo[k] = $k; if (NR == 3 || $k > hi[k]) hi[k] = $k}}
+     END {print lo[1], lo[2], lo[3], "..", hi[1], hi[2], hi[3]}' "$T/lvl.off" >"$T/hostbox"
+sed -n 's/^bbox *//p' "$T/out" | awk -v host="$(cat "$T/hostbox")" '{
+    split(host, h, " "); bad = NF != 7
+    for (k = 1; k <= 7; k++) if (k != 4) { d = $k - h[k]; if (d < 0) d = -d; if (d > 1e-4) bad = 1 }
+    exit bad}' && ok || bad "the device's bounding box '$(sed -n 's/^bbox *//p' "$T/out")', the host's '$(cat "$T/hostbox")'"
 dev -- decode -o "$T/dev.ply"
 setup "$BIN/sgi-decode" "$T/a.sgi" -o "$T/host.ply" 2>/dev/null
 if [ "$(rc)" -eq 0 ] && cmp -s "$T/dev.ply" "$T/host.ply"; then ok; else bad "decode -o: device mesh differs from the host's"; fi

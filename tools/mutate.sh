@@ -58,9 +58,11 @@ suite() { # SUITE: 0 if it passes
     robust) BIN=build/bin timeout "$TMO" sh tests/robust_tests.sh ;;
     pinned) timeout "$TMO" sh tests/pinned_tests.sh build/bin ;;
     usb) timeout "$TMO" sh tests/usb_tests.sh build/bin ;;
+    usb-qemu) USB_MODE=qemu timeout $((TMO * 2)) sh tests/usb_tests.sh build/bin ;;
     qemu) timeout $((TMO * 3 / 2)) sh tests/qemu_tests.sh build/bin ;;
     arm) timeout "$TMO" sh tests/check_arm.sh ;;
     asan:unit:*) asan_build && ASAN_OPTIONS=verify_asan_link_order=0 timeout "$TMO" "build/asan/bin/tests/${1#asan:unit:}" ;;
+    asan:usb) asan_build && ASAN_OPTIONS=verify_asan_link_order=0 timeout "$TMO" sh tests/usb_tests.sh build/asan/bin ;;
     asan:cli) asan_build && SANITIZED=1 ASAN_OPTIONS=verify_asan_link_order=0 BIN=build/asan/bin timeout "$TMO" sh tests/cli_tests.sh ;;
     *) echo "mutate: unknown suite $1" >&2; return 0 ;;
     esac

@@ -32,11 +32,11 @@ my @PARTS = (
     [tools    => 'tools/sgi_*.c',
                  'robust cli'],
     [firmware => 'firmware_demo/*.c firmware_demo/qemu/*.c',
-                 'unit:test_firmware usb qemu'],
+                 'unit:test_firmware usb qemu usb-qemu'],
     [flash    => 'tools/flash/*.c',
                  'usb'],
     [usb_emu  => 'tools/usb_emu/*.c',
-                 'usb'],
+                 'usb usb-qemu'],
 );
 my %COUNT = (decoder => 40, encoder => 35, host => 30, tools => 20, firmware => 35, flash => 25,
              usb_emu => 15);
