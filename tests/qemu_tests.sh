@@ -122,7 +122,9 @@ if objects "$T/m4-obj" "$M4SRC" "$FW_INC -Itests" && arm-none-eabi-gcc $ARCH "$T
         f=$1
         shift
         setup "$BIN/sgi-decode" "$T/$f" --checksum "$@" >"$T/host"
-        m4args="$m4args $f $(awk '{print $4, "0x" $6}' "$T/host")"
+        # the checksums in hex, of either case (the 513 streams' in capitals)
+        case $spec in *--level*) up=1 ;; *) up=0 ;; esac
+        m4args="$m4args $f $(awk -v up=$up '{print $4, "0x" (up ? toupper($6) : $6)}' "$T/host")"
     done
     run "$(pwd)/$OUT/test-decoder-m4.elf" $m4args
     grep "^decoder-m4: \|^FAIL" "$T/out" | sed 's/^/qemu: /'

@@ -9,7 +9,7 @@ set -u
 BIN=${BIN:-build/bin}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
-PLANNED=88
+PLANNED=89
 pass=0
 fail=0
 ok() { pass=$((pass + 1)); }
@@ -89,6 +89,7 @@ echo "was here" >"$T/o/old.ply"
 echo old.ply >"$T/keep"
 (ulimit -f 1; exec "$BIN/sgi-decode" "$T/blob.sgi" -o "$T/o/old.ply") >"$T/out" 2>"$T/err"
 [ $? -eq 1 ] && ok || bad "decode past the file size limit: exit $?, want 1"
+grep -q "old.ply: write failed: File too large" "$T/err" && ok || { bad "the decode's limit named"; cat "$T/err"; }
 [ "$(cat "$T/o/old.ply")" = "was here" ] && ok || bad "decode past the limit replaced the old output"
 nothing_left "a failed decode"
 # side outputs too: an encode that fails after writing its picture

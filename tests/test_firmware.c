@@ -454,6 +454,11 @@ static void command_bounds(void **state)
     assert_int_equal(fw_handle(&fw, req, 3, r, sizeof r), FW_RESP_HEADER);
     assert_int_equal(r[2], FW_E_LENGTH);
     assert_int_equal(fw_handle(&fw, req, 4, r, sizeof r - 1), 0); /* no room for an answer */
+    req[2] = 0; /* a byte more than the length field says */
+    assert_int_equal(fw_handle(&fw, req, 5, r, sizeof r), FW_RESP_HEADER);
+    assert_int_equal(r[2], FW_E_LENGTH);
+    assert_int_equal(fw_handle(&fw, req, 4, r, sizeof r), FW_RESP_HEADER + FW_INFO_SIZE);
+    assert_int_equal(r[2], FW_OK);
     /* ERASE: slots 0, 1 and 255 */
     for (int slot = 0; slot < 256; slot++) {
         uint8_t e = (uint8_t)slot;
@@ -527,6 +532,10 @@ static void command_bounds(void **state)
     assert_int_equal((int8_t)resp[6 + 3], SGI_ERR_ARG);
     lv = 5;
     assert_int_equal(cmd(FW_CMD_DECODE, &lv, 1), FW_OK);
+    /* a new stream activated forgets the decode of the old one */
+    assert_int_equal(flash_stream(stream_b, len_b), FW_OK);
+    assert_int_equal(cmd(FW_CMD_READ, rd, 6), FW_E_STATE);
+    assert_int_equal(cmd(FW_CMD_DECODE, &fit, 1), FW_OK);
     /* ERASE forgets the decode */
     uint8_t e = 0;
     assert_int_equal(cmd(FW_CMD_ERASE, &e, 1), FW_OK);

@@ -63,6 +63,8 @@ suite() { # SUITE: 0 if it passes
     arm) timeout "$TMO" sh tests/check_arm.sh ;;
     asan:unit:*) asan_build && ASAN_OPTIONS=verify_asan_link_order=0 timeout "$TMO" "build/asan/bin/tests/${1#asan:unit:}" ;;
     asan:usb) asan_build && ASAN_OPTIONS=verify_asan_link_order=0 timeout "$TMO" sh tests/usb_tests.sh build/asan/bin ;;
+    asan:robust) asan_build && SANITIZED=1 ASAN_OPTIONS=verify_asan_link_order=0 BIN=build/asan/bin timeout "$TMO" sh tests/robust_tests.sh ;;
+    asan:pinned) asan_build && ASAN_OPTIONS=verify_asan_link_order=0 timeout "$TMO" sh tests/pinned_tests.sh build/asan/bin ;;
     asan:cli) asan_build && SANITIZED=1 ASAN_OPTIONS=verify_asan_link_order=0 BIN=build/asan/bin timeout "$TMO" sh tests/cli_tests.sh ;;
     *) echo "mutate: unknown suite $1" >&2; return 0 ;;
     esac
@@ -121,11 +123,14 @@ awk '{n = $2; sub(/:.*/, "", n); if (n !~ /^gen-[a-z_]+-[0-9]+$/) next; sub(/^ge
      END {for (p in t) printf "mutate: %-9s %3d mutants, %3d killed, %3d survived, %3d not built (%.0f%% of those built killed)\n",
           p, t[p], k[p], s[p], t[p] - k[p] - s[p], 100 * k[p] / (k[p] + s[p] > 0 ? k[p] + s[p] : 1)}' "$OUT/results" | sort
 # MUTATE_TRIAGE=FILE (the generated run): a survivor passes only when the
-# file names it as equivalent, with the reason; a mutant that does not
-# build is the compiler's kill
+# file explains it as an equivalent mutant (a line: file, find, replace and
+# why, tab-separated, so that it holds wherever the line moves); a mutant
+# that does not build is the compiler's kill
 if [ -n "${MUTATE_TRIAGE:-}" ]; then
     unexplained=$(grep '^SURVIVED' "$OUT/results" | awk '{print $2}' | while read -r n; do
-        grep -q "^$n	equivalent	" "$MUTATE_TRIAGE" || echo "$n"; done)
+        awk -F'\t' -v n="$n" 'NR == FNR {if ($1 == n) key = $2 "\t" $4 "\t" $5; next}
+            $0 !~ /^#/ && ($1 "\t" $2 "\t" $3) == key {found = 1} END {exit !found}' \
+            "$OUT/chosen" "$MUTATE_TRIAGE" || echo "$n"; done)
     if [ -n "$unexplained" ]; then
         echo "mutate: survivors that $MUTATE_TRIAGE does not explain:" $unexplained
         exit 1
