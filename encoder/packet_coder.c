@@ -67,8 +67,10 @@ typedef struct {
     uint32_t *pyr[SGI_MAX_TREES][NODE_LEVELS]; /* per tree, per node level: max magnitude */
     double cum;
     double at; /* reconstruction point, a fraction of the interval */
-    double *gain_at; /* indexed by bytes needed */
+    double *gain_at; /* indexed by bytes needed, `alloc` of them so far */
     int8_t *plane_at;
+    uint64_t alloc;
+    int oom;
     uint64_t cap;
     uint64_t symbols;
 } enc_io;
@@ -79,11 +81,33 @@ static double recon(uint32_t mag, int lowest, double at)
     return mag ? mag + ldexp(at, lowest) : 0.0;
 }
 
+/* room in gain_at and plane_at up to index `need` (they grow with the
+ * stream, so that a budget far above what the image codes costs nothing);
+ * 0, or -1 out of memory */
+static int grow(enc_io *io, uint64_t need)
+{
+    if (need < io->alloc)
+        return 0;
+    uint64_t n = io->alloc * 2 > need + 1 ? io->alloc * 2 : need + 1;
+    n = n < io->cap + 1 ? n : io->cap + 1;
+    double *g = realloc(io->gain_at, n * sizeof *g);
+    if (g)
+        io->gain_at = g;
+    int8_t *p = g ? realloc(io->plane_at, n) : NULL;
+    if (!p)
+        return io->oom = 1, -1;
+    io->plane_at = p;
+    for (uint64_t i = io->alloc; i < n; i++)
+        io->gain_at[i] = -1, io->plane_at[i] = 0;
+    io->alloc = n;
+    return 0;
+}
+
 static int encode_symbol(void *iop, sgi_ctx *ctx, const sgi_question *q)
 {
     enc_io *io = iop;
     uint64_t need = sgi_rc_enc_bytes_needed(&io->rc);
-    if (need > io->cap)
+    if (need > io->cap || grow(io, need) < 0)
         return -1;
     int b = q->plane, bit;
     double gain = 0;
@@ -241,20 +265,16 @@ int sgi_code_packet(const sgi_coef_image *ci, int level, size_t cap, const sgi_t
     io.real = real;
     io.partial = partial;
     io.cap = cap;
-    io.gain_at = calloc(cap + 1, sizeof(double));
-    io.plane_at = calloc(cap + 1, 1);
-    for (size_t i = 0; io.gain_at && i <= cap; i++)
-        io.gain_at[i] = -1;
-    if (!io.gain_at || !io.plane_at)
+    if (grow(&io, cap < 4096 ? cap : 4096) < 0)
         goto done;
     sgi_rc_enc_init(&io.rc);
     if (nplanes > 0) {
         sgi_scan_walk(&sc, encode_symbol, &io);
         sgi_rc_enc_finish(&io.rc);
     }
-    if (io.rc.oom)
-        goto done;
     out->len = io.rc.len < cap ? io.rc.len : cap;
+    if (io.rc.oom || io.oom || grow(&io, out->len) < 0)
+        goto done;
     out->bytes = io.rc.buf;
     io.rc.buf = NULL;
     out->symbols = io.symbols;

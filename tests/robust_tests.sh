@@ -9,7 +9,7 @@ set -u
 BIN=${BIN:-build/bin}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
-PLANNED=89
+PLANNED=90
 pass=0
 fail=0
 ok() { pass=$((pass + 1)); }
@@ -122,6 +122,12 @@ need=$(sed -n 's/.*the smallest budget that keeps half its extent along every ax
 "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/x.sgi" --bytes "$need" >/dev/null 2>&1 && ok || bad "the budget named ($need) works"
 "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/x.sgi" --bytes $((need - 1)) >/dev/null 2>&1 && bad "one byte less ($((need - 1))) works" || ok
 refuses "below the header" "below the" "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/x.sgi" --bytes 20
+
+# the largest budget the tool takes costs no more than one the shape fills:
+# the same file, within the cap
+"$BIN/sgi-encode" "$T/blob.pfm" -o "$T/whole.sgi" --bytes 200000 >/dev/null 2>&1
+capped "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/max.sgi" --bytes 1073741824 >"$T/out" 2>"$T/err"
+[ $? -eq 0 ] && cmp -s "$T/whole.sgi" "$T/max.sgi" && ok || { bad "--bytes 1073741824 within 100 MB and 60 s"; cat "$T/err"; }
 
 # option values: a bad number is a usage error (2) everywhere
 for opt in "--size abc" "--size 100" "--levels x" "--bytes lots"; do
