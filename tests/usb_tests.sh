@@ -17,7 +17,7 @@ MODE=${USB_MODE:-host}
 T=$(mktemp -d /tmp/sgi-usb.XXXXXX)
 trap 'rm -rf "$T"' EXIT
 # every check below, counted: a check that is skipped fails the suite too
-PLANNED=$([ "$MODE" = qemu ] && echo 85 || echo 96)
+PLANNED=$([ "$MODE" = qemu ] && echo 85 || echo 98)
 pass=0
 fail=0
 ok() { pass=$((pass + 1)); }
@@ -336,6 +336,10 @@ printf 'precious' >"$T/precious"
 timeout 60 "$BIN/sgi-usb-emu" --flash "$T/precious" -- true >"$T/out" 2>&1; echo $? >"$T/rc"
 [ "$(cat "$T/precious")" = precious ] && ok || bad "a foreign flash file was overwritten"
 expect 125 "not a flash image" "a foreign flash file is refused"
+for size in 16383 1073741825; do
+    timeout 60 "$BIN/sgi-usb-emu" --flash-size $size -- true >"$T/out" 2>&1; echo $? >"$T/rc"
+    expect 125 "takes 16384 .. 2^30 bytes" "--flash-size $size refused"
+done
 timeout 60 "$BIN/sgi-usb-emu" -- sh -c 'exit 7' >"$T/out" 2>&1; echo $? >"$T/rc"
 [ "$(rc)" -eq 7 ] && ok || bad "exit status of the command not passed on ($(rc))"
 timeout 60 "$BIN/sgi-usb-emu" -- /nonexistent/cmd >"$T/out" 2>&1; echo $? >"$T/rc"
