@@ -9,7 +9,7 @@ trap 'rm -rf "$T"' EXIT
 # Under the sanitizers (SANITIZED=1, make sanitize) two encodes that check
 # what the encoder chooses, whose code the other mesh encodes run as well,
 # are left to the default tree: they cost a minute there.
-PLANNED=$([ -n "${SANITIZED:-}" ] && echo 167 || echo 173)
+PLANNED=$([ -n "${SANITIZED:-}" ] && echo 169 || echo 175)
 chooses() { [ -z "${SANITIZED:-}" ]; }
 pass=0
 fail=0
@@ -90,6 +90,7 @@ expect 2 "unknown output format" "$BIN/sgi-decode" "$T/blob.sgi" -o "$T/out.stl"
 expect 2 "decode onto its input" "$BIN/sgi-decode" "$T/blob.sgi" -o "$T/blob.sgi"
 expect 0 "compare" "$BIN/sgi-compare" "$T/blob.pfm" "$T/out.pfm" --sgi "$T/blob.sgi"
 says "psnr" "psnr printed"
+says "^bytes $(wc -c <"$T/blob.sgi")  grid" "--sgi: the stream's size printed"
 
 expect 0 "info on a good stream" "$BIN/sgi-info" "$T/blob.sgi"
 says "crc32 .* ok" "crc ok"
@@ -112,6 +113,10 @@ MESHES=${MESHES:-meshes}
 expect 0 "encode a mesh" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow.sgi" --size 65 --bytes 1100 \
     --rotations 3 --write-gim "$T/cow.pfm" --write-sphere "$T/cow-sphere.off" --write-png "$T/cow.png" -v
 says "parametrization" "progress of the long stages"
+# the spherical parametrization, as turned for the grid: every vertex on the unit sphere
+awk 'NR == 2 {nv = $1} NR > 2 && NR <= nv + 2 {r = sqrt($1 * $1 + $2 * $2 + $3 * $3); if (r < 1 - 1e-5 || r > 1 + 1e-5) bad++}
+     END {exit !(nv > 0 && !bad)}' "$T/cow-sphere.off" && pass=$((pass + 1)) ||
+    { fail=$((fail + 1)); echo "FAIL: --write-sphere: a vertex off the unit sphere"; }
 says "stretch efficiency" "-v reports the parametrization"
 # two parametrizations under their best rotations, each stream measured
 # against the mesh, the closest kept; each named by the options that ask for

@@ -17,7 +17,7 @@ MODE=${USB_MODE:-host}
 T=$(mktemp -d /tmp/sgi-usb.XXXXXX)
 trap 'rm -rf "$T"' EXIT
 # every check below, counted: a check that is skipped fails the suite too
-PLANNED=$([ "$MODE" = qemu ] && echo 85 || echo 98)
+PLANNED=$([ "$MODE" = qemu ] && echo 86 || echo 99)
 pass=0
 fail=0
 ok() { pass=$((pass + 1)); }
@@ -319,6 +319,7 @@ dev -- write "$T/flip.sgi"
 expect 1 "CRC-32 mismatch" "tool refuses a corrupt file"
 dev -- write --force "$T/flip.sgi"
 expect 1 "own CRC-32 fails" "device refuses a corrupt file"
+grep -q "sending it anyway (--force)" "$T/out" && ok || bad "--force says it sends a bad file anyway"
 dev -- write "$T/cut.sgi"
 expect 1 "truncated" "tool refuses a truncated file"
 dev -- write --force "$T/cut.sgi"
