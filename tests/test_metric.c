@@ -174,6 +174,27 @@ static void distance_that_varies(void **state)
         assert_true(fabs(d[i] - t * pts[3 * i] / c) < 1e-12);
 }
 
+/* The image metric: an offset along any one axis, at every sample, is
+ * the RMS error; on a level of the reference, its samples are compared. */
+static void image_error_each_axis(void **state)
+{
+    (void)state;
+    for (int k = 0; k < 3; k++) {
+        gim a = sphere(33, 1), b = sphere(33, 1);
+        for (long i = 0; i < 33L * 33; i++)
+            b.xyz[3 * i + k] += 0.25f;
+        assert_true(fabs(gim_rms_error(&a, &b, 1) - 0.25) < 1e-6);
+        gim_free(&b);
+        b = sphere(17, 1); /* level 1 of a: the same samples */
+        assert_true(gim_rms_error(&a, &b, 2) < 1e-6);
+        for (long i = 0; i < 17L * 17; i++)
+            b.xyz[3 * i + k] -= 0.5f;
+        assert_true(fabs(gim_rms_error(&a, &b, 2) - 0.5) < 1e-6);
+        gim_free(&a);
+        gim_free(&b);
+    }
+}
+
 /* A coarse image of the sphere against a fine one: its samples lie on the
  * sphere, its flat triangles inside it, deepest at their centroids: the map
  * is larger between samples than the samples' own distance. */
@@ -276,6 +297,7 @@ int main(void)
         cmocka_unit_test(plane_offset_measures_it),
         cmocka_unit_test(one_sided_distances),
         cmocka_unit_test(distance_that_varies),
+        cmocka_unit_test(image_error_each_axis),
         cmocka_unit_test(far_apart_spheres),
         cmocka_unit_test(error_map_sees_between_samples),
         cmocka_unit_test(nearest_is_exact),
