@@ -36,22 +36,33 @@ static double normal_offset(const double *orig, const int32_t *dec, int n, int x
     return (d[0] * nn[0] + d[1] * nn[1] + d[2] * nn[2]) / l;
 }
 
-double sgi_surface_error(const double *orig, const uint8_t *stream, size_t len, int n)
+/* the finest level of `stream`, n x n, decoded into a buffer of its own
+ * (the caller frees *buf); NULL when out of memory */
+static const int32_t *decode_finest(const uint8_t *stream, size_t len, int n, int32_t **buf)
 {
-    int32_t *buf = malloc(SGI_DECODER_BUFFER_SIZE(n));
-    if (!buf)
-        return -1;
+    *buf = malloc(SGI_DECODER_BUFFER_SIZE(n));
+    if (!*buf)
+        return NULL;
     sgi_decoder d;
     sgi_image im;
-    sgi_decoder_init(&d, buf, SGI_DECODER_BUFFER_SIZE(n), SGI_LEVEL_FINEST);
+    sgi_decoder_init(&d, *buf, SGI_DECODER_BUFFER_SIZE(n), SGI_LEVEL_FINEST);
     sgi_decoder_feed(&d, stream, len);
     sgi_decoder_finish(&d, &im);
+    return im.samples;
+}
+
+double sgi_surface_error(const double *orig, const uint8_t *stream, size_t len, int n)
+{
+    int32_t *buf;
+    const int32_t *samples = decode_finest(stream, len, n, &buf);
+    if (!samples)
+        return -1;
     double sum = 0;
     long count = 0;
     for (int y = 0; y < n; y++)
         for (int x = 0; x < n; x++)
             if (!sgi_grid_is_copy(n, x, y)) {
-                double e = normal_offset(orig, im.samples, n, x, y);
+                double e = normal_offset(orig, samples, n, x, y);
                 sum += e * e;
                 count++;
             }
@@ -107,20 +118,16 @@ int sgi_decoder_frames(double *img, const double *wave, const uint8_t *stream, s
 
 int sgi_decoded_extent(const double *orig, const uint8_t *stream, size_t len, int n, double ratio[3])
 {
-    int32_t *buf = malloc(SGI_DECODER_BUFFER_SIZE(n));
-    if (!buf)
+    int32_t *buf;
+    const int32_t *samples = decode_finest(stream, len, n, &buf);
+    if (!samples)
         return -1;
-    sgi_decoder d;
-    sgi_image im;
-    sgi_decoder_init(&d, buf, SGI_DECODER_BUFFER_SIZE(n), SGI_LEVEL_FINEST);
-    sgi_decoder_feed(&d, stream, len);
-    sgi_decoder_finish(&d, &im);
     double lo[2][3], hi[2][3];
     for (int c = 0; c < 3; c++)
         lo[0][c] = lo[1][c] = INFINITY, hi[0][c] = hi[1][c] = -INFINITY;
     for (size_t i = 0; i < (size_t)n * (size_t)n; i++)
         for (int c = 0; c < 3; c++) {
-            double o = orig[3 * i + (size_t)c], v = im.samples[3 * i + (size_t)c];
+            double o = orig[3 * i + (size_t)c], v = samples[3 * i + (size_t)c];
             lo[0][c] = fmin(lo[0][c], o), hi[0][c] = fmax(hi[0][c], o);
             lo[1][c] = fmin(lo[1][c], v), hi[1][c] = fmax(hi[1][c], v);
         }

@@ -268,21 +268,16 @@ bool check_off_text(const std::string &s, size_t pos, const std::string &counts_
 // The size in bytes of a PLY scalar type, 0 if unknown.
 int ply_type_size(const std::string &t)
 {
-    static const char *one[] = {"char", "uchar", "int8", "uint8"}, *two[] = {"short", "ushort", "int16", "uint16"},
-                      *four[] = {"int", "uint", "float", "int32", "uint32", "float32"},
-                      *eight[] = {"double", "float64"};
-    for (auto n : one)
-        if (t == n)
-            return 1;
-    for (auto n : two)
-        if (t == n)
-            return 2;
-    for (auto n : four)
-        if (t == n)
-            return 4;
-    for (auto n : eight)
-        if (t == n)
-            return 8;
+    static const struct {
+        const char *name;
+        int bytes;
+    } types[] = {{"char", 1},   {"uchar", 1},  {"int8", 1},   {"uint8", 1},   {"short", 2},
+                 {"ushort", 2}, {"int16", 2},  {"uint16", 2}, {"int", 4},     {"uint", 4},
+                 {"float", 4},  {"int32", 4},  {"uint32", 4}, {"float32", 4}, {"double", 8},
+                 {"float64", 8}};
+    for (auto &ty : types)
+        if (t == ty.name)
+            return ty.bytes;
     return 0;
 }
 
