@@ -125,8 +125,9 @@ refuses "below the header" "below the" "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/x.
 
 # the largest budget the tool takes costs no more than one the shape fills:
 # the same file, within the cap
-"$BIN/sgi-encode" "$T/blob.pfm" -o "$T/whole.sgi" --bytes 200000 >/dev/null 2>&1
-capped "$BIN/sgi-encode" "$T/blob.pfm" -o "$T/max.sgi" --bytes 1073741824 >"$T/out" 2>"$T/err"
+"$BIN/sgi-shape" blob -n 257 -o "$T/blob257.pfm" >/dev/null
+"$BIN/sgi-encode" "$T/blob257.pfm" -o "$T/whole.sgi" --bytes 200000 >/dev/null 2>&1
+capped "$BIN/sgi-encode" "$T/blob257.pfm" -o "$T/max.sgi" --bytes 1073741824 >"$T/out" 2>"$T/err"
 [ $? -eq 0 ] && cmp -s "$T/whole.sgi" "$T/max.sgi" && ok || { bad "--bytes 1073741824 within 100 MB and 60 s"; cat "$T/err"; }
 
 # option values: a bad number is a usage error (2) everywhere
