@@ -178,17 +178,6 @@ static int allocate(const sgi_packet *pk, int np, const size_t *sizes, int nl, s
     return bytes ? 0 : fail(err, errlen, "a budget of %zu bytes is too small", sizes[nl - 1]);
 }
 
-/* A budget past all that the packets hold, their layer tables and the
- * header, gives the file of that size: the budget cut to it, so that the
- * rate allocation does not search bytes no layer can fill. */
-static size_t useful_budget(const sgi_packet *pk, int np, size_t budget)
-{
-    size_t all = SGI_HDR_MAX_SIZE + (size_t)SGI_MAX_LAYERS * (1 + 4 * (size_t)np);
-    for (int l = 0; l < np; l++)
-        all += pk[l].len;
-    return budget < all ? budget : all;
-}
-
 /* Code every level, cut the packets into layers, write the stream (time
  * spent added to the stats). */
 static int code_stream(const sgi_coef_image *ci, const sgi_stream_params *sp,
@@ -201,7 +190,7 @@ static int code_stream(const sgi_coef_image *ci, const sgi_stream_params *sp,
     double slope;
     if (code_levels(ci, NULL, prm->max_bytes, pk, np, st, err, errlen) < 0)
         return -1;
-    int nl = sgi_rate_layer_sizes(useful_budget(pk, np, prm->max_bytes), prm->layers, sizes);
+    int nl = sgi_rate_layer_sizes(prm->max_bytes, prm->layers, sizes);
     if (allocate(pk, np, sizes, nl, lo, &slope, st, err, errlen) < 0)
         return -1;
     if (prm->rd_threshold && slope > 0) {
