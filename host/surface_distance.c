@@ -200,15 +200,21 @@ static double box_dist2(const tri_grid *g, const double *p, int x, int y, int z)
 
 /* triangle f against the best squared distance so far: nearer, it becomes
  * the best, its nearest point put into closest */
-static void try_triangle(const sgi_trimesh *m, int f, const double *p, double *best,
-                         double *closest)
+/* the nearest point found, and the triangle it lies on */
+typedef struct {
+    double p[3];
+    int face;
+} hit;
+
+static void try_triangle(const sgi_trimesh *m, int f, const double *p, double *best, hit *h)
 {
     const int *t = m->f + 3 * f;
     double near[3];
     double d = closest_point_triangle(p, m->v + 3 * t[0], m->v + 3 * t[1], m->v + 3 * t[2], near);
     if (d < *best) {
         *best = d;
-        memcpy(closest, near, sizeof near);
+        memcpy(h->p, near, sizeof near);
+        h->face = f;
     }
 }
 
@@ -330,7 +336,7 @@ static int tree_ready(tri_grid *g)
 /* the nearest triangle closer than best (a squared distance), its
  * squared distance returned and its nearest point put into closest;
  * nearer child first, boxes farther than the best skipped */
-static double tree_nearest(const tri_grid *g, const double *p, double best, double *closest)
+static double tree_nearest(const tri_grid *g, const double *p, double best, hit *closest)
 {
     const tri_tree *t = &g->tree;
     const sgi_trimesh *m = g->m;
@@ -364,7 +370,7 @@ static void grid_free(tri_grid *g)
 /* distance to the nearest triangle, and the nearest point (into
  * closest): cells in growing shells until the shell is farther than the
  * best distance found, or the tree after GRID_SHELLS shells */
-static double nearest(tri_grid *g, const double *p, double *closest)
+static double nearest(tri_grid *g, const double *p, hit *closest)
 {
     int c[3];
     cell_of(g, p, c);
@@ -418,6 +424,18 @@ static double nearest(tri_grid *g, const double *p, double *closest)
     return sqrt(best);
 }
 
+/* the unit normal of triangle f (zero for a degenerate one) */
+static void face_normal(const sgi_trimesh *m, int f, double *n)
+{
+    const double *a = m->v + 3 * m->f[3 * f], *b = m->v + 3 * m->f[3 * f + 1], *c = m->v + 3 * m->f[3 * f + 2];
+    double u[3], w[3];
+    sub(b, a, u), sub(c, a, w);
+    n[0] = u[1] * w[2] - u[2] * w[1], n[1] = u[2] * w[0] - u[0] * w[2], n[2] = u[0] * w[1] - u[1] * w[0];
+    double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (int k = 0; k < 3; k++)
+        n[k] = l > 0 ? n[k] / l : 0;
+}
+
 static double tri_area(const sgi_trimesh *m, int f)
 {
     const double *a = m->v + 3 * m->f[3 * f], *b = m->v + 3 * m->f[3 * f + 1], *c = m->v + 3 * m->f[3 * f + 2];
@@ -449,13 +467,14 @@ static int by_cell(const void *x, const void *y)
  * b's grid: neighbouring queries then read the same triangles (the bunny
  * against its 3 KB decode, 100,000 samples a way: 0.69 -> 0.45 s). */
 static int one_way(const sgi_trimesh *a, tri_grid *gb, long samples, unsigned seed,
-                   double *rms, double *mx)
+                   double *rms, double *mx, double *nrms)
 {
     double *cdf = malloc(sizeof(double) * (size_t)a->nf);
     double *pts = malloc(sizeof(double) * 3 * (size_t)samples);
     keyed *order = malloc(sizeof(keyed) * (size_t)samples);
-    if (!cdf || !pts || !order) {
-        free(cdf), free(pts), free(order);
+    int *face = malloc(sizeof(int) * (size_t)samples);
+    if (!cdf || !pts || !order || !face) {
+        free(cdf), free(pts), free(order), free(face);
         return -1;
     }
     double acc = 0;
@@ -474,6 +493,7 @@ static int one_way(const sgi_trimesh *a, tri_grid *gb, long samples, unsigned se
         }
         double u = sqrt(next01(&s)), v = next01(&s), *p = pts + 3 * i;
         const int *t = a->f + 3 * lo;
+        face[i] = lo;
         for (int k = 0; k < 3; k++)
             p[k] = (1 - u) * a->v[3 * t[0] + k] + u * (1 - v) * a->v[3 * t[1] + k] + u * v * a->v[3 * t[2] + k];
         int c[3];
@@ -481,16 +501,24 @@ static int one_way(const sgi_trimesh *a, tri_grid *gb, long samples, unsigned se
         order[i].cell = cell_index(gb, c[0], c[1], c[2]), order[i].i = i;
     }
     qsort(order, (size_t)samples, sizeof *order, by_cell);
-    double sum = 0, m = 0;
+    double sum = 0, m = 0, nsum = 0;
     for (long i = 0; i < samples; i++) {
-        double q[3], d = nearest(gb, pts + 3 * order[i].i, q);
+        hit q;
+        double d = nearest(gb, pts + 3 * order[i].i, &q);
         sum += d * d;
+        double na[3], nb[3], c;
+        face_normal(a, face[order[i].i], na);
+        face_normal(gb->m, q.face, nb);
+        c = na[0] * nb[0] + na[1] * nb[1] + na[2] * nb[2];
+        c = c > 1 ? 1 : c < -1 ? -1 : c;
+        nsum += acos(c) * acos(c);
         if (d > m)
             m = d;
     }
-    free(cdf), free(pts), free(order);
+    free(cdf), free(pts), free(order), free(face);
     *rms = sqrt(sum / (double)samples);
     *mx = m;
+    *nrms = sqrt(nsum / (double)samples) * 57.29577951308232; /* degrees */
     return 0;
 }
 
@@ -498,9 +526,9 @@ int sgi_point_distances(const sgi_trimesh *m, const double *pts, long n, double 
 {
     tri_grid g;
     int rc = grid_build(&g, m);
-    double q[3];
+    hit q;
     for (long i = 0; rc == 0 && i < n; i++)
-        d[i] = nearest(&g, pts + 3 * i, q);
+        d[i] = nearest(&g, pts + 3 * i, &q);
     grid_free(&g);
     return rc;
 }
@@ -510,9 +538,9 @@ int sgi_closest_points(const sgi_trimesh *m, const double *pts, long n, double *
     tri_grid g;
     int rc = grid_build(&g, m);
     for (long i = 0; rc == 0 && i < n; i++) {
-        double c[3];
-        nearest(&g, pts + 3 * i, c);
-        memcpy(q + 3 * i, c, sizeof c);
+        hit c;
+        nearest(&g, pts + 3 * i, &c);
+        memcpy(q + 3 * i, c.p, sizeof c.p);
     }
     grid_free(&g);
     return rc;
@@ -526,8 +554,8 @@ int sgi_surface_distance(const sgi_trimesh *a, const sgi_trimesh *b, long sample
     memset(&ga, 0, sizeof ga), memset(&gb, 0, sizeof gb); /* both freed whichever build fails */
     memset(out, 0, sizeof *out);
     if (grid_build(&ga, a) == 0 && grid_build(&gb, b) == 0 &&
-        one_way(a, &gb, samples, seed, &out->rms_ab, &out->max_ab) == 0 &&
-        one_way(b, &ga, samples, seed + 1, &out->rms_ba, &out->max_ba) == 0)
+        one_way(a, &gb, samples, seed, &out->rms_ab, &out->max_ab, &out->normal_ab) == 0 &&
+        one_way(b, &ga, samples, seed + 1, &out->rms_ba, &out->max_ba, &out->normal_ba) == 0)
         rc = 0;
     grid_free(&ga), grid_free(&gb);
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
@@ -538,6 +566,7 @@ int sgi_surface_distance(const sgi_trimesh *a, const sgi_trimesh *b, long sample
                          (hi[2] - lo[2]) * (hi[2] - lo[2]));
     out->rms = fmax(out->rms_ab, out->rms_ba);
     out->hausdorff = fmax(out->max_ab, out->max_ba);
+    out->normal = fmax(out->normal_ab, out->normal_ba);
     out->psnr = out->rms > 0 ? 20 * log10(out->diagonal / out->rms) : INFINITY;
     out->samples = samples;
     return rc;

@@ -13,6 +13,10 @@
 typedef struct {
     double rms_ab, rms_ba;     /* RMS distance of A's samples to B, and B's to A */
     double max_ab, max_ba;     /* one-sided Hausdorff distances */
+    double normal_ab, normal_ba; /* RMS angle (degrees) between the normal of A's
+                                  * samples' triangles and of the nearest B triangles,
+                                  * and the reverse: the ripples the distance misses */
+    double normal;             /* the larger of the two */
     double rms;                /* symmetric: the larger RMS */
     double hausdorff;          /* the larger maximum */
     double diagonal;           /* bounding-box diagonal of A */

@@ -11,6 +11,10 @@
 
 #include <cmocka.h>
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
 #include "gim.h"
 #include "sample_error.h"
 #include "surface_distance.h"
@@ -46,6 +50,7 @@ static void identical_meshes_measure_zero(void **state)
     assert_int_equal(sgi_surface_distance(&m, &m, 20000, 1, &e), 0);
     assert_true(e.rms < 1e-12 && e.hausdorff < 1e-12);
     assert_true(e.psnr > 200);
+    assert_true(e.normal < 1e-4 && e.normal_ab < 1e-4 && e.normal_ba < 1e-4);
     sgi_trimesh_free(&m);
     gim_free(&g);
 }
@@ -122,6 +127,63 @@ static void plane_offset_measures_it(void **state)
     assert_true(fabs(e.hausdorff - h) < 1e-12);
     assert_true(fabs(e.diagonal - sqrt(2.0)) < 1e-12);
     assert_true(fabs(e.psnr - 20 * log10(sqrt(2.0) / h)) < 1e-9);
+}
+
+/* The unit square against itself turned by 20 degrees about its middle
+ * line: every pair of normals is 20 degrees apart, both ways. */
+static void tilted_plane_measures_its_angle(void **state)
+{
+    (void)state;
+    const double t = 20 * M_PI / 180;
+    double va[12] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0}, vb[12];
+    for (int i = 0; i < 4; i++) {
+        double y = va[3 * i + 1] - 0.5;
+        vb[3 * i] = va[3 * i];
+        vb[3 * i + 1] = 0.5 + y * cos(t);
+        vb[3 * i + 2] = y * sin(t);
+    }
+    int f[6] = {0, 1, 2, 0, 2, 3};
+    sgi_trimesh a = {4, 2, va, f}, b = {4, 2, vb, f};
+    sgi_surface_error e;
+    assert_int_equal(sgi_surface_distance(&a, &b, 20000, 5, &e), 0);
+    assert_true(fabs(e.normal_ab - 20) < 1e-6 && fabs(e.normal_ba - 20) < 1e-6);
+    assert_true(fabs(e.normal - 20) < 1e-6);
+}
+
+/* Ripples: the square against a corrugated sheet of 40 strips sloping
+ * +-alpha, at most 0.0025 off the plane.  The distance hardly sees them
+ * (RMS under the amplitude); the normals are alpha apart everywhere. The
+ * normals of the two ways differ when only one is rippled: B's samples
+ * each see A's one normal, and A's see the strip nearest them. */
+static void ripples_show_in_the_normals(void **state)
+{
+    (void)state;
+    enum { STRIPS = 40 };
+    const double w = 1.0 / STRIPS, amp = 0.0025, alpha = atan(2 * amp / w) * 180 / M_PI;
+    double va[12] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0}, vb[6 * (STRIPS + 1)];
+    int fa[6] = {0, 1, 2, 0, 2, 3}, fb[6 * STRIPS];
+    for (int i = 0; i <= STRIPS; i++)
+        for (int y = 0; y < 2; y++) {
+            double *p = vb + 3 * (2 * i + y);
+            p[0] = i * w, p[1] = y, p[2] = (i & 1) ? amp : -amp;
+        }
+    for (int i = 0; i < STRIPS; i++) {
+        int a = 2 * i, b = 2 * i + 2, c = 2 * i + 3, d = 2 * i + 1, *q = fb + 6 * i;
+        q[0] = a, q[1] = b, q[2] = c, q[3] = a, q[4] = c, q[5] = d;
+    }
+    sgi_trimesh a = {4, 2, va, fa}, b = {2 * (STRIPS + 1), 2 * STRIPS, vb, fb};
+    sgi_surface_error e;
+    assert_int_equal(sgi_surface_distance(&a, &b, 50000, 7, &e), 0);
+    assert_true(e.rms < amp && e.hausdorff <= amp + 1e-12);
+    assert_true(alpha > 11 && alpha < 12);
+    assert_true(fabs(e.normal_ab - alpha) < 1e-6 && fabs(e.normal_ba - alpha) < 1e-6);
+    /* the same sheet facing the other way: the normals are 180 - alpha apart */
+    for (int i = 0; i < STRIPS; i++) {
+        int *q = fb + 6 * i, t = q[1];
+        q[1] = q[2], q[2] = t, t = q[4], q[4] = q[5], q[5] = t;
+    }
+    assert_int_equal(sgi_surface_distance(&a, &b, 20000, 7, &e), 0);
+    assert_true(fabs(e.normal - (180 - alpha)) < 1e-6);
 }
 
 /* A unit square against one twice as long: A's points all lie on B, B's
@@ -296,6 +358,8 @@ int main(void)
         cmocka_unit_test(concentric_spheres_measure_their_gap),
         cmocka_unit_test(plane_offset_measures_it),
         cmocka_unit_test(one_sided_distances),
+        cmocka_unit_test(tilted_plane_measures_its_angle),
+        cmocka_unit_test(ripples_show_in_the_normals),
         cmocka_unit_test(distance_that_varies),
         cmocka_unit_test(image_error_each_axis),
         cmocka_unit_test(far_apart_spheres),

@@ -18,6 +18,9 @@ static void usage(FILE *f)
                "measures it: N points (default 1000000) sampled uniformly by area on each\n"
                "surface, exact distance to the other surface; RMS each way, symmetric RMS =\n"
                "the larger, Hausdorff, and PSNR = 20 log10(bbox diagonal of A / RMS).\n"
+               "Normals: at the same samples, the RMS angle in degrees between the normal of\n"
+               "the sample's triangle and of the nearest triangle of the other surface, the\n"
+               "larger of the two ways (the ripples and creases a distance hardly sees).\n"
                "Meshes: OFF, OBJ, PLY, STL, or a geometry image (.pfm).\n"
                "  --error-map MAP.png     B a geometry image: each sample coloured by its\n"
                "                          distance to A, blue at 100 dB (1e-5 of A's diagonal)\n"
@@ -206,11 +209,13 @@ int main(int argc, char **argv)
         json_string(pb);
         printf(", \"samples\": %ld, \"rms_ab\": %.9g, \"rms_ba\": %.9g, \"rms\": %.9g, "
                "\"hausdorff_ab\": %.9g, \"hausdorff_ba\": %.9g, \"hausdorff\": %.9g, "
+               "\"normal_ab\": %.6g, \"normal_ba\": %.6g, \"normal\": %.6g, "
                "\"diagonal\": %.9g, \"psnr\": %.4f}\n",
-               e.samples, e.rms_ab, e.rms_ba, e.rms, e.max_ab, e.max_ba, e.hausdorff, e.diagonal,
-               e.psnr);
+               e.samples, e.rms_ab, e.rms_ba, e.rms, e.max_ab, e.max_ba, e.hausdorff, e.normal_ab,
+               e.normal_ba, e.normal, e.diagonal, e.psnr);
     } else
-        printf("rms %.6g (A->B %.6g, B->A %.6g)  hausdorff %.6g  diagonal %.6g  psnr %.2f dB\n", e.rms,
-               e.rms_ab, e.rms_ba, e.hausdorff, e.diagonal, e.psnr);
+        printf("rms %.6g (A->B %.6g, B->A %.6g)  hausdorff %.6g  normals %.3f deg  diagonal %.6g  "
+               "psnr %.2f dB\n",
+               e.rms, e.rms_ab, e.rms_ba, e.hausdorff, e.normal, e.diagonal, e.psnr);
     return CLI_OK;
 }
