@@ -9,7 +9,7 @@ trap 'rm -rf "$T"' EXIT
 # Under the sanitizers (SANITIZED=1, make sanitize) two encodes that check
 # what the encoder chooses, whose code the other mesh encodes run as well,
 # are left to the default tree: they cost a minute there.
-PLANNED=$([ -n "${SANITIZED:-}" ] && echo 169 || echo 175)
+PLANNED=$([ -n "${SANITIZED:-}" ] && echo 180 || echo 186)
 chooses() { [ -z "${SANITIZED:-}" ]; }
 pass=0
 fail=0
@@ -28,14 +28,22 @@ says() {
         fail=$((fail + 1)); echo "FAIL: $2: no '$1' in:"; cat "$T/err"; fi
 }
 
-for t in sgi-encode sgi-decode sgi-info sgi-shape sgi-compare sgi-metric sgi-decimate sgi-render \
-    sgi-flash sgi-usb-emu; do
+for t in sgi-encode sgi-decode sgi-info sgi-shape sgi-creature sgi-compare sgi-metric sgi-decimate \
+    sgi-render sgi-flash sgi-usb-emu; do
     expect 0 "$t --help" "$BIN/$t" --help
     says usage "$t --help prints usage"
     # sgi-usb-emu passes on its command's status; its own errors are 125
     expect "$([ $t = sgi-usb-emu ] && echo 125 || echo 2)" "$t without arguments" "$BIN/$t"
     says usage "$t without arguments prints usage"
 done
+
+expect 0 "make a creature" "$BIN/sgi-creature" --seed 3 --resolution 48 --vertices 600 -o "$T/cr.off"
+says "600 vertices" "the creature simplified to the vertices asked"
+expect 2 "creature resolution too coarse" "$BIN/sgi-creature" --resolution 31 -o "$T/x.off"
+says "32 to 400" "the creature's resolution range named"
+expect 2 "creature vertices too few" "$BIN/sgi-creature" --vertices 5 -o "$T/x.off"
+expect 1 "creature of unknown format" "$BIN/sgi-creature" --resolution 32 -o "$T/x.xyz"
+says "unknown mesh format" "the creature's output format named"
 
 expect 0 "make a shape" "$BIN/sgi-shape" blob -n 129 -o "$T/blob.pfm"
 expect 2 "unknown shape" "$BIN/sgi-shape" torus -o "$T/x.pfm"
