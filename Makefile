@@ -60,7 +60,7 @@ TESTS := test_rc test_wavelet test_decoder test_codec test_mesh test_mesh_input 
 # keep the objects the pattern rules chain through
 .SECONDARY:
 
-.PHONY: all deps deps-bench install-debs demo device-demo test usb-test qemu-test check sanitize fuzz fuzz-replay arm bench install clean help meshes mutate mutate-gen layers
+.PHONY: all deps deps-bench install-debs demo device-demo test usb-test qemu-test check sanitize fuzz fuzz-replay arm bench bench-limbs creatures install clean help meshes mutate mutate-gen layers
 all: $(addprefix $(BIN)/,$(TOOLS)) $(LIB)/libsgidec.a
 
 help:
@@ -70,6 +70,8 @@ help:
 	@echo "make device-demo  the same stream flashed to the emulated USB device and decoded there"
 	@echo "make test      every test: unit, codec, USB device path, sanitizers, Cortex-M, fuzz replay"
 	@echo "make bench     benchmarks (results in BENCHMARKS.md)"
+	@echo "make bench-limbs  sgi against the peer on shapes with long limbs"
+	@echo "make creatures the limbed test shapes (sgi-creature) into meshes/"
 	@echo "make mutate    plant each bug of tests/mutations.txt and check a test catches it"
 	@echo "make mutate-gen  the same for mutants a program writes (MUTGEN_SEED=1), docs/TESTING.md"
 	@echo "make fuzz      fuzz the decoder (FUZZ_SECONDS=60)"
@@ -284,6 +286,21 @@ bench: all $(BIN)/bench_decode | deps-bench meshes
 	@echo "## Real meshes (make meshes) against Draco after decimation"
 	@echo
 	@sh tools/bench_meshes.sh $(BIN) meshes docs $(BENCH_MESHES)
+	@echo
+	@$(MAKE) --no-print-directory bench-limbs
+
+# Shapes with long limbs: CGAL's and sgi-creature's, the creatures of
+# CREATURES_HELDOUT never tuned on and reported apart
+LIMB_MESHES ?= camel man homer
+CREATURES_TUNED ?= 1 2 3
+CREATURES_HELDOUT ?= 101 102 103
+CREATURES := $(patsubst %,meshes/creature-%.off,$(CREATURES_TUNED) $(CREATURES_HELDOUT))
+meshes/creature-%.off: $(BIN)/sgi-creature | meshes
+	$(BIN)/sgi-creature --seed $* -o $@
+creatures: $(CREATURES)
+bench-limbs: all $(CREATURES) | deps-bench meshes
+	@sh tools/bench_limbs.sh $(BIN) meshes docs $(LIMB_MESHES) $(CREATURES_TUNED:%=creature-%) \
+	  -- $(CREATURES_HELDOUT:%=creature-%)
 
 $(BIN)/bench_decode: $(OBJ)/tools/bench_decode.o $(HOST_LIBS)
 	@mkdir -p $(BIN)

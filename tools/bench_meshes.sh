@@ -26,35 +26,7 @@ PLOT_BUDGETS="1000 2000 4500 6500 9000 18000 24000"
 PREFIX_MESHES=${PREFIX_MESHES:-bunny00 camel armadillo}
 PREFIX_SIZES="1100 1400 1800 2200 2800 3500 4400 5500 6900 8700 10800"
 
-metric() { "$BIN/sgi-metric" "$1" "$2" --samples "${3:-1000000}"; }
-# margin A B: A - B in dB to one decimal, signed and bold where A is above
-margin() {
-    awk -v a="$1" -v b="$2" 'BEGIN {d = a - b; printf "%s%s%.1f%s", (d > 0 ? "**" : ""), (d > 0 ? "+" : ""), d, (d > 0 ? "**" : "")}'
-}
-psnr() { awk '{print $(NF-1)}'; }
-size() { wc -c <"$1" | tr -d ' '; }
-
-# peer MESH KIND: the peer's results, searched once per mesh and script
-peer() {
-    key=$( (cat "$MESHES/$1.off"; grep '^PEER_VERSION=' tools/bench_peer.sh) | md5sum | cut -c1-12)
-    f="$CACHE/peer-$1-$2.txt"
-    if [ ! -s "$f" ] || [ "$(cat "$f.key" 2>/dev/null)" != "$key" ]; then
-        echo "bench_meshes: searching the $2 + Draco peer for $1 (minutes; cached in $f)" >&2
-        sh tools/bench_peer.sh "$BIN" "$MESHES/$1.off" "$f" "$2"
-        echo "$key" >"$f.key"
-    fi
-    cat "$f"
-}
-
-# best BUDGET FILE FACES: "PSNR (details)" of the peer's best point at or
-# under BUDGET (FACES: the whole mesh's)
-best() {
-    awk -v b="$1" -v nf="$3" '$1 == "best" && $2 == b {
-        d = ($5 == nf) ? "whole mesh" : $5 " faces";
-        if ($6 != "-") d = d ", threshold " $6 (($7 == "true") ? ", planar" : "");
-        printf "%s (%s, qp %s, %s B)", $4, d, $8, $3; f = 1 }
-        END { if (!f) printf "-" }' "$2"
-}
+. tools/bench_lib.sh
 
 # spherical MESH SRC FLATGIM: the Butterfly wavelets on the regular
 # octahedron's image of the same parametrization, against the 9/7 on both

@@ -16,8 +16,11 @@
 # OUT as
 #     point BYTES PSNR FACES QTHR PLANAR QP
 # and the best point at or under each budget, re-measured with 1,000,000
-# samples each way (the figure sgi is given), as
-#     best BUDGET BYTES PSNR FACES QTHR PLANAR QP
+# samples each way (the figure sgi is given), with the RMS angle of its
+# normals to the mesh's (degrees; sgi-metric), as
+#     best BUDGET BYTES PSNR FACES QTHR PLANAR QP NORMALS
+# and its decoded mesh kept as OUT.BUDGET.ply.  PEER_BEST_ONLY=1 skips the
+# search and measures the best points of an existing OUT again.
 set -eu
 # what bench_meshes.sh keys its cache of these results on: bump it when a
 # change to this script changes what it finds
@@ -107,13 +110,19 @@ best() {
 
 "$BIN/sgi-decimate" "$SRC" "$T/full.ply"
 NF=$(grep -m1 -a -o 'element face [0-9]*' "$T/full.ply" | awk '{print $3}')
-: >"$OUT"
-log "the whole mesh, $NF faces"
-points "$NF" - - $BUDGETS || true
-if [ "$KIND" = meshlab ]; then
-    configs="0.3:false 0.3:true 1.0:false 1.0:true"
+if [ "${PEER_BEST_ONLY:-0}" = 1 ]; then
+    grep -v '^best ' "$OUT" >"$T/points" || true
+    cp "$T/points" "$OUT"
+    configs=
 else
-    configs="-:-"
+    : >"$OUT"
+    log "the whole mesh, $NF faces"
+    points "$NF" - - $BUDGETS || true
+    if [ "$KIND" = meshlab ]; then
+        configs="0.3:false 0.3:true 1.0:false 1.0:true"
+    else
+        configs="-:-"
+    fi
 fi
 for cfg in $configs; do
     qthr=${cfg%:*} planar=${cfg#*:}
@@ -144,6 +153,8 @@ for b in $BUDGETS; do
     draco_encoder -i "$T/dec.ply" -o "$T/b.drc" -qp "$qp" -cl 10 >/dev/null 2>&1
     draco_decoder -i "$T/b.drc" -o "$T/d.ply" >/dev/null 2>&1
     p=$(metric "$T/d.ply" 1000000)
-    echo "best $b $(size "$T/b.drc") ${p:-?} $faces $qthr $planar $qp" >>"$OUT"
+    nrm=$(sed -n 's/.*normals \([0-9.]*\) deg.*/\1/p' "$T/metric")
+    cp "$T/d.ply" "$OUT.$b.ply"
+    echo "best $b $(size "$T/b.drc") ${p:-?} $faces $qthr $planar $qp ${nrm:-?}" >>"$OUT"
     log "best at $b bytes: $(size "$T/b.drc") bytes, ${p:-?} dB ($faces faces, quality threshold $qthr, planar $planar, qp $qp)"
 done
