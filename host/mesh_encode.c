@@ -111,9 +111,42 @@ int sgi_default_params(const sgi_param_options *base, size_t bytes, sgi_param_op
     return 2;
 }
 
+sgi_param_options sgi_limb_params(const sgi_param_options *base, size_t bytes)
+{
+    sgi_param_options p = *base;
+    p.barrier = SGI_LIMB_BARRIER;
+    p.density = 0;
+    p.normals = sgi_normals_for_budget(SGI_LIMB_NORMALS, bytes);
+    return p;
+}
+
+/* the best sphere stretch efficiency among the jobs' parametrizations */
+static double best_fit(const job *jobs, int nb)
+{
+    double fit = 0;
+    for (int i = 0; i < nb; i++)
+        for (int c = 0; c < jobs[i].count; c++)
+            if (jobs[i].c[c].ok && jobs[i].c[c].gim.param.stretch_efficiency > fit)
+                fit = jobs[i].c[c].gim.param.stretch_efficiency;
+    return fit;
+}
+
+static void job_setup(job *j, const sgi_trimesh *m, const sgi_gim_options *go,
+                      const sgi_encode_params *cp, const sgi_param_options *param, int rotations,
+                      int passes, int measure_all, int progress)
+{
+    j->m = m, j->go = *go, j->cp = cp;
+    j->rotations = rotations, j->measure_all = measure_all, j->passes = passes;
+    j->go.param = *param;
+    if (progress) /* one progress bar */
+        j->go.param.progress = go->param.progress, j->go.param.progress_ctx = go->param.progress_ctx;
+    else
+        j->go.param.progress = NULL;
+}
+
 int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_encode_params *cp,
-                    const sgi_param_options *params, int nb, int rotations, int passes,
-                    sgi_mesh_stream *out, char *err, size_t errlen)
+                    const sgi_param_options *params, int nb, const sgi_param_options *limb,
+                    int rotations, int passes, sgi_mesh_stream *out, char *err, size_t errlen)
 {
     memset(out, 0, sizeof *out);
     if (nb < 1 || nb > SGI_MAX_PARAMS || rotations < 1 || rotations > SGI_ORIENT_MAX ||
@@ -123,23 +156,15 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
                  nb, rotations, passes, SGI_MAX_PARAMS, SGI_ORIENT_MAX, SGI_MAX_PASSES);
         return -1;
     }
-    job *jobs = calloc((size_t)nb, sizeof *jobs);
+    job *jobs = calloc((size_t)nb + 1, sizeof *jobs); /* and the limb job */
     pthread_t th[SGI_MAX_PARAMS];
     int started[SGI_MAX_PARAMS] = {0};
     if (!jobs) {
         snprintf(err, errlen, "out of memory");
         return -1;
     }
-    for (int i = 0; i < nb; i++) {
-        jobs[i].m = m, jobs[i].go = *go, jobs[i].cp = cp;
-        jobs[i].rotations = rotations, jobs[i].measure_all = nb > 1, jobs[i].passes = passes;
-        jobs[i].go.param = params[i];
-        if (i == 0) /* one progress bar */
-            jobs[i].go.param.progress = go->param.progress,
-            jobs[i].go.param.progress_ctx = go->param.progress_ctx;
-        else
-            jobs[i].go.param.progress = NULL;
-    }
+    for (int i = 0; i < nb; i++)
+        job_setup(&jobs[i], m, go, cp, &params[i], rotations, passes, nb > 1 || limb != NULL, i == 0);
     /* the first parametrization in this thread, the others beside it (in
      * turn if a thread cannot be had) */
     for (int i = 1; i < nb; i++)
@@ -150,6 +175,13 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
             pthread_join(th[i], NULL);
         else
             run(&jobs[i]);
+    }
+    /* a shape the sphere fits badly: the limb parametrization too */
+    out->fit = best_fit(jobs, nb);
+    if (limb && nb < SGI_MAX_PARAMS && out->fit > 0 && out->fit < SGI_LIMBED_EFFICIENCY) {
+        job_setup(&jobs[nb], m, go, cp, limb, rotations, passes, 1, 1);
+        run(&jobs[nb++]);
+        out->limbed = 1;
     }
     /* every candidate in order; the closest of the jobs' best kept */
     job *k = NULL;

@@ -46,6 +46,18 @@
  * 0.04-0.35, 0.08 measured best on them) */
 #define SGI_STRONG_BARRIER 2e-4
 #define SGI_STRONG_NORMALS 0.08
+/* For a shape the sphere fits badly, most of all one with long limbs (the
+ * best sphere stretch efficiency of the parametrizations tried under
+ * SGI_LIMBED_EFFICIENCY), one more parametrization is tried after them: a
+ * barrier five times the strong one's, so that the limbs keep more of the
+ * sphere, and the normals weighed three times as much, so that samples
+ * crowd across the limbs' turns.  Not under SGI_LIMB_MIN_BYTES, where the
+ * defaults' grown normals measured closer on every limbed mesh tried
+ * (BENCHMARKS.md, "Shapes with long limbs"). */
+#define SGI_LIMBED_EFFICIENCY 0.45
+#define SGI_LIMB_MIN_BYTES 3000
+#define SGI_LIMB_BARRIER 1e-3
+#define SGI_LIMB_NORMALS 0.25
 #define SGI_ROTATIONS 1 /* rotations coded per parametrization, by default: more
                         * measured +0.03 dB on average for 0.8 s each */
 
@@ -67,6 +79,8 @@ typedef struct {
     uint8_t *stream;       /* its stream */
     size_t len;
     int kept, count;       /* index into cand[], candidates tried */
+    double fit;            /* the best sphere stretch efficiency of the first np */
+    int limbed;            /* the limb parametrization was tried (the last candidates) */
     sgi_candidate cand[SGI_MAX_CANDIDATES];
 } sgi_mesh_stream;
 
@@ -92,18 +106,25 @@ double sgi_normals_for_budget(double s, size_t bytes);
  * sgi_normals_for_budget.  Returns the count, 2. */
 int sgi_default_params(const sgi_param_options *base, size_t bytes, sgi_param_options *out);
 
+/* The parametrization tried for a shape the sphere fits badly: base's
+ * with SGI_LIMB_BARRIER, SGI_LIMB_NORMALS scaled by sgi_normals_for_budget
+ * and no density. */
+sgi_param_options sgi_limb_params(const sgi_param_options *base, size_t bytes);
+
 /* Encode m with go's image options and cp's coding options, parametrized
  * with each of the np (1..SGI_MAX_PARAMS) settings in params (go->param
  * unused but for its progress callback, which sees the first
  * parametrization only), each sampled under its `rotations`
  * (1..SGI_ORIENT_MAX) best rotations and coded again from its reprojected
  * decode up to `passes` (0..SGI_MAX_PASSES) times; with one candidate in
- * all and no passes nothing is measured.  Returns 0 (a failed candidate is reported in
+ * all and no passes nothing is measured.  When `limb` is not NULL and
+ * the sphere fits none of them well (stretch efficiency under
+ * SGI_LIMBED_EFFICIENCY), *limb is tried after them (np < SGI_MAX_PARAMS).  Returns 0 (a failed candidate is reported in
  * its cand[] entry and passed over), or -1 with err when every candidate
  * failed. */
 int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_encode_params *cp,
-                    const sgi_param_options *params, int np, int rotations, int passes,
-                    sgi_mesh_stream *out, char *err, size_t errlen);
+                    const sgi_param_options *params, int np, const sgi_param_options *limb,
+                    int rotations, int passes, sgi_mesh_stream *out, char *err, size_t errlen);
 void sgi_mesh_stream_free(sgi_mesh_stream *s);
 
 #endif

@@ -3,13 +3,14 @@
 # never overwriting an input.  BIN is the tools folder.
 set -u
 BIN=${BIN:-build/bin}
+MESHES=${MESHES:-meshes}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 # every check below, counted: a check that is skipped fails the suite too.
 # Under the sanitizers (SANITIZED=1, make sanitize) two encodes that check
 # what the encoder chooses, whose code the other mesh encodes run as well,
 # are left to the default tree: they cost a minute there.
-PLANNED=$([ -n "${SANITIZED:-}" ] && echo 180 || echo 186)
+PLANNED=$([ -n "${SANITIZED:-}" ] && echo 187 || echo 193)
 chooses() { [ -z "${SANITIZED:-}" ]; }
 pass=0
 fail=0
@@ -22,6 +23,12 @@ expect() {
     if [ "$got" -eq "$want" ]; then pass=$((pass + 1)); else
         fail=$((fail + 1)); echo "FAIL: $what: exit $got, want $want"; cat "$T/err"; fi
 }
+# lacks PATTERN DESCRIPTION: the last command's stderr+stdout does not match
+lacks() {
+    if grep -qi -- "$1" "$T/err" "$T/out"; then fail=$((fail + 1)); echo "FAIL: $2: '$1' in:"
+        cat "$T/err"; else pass=$((pass + 1)); fi
+}
+
 # says PATTERN DESCRIPTION: the last command's stderr+stdout matches
 says() {
     if grep -qi -- "$1" "$T/err" "$T/out"; then pass=$((pass + 1)); else
@@ -39,6 +46,18 @@ done
 
 expect 0 "make a creature" "$BIN/sgi-creature" --seed 3 --resolution 48 --vertices 600 -o "$T/cr.off"
 says "600 vertices" "the creature simplified to the vertices asked"
+# a shape the sphere fits badly is parametrized a third way too, from 3000
+# bytes up; a sphere is not, nor is a smaller file
+expect 0 "encode a creature" "$BIN/sgi-encode" "$T/cr.off" -o "$T/cr.sgi" --bytes 3000 --size 65 \
+    --reproject 0 --search off
+says "fits this shape badly" "the limb parametrization tried on a limbed shape"
+says "--barrier 0.001 --density 0 --normals 0.25: [0-9]" "the limb parametrization coded and measured"
+expect 0 "encode a creature in 2000 bytes" "$BIN/sgi-encode" "$T/cr.off" -o "$T/cr.sgi" --bytes 2000 \
+    --size 65 --reproject 0 --search off
+lacks "fits this shape badly" "no limb parametrization under 3000 bytes"
+expect 0 "encode a sphere" "$BIN/sgi-encode" "$MESHES/sphere.off" -o "$T/sph.sgi" --bytes 3000 --size 65 \
+    --reproject 0 --search off
+lacks "fits this shape badly" "no limb parametrization for a sphere"
 expect 2 "creature resolution too coarse" "$BIN/sgi-creature" --resolution 31 -o "$T/x.off"
 says "32 to 400" "the creature's resolution range named"
 expect 2 "creature vertices too few" "$BIN/sgi-creature" --vertices 5 -o "$T/x.off"
@@ -117,7 +136,6 @@ expect 1 "not a stream" "$BIN/sgi-decode" "$T/txt.sgi" -o "$T/x.ply"
 says "not an sgi stream" "bad magic named"
 
 # meshes (the CGAL test meshes; MESHES points at them)
-MESHES=${MESHES:-meshes}
 expect 0 "encode a mesh" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow.sgi" --size 65 --bytes 1100 \
     --rotations 3 --write-gim "$T/cow.pfm" --write-sphere "$T/cow-sphere.off" --write-png "$T/cow.png" -v
 says "parametrization" "progress of the long stages"

@@ -39,7 +39,10 @@ static void usage(FILE *f)
             "                      in parallel, --barrier 5e-6 --density 0.667 --normals\n"
             "                      0.1 and --barrier 2e-4 --density 0 --normals 0.08;\n"
             "                      code both, keep the stream whose decoded surface is\n"
-            "                      closest to the mesh\n"
+            "                      closest to the mesh; when the sphere fits the shape\n"
+            "                      badly (long limbs: sphere stretch efficiency under\n"
+            "                      0.45) and from 3000 bytes up, a third after them,\n"
+            "                      --barrier 1e-3 --density 0 --normals 0.25\n"
             "  --density E         sample the surface more densely where it curves: each\n"
             "                      vertex asks for (curvature / median curvature)^E times\n"
             "                      the even density, 1 to 8 times (0: even by area)\n"
@@ -100,6 +103,8 @@ typedef struct {
     sgi_gim_options gim;
     sgi_param_options params[SGI_MAX_PARAMS]; /* the parametrizations to try */
     int nparams;
+    sgi_param_options limb;  /* tried too when the sphere fits badly */
+    int use_limb;
     int rotations;                     /* of the sphere, coded per parametrization */
     int passes;                        /* reprojection passes */
 } options;
@@ -240,8 +245,16 @@ static int from_mesh(const options *o, gim *g, uint8_t **s, size_t *len, sgi_enc
     go.param.progress = on_progress;
     go.param.progress_ctx = &sp;
     sgi_mesh_stream ms;
-    int rc = sgi_encode_mesh(&m, &go, &o->code, o->params, o->nparams, o->rotations, o->passes, &ms, err,
-                             errlen);
+    int rc = sgi_encode_mesh(&m, &go, &o->code, o->params, o->nparams, o->use_limb ? &o->limb : NULL,
+                             o->rotations, o->passes, &ms, err, errlen);
+    if (rc == 0 && ms.limbed) {
+        fprintf(stderr,
+                "sgi-encode: the sphere fits this shape badly (sphere stretch efficiency %.3f, under "
+                "%g: long limbs?): a third parametrization tried, ",
+                ms.fit, SGI_LIMBED_EFFICIENCY);
+        print_param(&o->limb);
+        fprintf(stderr, "\n");
+    }
     if (rc == 0) {
         if (o->verbose)
             print_front_end(&ms, &go, t1 - t0);
@@ -413,15 +426,18 @@ static int parse_args(int argc, char **argv, options *o)
      * (their normals scaled for the budget); --density and --normals apply
      * to each */
     o->nparams = sgi_default_params(&o->gim.param, o->code.max_bytes, o->params);
+    o->limb = sgi_limb_params(&o->gim.param, o->code.max_bytes);
+    o->use_limb = barrier < 0 && o->code.max_bytes >= SGI_LIMB_MIN_BYTES;
     if (barrier >= 0) { /* the first default, with this barrier */
         o->params[0].barrier = barrier;
         o->nparams = 1;
     }
-    for (int k = 0; k < o->nparams; k++) {
+    for (int k = 0; k <= o->nparams; k++) {
+        sgi_param_options *p = k < o->nparams ? &o->params[k] : &o->limb;
         if (density >= 0)
-            o->params[k].density = density;
+            p->density = density;
         if (normals >= 0)
-            o->params[k].normals = normals;
+            p->normals = normals;
     }
     if (!o->domain_set && o->code.wavelet == SGI_WAVELET_BUTTERFLY)
         o->gim.octa.domain = SGI_DOMAIN_OCTA; /* the domain the spherical wavelets are for */
