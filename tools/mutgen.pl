@@ -28,7 +28,7 @@ my @PARTS = (
     [encoder  => 'encoder/*.c encoder/param/*.c encoder/remesh/*.c encoder/mesh/*.cc',
                  'unit:test_mesh_input unit:test_mesh unit:test_wavelet robust unit:test_codec unit:test_param cli'],
     [host     => 'host/*.c',
-                 'unit:test_cli unit:test_mesh unit:test_metric robust unit:test_codec unit:test_param cli'],
+                 'unit:test_cli unit:test_mesh unit:test_metric unit:test_creature robust unit:test_codec unit:test_param cli'],
     [tools    => 'tools/sgi_*.c',
                  'robust cli'],
     [firmware => 'firmware_demo/*.c firmware_demo/qemu/*.c',
