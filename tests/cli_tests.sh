@@ -61,7 +61,7 @@ lacks "fits this shape badly" "no limb parametrization for a sphere"
 expect 2 "creature resolution too coarse" "$BIN/sgi-creature" --resolution 31 -o "$T/x.off"
 says "32 to 400" "the creature's resolution range named"
 expect 2 "creature vertices too few" "$BIN/sgi-creature" --vertices 5 -o "$T/x.off"
-expect 1 "creature of unknown format" "$BIN/sgi-creature" --resolution 32 -o "$T/x.xyz"
+expect 2 "creature of unknown format" "$BIN/sgi-creature" --resolution 32 -o "$T/x.xyz"
 says "unknown mesh format" "the creature's output format named"
 
 expect 0 "make a shape" "$BIN/sgi-shape" blob -n 129 -o "$T/blob.pfm"

@@ -87,6 +87,12 @@ int main(int argc, char **argv)
                            : "--vertices must be 0 or 8 to 10000000");
         return CLI_USAGE;
     }
+    const char *ext = cli_ext(out);
+    if (strcmp(ext, "off") && strcmp(ext, "obj") && strcmp(ext, "ply")) {
+        fprintf(stderr, "sgi-creature: %s: unknown mesh format '.%s' (use .off, .obj or .ply)\n", out,
+                ext);
+        return CLI_USAGE;
+    }
     char err[512];
     if (cli_check_output(out, err, sizeof err) < 0) {
         fprintf(stderr, "sgi-creature: %s\n", err);
