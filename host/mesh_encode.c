@@ -120,14 +120,20 @@ sgi_param_options sgi_limb_params(const sgi_param_options *base, size_t bytes)
     return p;
 }
 
-/* the best sphere stretch efficiency among the jobs' parametrizations */
+/* how well the sphere fits the shape: the best stretch efficiency of the
+ * jobs' images (129 x 129, turned; the sphere's own efficiency, which a
+ * few triangles can ruin, where the sphere was not turned) */
 static double best_fit(const job *jobs, int nb)
 {
     double fit = 0;
     for (int i = 0; i < nb; i++)
-        for (int c = 0; c < jobs[i].count; c++)
-            if (jobs[i].c[c].ok && jobs[i].c[c].gim.param.stretch_efficiency > fit)
-                fit = jobs[i].c[c].gim.param.stretch_efficiency;
+        for (int k = 0; k < jobs[i].count; k++) {
+            const sgi_candidate *c = &jobs[i].c[k];
+            double e = c->gim.remesh.orient_after > 0 ? c->gim.remesh.orient_after
+                                                      : c->gim.param.stretch_efficiency;
+            if (c->ok && e > fit)
+                fit = e;
+        }
     return fit;
 }
 

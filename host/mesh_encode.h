@@ -47,8 +47,8 @@
 #define SGI_STRONG_BARRIER 2e-4
 #define SGI_STRONG_NORMALS 0.08
 /* For a shape the sphere fits badly, most of all one with long limbs (the
- * best sphere stretch efficiency of the parametrizations tried under
- * SGI_LIMBED_EFFICIENCY), one more parametrization is tried after them: a
+ * best stretch efficiency of the parametrizations' 129 x 129 images, as
+ * turned, under SGI_LIMBED_EFFICIENCY), one more parametrization is tried after them: a
  * barrier five times the strong one's, so that the limbs keep more of the
  * sphere, and the normals weighed three times as much, so that samples
  * crowd across the limbs' turns.  Not under SGI_LIMB_MIN_BYTES, where the
@@ -79,7 +79,7 @@ typedef struct {
     uint8_t *stream;       /* its stream */
     size_t len;
     int kept, count;       /* index into cand[], candidates tried */
-    double fit;            /* the best sphere stretch efficiency of the first np */
+    double fit;            /* the best image stretch efficiency of the first np */
     int limbed;            /* the limb parametrization was tried (the last candidates) */
     sgi_candidate cand[SGI_MAX_CANDIDATES];
 } sgi_mesh_stream;
@@ -118,7 +118,7 @@ sgi_param_options sgi_limb_params(const sgi_param_options *base, size_t bytes);
  * (1..SGI_ORIENT_MAX) best rotations and coded again from its reprojected
  * decode up to `passes` (0..SGI_MAX_PASSES) times; with one candidate in
  * all and no passes nothing is measured.  When `limb` is not NULL and
- * the sphere fits none of them well (stretch efficiency under
+ * the sphere fits none of them well (image stretch efficiency under
  * SGI_LIMBED_EFFICIENCY), *limb is tried after them (np < SGI_MAX_PARAMS).  Returns 0 (a failed candidate is reported in
  * its cand[] entry and passed over), or -1 with err when every candidate
  * failed. */

@@ -40,8 +40,8 @@ static void usage(FILE *f)
             "                      0.1 and --barrier 2e-4 --density 0 --normals 0.08;\n"
             "                      code both, keep the stream whose decoded surface is\n"
             "                      closest to the mesh; when the sphere fits the shape\n"
-            "                      badly (long limbs: sphere stretch efficiency under\n"
-            "                      0.45) and from 3000 bytes up, a third after them,\n"
+            "                      badly (long limbs: 129x129 image stretch efficiency\n"
+            "                      under 0.45) and from 3000 bytes up, a third after them,\n"
             "                      --barrier 1e-3 --density 0 --normals 0.25\n"
             "  --density E         sample the surface more densely where it curves: each\n"
             "                      vertex asks for (curvature / median curvature)^E times\n"
@@ -249,7 +249,7 @@ static int from_mesh(const options *o, gim *g, uint8_t **s, size_t *len, sgi_enc
                              o->rotations, o->passes, &ms, err, errlen);
     if (rc == 0 && ms.limbed) {
         fprintf(stderr,
-                "sgi-encode: the sphere fits this shape badly (sphere stretch efficiency %.3f, under "
+                "sgi-encode: the sphere fits this shape badly (image stretch efficiency %.3f, under "
                 "%g: long limbs?): a third parametrization tried, ",
                 ms.fit, SGI_LIMBED_EFFICIENCY);
         print_param(&o->limb);
