@@ -290,10 +290,11 @@ bench: all $(BIN)/bench_decode | deps-bench meshes
 	@$(MAKE) --no-print-directory bench-limbs
 
 # Shapes with long limbs: CGAL's and sgi-creature's, the creatures of
-# CREATURES_HELDOUT never tuned on and reported apart
+# CREATURES_HELDOUT never tuned on and reported apart (each new creature
+# costs the peer's search, about half an hour, once)
 LIMB_MESHES ?= camel man homer
 CREATURES_TUNED ?= 1 2 3
-CREATURES_HELDOUT ?= 101 102 103
+CREATURES_HELDOUT ?= 101 102
 CREATURES := $(patsubst %,meshes/creature-%.off,$(CREATURES_TUNED) $(CREATURES_HELDOUT))
 meshes/creature-%.off: $(BIN)/sgi-creature | meshes
 	$(BIN)/sgi-creature --seed $* -o $@

@@ -13,6 +13,7 @@ margin() {
 # peer MESH KIND: the peer's results (bench_peer.sh), searched once per
 # mesh and script and kept in CACHE/peer-MESH-KIND.txt; the best points
 # measured again where an older search left them without their normals
+# (or a cache rebuilt from recorded points left none)
 peer() {
     key=$( (cat "$MESHES/$1.off"; grep '^PEER_VERSION=' tools/bench_peer.sh) | md5sum | cut -c1-12)
     f="$CACHE/peer-$1-$2.txt"
@@ -20,7 +21,7 @@ peer() {
         echo "bench: searching the $2 + Draco peer for $1 (minutes; cached in $f)" >&2
         sh tools/bench_peer.sh "$BIN" "$MESHES/$1.off" "$f" "$2"
         echo "$key" >"$f.key"
-    elif awk '$1 == "best" && NF < 9 {e = 1} END {exit !e}' "$f"; then
+    elif awk '$1 == "best" {n++; if (NF < 9) e = 1} END {exit !(e || n == 0)}' "$f"; then
         PEER_BEST_ONLY=1 sh tools/bench_peer.sh "$BIN" "$MESHES/$1.off" "$f" "$2"
     fi
     cat "$f"
