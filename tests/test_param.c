@@ -546,6 +546,11 @@ static void normals_follow_the_budget(void **state)
     }
     assert_true(hi[0].barrier == base.barrier && hi[1].barrier == SGI_STRONG_BARRIER);
     assert_true(hi[1].density == 0 && hi[0].density == base.density);
+    /* the limb parametrization: its own barrier and normals, grown alike */
+    sgi_param_options lh = sgi_limb_params(&base, 12000), ll = sgi_limb_params(&base, 1500);
+    assert_true(lh.barrier == SGI_LIMB_BARRIER && lh.density == 0 && lh.normals == SGI_LIMB_NORMALS);
+    assert_true(fabs(ll.normals - gain * lh.normals) < 5e-4 && ll.barrier == lh.barrier);
+    assert_true(SGI_LIMB_BARRIER > SGI_STRONG_BARRIER && SGI_LIMB_NORMALS > SGI_STRONG_NORMALS);
 }
 
 /* remesh with parametrization `which` of sgi_default_params, measure the
