@@ -294,7 +294,7 @@ bench: all $(BIN)/bench_decode | deps-bench meshes
 # costs the peer's search, about half an hour, once)
 LIMB_MESHES ?= camel man homer
 CREATURES_TUNED ?= 1 2 3
-CREATURES_HELDOUT ?= 101 102
+CREATURES_HELDOUT ?= 101 102 103
 CREATURES := $(patsubst %,meshes/creature-%.off,$(CREATURES_TUNED) $(CREATURES_HELDOUT))
 meshes/creature-%.off: $(BIN)/sgi-creature | meshes
 	$(BIN)/sgi-creature --seed $* -o $@

@@ -15,6 +15,7 @@ typedef struct {
     sgi_gim_options go;
     const sgi_encode_params *cp;
     int rotations, measure_all, passes;
+    int threads;               /* 2: the job runs alone, its reprojection may use both cores */
     float *xyz, *trial;
     double *sphere;
     uint8_t *stream;
@@ -45,8 +46,8 @@ static int code_rotation(job *j, sgi_remesher *r, const sgi_gim_stats *front, in
         sgi_encode_image(j->trial, n, j->cp, stream, len, &c->code, c->err, sizeof c->err) < 0)
         return -1;
     if (j->passes > 0 || j->measure_all || r->rotations > 1) {
-        if (sgi_reproject_passes(j->m, n, j->cp, j->passes, &c->rp, &c->code, stream, len, c->err,
-                                 sizeof c->err) < 0)
+        if (sgi_reproject_passes(j->m, n, j->cp, j->passes, j->threads, &c->rp, &c->code, stream,
+                                 len, c->err, sizeof c->err) < 0)
             return -1;
     }
     c->ok = 1;
@@ -139,9 +140,9 @@ static double best_fit(const job *jobs, int nb)
 
 static void job_setup(job *j, const sgi_trimesh *m, const sgi_gim_options *go,
                       const sgi_encode_params *cp, const sgi_param_options *param, int rotations,
-                      int passes, int measure_all, int progress)
+                      int passes, int measure_all, int progress, int threads)
 {
-    j->m = m, j->go = *go, j->cp = cp;
+    j->m = m, j->go = *go, j->cp = cp, j->threads = threads;
     j->rotations = rotations, j->measure_all = measure_all, j->passes = passes;
     j->go.param = *param;
     if (progress) /* one progress bar */
@@ -170,7 +171,8 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
         return -1;
     }
     for (int i = 0; i < nb; i++)
-        job_setup(&jobs[i], m, go, cp, &params[i], rotations, passes, nb > 1 || limb != NULL, i == 0);
+        job_setup(&jobs[i], m, go, cp, &params[i], rotations, passes, nb > 1 || limb != NULL, i == 0,
+                  nb > 1 ? 1 : 2);
     /* the first parametrization in this thread, the others beside it (in
      * turn if a thread cannot be had) */
     for (int i = 1; i < nb; i++)
@@ -185,7 +187,7 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
     /* a shape the sphere fits badly: the limb parametrization too */
     out->fit = best_fit(jobs, nb);
     if (limb && nb < SGI_MAX_PARAMS && out->fit > 0 && out->fit < SGI_LIMBED_EFFICIENCY) {
-        job_setup(&jobs[nb], m, go, cp, limb, rotations, passes, 1, 1);
+        job_setup(&jobs[nb], m, go, cp, limb, rotations, passes, 1, 1, 2); /* alone */
         run(&jobs[nb++]);
         out->limbed = 1;
     }

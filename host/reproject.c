@@ -1,6 +1,7 @@
 /* reproject.c - a shape coded again from its own decode, moved onto the surface. */
 #include "reproject.h"
 
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -145,6 +146,59 @@ static int passes_from(const sgi_trimesh *m, int n, const sgi_encode_params *cp,
     return 0;
 }
 
+/* one start's race, for a thread of its own */
+typedef struct {
+    const sgi_trimesh *m;
+    int n, last, s, rc;
+    const sgi_encode_params *cp;
+    const coded *zero;
+    start_state *st;
+    double *psnr;
+    float *img;
+    char err[256];
+} race;
+
+static void *run_race(void *arg)
+{
+    race *r = arg;
+    r->rc = passes_from(r->m, r->n, r->cp, r->last, r->s, r->zero, r->st, r->psnr, r->img, r->err,
+                        sizeof r->err);
+    return NULL;
+}
+
+/* the starts' first passes, with `threads` 2 side by side: the half start
+ * in a thread of its own (in turn if none can be had), with its own image; the two share
+ * nothing they write, so the streams are those of one thread */
+static int race_starts(const sgi_trimesh *m, int n, const sgi_encode_params *cp, int last,
+                       int threads, const coded *zero, start_state *st, sgi_reprojection *c,
+                       float *img, char *err, size_t errlen)
+{
+    race r[SGI_STARTS];
+    pthread_t th;
+    for (int s = 0; s < SGI_STARTS; s++) {
+        r[s] = (race){m, n, last, s, 0, cp, zero, &st[s], c->pass_psnr[s], img, ""};
+        c->pass_psnr[s][0] = zero->psnr;
+    }
+    float *own = threads > 1 ? malloc(sizeof(float) * 3 * (size_t)n * (size_t)n) : NULL;
+    int started = 0;
+    if (own) {
+        r[SGI_START_HALF].img = own;
+        started = pthread_create(&th, NULL, run_race, &r[SGI_START_HALF]) == 0;
+    }
+    run_race(&r[SGI_START_WHOLE]);
+    if (started)
+        pthread_join(th, NULL);
+    else
+        run_race(&r[SGI_START_HALF]);
+    free(own);
+    for (int s = 0; s < SGI_STARTS; s++)
+        if (r[s].rc < 0) {
+            snprintf(err, errlen, "%s", r[s].err);
+            return -1;
+        }
+    return 0;
+}
+
 /* the start whose kept stream is closer; the whole start's is never
  * farther than zero */
 static int closer_start(const sgi_reprojection *c, const start_state *st)
@@ -156,7 +210,7 @@ static int closer_start(const sgi_reprojection *c, const start_state *st)
 }
 
 int sgi_reproject_passes(const sgi_trimesh *m, int n, const sgi_encode_params *cp, int passes,
-                         sgi_reprojection *c, sgi_encode_stats *code, uint8_t **stream, size_t *len,
+                         int threads,                         sgi_reprojection *c, sgi_encode_stats *code, uint8_t **stream, size_t *len,
                          char *err, size_t errlen)
 {
     int rc = -1;
@@ -177,12 +231,9 @@ int sgi_reproject_passes(const sgi_trimesh *m, int n, const sgi_encode_params *c
     sgi_encode_params pass = *cp;
     if (pass.search)
         pass.search = 2, pass.normal_weight = code->normal_weight;
-    int race = passes < SGI_RACE_PASSES ? passes : SGI_RACE_PASSES;
-    for (int s = 0; s < SGI_STARTS; s++) {
-        c->pass_psnr[s][0] = zero.psnr;
-        if (passes_from(m, n, &pass, race, s, &zero, &st[s], c->pass_psnr[s], img, err, errlen) < 0)
-            goto done;
-    }
+    int first = passes < SGI_RACE_PASSES ? passes : SGI_RACE_PASSES;
+    if (race_starts(m, n, &pass, first, threads, &zero, st, c, img, err, errlen) < 0)
+        goto done;
     /* the closer start goes on alone */
     c->start_kept = closer_start(c, st);
     if (passes_from(m, n, &pass, passes, c->start_kept, &zero, &st[c->start_kept],
@@ -228,7 +279,7 @@ int sgi_encode_image_reprojected(const float *xyz, int n, int passes, const sgi_
     if (gim_to_trimesh(&g, &m) < 0)
         snprintf(err, errlen, "out of memory");
     else
-        rc = sgi_reproject_passes(&m, n, cp, passes, c, code, stream, len, err, errlen);
+        rc = sgi_reproject_passes(&m, n, cp, passes, 2, c, code, stream, len, err, errlen);
     if (rc < 0) {
         free(*stream);
         *stream = NULL, *len = 0;

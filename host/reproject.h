@@ -78,9 +78,12 @@ int sgi_reproject(const sgi_trimesh *m, const gim *g, float *xyz);
  * *stream, *len and *code; r reports the passes.  The caller's
  * image is left as it is: a reprojected image suits only the budget whose
  * decode made it (the camel's at 3 KB samples the mesh to 74.7 dB,
- * against 87.3 for the remesh).  0, or -1 with err (the kept stream
- * stays). */
+ * against 87.3 for the remesh).  With `threads` 2 the two starts' first
+ * passes run side by side (the same streams, for a core that would
+ * otherwise idle, and the memory of a second start's decodes).  0, or -1
+ * with err (the kept stream stays). */
 int sgi_reproject_passes(const sgi_trimesh *m, int n, const sgi_encode_params *cp, int passes,
+                         int threads,
                          sgi_reprojection *r, sgi_encode_stats *code, uint8_t **stream, size_t *len,
                          char *err, size_t errlen);
 
