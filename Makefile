@@ -292,7 +292,7 @@ bench: all $(BIN)/bench_decode | deps-bench meshes
 # Shapes with long limbs: CGAL's and sgi-creature's, the creatures of
 # CREATURES_HELDOUT never tuned on and reported apart (each new creature
 # costs the peer's search, about half an hour, once)
-LIMB_MESHES ?= camel man homer
+LIMB_MESHES ?= camel man homer armadillo diplodocus
 CREATURES_TUNED ?= 1 2 3
 CREATURES_HELDOUT ?= 101 102 103
 CREATURES := $(patsubst %,meshes/creature-%.off,$(CREATURES_TUNED) $(CREATURES_HELDOUT))

@@ -18,6 +18,9 @@ CACHE=build/bench
 mkdir -p "$CACHE" "$OUT"
 BUDGETS="1500 3000 12000"
 PICTURES=${PICTURES:-2}
+# the view each picture is taken from (sgi-render), front unless named
+VIEWS=${VIEWS:-camel:side}
+view() { for v in $VIEWS; do [ "${v%%:*}" = "$1" ] && { echo "${v#*:}"; return; }; done; echo front; }
 . tools/bench_lib.sh
 
 # row MESH: one table row, and the pictures of the first PICTURES
@@ -41,9 +44,11 @@ row() {
     echo "| $m | $eff | $ours | $ml | $gain | $ang | $mla |"
     if [ "$pictures" -lt "$PICTURES" ] && [ -s "$CACHE/peer-$m-meshlab.txt.3000.ply" ]; then
         pictures=$((pictures + 1))
-        "$BIN/sgi-render" "$src" "$OUT/limbs-$m-mesh.png" --size 360 2>/dev/null
-        "$BIN/sgi-render" "$T/o-3000.ply" "$OUT/limbs-$m-sgi.png" --size 360 2>/dev/null
-        "$BIN/sgi-render" "$CACHE/peer-$m-meshlab.txt.3000.ply" "$OUT/limbs-$m-peer.png" --size 360 2>/dev/null
+        v=$(view "$m")
+        "$BIN/sgi-render" "$src" "$OUT/limbs-$m-mesh.png" --size 360 --view "$v" 2>/dev/null
+        "$BIN/sgi-render" "$T/o-3000.ply" "$OUT/limbs-$m-sgi.png" --size 360 --view "$v" 2>/dev/null
+        "$BIN/sgi-render" "$CACHE/peer-$m-meshlab.txt.3000.ply" "$OUT/limbs-$m-peer.png" --size 360 \
+            --view "$v" 2>/dev/null
         echo "$m" >>"$T/pictured"
     fi
 }
@@ -72,7 +77,7 @@ if [ $# -gt 0 ]; then
     table "$@"
 fi
 echo
-echo "The 3 KB decodes beside the mesh (sgi-render, front view):"
+echo "The 3 KB decodes beside the mesh (sgi-render; camel from the side, the others from the front):"
 echo
 echo "| mesh | sgi, 3000 B | MeshLab + Draco, 3000 B |"
 echo "|---|---|---|"
