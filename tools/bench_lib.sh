@@ -1,5 +1,11 @@
-# bench_lib.sh - what the mesh benchmarks share (sourced, with BIN, MESHES
-# and CACHE set): the peer's cached results, and its best points.
+# bench_lib.sh - what the mesh benchmarks share (sourced, with BIN and
+# MESHES set): a scratch folder T, the peer's cached results in CACHE, its
+# best points, the metric's figures.
+
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+CACHE=build/bench
+mkdir -p "$CACHE"
 
 metric() { "$BIN/sgi-metric" "$1" "$2" --samples "${3:-1000000}"; }
 psnr() { awk '{print $(NF-1)}'; }

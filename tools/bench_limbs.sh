@@ -12,16 +12,13 @@ BIN=$1
 MESHES=$2
 OUT=$3
 shift 3
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-CACHE=build/bench
-mkdir -p "$CACHE" "$OUT"
+. tools/bench_lib.sh
+mkdir -p "$OUT"
 BUDGETS="1500 3000 12000"
 PICTURES=${PICTURES:-2}
 # the view each picture is taken from (sgi-render), front unless named
 VIEWS=${VIEWS:-camel:side}
 view() { for v in $VIEWS; do [ "${v%%:*}" = "$1" ] && { echo "${v#*:}"; return; }; done; echo front; }
-. tools/bench_lib.sh
 
 # row MESH: one table row, and the pictures of the first PICTURES
 row() {

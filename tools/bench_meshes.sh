@@ -15,10 +15,7 @@ BIN=$1
 MESHES=$2
 OUT=$3
 shift 3
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-CACHE=build/bench
-mkdir -p "$CACHE"
+. tools/bench_lib.sh
 BUDGETS="1500 3000 12000"
 PLOT_BUDGETS="1000 2000 4500 6500 9000 18000 24000"
 # prefixes of a 12,000-byte stream against files of the same size, on
@@ -26,7 +23,6 @@ PLOT_BUDGETS="1000 2000 4500 6500 9000 18000 24000"
 PREFIX_MESHES=${PREFIX_MESHES:-bunny00 camel armadillo}
 PREFIX_SIZES="1100 1400 1800 2200 2800 3500 4400 5500 6900 8700 10800"
 
-. tools/bench_lib.sh
 
 # spherical MESH SRC FLATGIM: the Butterfly wavelets on the regular
 # octahedron's image of the same parametrization, against the 9/7 on both
