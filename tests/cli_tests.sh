@@ -10,7 +10,7 @@ trap 'rm -rf "$T"' EXIT
 # Under the sanitizers (SANITIZED=1, make sanitize) two encodes that check
 # what the encoder chooses, whose code the other mesh encodes run as well,
 # are left to the default tree: they cost a minute there.
-PLANNED=$([ -n "${SANITIZED:-}" ] && echo 187 || echo 193)
+PLANNED=$([ -n "${SANITIZED:-}" ] && echo 189 || echo 195)
 chooses() { [ -z "${SANITIZED:-}" ]; }
 pass=0
 fail=0
@@ -52,6 +52,9 @@ expect 0 "encode a creature" "$BIN/sgi-encode" "$T/cr.off" -o "$T/cr.sgi" --byte
     --reproject 0 --search off
 says "fits this shape badly" "the limb parametrization tried on a limbed shape"
 says "--barrier 0.001 --density 0 --normals 0.25: [0-9]" "the limb parametrization coded and measured"
+expect 0 "encode a creature, the sphere not turned" "$BIN/sgi-encode" "$T/cr.off" -o "$T/cr.sgi" --bytes 3000 \
+    --size 65 --reproject 0 --search off --orient off
+says "fits this shape badly" "the fit measured on the sphere when it is not turned"
 expect 0 "encode a creature in 2000 bytes" "$BIN/sgi-encode" "$T/cr.off" -o "$T/cr.sgi" --bytes 2000 \
     --size 65 --reproject 0 --search off
 lacks "fits this shape badly" "no limb parametrization under 3000 bytes"

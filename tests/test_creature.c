@@ -87,6 +87,35 @@ static void limbs_reach_out(void **state)
     }
 }
 
+/* The benchmark's tuned-on and held-out creatures are these meshes: a
+ * change to the generator changes them, and must be pinned again here
+ * and measured again there (BENCHMARKS.md, "Shapes with long limbs").
+ * Pinned: the marching mesh's counts, and its bounding box to 1e-3. */
+static void pinned_shapes(void **state)
+{
+    (void)state;
+    static const struct {
+        unsigned seed;
+        int nv, nf;
+        double lo[3], hi[3];
+    } pin[] = {
+        {1, 9282, 18560, {-1.5856, -2.0094, -1.5057}, {1.6433, 1.8176, 1.7239}},
+        {2, 8424, 16844, {-2.2252, -1.3137, -1.7672}, {1.9386, 1.7403, 1.7500}},
+    };
+    for (size_t k = 0; k < sizeof pin / sizeof pin[0]; k++) {
+        gim_mesh m = make(pin[k].seed, 48);
+        assert_int_equal(m.nv, pin[k].nv);
+        assert_int_equal(m.nf, pin[k].nf);
+        for (int a = 0; a < 3; a++) {
+            double lo = INFINITY, hi = -INFINITY;
+            for (int i = 0; i < m.nv; i++)
+                lo = fmin(lo, m.v[3 * i + a]), hi = fmax(hi, m.v[3 * i + a]);
+            assert_true(fabs(lo - pin[k].lo[a]) < 1e-3 && fabs(hi - pin[k].hi[a]) < 1e-3);
+        }
+        gim_mesh_free(&m);
+    }
+}
+
 static void resolution_out_of_range(void **state)
 {
     (void)state;
@@ -104,6 +133,7 @@ int main(void)
         cmocka_unit_test(closed_genus_zero),
         cmocka_unit_test(same_seed_same_mesh),
         cmocka_unit_test(limbs_reach_out),
+        cmocka_unit_test(pinned_shapes),
         cmocka_unit_test(resolution_out_of_range),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -249,7 +249,7 @@ static int from_mesh(const options *o, gim *g, uint8_t **s, size_t *len, sgi_enc
                              o->rotations, o->passes, &ms, err, errlen);
     if (rc == 0 && ms.limbed) {
         fprintf(stderr,
-                "sgi-encode: the sphere fits this shape badly (image stretch efficiency %.3f, under "
+                "sgi-encode: the sphere fits this shape badly (stretch efficiency %.3f, under "
                 "%g: long limbs?): a third parametrization tried, ",
                 ms.fit, SGI_LIMBED_EFFICIENCY);
         print_param(&o->limb);
