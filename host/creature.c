@@ -187,25 +187,28 @@ typedef struct {
     size_t cap_h;
 } builder;
 
+/* *p holding at least `need` items of `size` bytes, doubled from `first` */
+static int reserve(void **p, int *cap, int need, int first, size_t size)
+{
+    if (need <= *cap)
+        return 0;
+    int n = *cap ? 2 * *cap : first;
+    void *q = realloc(*p, size * (size_t)n);
+    if (!q)
+        return -1;
+    *p = q;
+    *cap = n;
+    return 0;
+}
+
+/* room for one more vertex and two more triangles */
 static int grow_arrays(builder *b)
 {
-    if (b->nv + 1 > b->cap_v) {
-        int n = b->cap_v ? 2 * b->cap_v : 4096;
-        double *v = realloc(b->v, sizeof(double) * 3 * (size_t)n);
-        if (!v)
-            return -1;
-        b->v = v;
-        b->cap_v = n;
-    }
-    if (b->nf + 2 > b->cap_f) {
-        int n = b->cap_f ? 2 * b->cap_f : 8192;
-        int *f = realloc(b->f, sizeof(int) * 3 * (size_t)n);
-        if (!f)
-            return -1;
-        b->f = f;
-        b->cap_f = n;
-    }
-    return 0;
+    void *v = b->v, *f = b->f;
+    int rc = reserve(&v, &b->cap_v, b->nv + 1, 4096, 3 * sizeof(double)) |
+             reserve(&f, &b->cap_f, b->nf + 2, 8192, 3 * sizeof(int));
+    b->v = v, b->f = f;
+    return rc < 0 ? -1 : 0;
 }
 
 static size_t hash_slot(const builder *b, uint64_t key)

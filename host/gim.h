@@ -65,6 +65,9 @@ int gim_to_mesh(const gim *g, gim_mesh *m);
 void gim_mesh_free(gim_mesh *m);
 /* The same mesh in double precision.  0, or -1 when out of memory. */
 int gim_to_trimesh(const gim *g, sgi_trimesh *t);
+/* m in double precision: its faces copied, its vertices widened.  0, or
+ * -1 when out of memory (t empty). */
+int gim_mesh_to_trimesh(const gim_mesh *m, sgi_trimesh *t);
 /* Write by extension: .ply (binary), .obj, .off.  -1 with err on failure. */
 int gim_mesh_write(const char *path, const gim_mesh *m, char *err, size_t errlen);
 /* The geometry image itself (.pfm) or its mesh (.ply .obj .off), by extension. */

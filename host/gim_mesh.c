@@ -139,21 +139,30 @@ int gim_write_output(const char *path, const gim *g, char *err, size_t errlen)
     return rc;
 }
 
+int gim_mesh_to_trimesh(const gim_mesh *m, sgi_trimesh *t)
+{
+    memset(t, 0, sizeof *t);
+    t->v = malloc(sizeof(double) * 3 * ((size_t)m->nv + 1));
+    t->f = malloc(sizeof(int) * 3 * ((size_t)m->nf + 1));
+    if (!t->v || !t->f) {
+        sgi_trimesh_free(t);
+        return -1;
+    }
+    t->nv = m->nv;
+    t->nf = m->nf;
+    for (int i = 0; i < 3 * m->nv; i++)
+        t->v[i] = m->v[i];
+    memcpy(t->f, m->f, sizeof(int) * 3 * (size_t)m->nf);
+    return 0;
+}
+
 int gim_to_trimesh(const gim *g, sgi_trimesh *t)
 {
     gim_mesh m;
     memset(t, 0, sizeof *t);
     if (gim_to_mesh(g, &m) < 0)
         return -1;
-    t->v = malloc(sizeof(double) * 3 * (size_t)m.nv);
-    if (t->v) {
-        t->nv = m.nv;
-        t->nf = m.nf;
-        t->f = m.f;
-        m.f = NULL;
-        for (int i = 0; i < 3 * m.nv; i++)
-            t->v[i] = m.v[i];
-    }
+    int rc = gim_mesh_to_trimesh(&m, t);
     gim_mesh_free(&m);
-    return t->v ? 0 : -1;
+    return rc;
 }

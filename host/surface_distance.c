@@ -424,25 +424,28 @@ static double nearest(tri_grid *g, const double *p, hit *closest)
     return sqrt(best);
 }
 
-/* the unit normal of triangle f (zero for a degenerate one) */
-static void face_normal(const sgi_trimesh *m, int f, double *n)
+/* twice triangle f's area times its unit normal */
+static double tri_cross(const sgi_trimesh *m, int f, double *n)
 {
     const double *a = m->v + 3 * m->f[3 * f], *b = m->v + 3 * m->f[3 * f + 1], *c = m->v + 3 * m->f[3 * f + 2];
     double u[3], w[3];
     sub(b, a, u), sub(c, a, w);
     n[0] = u[1] * w[2] - u[2] * w[1], n[1] = u[2] * w[0] - u[0] * w[2], n[2] = u[0] * w[1] - u[1] * w[0];
-    double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    return sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+}
+
+/* the unit normal of triangle f (zero for a degenerate one) */
+static void face_normal(const sgi_trimesh *m, int f, double *n)
+{
+    double l = tri_cross(m, f, n);
     for (int k = 0; k < 3; k++)
         n[k] = l > 0 ? n[k] / l : 0;
 }
 
 static double tri_area(const sgi_trimesh *m, int f)
 {
-    const double *a = m->v + 3 * m->f[3 * f], *b = m->v + 3 * m->f[3 * f + 1], *c = m->v + 3 * m->f[3 * f + 2];
-    double u[3], w[3];
-    sub(b, a, u), sub(c, a, w);
-    double x = u[1] * w[2] - u[2] * w[1], y = u[2] * w[0] - u[0] * w[2], z = u[0] * w[1] - u[1] * w[0];
-    return 0.5 * sqrt(x * x + y * y + z * z);
+    double n[3];
+    return 0.5 * tri_cross(m, f, n);
 }
 
 static double next01(unsigned long long *s)

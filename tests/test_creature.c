@@ -31,16 +31,15 @@ static void closed_genus_zero(void **state)
     (void)state;
     for (unsigned seed = 1; seed <= 4; seed++) {
         gim_mesh m = make(seed, 64);
-        sgi_trimesh t = {m.nv, m.nf, malloc(sizeof(double) * 3 * (size_t)m.nv), m.f};
-        for (int i = 0; i < 3 * m.nv; i++)
-            t.v[i] = m.v[i];
+        sgi_trimesh t;
+        assert_int_equal(gim_mesh_to_trimesh(&m, &t), 0);
         char err[256] = "";
         int rc = sgi_mesh_validate(&t, err, sizeof err);
         if (rc != 0)
             fprintf(stderr, "seed %u: %s\n", seed, err);
         assert_int_equal(rc, 0);
         assert_int_equal(m.nv - m.nf / 2, 2); /* Euler: V - E + F = 2 */
-        free(t.v);
+        sgi_trimesh_free(&t);
         gim_mesh_free(&m);
     }
 }

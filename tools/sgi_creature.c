@@ -25,15 +25,13 @@ static void usage(FILE *f)
 /* m simplified in place to about nv vertices; 0, or -1 with err */
 static int simplify(gim_mesh *m, int nv, char *err, size_t errlen)
 {
-    sgi_trimesh t = {m->nv, m->nf, malloc(sizeof(double) * 3 * (size_t)m->nv), m->f}, d;
-    if (!t.v) {
+    sgi_trimesh t, d;
+    if (gim_mesh_to_trimesh(m, &t) < 0) {
         snprintf(err, errlen, "out of memory");
         return -1;
     }
-    for (int i = 0; i < 3 * m->nv; i++)
-        t.v[i] = m->v[i];
     int rc = sgi_mesh_decimate(&t, nv, &d, err, errlen);
-    free(t.v);
+    sgi_trimesh_free(&t);
     if (rc < 0)
         return -1;
     float *v = malloc(sizeof(float) * 3 * (size_t)d.nv);
