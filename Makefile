@@ -55,7 +55,7 @@ FW_OBJ := $(FW_HOST_SRC:%.c=$(OBJ)/%.o)
 
 TOOLS := sgi-encode sgi-decode sgi-info sgi-shape sgi-creature sgi-compare sgi-metric sgi-decimate sgi-render \
          sgi-flash sgi-usb-emu
-TESTS := test_rc test_wavelet test_decoder test_codec test_mesh test_mesh_input test_param test_firmware test_metric test_cli test_creature
+TESTS := test_rc test_wavelet test_decoder test_parts test_codec test_mesh test_mesh_input test_param test_firmware test_metric test_cli test_creature
 
 # keep the objects the pattern rules chain through
 .SECONDARY:

@@ -4,6 +4,7 @@
 
 #include "boundary.h"
 #include "frames.h"
+#include "mask.h"
 #include "range_coder.h"
 #include "simd.h"
 #include "wavelet97.h"
@@ -11,7 +12,7 @@
 #include "shared/scan_walk.h"
 #include "sgi_grid.h"
 
-enum { PH_INIT = 0, PH_HEADER, PH_TABLE, PH_PIECE, PH_DONE, PH_FINISHED, PH_ERROR };
+enum { PH_INIT = 0, PH_HEADER, PH_MASK, PH_TABLE, PH_PIECE, PH_DONE, PH_FINISHED, PH_ERROR };
 
 #define NO_LEVEL 0xFFu
 
@@ -51,8 +52,11 @@ typedef struct {
     uint32_t crc;         /* running CRC of what came */
     uint32_t left;        /* payload bytes still to come */
     uint32_t piece_left;  /* bytes of the current piece still to come */
+    uint32_t mask_got;    /* bytes of mask[] */
     sgi_scan scan;
     level_state lv[SGI_MAX_LEVELS + 1];
+    uint8_t mask[SGI_MAX_MASK_BYTES]; /* the hole mask, decoded at finish */
+    sgi_mask_model mm;
 } state;
 
 /* the public state must hold the private one */
@@ -94,7 +98,7 @@ sgi_status sgi_decoder_init(sgi_decoder *d, void *buffer, size_t buffer_bytes, u
 const sgi_info *sgi_decoder_info(const sgi_decoder *d)
 {
     const state *s = (const state *)(const void *)d;
-    return (d && s->phase >= PH_TABLE && s->phase != PH_ERROR) ? &s->info : 0;
+    return (d && s->phase >= PH_MASK && s->phase != PH_ERROR) ? &s->info : 0;
 }
 
 static sgi_status fail(state *s, sgi_status e)
@@ -152,8 +156,22 @@ static sgi_status header_done(state *s)
     s->left = in->payload_bytes;
     s->layer = 0;
     s->got = 0;
-    s->phase = PH_TABLE;
+    s->mask_got = 0;
+    s->phase = in->mask_bytes ? PH_MASK : PH_TABLE;
     return SGI_OK;
+}
+
+/* Keep up to len bytes of the mask; returns how many. */
+static size_t mask_bytes(state *s, const uint8_t *data, size_t len)
+{
+    size_t want = s->info.mask_bytes - s->mask_got, take = len < want ? len : want;
+    for (size_t i = 0; i < take; i++)
+        s->mask[s->mask_got + i] = data[i];
+    s->crc = sgi_crc32(s->crc, data, take);
+    s->mask_got += (uint32_t)take;
+    if (s->mask_got == s->info.mask_bytes)
+        s->phase = PH_TABLE;
+    return take;
 }
 
 /* Move past empty pieces: to the next piece with bytes, the next layer's
@@ -233,42 +251,53 @@ static size_t piece_bytes(state *s, const uint8_t *data, size_t len)
     return take;
 }
 
-sgi_status sgi_decoder_feed(sgi_decoder *d, const uint8_t *data, size_t len)
+sgi_status sgi_decoder_feed_part(sgi_decoder *d, const uint8_t *data, size_t len, size_t *used)
 {
-    if (!d)
+    if (!d || !used)
         return SGI_ERR_ARG;
     state *s = st_of(d);
+    const uint8_t *start = data;
+    *used = 0;
     if (s->phase == PH_ERROR)
         return (sgi_status)s->error;
     if (s->phase < PH_HEADER || s->phase > PH_DONE || (!data && len))
         return fail(s, SGI_ERR_STATE);
-    while (len) {
+    while (len && s->phase != PH_DONE) {
         sgi_status st = SGI_OK;
+        size_t took = 1;
         if (s->phase == PH_HEADER) {
-            s->hdr[s->got++] = *data++;
-            len--;
+            s->hdr[s->got++] = *data;
             st = sgi_read_header(s->hdr, s->got, &s->info);
             if (st == SGI_OK)
                 st = header_done(s);
             else if (st == SGI_NEED_MORE && s->got == SGI_HDR_MAX_SIZE)
                 st = SGI_ERR_HEADER;
+        } else if (s->phase == PH_MASK) {
+            took = mask_bytes(s, data, len);
         } else if (s->phase == PH_TABLE) {
-            st = table_byte(s, *data++);
-            len--;
-        } else if (s->phase == PH_PIECE) {
-            size_t took = piece_bytes(s, data, len);
-            data += took;
-            len -= took;
+            st = table_byte(s, *data);
         } else {
-            st = SGI_ERR_TRAILING;
+            took = piece_bytes(s, data, len);
         }
+        data += took;
+        len -= took;
+        *used = (size_t)(data - start);
         if (st < 0)
             return fail(s, st);
-        /* verify as soon as the stream is complete, whatever follows */
+        /* verify as soon as the stream is complete */
         if (s->phase == PH_DONE && s->crc != s->info.crc)
             return fail(s, SGI_ERR_CRC);
     }
     return s->phase == PH_DONE ? SGI_OK : SGI_NEED_MORE;
+}
+
+sgi_status sgi_decoder_feed(sgi_decoder *d, const uint8_t *data, size_t len)
+{
+    size_t used;
+    sgi_status st = sgi_decoder_feed_part(d, data, len, &used);
+    if (st == SGI_OK && used < len)
+        return fail(st_of(d), SGI_ERR_TRAILING);
+    return st;
 }
 
 /* ---- reconstruction --------------------------------------------------- */
@@ -396,10 +425,13 @@ sgi_status sgi_decoder_finish(sgi_decoder *d, sgi_image *out)
         return (sgi_status)s->error;
     if (s->phase == PH_HEADER)
         return fail(s, SGI_ERR_TRUNCATED);
-    if (s->phase < PH_TABLE || s->phase > PH_DONE)
+    if (s->phase < PH_MASK || s->phase > PH_DONE)
         return fail(s, SGI_ERR_STATE);
     sgi_status result = s->phase == PH_DONE ? SGI_OK : SGI_PARTIAL;
     reconstruct(s);
+    if (s->info.mask_log2)
+        sgi_mask_apply(&s->mm, s->mask, s->mask_got, s->info.mask_log2, s->buf,
+                       (unsigned)(s->info.grid_log2 - s->info.levels + s->target));
     s->phase = PH_FINISHED;
     out->samples = s->buf;
     out->grid = sgi_level_grid(&s->info, s->target);

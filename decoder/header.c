@@ -7,7 +7,7 @@ static sgi_status parse_fixed(const uint8_t *p, sgi_info *info)
     if (p[0] != SGI_MAGIC0 || p[1] != SGI_MAGIC1 || p[2] != SGI_MAGIC2)
         return SGI_ERR_MAGIC;
     info->version = p[SGI_HDR_VERSION];
-    if (info->version != SGI_VERSION)
+    if (info->version != SGI_VERSION && info->version != SGI_VERSION_PARTS)
         return SGI_ERR_VERSION;
     info->wavelet = p[SGI_HDR_WAVELET];
     info->grid_log2 = p[SGI_HDR_GRID_LOG2];
@@ -38,6 +38,21 @@ static sgi_status parse_fixed(const uint8_t *p, sgi_info *info)
     if (!sgi_world_floats_valid(info->offset_bits, info->scale_bits))
         return SGI_ERR_HEADER;
     return SGI_OK;
+}
+
+/* Version 4's part fields: the part within its count, a mask no finer
+ * than the image. */
+static sgi_status parse_parts(const uint8_t *p, sgi_info *info)
+{
+    info->part = (uint16_t)sgi_get16(p + SGI_HDR_PART);
+    info->parts = (uint16_t)sgi_get16(p + SGI_HDR_PARTS);
+    info->mask_log2 = p[SGI_HDR_MASK_LOG2];
+    if (info->parts < 1 || info->parts > SGI_MAX_PARTS || info->part >= info->parts)
+        return SGI_ERR_HEADER;
+    if (info->mask_log2 &&
+        (info->mask_log2 < SGI_MIN_MASK_LOG2 || info->mask_log2 > info->grid_log2))
+        return SGI_ERR_HEADER;
+    return p[SGI_HDR_RESERVED] ? SGI_ERR_HEADER : SGI_OK;
 }
 
 /* An unsigned LEB128 of at most SGI_LEB_MAX_BYTES bytes at p[*pos]. */
@@ -73,6 +88,17 @@ sgi_status sgi_read_header(const uint8_t *p, size_t len, sgi_info *info)
     if (st != SGI_OK)
         return st;
     size_t pos = SGI_HDR_FIXED_SIZE;
+    info->part = 0;
+    info->parts = 1;
+    info->mask_log2 = 0;
+    info->mask_bytes = 0;
+    if (info->version == SGI_VERSION_PARTS) {
+        if (len < SGI_HDR_PARTS_FIXED_SIZE)
+            return SGI_NEED_MORE;
+        if ((st = parse_parts(p, info)) != SGI_OK)
+            return st;
+        pos = SGI_HDR_PARTS_FIXED_SIZE;
+    }
     for (unsigned l = 0; l <= info->levels; l++) {
         if (pos >= len)
             return SGI_NEED_MORE;
@@ -83,6 +109,13 @@ sgi_status sgi_read_header(const uint8_t *p, size_t len, sgi_info *info)
     st = get_leb(p, len, &pos, &info->payload_bytes);
     if (st != SGI_OK)
         return st;
+    if (info->version == SGI_VERSION_PARTS) {
+        if ((st = get_leb(p, len, &pos, &info->mask_bytes)) != SGI_OK)
+            return st;
+        /* a mask, when there is one, of at least one byte */
+        if (info->mask_bytes > SGI_MAX_MASK_BYTES || !info->mask_bytes != !info->mask_log2)
+            return SGI_ERR_HEADER;
+    }
     if (len < pos + SGI_HDR_CHECK_SIZE)
         return SGI_NEED_MORE;
     /* the check covers the header with the file CRC field read as zero */

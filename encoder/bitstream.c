@@ -150,3 +150,37 @@ uint8_t *sgi_write_stream(const sgi_stream_params *sp, const sgi_packet *pk, con
     *len = total;
     return out;
 }
+
+size_t sgi_part_overhead(size_t mask_len)
+{
+    return SGI_HDR_PARTS_FIXED_SIZE - SGI_HDR_FIXED_SIZE + leb_bytes(mask_len) + mask_len;
+}
+
+uint8_t *sgi_write_part(const uint8_t *v3, size_t len, unsigned part, unsigned parts,
+                        unsigned mask_log2, const uint8_t *mask, size_t mask_len, size_t *out_len)
+{
+    sgi_info in;
+    if (sgi_read_header(v3, len, &in) != SGI_OK || in.version != SGI_VERSION ||
+        in.header_bytes + (size_t)in.payload_bytes != len)
+        return NULL;
+    size_t planes = (size_t)in.levels + 1, total = len + sgi_part_overhead(mask_len);
+    uint8_t *out = calloc(total, 1), *w = out;
+    if (!out)
+        return NULL;
+    memcpy(w, v3, SGI_HDR_FIXED_SIZE);
+    w[SGI_HDR_VERSION] = SGI_VERSION_PARTS;
+    sgi_put32(w + SGI_HDR_CRC, 0);
+    sgi_put16(w + SGI_HDR_PART, part);
+    sgi_put16(w + SGI_HDR_PARTS, parts);
+    w[SGI_HDR_MASK_LOG2] = (uint8_t)mask_log2;
+    w += SGI_HDR_PARTS_FIXED_SIZE;
+    memcpy(w, v3 + SGI_HDR_FIXED_SIZE, planes);
+    w = put_leb(put_leb(w + planes, in.payload_bytes), mask_len);
+    sgi_put16(w, sgi_crc32(0, out, (size_t)(w - out)) & 0xFFFFu);
+    w += SGI_HDR_CHECK_SIZE;
+    memcpy(w, mask, mask_len);
+    memcpy(w + mask_len, v3 + in.header_bytes, in.payload_bytes);
+    sgi_put32(out + SGI_HDR_CRC, sgi_crc32(0, out, total));
+    *out_len = total;
+    return out;
+}

@@ -51,4 +51,16 @@ size_t sgi_stream_bytes(const sgi_layout *lo);
 uint8_t *sgi_write_stream(const sgi_stream_params *sp, const sgi_packet *pk, const sgi_layout *lo,
                           size_t *len);
 
+/* A part of a file of several parts or with holes (version 4): the
+ * version 3 stream v3[0 .. len) with the part fields (index `part` of
+ * `parts`) and the hole mask (mask_log2, 0 for none, and its coded bytes)
+ * in its header.  Returns a malloc'd buffer (its length in *out_len), or
+ * NULL when v3 is not a whole stream or out of memory. */
+uint8_t *sgi_write_part(const uint8_t *v3, size_t len, unsigned part, unsigned parts,
+                        unsigned mask_log2, const uint8_t *mask, size_t mask_len, size_t *out_len);
+
+/* Bytes the part fields add to a stream (those of a mask of mask_len
+ * bytes among them). */
+size_t sgi_part_overhead(size_t mask_len);
+
 #endif

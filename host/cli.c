@@ -49,7 +49,16 @@ uint8_t *cli_read_stream(const char *path, size_t *len, char *err, size_t errlen
     size_t n = fread(head, 1, sizeof head, f), want = n;
     sgi_info info;
     sgi_status st = sgi_read_header(head, n, &info);
-    if (st == SGI_OK)
+    if (st == SGI_OK && info.version == SGI_VERSION_PARTS) {
+        /* parts, one after another: the whole file, whose walk finds the end */
+        struct stat sb;
+        if (fstat(fileno(f), &sb) < 0 || sb.st_size < 0 || (uint64_t)sb.st_size > (1ull << 30)) {
+            snprintf(err, errlen, "%s: cannot size the file (or past 1 GiB)", path);
+            fclose(f);
+            return NULL;
+        }
+        want = (size_t)sb.st_size;
+    } else if (st == SGI_OK)
         want = (size_t)info.header_bytes + info.payload_bytes;
     else if (st != SGI_NEED_MORE || n == sizeof head) {
         snprintf(err, errlen, "%s: %s", path, sgi_status_str(st));
@@ -291,22 +300,46 @@ const char *cli_ext(const char *path)
 
 int cli_check_stream(const uint8_t *s, size_t len, sgi_info *info, char *err, size_t errlen)
 {
-    sgi_status st = sgi_read_header(s, len, info);
-    if (st != SGI_OK) {
-        snprintf(err, errlen, "not a valid sgi stream: %s",
-                 sgi_status_str(st == SGI_NEED_MORE ? SGI_ERR_TRUNCATED : st));
-        return -1;
+    size_t off = 0;
+    for (unsigned i = 0;; i++) {
+        sgi_info in;
+        sgi_status st = sgi_read_header(s + off, len - off, &in);
+        if (st != SGI_OK) {
+            snprintf(err, errlen, "%snot a valid sgi stream: %s", i ? "after the parts before, " : "",
+                     sgi_status_str(st == SGI_NEED_MORE ? SGI_ERR_TRUNCATED : st));
+            return -1;
+        }
+        if (i == 0)
+            *info = in;
+        if (in.part != i || in.parts != info->parts) {
+            snprintf(err, errlen, "part %u holds the header of part %u of %u", i + 1, in.part + 1,
+                     in.parts);
+            return -1;
+        }
+        uint64_t want = (uint64_t)in.header_bytes + in.mask_bytes + in.payload_bytes;
+        if (len - off < want && in.parts == 1) {
+            snprintf(err, errlen, "truncated: the header declares %llu bytes, the file has %zu",
+                     (unsigned long long)want, len);
+            return -1;
+        }
+        if (len - off < want) {
+            snprintf(err, errlen, "truncated: part %u of %u declares %llu bytes, %zu are left",
+                     i + 1, in.parts, (unsigned long long)want, len - off);
+            return -1;
+        }
+        uint32_t crc = sgi_stream_crc(0, s + off, (size_t)want, 0);
+        if (crc != in.crc) {
+            snprintf(err, errlen, "CRC-32 mismatch%s (header %08x, data %08x): the file is corrupt",
+                     in.parts > 1 ? " in a part" : "", in.crc, crc);
+            return -1;
+        }
+        off += (size_t)want;
+        if (in.part + 1 == in.parts)
+            break;
     }
-    uint64_t want = (uint64_t)info->header_bytes + info->payload_bytes;
-    if (len != want) {
-        snprintf(err, errlen, "%s: the header declares %llu bytes, the file has %zu",
-                 len < want ? "truncated" : "trailing bytes", (unsigned long long)want, len);
-        return -1;
-    }
-    uint32_t crc = sgi_stream_crc(0, s, len, 0);
-    if (crc != info->crc) {
-        snprintf(err, errlen, "CRC-32 mismatch (header %08x, data %08x): the file is corrupt",
-                 info->crc, crc);
+    if (off != len) {
+        snprintf(err, errlen, "trailing bytes: the header declares %zu bytes, the file has %zu", off,
+                 len);
         return -1;
     }
     return 0;

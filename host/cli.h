@@ -62,8 +62,9 @@ long cli_parse_count(const char *s, long max);
 /* The extension of a path, without the dot ("" if none). */
 const char *cli_ext(const char *path);
 
-/* A whole, intact stream: header, length and CRC-32.  0, or -1 with the
- * reason in err. */
+/* A whole, intact stream: header, length and CRC-32 of each of its parts,
+ * in order, and nothing after the last; *info the first part's header.
+ * 0, or -1 with the reason in err. */
 int cli_check_stream(const uint8_t *s, size_t len, sgi_info *info, char *err, size_t errlen);
 
 #endif

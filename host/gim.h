@@ -51,11 +51,16 @@ int gim_make_shape(gim_shape s, int n, gim *g);
 /* Unit-sphere point of grid sample (x, y) of an n x n flat-octahedron image. */
 void gim_octahedral_dir(int n, int x, int y, double d[3]);
 
-/* Decoded samples (int32 coordinate units) to world floats. */
+/* Decoded samples (int32 coordinate units) to world floats; a sample in a
+ * hole (SGI_HOLE) becomes NaN. */
 int gim_from_decoded(const int32_t *v, int n, const uint32_t offset_bits[3], uint32_t scale_bits,
                      gim *g);
 
-/* Watertight triangle mesh: boundary twins welded, octahedron diagonals. */
+/* Watertight triangle mesh: boundary twins welded, octahedron diagonals;
+ * the triangles touching a sample in a hole (NaN) left out, and the
+ * samples no triangle uses.  An image without holes is turned outward (its
+ * volume positive); one with holes keeps the grid's orientation, which is
+ * the mesh's own. */
 typedef struct {
     int nv, nf;
     float *v; /* nv xyz */
@@ -63,6 +68,9 @@ typedef struct {
 } gim_mesh;
 int gim_to_mesh(const gim *g, gim_mesh *m);
 void gim_mesh_free(gim_mesh *m);
+/* The meshes of np images (the parts of one shape) as one mesh.  0, or -1
+ * when out of memory. */
+int gim_parts_to_mesh(const gim *g, int np, gim_mesh *m);
 /* The same mesh in double precision.  0, or -1 when out of memory. */
 int gim_to_trimesh(const gim *g, sgi_trimesh *t);
 /* m in double precision: its faces copied, its vertices widened.  0, or

@@ -32,6 +32,31 @@ static double signed_volume(const gim_mesh *m)
     return v / 6;
 }
 
+/* Leave out the vertices no face uses, renumbering the faces' */
+static void drop_unused(gim_mesh *m)
+{
+    int *map = calloc((size_t)m->nv + 1, sizeof *map);
+    if (!map)
+        return; /* the unused vertices stay: still the same surface */
+    for (int i = 0; i < 3 * m->nf; i++)
+        map[m->f[i]] = 1;
+    int nv = 0;
+    for (int v = 0; v < m->nv; v++)
+        if (map[v]) {
+            memmove(m->v + 3 * nv, m->v + 3 * v, 3 * sizeof(float));
+            map[v] = nv++;
+        }
+    for (int i = 0; i < 3 * m->nf; i++)
+        m->f[i] = map[m->f[i]];
+    m->nv = nv;
+    free(map);
+}
+
+static int in_hole(const gim_mesh *m, const int *id, int s)
+{
+    return isnan(m->v[3 * id[s]]);
+}
+
 int gim_to_mesh(const gim *g, gim_mesh *m)
 {
     int n = g->n;
@@ -52,19 +77,26 @@ int gim_to_mesh(const gim *g, gim_mesh *m)
                 id[y * n + x] = m->nv++;
             }
     sgi_grid_copy_twins(id, n, sizeof id[0]);
+    int holes = 0;
     for (int y = 0; y < n - 1; y++)
         for (int x = 0; x < n - 1; x++) {
             int a = y * n + x, b = a + 1, c = a + n, d = c + 1;
-            if (sgi_grid_cell_slash(n, x, y)) {
-                add_tri(m, id, n, a, c, b);
-                add_tri(m, id, n, b, c, d);
-            } else {
-                add_tri(m, id, n, a, c, d);
-                add_tri(m, id, n, a, d, b);
+            int t[6] = {a, c, b, b, c, d}, u[6] = {a, c, d, a, d, b};
+            const int *q = sgi_grid_cell_slash(n, x, y) ? t : u;
+            for (int k = 0; k < 6; k += 3) {
+                if (in_hole(m, id, q[k]) || in_hole(m, id, q[k + 1]) || in_hole(m, id, q[k + 2]))
+                    holes = 1;
+                else
+                    add_tri(m, id, n, q[k], q[k + 1], q[k + 2]);
             }
         }
     free(id);
-    if (signed_volume(m) < 0)
+    /* The spherical map keeps the mesh's orientation (sphere_param.c) and
+     * the grid's triangles run against it, so an image with holes, whose
+     * volume says nothing, is turned as every closed one is. */
+    if (holes)
+        drop_unused(m);
+    if (holes || signed_volume(m) < 0)
         for (int i = 0; i < m->nf; i++) {
             int t = m->f[3 * i + 1];
             m->f[3 * i + 1] = m->f[3 * i + 2];
@@ -137,6 +169,36 @@ int gim_write_output(const char *path, const gim *g, char *err, size_t errlen)
         rc = gim_mesh_write(path, &m, err, errlen);
     gim_mesh_free(&m);
     return rc;
+}
+
+int gim_parts_to_mesh(const gim *g, int np, gim_mesh *m)
+{
+    memset(m, 0, sizeof *m);
+    for (int i = 0; i < np; i++) {
+        gim_mesh p;
+        if (gim_to_mesh(&g[i], &p) < 0) {
+            gim_mesh_free(m);
+            return -1;
+        }
+        float *v = realloc(m->v, sizeof(float) * 3 * ((size_t)m->nv + p.nv + 1));
+        int *f = realloc(m->f, sizeof(int) * 3 * ((size_t)m->nf + p.nf + 1));
+        if (v)
+            m->v = v;
+        if (f)
+            m->f = f;
+        if (!v || !f) {
+            gim_mesh_free(&p);
+            gim_mesh_free(m);
+            return -1;
+        }
+        memcpy(m->v + 3 * m->nv, p.v, sizeof(float) * 3 * (size_t)p.nv);
+        for (int k = 0; k < 3 * p.nf; k++)
+            m->f[3 * m->nf + k] = p.f[k] + m->nv;
+        m->nv += p.nv;
+        m->nf += p.nf;
+        gim_mesh_free(&p);
+    }
+    return 0;
 }
 
 int gim_mesh_to_trimesh(const gim_mesh *m, sgi_trimesh *t)

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "gim.h"
+#include "sgi_format.h"
 
 double gim_bbox_diagonal(const gim *g)
 {
@@ -56,6 +57,6 @@ int gim_from_decoded(const int32_t *v, int n, const uint32_t offset_bits[3], uin
         return -1;
     double s = from_bits(scale_bits);
     for (size_t i = 0; i < (size_t)n * n * 3; i++)
-        g->xyz[i] = (float)(from_bits(offset_bits[i % 3]) + (double)v[i] * s);
+        g->xyz[i] = v[i] == SGI_HOLE ? NAN : (float)(from_bits(offset_bits[i % 3]) + (double)v[i] * s);
     return 0;
 }

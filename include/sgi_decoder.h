@@ -75,7 +75,13 @@ typedef struct {
     uint32_t scale_bits;
     uint32_t crc;
     uint32_t header_bytes;
-    uint32_t payload_bytes; /* the file is header_bytes + payload_bytes long */
+    uint32_t payload_bytes; /* the layers' bytes */
+    /* version 4 (a part of a shape of several parts or with holes); a
+     * version 3 stream is part 0 of 1, without a mask */
+    uint16_t part, parts;    /* this part's index, 0 .. parts - 1 */
+    uint8_t mask_log2;       /* hole mask of (2^m+1)^2 samples; 0: no holes */
+    uint32_t mask_bytes;     /* between the header and the layers */
+    /* the stream is header_bytes + mask_bytes + payload_bytes long */
     uint8_t nplanes[SGI_MAX_LEVELS + 1];
 } sgi_info;
 
@@ -87,7 +93,9 @@ typedef struct {
     uint32_t piece_bytes[SGI_MAX_LEVELS + 1]; /* 0 outside first .. last */
 } sgi_layer;
 
-/* The reconstruction, in the caller's buffer. */
+/* The reconstruction, in the caller's buffer.  With a hole mask
+ * (info->mask_log2), a sample in a hole holds SGI_HOLE in all three
+ * coordinates, and the triangles touching it are not part of the surface. */
 typedef struct {
     int32_t *samples; /* grid * grid xyz triples, row-major */
     uint32_t grid;    /* samples per side */
@@ -98,7 +106,7 @@ typedef struct {
 /* Decoder state: allocate it yourself (static, stack or a struct member);
  * its contents are private.  decoder/decoder.c checks that it is large
  * enough for the state it holds. */
-#define SGI_DECODER_STATE_BYTES 4096u
+#define SGI_DECODER_STATE_BYTES 8192u
 typedef union sgi_decoder {
     uint64_t align_;
     unsigned char bytes_[SGI_DECODER_STATE_BYTES];
@@ -113,6 +121,13 @@ sgi_status sgi_decoder_init(sgi_decoder *d, void *buffer, size_t buffer_bytes, u
 /* Take the next len bytes of the stream.  SGI_NEED_MORE while the stream
  * goes on, SGI_OK once it is complete, or an error (then stop). */
 sgi_status sgi_decoder_feed(sgi_decoder *d, const uint8_t *data, size_t len);
+
+/* The same, for a file of several parts (version 4): takes bytes only up
+ * to the end of the current part and says in *used how many it took.
+ * SGI_OK once the part is complete: finish it, then init the decoder again
+ * (the same buffer will do) and feed it the rest, data + *used, for the
+ * next part (info->part + 1 of info->parts). */
+sgi_status sgi_decoder_feed_part(sgi_decoder *d, const uint8_t *data, size_t len, size_t *used);
 
 /* The header, once it has arrived (NULL before). */
 const sgi_info *sgi_decoder_info(const sgi_decoder *d);

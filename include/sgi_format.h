@@ -39,7 +39,10 @@ static inline void sgi_put32(uint8_t *p, uint32_t v)
 #define SGI_MAGIC0 'S'
 #define SGI_MAGIC1 'G'
 #define SGI_MAGIC2 'I'
-#define SGI_VERSION 3 /* format version this code writes and reads */
+#define SGI_VERSION 3 /* format version of one closed genus-0 shape */
+#define SGI_VERSION_PARTS 4 /* version of a part of a shape of several parts or
+                             * with holes: a file is its parts' streams, one
+                             * after another (docs/FORMAT.md, 6) */
 
 #define SGI_WAVELET_CDF97_FLAT 1 /* 9/7 image wavelet on the flat octahedron */
 #define SGI_WAVELET_BUTTERFLY 2  /* lifted Butterfly spherical wavelets (octahedron) */
@@ -58,13 +61,23 @@ static inline void sgi_put32(uint8_t *p, uint32_t v)
 #define SGI_HDR_SCALE 24        /* IEEE-754 binary32: world units per unit */
 #define SGI_HDR_CRC 28          /* u32 CRC-32 of the file, this field zeroed */
 #define SGI_HDR_FIXED_SIZE 32   /* then L+1 plane counts, the payload length, the check */
+/* version 4 only: the part fields after the fixed part */
+#define SGI_HDR_PART 32         /* u16 this part's index, 0 .. count - 1 */
+#define SGI_HDR_PARTS 34        /* u16 parts in the file, 1 .. SGI_MAX_PARTS */
+#define SGI_HDR_MASK_LOG2 36    /* u8  hole mask: (2^m+1)^2 samples, 0 = no mask */
+#define SGI_HDR_RESERVED 37     /* u8  0 */
+#define SGI_HDR_PARTS_FIXED_SIZE 38
 /* plane counts: u8 per level; payload length: LEB128 (at most 4 bytes), the
  * bytes after the header.  Header check: u16, the low half of the CRC-32 of
  * the header before it (CRC field zeroed), so that a damaged header is
  * caught even in a prefix. */
 #define SGI_HDR_CHECK_SIZE 2
 #define SGI_LEB_MAX_BYTES 4
-#define SGI_HDR_MAX_SIZE (SGI_HDR_FIXED_SIZE + SGI_MAX_LEVELS + 1 + SGI_LEB_MAX_BYTES + SGI_HDR_CHECK_SIZE)
+/* version 4: after the payload length, the mask's length (LEB128, at most
+ * SGI_MAX_MASK_BYTES); the mask's bytes follow the header, the payload
+ * follows them. */
+#define SGI_HDR_MAX_SIZE                                                                         \
+    (SGI_HDR_PARTS_FIXED_SIZE + SGI_MAX_LEVELS + 1 + 2 * SGI_LEB_MAX_BYTES + SGI_HDR_CHECK_SIZE)
 
 /* The payload is Q layers.  Each starts with its table: one byte
  * (first level << 4 | last level), then the length of that layer's piece of
@@ -85,6 +98,9 @@ static inline void sgi_put32(uint8_t *p, uint32_t v)
 #define SGI_MAX_RECON 15
 #define SGI_MIN_QUANT_SHIFT (-8)
 #define SGI_MAX_QUANT_SHIFT 8
+#define SGI_MAX_PARTS 4096
+#define SGI_MIN_MASK_LOG2 2
+#define SGI_MAX_MASK_BYTES 3072 /* the decoder keeps the mask in its state */
 #define SGI_MIN_NORMAL_WEIGHT 64    /* 0.25 */
 #define SGI_MAX_NORMAL_WEIGHT 4096  /* 16.0 */
 /* The world floats, checked on their bits (the decoder has no floating
@@ -132,6 +148,11 @@ static inline int sgi_format_band_depth(unsigned L, unsigned l)
  * (one SMMULR and one SSAT a step on a Cortex-M4). */
 #define SGI_SAMPLE_MAX ((int32_t)((1 << 28) - 1))
 #define SGI_SAMPLE_MIN ((int32_t)-(1 << 28))
+
+/* A decoded sample in a hole of the surface (version 4 streams with a
+ * mask): all three coordinates hold SGI_HOLE, a value no sample takes
+ * otherwise; the triangles that touch it are not part of the surface. */
+#define SGI_HOLE INT32_MIN
 
 /* v saturated to the sample range */
 static inline int32_t sgi_sample_sat(int64_t v)

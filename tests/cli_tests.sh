@@ -10,7 +10,7 @@ trap 'rm -rf "$T"' EXIT
 # Under the sanitizers (SANITIZED=1, make sanitize) two encodes that check
 # what the encoder chooses, whose code the other mesh encodes run as well,
 # are left to the default tree: they cost a minute there.
-PLANNED=$([ -n "${SANITIZED:-}" ] && echo 189 || echo 195)
+PLANNED=$([ -n "${SANITIZED:-}" ] && echo 212 || echo 218)
 chooses() { [ -z "${SANITIZED:-}" ]; }
 pass=0
 fail=0
@@ -349,8 +349,38 @@ expect 0 "the decimated mesh is a valid input" "$BIN/sgi-encode" "$T/cow-small.p
 expect 2 "decimate onto its input" "$BIN/sgi-decimate" "$T/cow-small.ply" "$T/cow-small.ply"
 expect 1 "genus 3 refused" "$BIN/sgi-encode" "$MESHES/elephant.off" -o "$T/e.sgi"
 says "genus 3" "genus named"
-expect 1 "boundaries refused" "$BIN/sgi-encode" "$MESHES/head.off" -o "$T/h.sgi"
-says "boundary loops" "boundaries named"
+# holes and parts: closed for the parametrization, kept in the stream
+expect 0 "a mesh with 3 holes encodes" "$BIN/sgi-encode" "$MESHES/head.off" -o "$T/h.sgi" --bytes 3000 \
+    --size 129 --reproject 0 --search off
+says "1 part, 3 holes" "the holes named"
+expect 0 "its stream described" "$BIN/sgi-info" "$T/h.sgi"
+says "hole mask *129x129 samples" "the mask described"
+expect 0 "decode the holed stream" "$BIN/sgi-decode" "$T/h.sgi" -o "$T/h.ply"
+expect 0 "the decoded mesh described" "$BIN/sgi-info" "$T/h.ply"
+says "holes *3 boundary loops" "the decode has the input's 3 holes"
+expect 0 "a mesh of 3 parts encodes" "$BIN/sgi-encode" "$MESHES/blobby_3cc.off" -o "$T/b.sgi" --bytes 3000 \
+    --size 65 --reproject 0 --search off
+says "3 parts, 4 holes" "the parts and holes named"
+expect 0 "decode the parts" "$BIN/sgi-decode" "$T/b.sgi" -o "$T/b.ply"
+expect 0 "the decoded parts described" "$BIN/sgi-info" "$T/b.ply"
+says "^parts *3$" "the decode has the input's 3 parts"
+says "holes *4 boundary loops" "and its 4 holes"
+expect 1 "parts to one image refused" "$BIN/sgi-decode" "$T/b.sgi" -o "$T/b.pfm"
+says "not one .pfm" "why: several parts"
+expect 0 "a cut file of parts decodes" "$BIN/sgi-decode" "$T/b.sgi" -o "$T/b2.ply" --bytes 1200
+says "the parts it holds" "what a cut file of parts gives"
+expect 0 "a mesh sgi takes, described" "$BIN/sgi-info" "$MESHES/head.off"
+says "takes it" "taken"
+expect 1 "a mesh sgi refuses, described" "$BIN/sgi-info" "$MESHES/elephant.off"
+says "refuses it: the mesh has genus 3" "refused, and why"
+expect 1 "more parts than the budget holds" "$BIN/sgi-encode" "$MESHES/boeing.off" -o "$T/x.sgi" --bytes 3000
+says "122 parts need at least" "the least budget named"
+# a damaged byte in the second part is caught there
+len0=$("$BIN/sgi-info" "$T/b.sgi" | sed -n 's/^part *1 of 3, bytes 0\.\.\([0-9]*\)$/\1/p')
+cp "$T/b.sgi" "$T/bad.sgi"
+printf '\377' | dd of="$T/bad.sgi" bs=1 seek=$((len0 + 60)) conv=notrunc 2>/dev/null
+expect 1 "a damaged part found" "$BIN/sgi-info" "$T/bad.sgi"
+says "CRC-32 mismatch in a part" "the damage named"
 expect 2 "bad domain" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/x.sgi" --domain cube
 expect 2 "bad size" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/x.sgi" --size 100
 says "65, 129, 257, 513 or 1025" "size rule named"

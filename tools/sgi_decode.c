@@ -10,8 +10,9 @@
 static void usage(FILE *f)
 {
     fprintf(f, "usage: sgi-decode IN.sgi -o OUT.(ply|obj|off|pfm) [--level L] [--bytes K] [--checksum]\n"
-               "Decodes a stream: a watertight genus-0 mesh (.ply .obj .off) or the geometry\n"
-               "image itself (.pfm).\n"
+               "Decodes a stream: a mesh (.ply .obj .off), watertight unless the shape has\n"
+               "holes, all its parts in one file; or the geometry image itself (.pfm; a\n"
+               "shape of one part).\n"
                "  --level L   decode the coarser level L (0 = coarsest; default: finest)\n"
                "  --bytes K   use only the first K bytes of the stream (progressive decoding)\n"
                "  --checksum  print the CRC-32 of the decoded samples (int32 little-endian),\n"
@@ -21,11 +22,14 @@ static void usage(FILE *f)
 
 static int print_checksum;
 
-static int decode(const uint8_t *s, size_t len, unsigned level, gim *g, int *partial,
-                  char *err, size_t errlen)
+/* One part from s[0 .. len) into g: *used the bytes it took; its checksum
+ * printed on request (with its index in a file of several parts). */
+static int decode_part(const uint8_t *s, size_t len, unsigned level, gim *g, size_t *used,
+                       int *partial, sgi_info *hdr, char *err, size_t errlen)
 {
     sgi_info info;
     sgi_status st = sgi_read_header(s, len, &info);
+    *hdr = info;
     if (st == SGI_NEED_MORE)
         st = SGI_ERR_TRUNCATED;
     if (st != SGI_OK) {
@@ -47,8 +51,13 @@ static int decode(const uint8_t *s, size_t len, unsigned level, gim *g, int *par
     sgi_image img;
     st = sgi_decoder_init(&d, buf, SGI_DECODER_BUFFER_SIZE(n), level);
     /* feed in chunks, as a device would receive the stream */
-    for (size_t off = 0; st >= 0 && off < len; off += 4096)
-        st = sgi_decoder_feed(&d, s + off, len - off < 4096 ? len - off : 4096);
+    *used = 0;
+    for (size_t take; st == SGI_NEED_MORE || (st == SGI_OK && *used == 0); *used += take) {
+        size_t chunk = len - *used < 4096 ? len - *used : 4096;
+        st = sgi_decoder_feed_part(&d, s + *used, chunk, &take);
+        if (take == 0 && st == SGI_NEED_MORE)
+            break; /* the bytes ran out */
+    }
     if (st >= 0)
         st = sgi_decoder_finish(&d, &img);
     if (st < 0) {
@@ -57,13 +66,84 @@ static int decode(const uint8_t *s, size_t len, unsigned level, gim *g, int *par
         return -1;
     }
     *partial = st == SGI_PARTIAL;
-    if (print_checksum)
-        printf("grid %u level %u checksum %08x\n", img.grid, img.level,
-               sgi_image_checksum(&img));
+    if (print_checksum && info.version == SGI_VERSION)
+        printf("grid %u level %u checksum %08x\n", img.grid, img.level, sgi_image_checksum(&img));
+    else if (print_checksum)
+        printf("part %u of %u grid %u level %u checksum %08x\n", info.part + 1, info.parts,
+               img.grid, img.level, sgi_image_checksum(&img));
     int rc = gim_from_decoded(img.samples, (int)img.grid, info.offset_bits, info.scale_bits, g);
     free(buf);
     if (rc < 0)
         snprintf(err, errlen, "out of memory");
+    return rc;
+}
+
+/* Every part of s[0 .. len): *np images in *g (malloc'd) of the file's
+ * *parts.  A stream cut short gives the parts it holds, the last of them
+ * perhaps a prefix. */
+static int decode(const uint8_t *s, size_t len, unsigned level, gim **g, int *np, unsigned *parts,
+                  int *partial, char *err, size_t errlen)
+{
+    *g = NULL;
+    *np = 0;
+    *partial = 0;
+    for (size_t off = 0;;) {
+        gim *grown = realloc(*g, sizeof(gim) * ((size_t)*np + 1));
+        if (!grown) {
+            snprintf(err, errlen, "out of memory");
+            return -1;
+        }
+        *g = grown;
+        size_t used;
+        sgi_info in;
+        char why[256];
+        if (decode_part(s + off, len - off, level, &(*g)[*np], &used, partial, &in, why,
+                        sizeof why) < 0) {
+            if (*np)
+                snprintf(err, errlen, "part %d: %s", *np + 1, why);
+            else
+                snprintf(err, errlen, "%s", why);
+            return -1;
+        }
+        int last = in.part + 1 == in.parts;
+        *parts = in.parts;
+        ++*np;
+        off += used;
+        if (last && off < len) {
+            snprintf(err, errlen, "%s", sgi_status_str(SGI_ERR_TRAILING));
+            return -1;
+        }
+        if (last || *partial || off == len) {
+            *partial |= !last; /* parts missing */
+            return 0;
+        }
+    }
+}
+
+static void free_parts(gim *g, int np)
+{
+    for (int i = 0; i < np; i++)
+        gim_free(&g[i]);
+    free(g);
+}
+
+/* the parts as one mesh, or the one image as .pfm */
+static int write_output(const char *out, const gim *g, int np, char *err, size_t errlen)
+{
+    if (!strcmp(cli_ext(out), "pfm")) {
+        if (np == 1)
+            return gim_write_pfm(out, g, err, errlen);
+        snprintf(err, errlen, "%s: a stream of %d parts decodes to a mesh (.ply .obj .off), not "
+                 "one .pfm", out, np);
+        return -1;
+    }
+    gim_mesh m;
+    int rc = gim_parts_to_mesh(g, np, &m);
+    if (rc < 0)
+        snprintf(err, errlen, "out of memory");
+    else
+        rc = gim_mesh_write(out, &m, err, errlen);
+    gim_mesh_free(&m);
     return rc;
 }
 
@@ -124,26 +204,32 @@ int main(int argc, char **argv)
     }
     if (bytes >= 0 && (size_t)bytes < len)
         len = (size_t)bytes;
-    gim g;
-    int partial = 0;
-    int rc = decode(s, len, (unsigned)level, &g, &partial, err, sizeof err);
+    gim *g;
+    int np, partial = 0;
+    unsigned parts = 1;
+    int rc = decode(s, len, (unsigned)level, &g, &np, &parts, &partial, err, sizeof err);
     free(s);
     if (rc < 0) {
         fprintf(stderr, "sgi-decode: %s: %s\n", in, err);
+        free_parts(g, np);
         return CLI_FAIL;
     }
     if (!out) {
-        gim_free(&g);
+        free_parts(g, np);
         return CLI_OK;
     }
-    rc = gim_write_output(out, &g, err, sizeof err);
+    rc = write_output(out, g, np, err, sizeof err);
     if (rc < 0) {
         fprintf(stderr, "sgi-decode: %s\n", err);
-        gim_free(&g);
+        free_parts(g, np);
         return CLI_FAIL;
     }
-    fprintf(stderr, "sgi-decode: %s: %dx%d geometry image from %zu bytes%s\n", out, g.n, g.n, len,
-            partial ? " (stream cut short: lower-fidelity prefix, CRC not checked)" : "");
-    gim_free(&g);
+    if (parts == 1)
+        fprintf(stderr, "sgi-decode: %s: %dx%d geometry image from %zu bytes%s\n", out, g->n,
+                g->n, len, partial ? " (stream cut short: lower-fidelity prefix, CRC not checked)" : "");
+    else
+        fprintf(stderr, "sgi-decode: %s: %d of %u parts from %zu bytes%s\n", out, np, parts, len,
+                partial ? " (stream cut short: the parts it holds, the last a prefix)" : "");
+    free_parts(g, np);
     return CLI_OK;
 }

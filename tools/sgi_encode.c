@@ -10,6 +10,7 @@
 #include "gim.h"
 #include "gim_stretch.h"
 #include "mesh_encode.h"
+#include "parts_encode.h"
 #include "progress.h"
 #include "sgi_encoder.h"
 #include "timer.h"
@@ -223,29 +224,20 @@ static int write_sphere(const char *path, const sgi_trimesh *m, const sgi_mesh_s
     return rc;
 }
 
-/* mesh -> geometry image and stream (the parametrization chosen by the
- * coded result, mesh_encode.h), writing the spherical parametrization on
- * request */
-static int from_mesh(const options *o, gim *g, uint8_t **s, size_t *len, sgi_encode_stats *cst,
-                     char *err, size_t errlen)
+/* A closed shape of one part: its geometry image and stream (the
+ * parametrization chosen by the coded result, mesh_encode.h), writing the
+ * spherical parametrization on request */
+static int from_closed(const options *o, const sgi_trimesh *m, double read_s, gim *g, uint8_t **s,
+                       size_t *len, sgi_encode_stats *cst, char *err, size_t errlen)
 {
-    sgi_trimesh m;
-    int dropped = 0;
-    double t0 = sgi_seconds();
-    if (sgi_mesh_load(o->in, &m, &dropped, err, errlen) < 0)
-        return -1;
-    if (dropped)
-        fprintf(stderr, "sgi-encode: %s: note: %d vertices used by no face were dropped\n", o->in,
-                dropped);
-    double t1 = sgi_seconds();
     fprintf(stderr, "sgi-encode: %s: %d vertices, %d faces; simplifying to a tetrahedron%s\n",
-            o->in, m.nv, m.nf, o->nparams > 1 ? " (two parametrizations in parallel)" : "");
+            o->in, m->nv, m->nf, o->nparams > 1 ? " (two parametrizations in parallel)" : "");
     sgi_gim_options go = o->gim;
     stage_progress sp = {.gim = &o->gim};
     go.param.progress = on_progress;
     go.param.progress_ctx = &sp;
     sgi_mesh_stream ms;
-    int rc = sgi_encode_mesh(&m, &go, &o->code, o->params, o->nparams, o->use_limb ? &o->limb : NULL,
+    int rc = sgi_encode_mesh(m, &go, &o->code, o->params, o->nparams, o->use_limb ? &o->limb : NULL,
                              o->rotations, o->passes, &ms, err, errlen);
     if (rc == 0 && ms.limbed) {
         fprintf(stderr,
@@ -257,10 +249,10 @@ static int from_mesh(const options *o, gim *g, uint8_t **s, size_t *len, sgi_enc
     }
     if (rc == 0) {
         if (o->verbose)
-            print_front_end(&ms, &go, t1 - t0);
+            print_front_end(&ms, &go, read_s);
         print_candidates(&ms);
         if (o->write_sphere)
-            rc = write_sphere(o->write_sphere, &m, &ms, err, errlen);
+            rc = write_sphere(o->write_sphere, m, &ms, err, errlen);
     }
     if (rc == 0) {
         g->n = go.size;
@@ -272,6 +264,75 @@ static int from_mesh(const options *o, gim *g, uint8_t **s, size_t *len, sgi_enc
         ms.stream = NULL;
     }
     sgi_mesh_stream_free(&ms);
+    return rc;
+}
+
+/* A shape of several parts or with holes: a file of version 4 parts
+ * (parts_encode.h), each part's figures on stderr */
+static int from_parts(const options *o, const sgi_mesh_part *parts, int np, uint8_t **s,
+                      size_t *len, char *err, size_t errlen)
+{
+    if (o->write_gim || o->write_png || o->write_sphere) {
+        snprintf(err, errlen, "%s: --write-gim, --write-png and --write-sphere take a closed "
+                 "shape of one part", o->in);
+        return -1;
+    }
+    int holes = 0;
+    for (int i = 0; i < np; i++)
+        holes += parts[i].holes;
+    fprintf(stderr, "sgi-encode: %s: %d part%s, %d hole%s (closed for the parametrization, "
+            "kept in a mask)\n", o->in, np, np == 1 ? "" : "s", holes, holes == 1 ? "" : "s");
+    sgi_mesh_settings ms = {o->gim, o->code, o->params, o->nparams,
+                            o->use_limb ? &o->limb : NULL, o->rotations, o->passes};
+    sgi_part_report *rep = calloc((size_t)np, sizeof *rep);
+    if (!rep) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    int rc = sgi_encode_parts(parts, np, &ms, s, len, rep, err, errlen);
+    for (int i = 0; rc == 0 && i < np; i++) {
+        const sgi_part_report *r = &rep[i];
+        fprintf(stderr, "sgi-encode: part %d: %zu bytes of %zu", i + 1, r->bytes, r->share);
+        if (r->holes)
+            fprintf(stderr, ", its mask %zu bytes, %d boundary loop%s", r->mask_bytes, r->loops,
+                    r->loops == 1 ? "" : "s");
+        fprintf(stderr, "; %.2f dB against its closed mesh\n", r->psnr);
+        if (r->holes && r->loops != r->holes)
+            fprintf(stderr, "sgi-encode: part %d: note: its decode has %d boundary loops where "
+                    "the mesh has %d (holes closer than a sample merge)\n", i + 1, r->loops,
+                    r->holes);
+    }
+    free(rep);
+    return rc;
+}
+
+/* mesh -> stream: a closed shape of one part as version 3, with its
+ * geometry image in *g; anything else as version 4 parts (g->xyz NULL) */
+static int from_mesh(const options *o, gim *g, uint8_t **s, size_t *len, sgi_encode_stats *cst,
+                     char *err, size_t errlen)
+{
+    sgi_trimesh m;
+    int dropped = 0;
+    double t0 = sgi_seconds();
+    if (sgi_mesh_load_open(o->in, &m, &dropped, err, errlen) < 0)
+        return -1;
+    if (dropped)
+        fprintf(stderr, "sgi-encode: %s: note: %d vertices used by no face were dropped\n", o->in,
+                dropped);
+    sgi_mesh_part *parts = NULL;
+    char why[900];
+    int np = sgi_mesh_parts(&m, &parts, why, sizeof why), rc;
+    if (np < 0) {
+        snprintf(err, errlen, "%s: %s", o->in, why);
+        rc = -1;
+    } else if (np == 1 && !parts[0].holes) {
+        rc = from_closed(o, &m, sgi_seconds() - t0, g, s, len, cst, err, errlen);
+    } else {
+        g->n = 0;
+        g->xyz = NULL;
+        rc = from_parts(o, parts, np, s, len, err, errlen);
+    }
+    sgi_mesh_parts_free(parts, np);
     sgi_trimesh_free(&m);
     return rc;
 }
@@ -532,7 +593,7 @@ int main(int argc, char **argv)
         free(s);
         return CLI_FAIL;
     }
-    if (o.verbose) {
+    if (o.verbose && g.xyz) {
         double area, shape, eff = sgi_gim_stretch_parts(g.xyz, g.n, &area, &shape);
         fprintf(stderr,
                 "sgi-encode: geometry image %dx%d, stretch efficiency %.3f (%.3f from how evenly "
@@ -551,7 +612,7 @@ int main(int argc, char **argv)
         return CLI_FAIL;
     }
     free(s);
-    if (o.verbose)
+    if (o.verbose && st.bytes)
         print_coding(&st);
     printf("%s: %zu bytes\n", o.out, len);
     return CLI_OK;

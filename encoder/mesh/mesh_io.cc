@@ -195,8 +195,9 @@ void zero_area(const sgi_trimesh *m, problems &out)
 }
 
 // Every check on a triangle mesh held as arrays, in an order where each
-// one can rely on the ones before.
-void check_arrays(const sgi_trimesh *m, problems &out)
+// one can rely on the ones before; with `parts`, the parts and their holes
+// are left to sgi_mesh_parts (parts.cc).
+void check_arrays(const sgi_trimesh *m, problems &out, bool parts = false)
 {
     if (empty(m, out) || not_finite(m, out) || bad_index(m, out))
         return;
@@ -206,6 +207,11 @@ void check_arrays(const sgi_trimesh *m, problems &out)
     t.request_edge_status();
     if (not_manifold(m, t, out))
         return;
+    if (parts) {
+        isolated_vertices(t, out);
+        zero_area(m, out);
+        return;
+    }
     int isolated = isolated_vertices(t, out), ncomp = components(t, out), loops = boundary_loops(t, out);
     if (ncomp == 1 && !loops && !isolated)
         genus(t, out);
@@ -426,20 +432,32 @@ static int read_file(const char *path, sgi_trimesh *m, int *dropped, std::vector
     return 0;
 }
 
-extern "C" int sgi_mesh_load(const char *path, sgi_trimesh *m, int *dropped, char *err,
-                             size_t errlen)
+static int load(const char *path, sgi_trimesh *m, int *dropped, bool parts, char *err,
+                size_t errlen)
 {
     std::vector<std::string> problems;
     if (read_file(path, m, dropped, problems, err, errlen) < 0)
         return -1;
     if (problems.empty())
-        check_arrays(m, problems);
+        check_arrays(m, problems, parts);
     if (!problems.empty()) {
         say(err, errlen, std::string(path) + ": " + join(problems));
         sgi_trimesh_free(m);
         return -1;
     }
     return 0;
+}
+
+extern "C" int sgi_mesh_load(const char *path, sgi_trimesh *m, int *dropped, char *err,
+                             size_t errlen)
+{
+    return load(path, m, dropped, false, err, errlen);
+}
+
+extern "C" int sgi_mesh_load_open(const char *path, sgi_trimesh *m, int *dropped, char *err,
+                                  size_t errlen)
+{
+    return load(path, m, dropped, true, err, errlen);
 }
 
 extern "C" int sgi_mesh_read_any(const char *path, sgi_trimesh *m, char *err, size_t errlen)

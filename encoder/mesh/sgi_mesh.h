@@ -25,6 +25,32 @@ typedef struct {
  * Unreferenced vertices are dropped; *dropped (if not NULL) says how many. */
 int sgi_mesh_load(const char *path, sgi_trimesh *m, int *dropped, char *err, size_t errlen);
 
+/* The same checks but those of the whole: the mesh may have several parts
+ * and holes (sgi_mesh_parts checks each part). */
+int sgi_mesh_load_open(const char *path, sgi_trimesh *m, int *dropped, char *err, size_t errlen);
+
+/* ---- parts and holes -------------------------------------------------- */
+
+/* One connected part of a mesh, its holes closed for the parametrization:
+ * a closed genus-0 surface whose first nv_own vertices and nf_own faces are
+ * the part's own (in the mesh's order); the rest are the patches, each
+ * rings of vertices from its boundary loop inward to a last centre. */
+typedef struct {
+    sgi_trimesh mesh;
+    int nv_own, nf_own;
+    int holes;
+    int *vertex_of;  /* nv_own: the part's vertex i is the mesh's vertex_of[i] */
+    int *centre;     /* holes: a vertex in the middle of each patch */
+} sgi_mesh_part;
+
+/* Split m (checked by sgi_mesh_load_open or sgi_mesh_validate's per-face
+ * checks) into its connected parts, largest first, and close the holes of
+ * each.  Every part must be genus 0 with boundary loops that do not touch
+ * themselves or each other.  Returns the number of parts, *parts malloc'd,
+ * or -1 with every problem found in err. */
+int sgi_mesh_parts(const sgi_trimesh *m, sgi_mesh_part **parts, char *err, size_t errlen);
+void sgi_mesh_parts_free(sgi_mesh_part *parts, int n);
+
 /* Read and triangulate any mesh file without the genus-0 checks (for
  * measuring error against meshes of other tools); coordinates must still
  * be finite.  Returns 0, or -1 with err. */

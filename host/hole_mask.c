@@ -1,0 +1,314 @@
+/* hole_mask.c - the samples in a part's holes, grown until the rest of the
+ * grid is a surface. */
+#include "hole_mask.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sgi_grid.h"
+#include "surface_distance.h"
+
+/* The grid's triangles over canonical samples (boundary twins as one
+ * vertex), and each vertex's triangles. */
+typedef struct {
+    int n, nt;
+    int *tri;         /* nt x 3 sample indices, canonical */
+    int *first, *inc; /* triangles of vertex v: inc[first[v] .. first[v + 1]) */
+} grid_mesh;
+
+static int canonical(int n, int x, int y)
+{
+    sgi_grid_canonical(n, &x, &y);
+    return y * n + x;
+}
+
+static void grid_mesh_free(grid_mesh *g)
+{
+    free(g->tri);
+    free(g->first);
+    free(g->inc);
+}
+
+static int grid_mesh_init(grid_mesh *g, int n)
+{
+    size_t nn = (size_t)n * n;
+    g->n = n;
+    g->nt = 2 * (n - 1) * (n - 1);
+    g->tri = malloc(sizeof(int) * 3 * (size_t)g->nt);
+    g->first = calloc(nn + 1, sizeof(int));
+    g->inc = malloc(sizeof(int) * 3 * (size_t)g->nt);
+    if (!g->tri || !g->first || !g->inc) {
+        grid_mesh_free(g);
+        return -1;
+    }
+    int *t = g->tri;
+    for (int y = 0; y < n - 1; y++)
+        for (int x = 0; x < n - 1; x++) {
+            int a = canonical(n, x, y), b = canonical(n, x + 1, y), c = canonical(n, x, y + 1),
+                d = canonical(n, x + 1, y + 1);
+            int q[6] = {a, c, b, b, c, d}, r[6] = {a, c, d, a, d, b};
+            memcpy(t, sgi_grid_cell_slash(n, x, y) ? q : r, sizeof q);
+            t += 6;
+        }
+    for (int i = 0; i < 3 * g->nt; i++)
+        g->first[g->tri[i] + 1]++;
+    for (size_t v = 0; v < nn; v++)
+        g->first[v + 1] += g->first[v];
+    int *fill = malloc(sizeof(int) * nn);
+    if (!fill) {
+        grid_mesh_free(g);
+        return -1;
+    }
+    memcpy(fill, g->first, sizeof(int) * nn);
+    for (int i = 0; i < 3 * g->nt; i++)
+        g->inc[fill[g->tri[i]]++] = i / 3;
+    free(fill);
+    return 0;
+}
+
+static int kept(const grid_mesh *g, const uint8_t *hole, int t)
+{
+    const int *v = g->tri + 3 * t;
+    return !hole[v[0]] && !hole[v[1]] && !hole[v[2]];
+}
+
+static int shares_other(const grid_mesh *g, int t, int u, int v)
+{
+    const int *a = g->tri + 3 * t, *b = g->tri + 3 * u;
+    for (int i = 0; i < 3; i++)
+        if (a[i] != v && (a[i] == b[0] || a[i] == b[1] || a[i] == b[2]))
+            return 1;
+    return 0;
+}
+
+static int root(int *p, int i)
+{
+    while (p[i] != i)
+        i = p[i] = p[p[i]];
+    return i;
+}
+
+/* fans of kept triangles around vertex v: 0, 1, or more (a pinch) */
+static int fans(const grid_mesh *g, const uint8_t *hole, int v)
+{
+    int t[16], k = 0, p[16];
+    for (int i = g->first[v]; i < g->first[v + 1] && k < 16; i++)
+        if (kept(g, hole, g->inc[i]))
+            t[k++] = g->inc[i];
+    for (int i = 0; i < k; i++)
+        p[i] = i;
+    for (int i = 0; i < k; i++)
+        for (int j = i + 1; j < k; j++)
+            if (shares_other(g, t[i], t[j], v))
+                p[root(p, i)] = root(p, j);
+    int count = 0;
+    for (int i = 0; i < k; i++)
+        count += root(p, i) == i;
+    return count;
+}
+
+/* the triangle across edge (a, b) from t, or -1 */
+static int across(const grid_mesh *g, int t, int a, int b)
+{
+    for (int i = g->first[a]; i < g->first[a + 1]; i++) {
+        int u = g->inc[i];
+        const int *w = g->tri + 3 * u;
+        if (u != t && (w[0] == b || w[1] == b || w[2] == b))
+            return u;
+    }
+    return -1;
+}
+
+/* label[t]: the piece of kept triangle t (-1 for dropped); the count */
+static int pieces_of(const grid_mesh *g, const uint8_t *hole, int *label, int *stack)
+{
+    int count = 0;
+    for (int t = 0; t < g->nt; t++)
+        label[t] = -1;
+    for (int t0 = 0; t0 < g->nt; t0++) {
+        if (label[t0] >= 0 || !kept(g, hole, t0))
+            continue;
+        int top = 0;
+        stack[top++] = t0;
+        label[t0] = count;
+        while (top) {
+            int t = stack[--top];
+            for (int e = 0; e < 3; e++) {
+                int u = across(g, t, g->tri[3 * t + e], g->tri[3 * t + (e + 1) % 3]);
+                if (u >= 0 && label[u] < 0 && kept(g, hole, u)) {
+                    label[u] = count;
+                    stack[top++] = u;
+                }
+            }
+        }
+        count++;
+    }
+    return count;
+}
+
+/* Drop every vertex that no kept triangle of the largest piece uses, or
+ * where two fans meet; returns how many changed. */
+static long grow(const grid_mesh *g, uint8_t *hole, int *label, int *stack)
+{
+    int np = pieces_of(g, hole, label, stack);
+    long changed = 0, *size = calloc((size_t)np + 1, sizeof(long));
+    if (!size)
+        return -1;
+    for (int t = 0; t < g->nt; t++)
+        if (label[t] >= 0)
+            size[label[t]]++;
+    int big = 0;
+    for (int i = 1; i < np; i++)
+        if (size[i] > size[big])
+            big = i;
+    free(size);
+    size_t nn = (size_t)g->n * g->n;
+    for (size_t v = 0; v < nn; v++) {
+        if (hole[v] || g->first[v] == g->first[v + 1])
+            continue;
+        int in_big = 0;
+        for (int i = g->first[v]; i < g->first[v + 1]; i++)
+            in_big |= label[g->inc[i]] == big;
+        if (!in_big || fans(g, hole, (int)v) > 1) {
+            hole[v] = 1;
+            changed++;
+        }
+    }
+    return changed;
+}
+
+/* boundary loops of the kept triangles (a surface: one boundary cycle
+ * through each boundary vertex) */
+static int loops_of(const grid_mesh *g, const uint8_t *hole, int *p)
+{
+    size_t nn = (size_t)g->n * g->n;
+    for (size_t v = 0; v < nn; v++)
+        p[v] = -1;
+    for (int t = 0; t < g->nt; t++) {
+        if (!kept(g, hole, t))
+            continue;
+        for (int e = 0; e < 3; e++) {
+            int a = g->tri[3 * t + e], b = g->tri[3 * t + (e + 1) % 3], u = across(g, t, a, b);
+            if (u >= 0 && kept(g, hole, u))
+                continue;
+            if (p[a] < 0)
+                p[a] = a;
+            if (p[b] < 0)
+                p[b] = b;
+            p[root(p, a)] = root(p, b);
+        }
+    }
+    int loops = 0;
+    for (size_t v = 0; v < nn; v++)
+        loops += p[v] == (int)v;
+    return loops;
+}
+
+int sgi_grid_surface_counts(const uint8_t *hole_in, int n, int *loops, int *pieces)
+{
+    grid_mesh g;
+    size_t nn = (size_t)n * n;
+    uint8_t *hole = calloc(nn, 1);
+    int *label = NULL, *stack = NULL, *p = NULL;
+    if (!hole || grid_mesh_init(&g, n) < 0) {
+        free(hole);
+        return -1;
+    }
+    label = malloc(sizeof(int) * (size_t)g.nt);
+    stack = malloc(sizeof(int) * (size_t)g.nt);
+    p = malloc(sizeof(int) * nn);
+    int rc = label && stack && p ? 0 : -1;
+    if (rc == 0) {
+        for (int y = 0; hole_in && y < n; y++)
+            for (int x = 0; x < n; x++)
+                hole[canonical(n, x, y)] |= hole_in[(size_t)y * n + x] != 0;
+        *pieces = pieces_of(&g, hole, label, stack);
+        *loops = loops_of(&g, hole, p);
+    }
+    free(hole);
+    free(label);
+    free(stack);
+    free(p);
+    grid_mesh_free(&g);
+    return rc;
+}
+
+/* hole[] over canonical samples: far from the part's own faces */
+static int far_samples(const sgi_mesh_part *p, const float *xyz, int n, uint8_t *hole)
+{
+    size_t nn = (size_t)n * n;
+    double *pts = malloc(sizeof(double) * 3 * nn), *d = malloc(sizeof(double) * nn), area = 0;
+    if (!pts || !d) {
+        free(pts);
+        free(d);
+        return -1;
+    }
+    for (size_t i = 0; i < 3 * nn; i++)
+        pts[i] = xyz[i];
+    const sgi_trimesh *m = &p->mesh;
+    for (int f = 0; f < m->nf; f++) {
+        const double *a = m->v + 3 * m->f[3 * f], *b = m->v + 3 * m->f[3 * f + 1],
+                     *c = m->v + 3 * m->f[3 * f + 2];
+        double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]},
+               w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+        double x = u[1] * w[2] - u[2] * w[1], y = u[2] * w[0] - u[0] * w[2],
+               z = u[0] * w[1] - u[1] * w[0];
+        area += 0.5 * sqrt(x * x + y * y + z * z);
+    }
+    sgi_trimesh own = {m->nv, p->nf_own, m->v, m->f};
+    int rc = sgi_point_distances(&own, pts, (long)nn, d);
+    double far = 0.5 * sqrt(area) / (n - 1); /* half a sample spacing */
+    for (int y = 0; rc == 0 && y < n; y++)
+        for (int x = 0; x < n; x++)
+            if (d[(size_t)y * n + x] > far)
+                hole[canonical(n, x, y)] = 1;
+    /* the sample nearest each patch's centre, so that no hole is lost */
+    for (int h = 0; rc == 0 && h < p->holes; h++) {
+        const double *c = m->v + 3 * p->centre[h];
+        double best = INFINITY;
+        size_t at = 0;
+        for (size_t i = 0; i < nn; i++) {
+            double dx = pts[3 * i] - c[0], dy = pts[3 * i + 1] - c[1], dz = pts[3 * i + 2] - c[2],
+                   e = dx * dx + dy * dy + dz * dz;
+            if (e < best) {
+                best = e;
+                at = i;
+            }
+        }
+        hole[canonical(n, (int)(at % (size_t)n), (int)(at / (size_t)n))] = 1;
+    }
+    free(pts);
+    free(d);
+    return rc;
+}
+
+int sgi_hole_mask(const sgi_mesh_part *p, const float *xyz, int n, uint8_t *hole,
+                  sgi_hole_mask_stats *st)
+{
+    size_t nn = (size_t)n * n;
+    grid_mesh g;
+    memset(hole, 0, nn);
+    if (grid_mesh_init(&g, n) < 0)
+        return -1;
+    int *label = malloc(sizeof(int) * (size_t)g.nt), *stack = malloc(sizeof(int) * (size_t)g.nt);
+    int rc = label && stack ? far_samples(p, xyz, n, hole) : -1;
+    long changed = 1;
+    while (rc == 0 && changed > 0)
+        if ((changed = grow(&g, hole, label, stack)) < 0)
+            rc = -1;
+    if (rc == 0)
+        st->holes = loops_of(&g, hole, label); /* label: n * n ints fit in 2 (n-1)^2 */
+    free(label);
+    free(stack);
+    grid_mesh_free(&g);
+    /* every twin as its canonical sample */
+    st->masked = 0;
+    for (int y = 0; rc == 0 && y < n; y++)
+        for (int x = 0; x < n; x++) {
+            uint8_t *h = hole + (size_t)y * n + x;
+            *h = hole[canonical(n, x, y)];
+            st->masked += *h;
+        }
+    return rc;
+}

@@ -1,0 +1,48 @@
+/*
+ * parts_encode.h - a mesh of several parts, or with holes, to a file of
+ * version 4 parts (docs/FORMAT.md, 6): each part, its holes closed
+ * (sgi_mesh_parts), coded as a closed shape (mesh_encode.h), the samples of
+ * its holes in a mask (hole_mask.h).
+ *
+ * The budget is shared out by area over a floor per part, every part kept
+ * however small; a small part gets a small grid.  Each part's share is what
+ * it is given plus what the parts before it left unused.
+ */
+#ifndef SGI_PARTS_ENCODE_H
+#define SGI_PARTS_ENCODE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "mesh_encode.h"
+
+/* the least a part's share may be: its header, a layer table and the
+ * coarsest levels */
+#define SGI_PART_MIN_BYTES 96
+
+/* how each part is coded: sgi_encode_mesh's arguments */
+typedef struct {
+    sgi_gim_options gim;     /* its size: the largest grid a part gets */
+    sgi_encode_params code;  /* its max_bytes: the whole file's */
+    const sgi_param_options *params;
+    int nparams;
+    const sgi_param_options *limb; /* or NULL */
+    int rotations, passes;
+} sgi_mesh_settings;
+
+typedef struct {
+    int faces, holes;  /* the part's own faces, its holes */
+    int grid;          /* samples per side of its image */
+    size_t share;      /* its share of the budget */
+    size_t bytes;      /* its part stream, mask and all */
+    size_t mask_bytes; /* the mask's */
+    int loops;         /* boundary loops of its grid once masked */
+    double psnr;       /* its stream against its closed mesh, as the encoder measured it */
+} sgi_part_report;
+
+/* Encode the np parts into one file (*out, malloc'd, *len bytes) of at
+ * most s->code.max_bytes; rep[np] says how.  Returns 0, or -1 with err. */
+int sgi_encode_parts(const sgi_mesh_part *parts, int np, const sgi_mesh_settings *s,
+                     uint8_t **out, size_t *len, sgi_part_report *rep, char *err, size_t errlen);
+
+#endif

@@ -1,0 +1,576 @@
+/* test_parts - shapes of several parts and with holes: the mesh split
+ * into parts and its holes closed, the hole mask chosen on the image, coded
+ * and applied by the decoder, and version 4 part streams, whole, cut and
+ * hostile. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+#include "bitstream.h"
+#include "helpers.h"
+#include "hole_mask.h"
+#include "mask_coder.h"
+#include "mesh_to_gim.h"
+#include "sgi_decoder.h"
+#include "sgi_mesh.h"
+
+/* ---- meshes --------------------------------------------------------- */
+
+/* A latitude-longitude sphere of `rings` x `segs` about c, radius r:
+ * vertex 0 the north pole, 1 the south, then the rings; the faces of the
+ * top `cut_top` and bottom `cut_bottom` bands are left out (holes). */
+static void sphere(sgi_trimesh *m, int rings, int segs, const double c[3], double r, int cut_top,
+                   int cut_bottom)
+{
+    int nv = 2 + (rings - 1) * segs;
+    m->v = malloc(sizeof(double) * 3 * (size_t)nv);
+    m->f = malloc(sizeof(int) * 3 * (size_t)(2 * rings * segs));
+    m->nv = nv;
+    m->nf = 0;
+    double pole[2][3] = {{0, 0, 1}, {0, 0, -1}};
+    for (int p = 0; p < 2; p++)
+        for (int k = 0; k < 3; k++)
+            m->v[3 * p + k] = c[k] + r * pole[p][k];
+    for (int i = 1; i < rings; i++)
+        for (int j = 0; j < segs; j++) {
+            double th = M_PI * i / rings, ph = 2 * M_PI * j / segs;
+            double *v = m->v + 3 * (2 + (i - 1) * segs + j);
+            v[0] = c[0] + r * sin(th) * cos(ph);
+            v[1] = c[1] + r * sin(th) * sin(ph);
+            v[2] = c[2] + r * cos(th);
+        }
+#define RV(i, j) (2 + ((i) - 1) * segs + ((j) % segs))
+    for (int j = 0; j < segs; j++) {
+        int *f = m->f + 3 * m->nf;
+        if (cut_top < 1) {
+            f[0] = 0, f[1] = RV(1, j), f[2] = RV(1, j + 1);
+            f += 3, m->nf++;
+        }
+        if (cut_bottom < 1) {
+            f[0] = 1, f[1] = RV(rings - 1, j + 1), f[2] = RV(rings - 1, j);
+            m->nf++;
+        }
+    }
+    for (int i = 1; i < rings - 1; i++) {
+        if (i < cut_top || rings - 1 - i < cut_bottom)
+            continue;
+        for (int j = 0; j < segs; j++) {
+            int *f = m->f + 3 * m->nf;
+            int a = RV(i, j), b = RV(i, j + 1), cc = RV(i + 1, j), d = RV(i + 1, j + 1);
+            f[0] = a, f[1] = cc, f[2] = b, f[3] = b, f[4] = cc, f[5] = d;
+            m->nf += 2;
+        }
+    }
+#undef RV
+    /* drop the poles no face uses any more */
+    int *used = calloc((size_t)nv, sizeof(int)), k = 0;
+    for (int i = 0; i < 3 * m->nf; i++)
+        used[m->f[i]] = 1;
+    for (int v = 0; v < nv; v++)
+        if (used[v]) {
+            memmove(m->v + 3 * k, m->v + 3 * v, 3 * sizeof(double));
+            used[v] = k++;
+        }
+    for (int i = 0; i < 3 * m->nf; i++)
+        m->f[i] = used[m->f[i]];
+    m->nv = k;
+    free(used);
+}
+
+/* a and b side by side as one mesh */
+static sgi_trimesh join(const sgi_trimesh *a, const sgi_trimesh *b)
+{
+    sgi_trimesh m = {a->nv + b->nv, a->nf + b->nf, malloc(sizeof(double) * 3 * (size_t)(a->nv + b->nv)),
+                     malloc(sizeof(int) * 3 * (size_t)(a->nf + b->nf))};
+    memcpy(m.v, a->v, sizeof(double) * 3 * (size_t)a->nv);
+    memcpy(m.v + 3 * a->nv, b->v, sizeof(double) * 3 * (size_t)b->nv);
+    memcpy(m.f, a->f, sizeof(int) * 3 * (size_t)a->nf);
+    for (int i = 0; i < 3 * b->nf; i++)
+        m.f[3 * a->nf + i] = b->f[i] + a->nv;
+    return m;
+}
+
+static const double origin[3] = {0, 0, 0};
+
+static void one_hole_closed(void **state)
+{
+    (void)state;
+    sgi_trimesh m;
+    sphere(&m, 12, 16, origin, 1, 2, 0); /* the pole and its first ring cut away */
+    sgi_mesh_part *p;
+    char err[512];
+    assert_int_equal(sgi_mesh_parts(&m, &p, err, sizeof err), 1);
+    assert_int_equal(p->holes, 1);
+    assert_int_equal(p->nv_own, m.nv);
+    assert_int_equal(p->nf_own, m.nf);
+    /* a loop of 16: rings of 8 and 4 inside it, then a fan to a centre; a
+     * closed surface, so F = 2V - 4 */
+    assert_int_equal(p->mesh.nv, m.nv + 8 + 4 + 1);
+    assert_int_equal(p->mesh.nf, 2 * p->mesh.nv - 4);
+    assert_int_equal(p->centre[0], p->mesh.nv - 1);
+    assert_int_equal(sgi_mesh_validate(&p->mesh, err, sizeof err), 0);
+    /* the part's own faces are the mesh's, in order */
+    assert_memory_equal(p->mesh.f, m.f, sizeof(int) * 3 * (size_t)m.nf);
+    /* the centre sits on the loop's axis, at its height */
+    const double *c = p->mesh.v + 3 * p->centre[0];
+    assert_true(fabs(c[0]) < 1e-9 && fabs(c[1]) < 1e-9);
+    assert_true(fabs(c[2] - cos(M_PI * 2 / 12)) < 1e-9);
+    sgi_mesh_parts_free(p, 1);
+    sgi_trimesh_free(&m);
+}
+
+static void parts_largest_first(void **state)
+{
+    (void)state;
+    sgi_trimesh a, b;
+    double far[3] = {5, 0, 0};
+    sphere(&a, 6, 8, origin, 1, 0, 0);
+    sphere(&b, 10, 12, far, 1, 1, 1); /* a tube: two holes */
+    sgi_trimesh m = join(&a, &b);
+    sgi_mesh_part *p;
+    char err[512];
+    assert_int_equal(sgi_mesh_parts(&m, &p, err, sizeof err), 2);
+    assert_int_equal(p[0].nf_own, b.nf);
+    assert_int_equal(p[0].holes, 2);
+    assert_int_equal(p[1].nf_own, a.nf);
+    assert_int_equal(p[1].holes, 0);
+    /* each part's vertices point back at the mesh's */
+    assert_int_equal(p[0].vertex_of[0], a.nv);
+    assert_int_equal(p[1].vertex_of[p[1].nv_own - 1], a.nv - 1);
+    for (int i = 0; i < 2; i++)
+        assert_int_equal(sgi_mesh_validate(&p[i].mesh, err, sizeof err), 0);
+    sgi_mesh_parts_free(p, 2);
+    sgi_trimesh_free(&m);
+    sgi_trimesh_free(&a);
+    sgi_trimesh_free(&b);
+}
+
+/* a torus of r x s quads, genus 1 */
+static sgi_trimesh torus(int r, int s)
+{
+    sgi_trimesh m = {r * s, 2 * r * s, malloc(sizeof(double) * 3 * (size_t)(r * s)),
+                     malloc(sizeof(int) * 6 * (size_t)(r * s))};
+    for (int i = 0; i < r; i++)
+        for (int j = 0; j < s; j++) {
+            double u = 2 * M_PI * i / r, v = 2 * M_PI * j / s, *p = m.v + 3 * (i * s + j);
+            p[0] = (2 + cos(v)) * cos(u), p[1] = (2 + cos(v)) * sin(u), p[2] = sin(v);
+            int a = i * s + j, b = ((i + 1) % r) * s + j, c = i * s + (j + 1) % s,
+                d = ((i + 1) % r) * s + (j + 1) % s, *f = m.f + 6 * a;
+            f[0] = a, f[1] = b, f[2] = d, f[3] = a, f[4] = d, f[5] = c;
+        }
+    return m;
+}
+
+static void refused_precisely(void **state)
+{
+    (void)state;
+    char err[512];
+    sgi_mesh_part *p = NULL;
+    sgi_trimesh t = torus(12, 8), s;
+    sphere(&s, 6, 8, origin, 0.5, 0, 0);
+    sgi_trimesh m = join(&s, &t);
+    assert_int_equal(sgi_mesh_parts(&m, &p, err, sizeof err), -1);
+    print_message("%s\n", err);
+    assert_non_null(strstr(err, "part 1 of 2 (192 faces) has genus 1"));
+    assert_null(strstr(err, "part 2"));
+    sgi_trimesh_free(&m);
+    sgi_trimesh_free(&t);
+    /* two faces that meet at one vertex left out: the boundary passes
+     * twice through that vertex */
+    sgi_trimesh b;
+    sphere(&b, 8, 8, origin, 1, 0, 0);
+    int v = -1, drop[2] = {-1, -1};
+    for (int f = 0; f < b.nf && drop[1] < 0; f++)
+        for (int g = f + 1; g < b.nf && drop[1] < 0; g++) {
+            int shared = 0, at = -1;
+            for (int i = 0; i < 3; i++)
+                for (int j = 0; j < 3; j++)
+                    if (b.f[3 * f + i] == b.f[3 * g + j])
+                        shared++, at = b.f[3 * f + i];
+            if (shared == 1 && at > 1) /* not a pole */
+                drop[0] = f, drop[1] = g, v = at;
+        }
+    assert_true(drop[1] > 0);
+    memmove(b.f + 3 * drop[1], b.f + 3 * (drop[1] + 1), sizeof(int) * 3 * (size_t)(b.nf - drop[1] - 1));
+    memmove(b.f + 3 * drop[0], b.f + 3 * (drop[0] + 1), sizeof(int) * 3 * (size_t)(b.nf - drop[0] - 1));
+    b.nf -= 2;
+    assert_int_equal(sgi_mesh_parts(&b, &p, err, sizeof err), -1);
+    print_message("%s\n", err);
+    char want[128];
+    snprintf(want, sizeof want, "boundary touches itself at vertex %d", v);
+    assert_non_null(strstr(err, want));
+    sgi_trimesh_free(&b);
+    sgi_trimesh_free(&s);
+}
+
+/* ---- the mask on the image ------------------------------------------ */
+
+static void grid_counts(void **state)
+{
+    (void)state;
+    int n = 33, loops, pieces;
+    uint8_t *hole = calloc((size_t)n * n, 1);
+    assert_int_equal(sgi_grid_surface_counts(NULL, n, &loops, &pieces), 0);
+    assert_int_equal(loops, 0);
+    assert_int_equal(pieces, 1);
+    hole[10 * n + 7] = 1;
+    hole[20 * n + 20] = 1;
+    assert_int_equal(sgi_grid_surface_counts(hole, n, &loops, &pieces), 0);
+    assert_int_equal(loops, 2);
+    assert_int_equal(pieces, 1);
+    /* four half-meridians from the pole at the centre: no piece cut off */
+    memset(hole, 0, (size_t)n * n);
+    for (int x = 0; x < n; x++)
+        hole[16 * n + x] = hole[x * n + 16] = 1;
+    assert_int_equal(sgi_grid_surface_counts(hole, n, &loops, &pieces), 0);
+    assert_int_equal(pieces, 1);
+    assert_int_equal(loops, 1);
+    /* the equator (the diamond between the edges' midpoints): two pieces */
+    memset(hole, 0, (size_t)n * n);
+    for (int y = 0; y < n; y++)
+        for (int x = 0; x < n; x++)
+            hole[y * n + x] = abs(x - 16) + abs(y - 16) == 16;
+    assert_int_equal(sgi_grid_surface_counts(hole, n, &loops, &pieces), 0);
+    assert_int_equal(pieces, 2);
+    assert_int_equal(loops, 2);
+    free(hole);
+}
+
+/* the sphere with one hole, parametrized: the mask finds the hole and the
+ * masked grid has one boundary loop, every masked sample far from the
+ * part's own faces or nearest the patch's centre */
+static void mask_finds_the_hole(void **state)
+{
+    (void)state;
+    sgi_trimesh m;
+    sphere(&m, 16, 24, origin, 1, 3, 0);
+    sgi_mesh_part *p;
+    char err[512];
+    assert_int_equal(sgi_mesh_parts(&m, &p, err, sizeof err), 1);
+    sgi_gim_options o;
+    sgi_gim_defaults(&o);
+    o.size = 65;
+    int n = o.size;
+    float *xyz = malloc(sizeof(float) * 3 * (size_t)n * n);
+    assert_int_equal(sgi_mesh_to_gim(&p->mesh, &o, xyz, NULL, NULL, err, sizeof err), 0);
+    uint8_t *hole = malloc((size_t)n * n);
+    sgi_hole_mask_stats st;
+    assert_int_equal(sgi_hole_mask(p, xyz, n, hole, &st), 0);
+    assert_int_equal(st.holes, 1);
+    assert_true(st.masked > 0);
+    int loops, pieces;
+    assert_int_equal(sgi_grid_surface_counts(hole, n, &loops, &pieces), 0);
+    assert_int_equal(loops, 1);
+    assert_int_equal(pieces, 1);
+    /* the cap cut away is the flat fan at z = cos(3 pi / 16), out to a
+     * radius of sin(3 pi / 16): every masked sample lies near it, every
+     * sample well inside it is masked */
+    double zc = cos(M_PI * 3 / 16), rc = sin(M_PI * 3 / 16);
+    long inside = 0, masked_inside = 0;
+    for (int i = 0; i < n * n; i++) {
+        double z = xyz[3 * i + 2], r = hypot(xyz[3 * i], xyz[3 * i + 1]);
+        if (hole[i])
+            assert_true(z > cos(M_PI * 4 / 16));
+        if (fabs(z - zc) < 1e-5 && r < 0.7 * rc)
+            inside++, masked_inside += hole[i];
+    }
+    assert_true(inside > 0);
+    assert_int_equal(masked_inside, inside);
+    free(hole);
+    free(xyz);
+    sgi_mesh_parts_free(p, 1);
+    sgi_trimesh_free(&m);
+}
+
+/* ---- part streams ------------------------------------------------------ */
+
+static uint8_t *v3;
+static size_t v3_len;
+
+static int setup(void **state)
+{
+    (void)state;
+    v3 = th_encode_shape(GIM_BLOB, 65, 2500, 0, &v3_len);
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    free(v3);
+    return 0;
+}
+
+/* a disk of hole samples on an m-grid, and another at its edge */
+static uint8_t *disk_mask(unsigned m)
+{
+    uint32_t w = (1u << m) + 1u;
+    uint8_t *h = calloc((size_t)w * w, 1);
+    for (uint32_t y = 0; y < w; y++)
+        for (uint32_t x = 0; x < w; x++) {
+            double dx = x - 0.3 * w, dy = y - 0.6 * w, ex = x - 0.9 * w, ey = y - 0.1 * w;
+            h[y * w + x] = dx * dx + dy * dy < 0.02 * w * w || ex * ex + ey * ey < 0.01 * w * w;
+        }
+    return h;
+}
+
+static uint8_t *part_with(unsigned part, unsigned parts, const uint8_t *hole, unsigned m,
+                          size_t *len)
+{
+    size_t mlen = 0;
+    uint8_t *mask = hole ? sgi_mask_encode(hole, m, &mlen) : NULL;
+    uint8_t *s = sgi_write_part(v3, v3_len, part, parts, hole ? m : 0, mask, mlen, len);
+    assert_non_null(s);
+    free(mask);
+    return s;
+}
+
+static void plain_part_decodes_as_v3(void **state)
+{
+    (void)state;
+    size_t len;
+    uint8_t *s = part_with(0, 1, NULL, 0, &len);
+    assert_int_equal(len, v3_len + sgi_part_overhead(0));
+    sgi_info in;
+    assert_int_equal(sgi_read_header(s, len, &in), SGI_OK);
+    assert_int_equal(in.version, SGI_VERSION_PARTS);
+    assert_int_equal(in.parts, 1);
+    th_decode_result a = th_decode(v3, v3_len, SGI_LEVEL_FINEST, 0, 0),
+                     b = th_decode(s, len, SGI_LEVEL_FINEST, 0, 37);
+    assert_int_equal(b.status, SGI_OK);
+    assert_true(b.guards_intact);
+    assert_memory_equal(a.image.xyz, b.image.xyz, sizeof(float) * 3 * 65 * 65);
+    th_result_free(&a);
+    th_result_free(&b);
+    free(s);
+}
+
+/* the decoder's rule, written out: sample (x, y) of a 2^G+1 grid is in a
+ * hole when a hole of the 2^m+1 mask lies within half the coarser spacing */
+static int expect_hole(const uint8_t *hole, unsigned m, unsigned G, int x, int y)
+{
+    int w = (1 << m) + 1, F = m > G ? (int)m : (int)G;
+    double s = 1.0 / (1 << (m < G ? m : G)) / 2 + 1e-12, px = (double)x / (1 << G),
+           py = (double)y / (1 << G);
+    for (int j = 0; j < w; j++)
+        for (int i = 0; i < w; i++)
+            if (hole[j * w + i] && fabs((double)i / (1 << m) - px) <= s &&
+                fabs((double)j / (1 << m) - py) <= s)
+                return 1;
+    (void)F;
+    return 0;
+}
+
+static void mask_applied_at_every_level(void **state)
+{
+    (void)state;
+    for (unsigned m = 4; m <= 6; m++) {
+        uint8_t *hole = disk_mask(m);
+        size_t len;
+        uint8_t *s = part_with(0, 1, hole, m, &len);
+        sgi_info in;
+        assert_int_equal(sgi_read_header(s, len, &in), SGI_OK);
+        assert_int_equal(in.mask_log2, m);
+        for (unsigned level = in.levels; level + 2 >= in.levels; level--) {
+            th_decode_result r = th_decode(s, len, level, 0, -1);
+            assert_int_equal(r.status, SGI_OK);
+            assert_true(r.guards_intact);
+            unsigned G = in.grid_log2 - in.levels + level;
+            int n = (int)r.grid, holes = 0;
+            for (int y = 0; y < n; y++)
+                for (int x = 0; x < n; x++) {
+                    int h = isnan(r.image.xyz[3 * (y * n + x)]);
+                    assert_int_equal(h, expect_hole(hole, m, G, x, y));
+                    holes += h;
+                }
+            assert_true(holes > 0 && holes < n * n / 2);
+            th_result_free(&r);
+        }
+        free(s);
+        free(hole);
+    }
+}
+
+static void two_parts_fed_as_one(void **state)
+{
+    (void)state;
+    uint8_t *hole = disk_mask(6);
+    size_t l0, l1;
+    uint8_t *p0 = part_with(0, 2, hole, 6, &l0), *p1 = part_with(1, 2, NULL, 0, &l1);
+    uint8_t *file = malloc(l0 + l1);
+    memcpy(file, p0, l0);
+    memcpy(file + l0, p1, l1);
+    static int32_t buf[65 * 65 * 3];
+    sgi_decoder d;
+    sgi_image img;
+    size_t used;
+    assert_int_equal(sgi_decoder_init(&d, buf, sizeof buf, SGI_LEVEL_FINEST), SGI_OK);
+    assert_int_equal(sgi_decoder_feed_part(&d, file, l0 + l1, &used), SGI_OK);
+    assert_int_equal(used, l0);
+    /* the part is complete: more bytes are not taken */
+    assert_int_equal(sgi_decoder_feed_part(&d, file + used, l1, &used), SGI_OK);
+    assert_int_equal(used, 0);
+    assert_int_equal(sgi_decoder_finish(&d, &img), SGI_OK);
+    assert_int_equal(img.info->part, 0);
+    assert_int_equal(img.info->parts, 2);
+    int holes = 0;
+    for (int i = 0; i < 65 * 65 * 3; i++)
+        holes += buf[i] == SGI_HOLE;
+    assert_true(holes > 0);
+    assert_int_equal(sgi_decoder_init(&d, buf, sizeof buf, SGI_LEVEL_FINEST), SGI_OK);
+    assert_int_equal(sgi_decoder_feed_part(&d, file + l0, l1, &used), SGI_OK);
+    assert_int_equal(used, l1);
+    assert_int_equal(sgi_decoder_finish(&d, &img), SGI_OK);
+    assert_int_equal(img.info->part, 1);
+    for (int i = 0; i < 65 * 65 * 3; i++)
+        assert_true(buf[i] != SGI_HOLE);
+    /* the plain feed takes one part, and calls the rest trailing */
+    assert_int_equal(sgi_decoder_init(&d, buf, sizeof buf, SGI_LEVEL_FINEST), SGI_OK);
+    assert_int_equal(sgi_decoder_feed(&d, file, l0 + l1), SGI_ERR_TRAILING);
+    free(file);
+    free(p0);
+    free(p1);
+    free(hole);
+}
+
+/* every prefix decodes, cut in the header, the mask or the layers, in
+ * exactly the memory it was given */
+static void cut_anywhere(void **state)
+{
+    (void)state;
+    uint8_t *hole = disk_mask(6);
+    size_t len;
+    uint8_t *s = part_with(0, 1, hole, 6, &len);
+    sgi_info in;
+    assert_int_equal(sgi_read_header(s, len, &in), SGI_OK);
+    long holes_at_cut = -1;
+    for (size_t cut = 1; cut < len; cut += cut < in.header_bytes + in.mask_bytes + 8 ? 1 : 29) {
+        th_decode_result r = th_decode(s, cut, SGI_LEVEL_FINEST, 65, 0);
+        assert_true(r.guards_intact);
+        if (cut < in.header_bytes) {
+            assert_true(r.status == SGI_ERR_TRUNCATED);
+        } else {
+            assert_int_equal(r.status, SGI_PARTIAL);
+            long holes = 0;
+            for (int i = 0; i < 65 * 65; i++)
+                holes += isnan(r.image.xyz[3 * i]);
+            /* a mask cut short marks a part of its holes, never more */
+            assert_true(holes >= holes_at_cut);
+            holes_at_cut = holes;
+        }
+        th_result_free(&r);
+    }
+    assert_true(holes_at_cut > 0);
+    free(s);
+    free(hole);
+}
+
+/* recompute the header check and the CRC of a version 4 part */
+static void reseal4(uint8_t *s, size_t len)
+{
+    memset(s + SGI_HDR_CRC, 0, 4);
+    size_t h = SGI_HDR_PARTS_FIXED_SIZE + s[SGI_HDR_LEVELS] + 1u;
+    for (int k = 0; k < 2; k++) {
+        while (s[h] & 0x80)
+            h++;
+        h++;
+    }
+    uint32_t hc = sgi_crc32(0, s, h) & 0xFFFFu;
+    s[h] = (uint8_t)hc;
+    s[h + 1] = (uint8_t)(hc >> 8);
+    uint32_t c = sgi_crc32(0, s, len);
+    for (int i = 0; i < 4; i++)
+        s[SGI_HDR_CRC + i] = (uint8_t)(c >> (8 * i));
+}
+
+static sgi_status with_field(const uint8_t *s, size_t len, size_t at, int width, uint32_t v)
+{
+    uint8_t *t = malloc(len);
+    memcpy(t, s, len);
+    for (int i = 0; i < width; i++)
+        t[at + i] = (uint8_t)(v >> (8 * i));
+    reseal4(t, len);
+    sgi_info in;
+    sgi_status st = sgi_read_header(t, len, &in);
+    if (st == SGI_OK) {
+        th_decode_result r = th_decode(t, len, SGI_LEVEL_FINEST, 65, 0);
+        assert_true(r.guards_intact);
+        th_result_free(&r);
+    }
+    free(t);
+    return st;
+}
+
+static void part_fields_bounds(void **state)
+{
+    (void)state;
+    uint8_t *hole = disk_mask(6);
+    size_t len;
+    uint8_t *s = part_with(3, 7, hole, 6, &len);
+    assert_int_equal(with_field(s, len, SGI_HDR_PART, 2, 6), SGI_OK);
+    assert_int_equal(with_field(s, len, SGI_HDR_PART, 2, 7), SGI_ERR_HEADER);
+    assert_int_equal(with_field(s, len, SGI_HDR_PARTS, 2, 4), SGI_OK);
+    assert_int_equal(with_field(s, len, SGI_HDR_PARTS, 2, 3), SGI_ERR_HEADER);
+    assert_int_equal(with_field(s, len, SGI_HDR_PARTS, 2, 0), SGI_ERR_HEADER);
+    assert_int_equal(with_field(s, len, SGI_HDR_PARTS, 2, SGI_MAX_PARTS), SGI_OK);
+    assert_int_equal(with_field(s, len, SGI_HDR_PARTS, 2, SGI_MAX_PARTS + 1), SGI_ERR_HEADER);
+    /* the mask: no coarser than 5 x 5, no finer than the image (65 x 65) */
+    assert_int_equal(with_field(s, len, SGI_HDR_MASK_LOG2, 1, SGI_MIN_MASK_LOG2), SGI_OK);
+    assert_int_equal(with_field(s, len, SGI_HDR_MASK_LOG2, 1, SGI_MIN_MASK_LOG2 - 1), SGI_ERR_HEADER);
+    assert_int_equal(with_field(s, len, SGI_HDR_MASK_LOG2, 1, 7), SGI_ERR_HEADER);
+    assert_int_equal(with_field(s, len, SGI_HDR_MASK_LOG2, 1, 0), SGI_ERR_HEADER); /* bytes, no mask */
+    assert_int_equal(with_field(s, len, SGI_HDR_RESERVED, 1, 1), SGI_ERR_HEADER);
+    /* a version 3 decoder's fields keep their bounds */
+    assert_int_equal(with_field(s, len, SGI_HDR_VERSION, 1, 5), SGI_ERR_VERSION);
+    /* the mask's length, past what a decoder keeps */
+    sgi_info in;
+    assert_int_equal(sgi_read_header(s, len, &in), SGI_OK);
+    uint8_t big[SGI_HDR_MAX_SIZE + 8];
+    memcpy(big, s, SGI_HDR_PARTS_FIXED_SIZE + in.levels + 1u);
+    uint8_t *w = big + SGI_HDR_PARTS_FIXED_SIZE + in.levels + 1u;
+    const uint8_t *p = s + SGI_HDR_PARTS_FIXED_SIZE + in.levels + 1u;
+    while (*p & 0x80)
+        *w++ = *p++;
+    *w++ = *p++;
+    uint32_t over = SGI_MAX_MASK_BYTES + 1;
+    *w++ = (uint8_t)(0x80 | (over & 0x7F));
+    *w++ = (uint8_t)(over >> 7);
+    size_t hl = (size_t)(w - big);
+    uint32_t hc = sgi_crc32(0, big, hl) & 0xFFFFu;
+    w[0] = (uint8_t)hc;
+    w[1] = (uint8_t)(hc >> 8);
+    assert_int_equal(sgi_read_header(big, hl + 2, &in), SGI_ERR_HEADER);
+    free(s);
+    free(hole);
+}
+
+int main(void)
+{
+    const struct CMUnitTest mesh[] = {
+        cmocka_unit_test(one_hole_closed),
+        cmocka_unit_test(parts_largest_first),
+        cmocka_unit_test(refused_precisely),
+        cmocka_unit_test(grid_counts),
+        cmocka_unit_test(mask_finds_the_hole),
+    };
+    const struct CMUnitTest streams[] = {
+        cmocka_unit_test(plain_part_decodes_as_v3),
+        cmocka_unit_test(mask_applied_at_every_level),
+        cmocka_unit_test(two_parts_fed_as_one),
+        cmocka_unit_test(cut_anywhere),
+        cmocka_unit_test(part_fields_bounds),
+    };
+    return cmocka_run_group_tests_name("parts and holes", mesh, NULL, NULL) +
+           cmocka_run_group_tests_name("part streams", streams, setup, teardown);
+}
