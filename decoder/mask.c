@@ -31,11 +31,10 @@ void sgi_mask_apply(sgi_mask_model *mm, const uint8_t *bytes, uint32_t len, unsi
     sgi_rc_dec rc;
     const uint8_t *in = bytes, *end = bytes + len;
     sgi_rc_dec_init(&rc);
-    sgi_mask_model_init(mm);
     for (uint32_t y = 0; y < w; y++) {
         sgi_mask_row_start(mm, y);
         for (uint32_t x = 0; x < w; x++) {
-            int b = sgi_rc_dec_bit(&rc, sgi_mask_context(mm, x, y, w), &in, end);
+            int b = sgi_rc_dec_bit(&rc, sgi_mask_context(mm, x, y), &in, end);
             if (b < 0)
                 return; /* cut short */
             if (b) {

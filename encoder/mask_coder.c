@@ -14,12 +14,11 @@ uint8_t *sgi_mask_encode(const uint8_t *hole, unsigned m, size_t *len)
         return NULL;
     sgi_rc_enc rc;
     sgi_rc_enc_init(&rc);
-    sgi_mask_model_init(mm);
     for (uint32_t y = 0; y < w; y++) {
         sgi_mask_row_start(mm, y);
         for (uint32_t x = 0; x < w; x++) {
             int b = hole[(size_t)y * w + x] != 0;
-            sgi_rc_enc_bit(&rc, sgi_mask_context(mm, x, y, w), b);
+            sgi_rc_enc_bit(&rc, sgi_mask_context(mm, x, y), b);
             if (b)
                 sgi_mask_set(mm, x, y);
         }

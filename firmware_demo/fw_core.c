@@ -95,17 +95,48 @@ static int cmd_write(fw_state *fw, const uint8_t *p, uint32_t n)
 
 /* the stream in flash is an sgi stream of exactly its length, and its
  * own CRC holds */
-static int check_stream(const fw_board *b, uint32_t addr, uint32_t length, uint32_t own_crc)
+/* The header of the part at addr + off of a stream of `length` bytes, and
+ * that part's length.  FW_OK, or why not. */
+static int part_at(const fw_board *b, uint32_t addr, uint32_t off, uint32_t length,
+                   sgi_info *info, uint32_t *part_bytes)
 {
     uint8_t hdr[SGI_HDR_MAX_SIZE];
-    uint32_t n = length < sizeof hdr ? length : (uint32_t)sizeof hdr;
-    sgi_info info;
-    if (b->flash_read(b->ctx, addr, hdr, n) != 0)
+    uint32_t n = length - off < sizeof hdr ? length - off : (uint32_t)sizeof hdr;
+    if (b->flash_read(b->ctx, addr + off, hdr, n) != 0)
         return FW_E_FLASH;
-    if (sgi_read_header(hdr, n, &info) != SGI_OK ||
-        (uint64_t)info.header_bytes + info.payload_bytes != length)
+    if (sgi_read_header(hdr, n, info) != SGI_OK)
         return FW_E_STREAM;
-    return info.crc == own_crc ? FW_OK : FW_E_STREAM_CRC;
+    uint64_t bytes = (uint64_t)info->header_bytes + info->mask_bytes + info->payload_bytes;
+    if (bytes > length - off)
+        return FW_E_STREAM;
+    *part_bytes = (uint32_t)bytes;
+    return FW_OK;
+}
+
+/* A whole stream: its parts, in order, end where it ends.  A stream of one
+ * part is checked against its own CRC here; each part of several is
+ * checked against its own by the decoder (the transfer's CRC covers all). */
+static int check_stream(const fw_board *b, uint32_t addr, uint32_t length, uint32_t own_crc)
+{
+    sgi_info info, first;
+    uint32_t off = 0, bytes;
+    for (uint32_t i = 0;; i++) {
+        int st = part_at(b, addr, off, length, &info, &bytes);
+        if (st != FW_OK)
+            return st;
+        if (i == 0)
+            first = info;
+        if (info.part != i || info.parts != first.parts)
+            return FW_E_STREAM;
+        off += bytes;
+        if (info.part + 1u == info.parts)
+            break;
+        if (off == length)
+            return FW_E_STREAM; /* parts missing */
+    }
+    if (off != length)
+        return FW_E_STREAM;
+    return first.parts > 1 || first.crc == own_crc ? FW_OK : FW_E_STREAM_CRC;
 }
 
 static int cmd_activate(fw_state *fw)
@@ -138,15 +169,57 @@ static int cmd_activate(fw_state *fw)
     return FW_OK;
 }
 
+/* Where part `part` of the active stream starts, and its length. */
+static int find_part(fw_state *fw, unsigned part, uint32_t *at, uint32_t *bytes, sgi_info *info)
+{
+    const fw_board *b = fw->board;
+    uint32_t addr = fw_slot_data(b, fw->active), length = fw->slot[fw->active].length, off = 0;
+    for (unsigned i = 0;; i++) {
+        int st = part_at(b, addr, off, length, info, bytes);
+        if (st != FW_OK)
+            return st;
+        if (i == part) {
+            *at = addr + off;
+            return FW_OK;
+        }
+        if (info->part + 1u >= info->parts)
+            return FW_E_PART;
+        off += *bytes;
+    }
+}
+
+/* the bounding box of the samples, those in holes left out */
+static void bounds(const sgi_image *img, int32_t lo[3], int32_t hi[3])
+{
+    uint32_t count = img->grid * img->grid * 3u;
+    for (int k = 0; k < 3; k++) {
+        lo[k] = INT32_MAX;
+        hi[k] = INT32_MIN;
+    }
+    for (uint32_t i = 0; i < count; i++) {
+        int32_t v = img->samples[i];
+        if (v == SGI_HOLE)
+            continue;
+        if (v < lo[i % 3])
+            lo[i % 3] = v;
+        if (v > hi[i % 3])
+            hi[i % 3] = v;
+    }
+}
+
 static int cmd_decode(fw_state *fw, const uint8_t *p, uint32_t n, uint8_t *out, uint32_t *len)
 {
-    if (n != 1)
+    if (n != 1 && n != 2)
         return FW_E_LENGTH;
     if (fw->active < 0)
         return FW_E_NO_ACTIVE;
     const fw_board *b = fw->board;
-    unsigned level = p[0] == 255 ? SGI_LEVEL_FIT : p[0];
-    uint32_t addr = fw_slot_data(b, fw->active), length = fw->slot[fw->active].length;
+    unsigned level = p[0] == 255 ? SGI_LEVEL_FIT : p[0], part = n == 2 ? p[1] : 0;
+    uint32_t addr, length;
+    sgi_info info;
+    int found = find_part(fw, part, &addr, &length, &info);
+    if (found != FW_OK)
+        return found;
     uint32_t t0 = b->cycles(b->ctx);
     fw->decoded = 0;
     sgi_status st = sgi_decoder_init(&fw->dec, fw->ram, fw->ram_bytes, level);
@@ -169,28 +242,21 @@ static int cmd_decode(fw_state *fw, const uint8_t *p, uint32_t n, uint8_t *out, 
         return st == SGI_ERR_BUFFER || st == SGI_ERR_ARG ? FW_E_MEMORY : FW_E_DECODE;
     uint32_t count = img.grid * img.grid * 3u;
     int32_t lo[3], hi[3];
-    uint32_t crc = sgi_image_checksum(&img);
-    for (int k = 0; k < 3; k++)
-        lo[k] = hi[k] = img.samples[k];
-    for (uint32_t i = 0; i < count; i++) {
-        int32_t v = img.samples[i];
-        if (v < lo[i % 3])
-            lo[i % 3] = v;
-        if (v > hi[i % 3])
-            hi[i % 3] = v;
-    }
+    bounds(&img, lo, hi);
     sgi_put16(out, img.grid);
     out[2] = img.level;
     for (int k = 0; k < 3; k++) {
         sgi_put32(out + 4 + 4 * k, (uint32_t)lo[k]);
         sgi_put32(out + 16 + 4 * k, (uint32_t)hi[k]);
     }
-    sgi_put32(out + 28, crc);
+    sgi_put32(out + 28, sgi_image_checksum(&img));
     sgi_put32(out + 32, cycles);
     sgi_put32(out + 36, count * 4u);
     for (int k = 0; k < 3; k++)
         sgi_put32(out + 40 + 4 * k, img.info->offset_bits[k]);
     sgi_put32(out + 52, img.info->scale_bits);
+    sgi_put16(out + 56, img.info->part);
+    sgi_put16(out + 58, img.info->parts);
     *len = FW_DECODE_SIZE;
     fw->decoded = 1;
     fw->image_bytes = count * 4u;

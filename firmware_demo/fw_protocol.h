@@ -20,7 +20,8 @@ enum fw_command {
     FW_CMD_BEGIN = 0x02,    /* u32 length, u32 crc: erase the inactive slot for a stream */
     FW_CMD_WRITE = 0x03,    /* u32 offset, data: write part of the stream */
     FW_CMD_ACTIVATE = 0x04, /* verify the written stream; make it the active one */
-    FW_CMD_DECODE = 0x05,   /* u8 level (255 = finest that fits) -> the DECODE payload below */
+    FW_CMD_DECODE = 0x05,   /* u8 level (255 = finest that fits) [, u8 part (default 0)]
+                             * -> the DECODE payload below */
     FW_CMD_READ = 0x06,     /* u32 offset, u16 length -> bytes of the decoded image */
     FW_CMD_ERASE = 0x07     /* u8 slot (0, 1; 255 = both) */
 };
@@ -39,7 +40,8 @@ enum fw_status {
     FW_E_DECODE = 10,  /* the decoder refused the stream (its status in the payload) */
     FW_E_FLASH = 11,   /* flash read, write or erase failed */
     FW_E_MEMORY = 12,  /* the requested level needs more RAM than the device has */
-    FW_E_STREAM_CRC = 13 /* the stream arrived intact but its own CRC fails: corrupt file */
+    FW_E_STREAM_CRC = 13, /* the stream arrived intact but its own CRC fails: corrupt file */
+    FW_E_PART = 14     /* decode of a part the stream does not have */
 };
 
 /* INFO payload (36 bytes): u16 version, u8 active slot (255: none),
@@ -51,13 +53,16 @@ enum fw_status {
  * transfer cut by a power loss is found again after the restart. */
 #define FW_INFO_SIZE 36
 
-/* DECODE payload (56 bytes): u16 grid, u8 level, i8 decoder status,
+/* DECODE payload (60 bytes): u16 grid, u8 level, i8 decoder status,
  * i32 bounding box min[3] and max[3] in coordinate units, u32 CRC-32 of
  * the samples (int32 little-endian, row-major xyz), u32 decode time in
  * device clock ticks (CPU cycles on the Cortex-M; ns in the host build),
  * u32 image bytes (what READ can return), u32 offset_bits[3] and u32
- * scale_bits of the stream header (world = offset + sample * scale) */
-#define FW_DECODE_SIZE 56
+ * scale_bits of the stream header (world = offset + sample * scale),
+ * u16 the part decoded and u16 the stream's parts (a stream of several
+ * parts or with holes: docs/FORMAT.md, 6; samples in holes hold SGI_HOLE
+ * and stay out of the bounding box) */
+#define FW_DECODE_SIZE 60
 /* a refused DECODE (FW_E_DECODE, FW_E_MEMORY) answers 4 bytes, the
  * decoder's sgi_status in the last */
 

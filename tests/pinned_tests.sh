@@ -18,7 +18,7 @@ for f in tests/fuzz/corpus/*.sgi; do
         else
             timeout 60 "$BIN/sgi-decode" "$f" --checksum --level 1 >"$T/out" 2>&1
         fi || { echo "pinned: $f does not decode: $(cat "$T/out")"; exit 1; }
-        echo "$(basename "$f") $(cat "$T/out")" >>"$T/now"
+        sed "s|^|$(basename "$f") |" "$T/out" >>"$T/now" # a line a part
     done
 done
 if [ "${2:-}" = --update ]; then

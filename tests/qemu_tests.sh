@@ -10,7 +10,7 @@ OUT=build/arm
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 # every check below, counted: a check that is skipped fails the suite too
-PLANNED=45
+PLANNED=51
 pass=0
 fail=0
 ok() { pass=$((pass + 1)); }
@@ -107,6 +107,26 @@ for ram in 262144 1048576; do
     [ "$(cat "$T/rc")" -eq 2 ] && ok || bad "$ram: exit status $(cat "$T/rc"), want 2 (two refused streams)"
 done
 
+# a shape with holes (one part, a mask) and one of three parts (version 4):
+# every part decodes on the device as on the host
+MESHES=${MESHES:-meshes}
+setup "$BIN/sgi-encode" "$MESHES/head.off" -o "$T/h.sgi" --bytes 3000 --size 129 --reproject 0 \
+    --search off >/dev/null 2>&1
+setup "$BIN/sgi-encode" "$MESHES/blobby_3cc.off" -o "$T/p.sgi" --bytes 3000 --size 65 --reproject 0 \
+    --search off >/dev/null 2>&1
+run "$(pwd)/$OUT/fw-262144.elf" h.sgi p.sgi
+for f in h.sgi p.sgi; do
+    setup "$BIN/sgi-decode" "$T/$f" --checksum >"$T/host"
+    want=$(sed -n 's/.* checksum \([0-9a-f]*\)$/\1/p' "$T/host" | tr '\n' ' ')
+    got=$(grep "firmware: $f: " "$T/out" | sed -n 's/.* checksum \([0-9a-f]*\) .*/\1/p' | tr '\n' ' ')
+    [ "$(echo $want | wc -w)" -eq "$(sed -n 's/^part 1 of \([0-9]*\) .*/\1/p' "$T/host")" ] && ok ||
+        bad "$f: the host decodes $(echo $want | wc -w) parts"
+    [ -n "$want" ] && [ "$got" = "$want" ] && ok || bad "$f: device checksums '$got', host '$want'"
+done
+grep -q "firmware: p.sgi: part 3 of 3: grid 65 " "$T/out" && ok || bad "p.sgi: its parts not named"
+grep "firmware: h.sgi: grid 129 .* bbox -[0-9]" "$T/out" | grep -vq -- "-2147483648" && ok ||
+    bad "h.sgi: the holes in the bounding box"
+
 # the decoder's own unit tests on the Cortex-M4, in fixed memory with guards
 M4SRC="tests/m4/test_decoder_m4.c firmware_demo/qemu/startup.c firmware_demo/qemu/semihost.c \
  firmware_demo/qemu/fmt.c"
@@ -116,19 +136,21 @@ if objects "$T/m4-obj" "$M4SRC" "$FW_INC -Itests" && arm-none-eabi-gcc $ARCH "$T
     -T firmware_demo/qemu/link.ld -o "$OUT/test-decoder-m4.elf" 2>>"$T/build.log"; then
     ok
     m4args=""
-    # 129, 257, and 129 of a 513 stream; Butterfly: 129, and 129 of a 513 stream
-    for spec in "s3.sgi" "s2.sgi" "s1.sgi --level 5" "s5.sgi" "s4.sgi --level 5"; do
+    # 129, 257, and 129 of a 513 stream; Butterfly: 129, and 129 of a 513
+    # stream; a 129 part with holes
+    for spec in "s3.sgi" "s2.sgi" "s1.sgi --level 5" "s5.sgi" "s4.sgi --level 5" "h.sgi"; do
         set -- $spec
         f=$1
         shift
         setup "$BIN/sgi-decode" "$T/$f" --checksum "$@" >"$T/host"
         # the checksums in hex, of either case (the 513 streams' in capitals)
         case $spec in *--level*) up=1 ;; *) up=0 ;; esac
-        m4args="$m4args $f $(awk -v up=$up '{print $4, "0x" (up ? toupper($6) : $6)}' "$T/host")"
+        m4args="$m4args $f $(sed -n 's/.* level \([0-9]*\) checksum \([0-9a-f]*\)$/\1 \2/p' "$T/host" |
+            awk -v up=$up '{print $1, "0x" (up ? toupper($2) : $2)}')"
     done
     run "$(pwd)/$OUT/test-decoder-m4.elf" $m4args
     grep "^decoder-m4: \|^FAIL" "$T/out" | sed 's/^/qemu: /'
-    if [ "$(cat "$T/rc")" -eq 0 ] && grep -q "^decoder-m4: 5 streams, [1-9][0-9]* passed, 0 failed" "$T/out"; then ok; else
+    if [ "$(cat "$T/rc")" -eq 0 ] && grep -q "^decoder-m4: 6 streams, [1-9][0-9]* passed, 0 failed" "$T/out"; then ok; else
         bad "decoder unit tests on the Cortex-M4 (exit $(cat "$T/rc"))"; tail -5 "$T/out"; fi
 else
     bad "decoder test build for the Cortex-M4"; cat "$T/build.log"

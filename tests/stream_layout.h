@@ -13,7 +13,7 @@ static inline unsigned th_layout(const uint8_t *s, uint32_t len, uint32_t *end, 
     sgi_info in;
     if (sgi_read_header(s, len, &in) != SGI_OK)
         return 0;
-    uint32_t pos = in.header_bytes, left = in.payload_bytes;
+    uint32_t pos = in.header_bytes + in.mask_bytes, left = in.payload_bytes;
     for (uint32_t i = 0; piece && i < len; i++)
         piece[i] = 0;
     unsigned j = 0;

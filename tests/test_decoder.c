@@ -282,7 +282,7 @@ static void header_field_bounds(void **state)
         {SGI_HDR_VERSION, 1, 0, SGI_ERR_VERSION},
         {SGI_HDR_VERSION, 1, 1, SGI_ERR_VERSION}, /* single-packet streams, before layers */
         {SGI_HDR_VERSION, 1, 2, SGI_ERR_VERSION}, /* one walk a plane */
-        {SGI_HDR_VERSION, 1, 4, SGI_ERR_VERSION},
+        {SGI_HDR_VERSION, 1, 5, SGI_ERR_VERSION}, /* 4: parts (test_parts.c) */
         {SGI_HDR_WAVELET, 1, 0, SGI_ERR_HEADER},
         {SGI_HDR_WAVELET, 1, SGI_WAVELET_CDF97_FLAT, SGI_OK},
         {SGI_HDR_WAVELET, 1, SGI_WAVELET_BUTTERFLY, SGI_OK},

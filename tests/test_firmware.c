@@ -14,6 +14,8 @@
 #include "sgi_decoder.h"
 #include "fw_core.h"
 #include "helpers.h"
+#include "bitstream.h"
+#include "mask_coder.h"
 
 /* the flash file, in this process's own temporary directory */
 static const char *flash_file(void)
@@ -430,6 +432,50 @@ static void damage_at_rest(void **state)
 /* Each command's bounds, at them and one past: the length of every
  * payload, WRITE's offsets against what arrived and the announced length,
  * READ's against the decoded image, ERASE's slots, BEGIN's capacity. */
+/* A stream of two parts, the first with a hole mask: each part decodes on
+ * the device as on the host, its holes out of the bounding box; a part past
+ * the last is refused; two parts out of order are not a stream. */
+static void parts_decode(void **state)
+{
+    (void)state;
+    uint8_t hole[129 * 129] = {0};
+    for (int y = 40; y < 60; y++)
+        for (int x = 30; x < 45; x++)
+            hole[y * 129 + x] = 1;
+    size_t mlen, l0, l1;
+    uint8_t *mask = sgi_mask_encode(hole, 7, &mlen);
+    uint8_t *p0 = sgi_write_part(stream_a, len_a, 0, 2, 7, mask, mlen, &l0);
+    uint8_t *p1 = sgi_write_part(stream_b, len_b, 1, 2, 0, NULL, 0, &l1);
+    uint8_t *file = malloc(l0 + l1);
+    memcpy(file, p0, l0);
+    memcpy(file + l0, p1, l1);
+    boot(1);
+    assert_int_equal(flash_stream(file, l0 + l1), FW_OK);
+    uint8_t req[2] = {255, 0};
+    assert_int_equal(cmd(FW_CMD_DECODE, req, 2), FW_OK);
+    assert_int_equal(sgi_get32(resp + 6 + 28), host_checksum(p0, l0, 255));
+    assert_int_equal(sgi_get16(resp + 6 + 56), 0);
+    assert_int_equal(sgi_get16(resp + 6 + 58), 2);
+    /* the box of the samples outside the hole, not SGI_HOLE's */
+    assert_true((int32_t)sgi_get32(resp + 6 + 4) > -(1 << 21));
+    req[1] = 1;
+    assert_int_equal(cmd(FW_CMD_DECODE, req, 2), FW_OK);
+    assert_int_equal(sgi_get32(resp + 6 + 28), host_checksum(p1, l1, 255));
+    assert_int_equal(sgi_get16(resp + 6 + 56), 1);
+    req[1] = 2;
+    assert_int_equal(cmd(FW_CMD_DECODE, req, 2), FW_E_PART);
+    /* the parts swapped: refused whole */
+    memcpy(file, p1, l1);
+    memcpy(file + l1, p0, l0);
+    assert_int_equal(flash_stream(file, l0 + l1), FW_E_STREAM);
+    /* the first part alone: parts missing */
+    assert_int_equal(flash_stream(p0, l0), FW_E_STREAM);
+    free(file);
+    free(p0);
+    free(p1);
+    free(mask);
+}
+
 static void command_bounds(void **state)
 {
     (void)state;
@@ -442,7 +488,7 @@ static void command_bounds(void **state)
     assert_int_equal(cmd(FW_CMD_WRITE, p, 3), FW_E_LENGTH);
     assert_int_equal(cmd(FW_CMD_ACTIVATE, p, 1), FW_E_LENGTH);
     assert_int_equal(cmd(FW_CMD_DECODE, p, 0), FW_E_LENGTH);
-    assert_int_equal(cmd(FW_CMD_DECODE, p, 2), FW_E_LENGTH);
+    assert_int_equal(cmd(FW_CMD_DECODE, p, 3), FW_E_LENGTH);
     assert_int_equal(cmd(FW_CMD_READ, p, 5), FW_E_LENGTH);
     assert_int_equal(cmd(FW_CMD_READ, p, 7), FW_E_LENGTH);
     assert_int_equal(cmd(FW_CMD_ERASE, p, 0), FW_E_LENGTH);
@@ -572,6 +618,7 @@ int main(void)
         cmocka_unit_test(small_ram),
         cmocka_unit_test(damage_at_rest),
         cmocka_unit_test(command_bounds),
+        cmocka_unit_test(parts_decode),
     };
     return cmocka_run_group_tests_name("firmware core", tests, setup, teardown);
 }

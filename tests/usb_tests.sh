@@ -17,7 +17,7 @@ MODE=${USB_MODE:-host}
 T=$(mktemp -d /tmp/sgi-usb.XXXXXX)
 trap 'rm -rf "$T"' EXIT
 # every check below, counted: a check that is skipped fails the suite too
-PLANNED=$([ "$MODE" = qemu ] && echo 86 || echo 99)
+PLANNED=$([ "$MODE" = qemu ] && echo 91 || echo 104)
 pass=0
 fail=0
 ok() { pass=$((pass + 1)); }
@@ -157,6 +157,22 @@ want=$(host_sum "$T/c.sgi" 2)
     bad "decode --level 2"
 dev -- decode --level 7
 expect 1 "needs more RAM" "a level beyond the RAM"
+# a stream of three parts (version 4): each part decodes on the device as
+# on the host; a part past the last is refused
+setup "$BIN/sgi-encode" "${MESHES:-meshes}/blobby_3cc.off" -o "$T/p.sgi" --bytes 3000 --size 65 \
+    --reproject 0 --search off >/dev/null 2>&1
+setup "$BIN/sgi-decode" "$T/p.sgi" --checksum >"$T/parts" 2>&1
+dev -- write "$T/p.sgi"
+expect 0 "verified and active" "write a stream of 3 parts"
+for k in 1 2 3; do
+    dev -- decode --part $k
+    got=$(sed -n 's/^checksum *//p' "$T/out")
+    want=$(sed -n "s/^part $k of 3 .* checksum \([0-9a-f]*\)$/\1/p" "$T/parts")
+    [ "$(rc)" -eq 0 ] && grep -q "^part      $k of 3" "$T/out" && [ -n "$want" ] && [ "$got" = "$want" ] &&
+        ok || bad "decode --part $k: device '$got', host '$want'"
+done
+dev -- decode --part 4
+expect 1 "no such part" "a part past the last"
 dev -- erase
 expect 0 "erased both slots" "erase"
 dev -- decode

@@ -111,6 +111,49 @@ static int serve(const char *flash, long powercut)
     }
 }
 
+/* Decode part `part` of the active stream at `level` and say so on one
+ * line; *parts: the stream's.  Returns 1 on a failure. */
+static int decode_line(const char *file, uint8_t level, unsigned part, unsigned *parts)
+{
+    static char line[200];
+    char *p = put_s(line, "firmware: ");
+    p = put_s(p, file);
+    req[FW_REQ_HEADER] = level;
+    req[FW_REQ_HEADER + 1] = (uint8_t)part;
+    int st = command(FW_CMD_DECODE, part ? 2 : 1);
+    const uint8_t *r = resp + FW_RESP_HEADER;
+    if (st != 0) {
+        p = put_s(p, ": decode failed, status ");
+        p = put_i(p, st);
+        p = put_s(p, " decoder ");
+        p = put_i(p, (int8_t)r[3]);
+    } else {
+        *parts = r[58] | r[59] << 8;
+        if (*parts > 1) {
+            p = put_s(p, ": part ");
+            p = put_u(p, part + 1);
+            p = put_s(p, " of ");
+            p = put_u(p, *parts);
+        }
+        p = put_s(p, ": grid ");
+        p = put_u(p, (uint32_t)(r[0] | r[1] << 8));
+        p = put_s(p, " level ");
+        p = put_u(p, r[2]);
+        p = put_s(p, " bbox");
+        for (int k = 0; k < 6; k++) {
+            *p++ = ' ';
+            p = put_i(p, (int32_t)sgi_get32(r + 4 + 4 * k));
+        }
+        p = put_s(p, " checksum ");
+        p = put_x(p, sgi_get32(r + 28));
+        p = put_s(p, " cycles ");
+        p = put_u(p, sgi_get32(r + 32));
+    }
+    put_s(p, "\n")[0] = 0;
+    semihost_puts(line);
+    return st != 0;
+}
+
 /* non-zero when the words are the same */
 static int same(const char *a, const char *b)
 {
@@ -144,10 +187,10 @@ int main(void)
         uint8_t level = 255;
         if (i + 1 < argc && argv[i + 1][0] >= '0' && argv[i + 1][0] <= '9')
             level = (uint8_t)(argv[++i][0] - '0');
-        char *p = put_s(line, "firmware: ");
-        p = put_s(p, file);
         int st = flash_file(file);
         if (st != 0) {
+            char *p = put_s(line, "firmware: ");
+            p = put_s(p, file);
             p = put_s(p, ": flash failed, status ");
             p = put_i(p, st);
             put_s(p, "\n")[0] = 0;
@@ -155,32 +198,13 @@ int main(void)
             failures++;
             continue;
         }
-        req[FW_REQ_HEADER] = level;
-        st = command(FW_CMD_DECODE, 1);
-        const uint8_t *r = resp + FW_RESP_HEADER;
-        if (st != 0) {
-            p = put_s(p, ": decode failed, status ");
-            p = put_i(p, st);
-            p = put_s(p, " decoder ");
-            p = put_i(p, (int8_t)r[3]);
-        } else {
-            p = put_s(p, ": grid ");
-            p = put_u(p, (uint32_t)(r[0] | r[1] << 8));
-            p = put_s(p, " level ");
-            p = put_u(p, r[2]);
-            p = put_s(p, " bbox");
-            for (int k = 0; k < 6; k++) {
-                *p++ = ' ';
-                p = put_i(p, (int32_t)sgi_get32(r + 4 + 4 * k));
-            }
-            p = put_s(p, " checksum ");
-            p = put_x(p, sgi_get32(r + 28));
-            p = put_s(p, " cycles ");
-            p = put_u(p, sgi_get32(r + 32));
+        /* every part of a stream of several, one line each */
+        unsigned parts = 1;
+        for (unsigned part = 0; part < parts; part++) {
+            failures += decode_line(file, level, part, &parts);
+            if (parts > 256)
+                break;
         }
-        put_s(p, "\n")[0] = 0;
-        semihost_puts(line);
-        failures += st != 0;
     }
     return failures;
 }

@@ -195,6 +195,18 @@ static void test_stream(const char *file, unsigned level, uint32_t want)
         result b = decode(work, len, level, bytes, 512);
         report(file, "a garbage payload stays in bounds", b.st == SGI_OK && b.guards);
     }
+    /* a garbage hole mask (a part with holes) that passes the CRC: the
+     * decoder stays in its memory */
+    for (int round = 0; info.mask_bytes && round < 4; round++) {
+        copy(work, stream, len);
+        for (uint32_t i = info.header_bytes; i < info.header_bytes + info.mask_bytes; i++) {
+            seed = seed * 1664525u + 1013904223u;
+            work[i] = (uint8_t)(seed >> 24);
+        }
+        reseal(work, len);
+        result b = decode(work, len, level, bytes, 512);
+        report(file, "a garbage mask stays in bounds", b.st == SGI_OK && b.guards);
+    }
     /* a byte after the end */
     copy(work, stream, len);
     work[len] = 0;

@@ -109,12 +109,13 @@ int fw_activate(fw_client *c)
     return fw_call(c, FW_CMD_ACTIVATE, NULL, 0, NULL, 0, NULL, c->timeout_ms * 5);
 }
 
-int fw_decode(fw_client *c, unsigned level, fw_decoded *r)
+int fw_decode(fw_client *c, unsigned level, unsigned part, fw_decoded *r)
 {
-    uint8_t lv = (uint8_t)level, p[FW_MAX_PAYLOAD];
+    uint8_t lv[2] = {(uint8_t)level, (uint8_t)part}, p[FW_MAX_PAYLOAD];
     size_t n;
     memset(r, 0, sizeof *r);
-    int st = fw_call(c, FW_CMD_DECODE, &lv, 1, p, sizeof p, &n, c->timeout_ms * 10);
+    /* part 0 in the request of one byte, as every firmware takes it */
+    int st = fw_call(c, FW_CMD_DECODE, lv, part ? 2 : 1, p, sizeof p, &n, c->timeout_ms * 10);
     if (st == FW_E_DECODE || st == FW_E_MEMORY) {
         r->decoder_status = n >= 4 ? (int8_t)p[3] : 0;
         return st;
@@ -134,6 +135,8 @@ int fw_decode(fw_client *c, unsigned level, fw_decoded *r)
     r->cycles = sgi_get32(p + 32);
     r->image_bytes = sgi_get32(p + 36);
     r->scale_bits = sgi_get32(p + 52);
+    r->part = sgi_get16(p + 56);
+    r->parts = sgi_get16(p + 58);
     return FW_OK;
 }
 
@@ -173,6 +176,7 @@ const char *fw_status_str(int st)
     case FW_E_FLASH: return "the device's flash failed";
     case FW_E_MEMORY: return "the requested level needs more RAM than the device has";
     case FW_E_STREAM_CRC: return "the stream's own CRC-32 fails: the file was corrupt before it was sent";
+    case FW_E_PART: return "the active stream has no such part";
     default: return "unknown device status";
     }
 }

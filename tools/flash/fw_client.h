@@ -49,6 +49,7 @@ typedef struct {
     int32_t lo[3], hi[3];
     uint32_t checksum, cycles, image_bytes;
     uint32_t offset_bits[3], scale_bits;
+    unsigned part, parts; /* the part decoded, of the stream's */
     int decoder_status; /* the decoder's sgi_status when refused */
 } fw_decoded;
 
@@ -56,7 +57,8 @@ int fw_get_info(fw_client *c, fw_info *info);
 int fw_begin(fw_client *c, uint32_t length, uint32_t crc);
 int fw_write(fw_client *c, uint32_t offset, const uint8_t *data, size_t len);
 int fw_activate(fw_client *c);
-int fw_decode(fw_client *c, unsigned level, fw_decoded *r); /* level 255: finest that fits */
+/* level 255: the finest that fits; part: of a stream of several (0 the first) */
+int fw_decode(fw_client *c, unsigned level, unsigned part, fw_decoded *r);
 int fw_read(fw_client *c, uint32_t offset, uint8_t *out, size_t len);
 int fw_erase(fw_client *c, unsigned slot); /* 0, 1, 255 = both */
 

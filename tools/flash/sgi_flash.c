@@ -26,6 +26,7 @@ typedef struct {
     /* command options */
     int no_activate, restart, force;
     long level;
+    long part; /* 1 = the first */
     const char *out;
     unsigned slot;
 } options;
@@ -47,6 +48,7 @@ static void usage(FILE *f)
         "  activate             verify and activate a completely sent stream\n"
         "  decode               decode the active stream on the device and report it\n"
         "      --level L        wavelet level (default: the finest the device's RAM fits)\n"
+        "      --part N         decode part N of a stream of several parts (default 1)\n"
         "      -o OUT           read the result back: OUT.ply/.obj/.off mesh or OUT.pfm\n"
         "  erase [--slot S]     erase slot 0, 1 or all (default all)\n"
         "options:\n"
@@ -320,6 +322,8 @@ out:
 static void print_decoded(const fw_decoded *r)
 {
     float scale = f32(r->scale_bits);
+    if (r->parts > 1)
+        printf("part      %u of %u\n", r->part + 1, r->parts);
     printf("grid      %ux%u (level %u)\n", r->grid, r->grid, r->level);
     printf("bbox      %.6g %.6g %.6g .. %.6g %.6g %.6g\n",
            f32(r->offset_bits[0]) + r->lo[0] * scale, f32(r->offset_bits[1]) + r->lo[1] * scale,
@@ -332,7 +336,7 @@ static void print_decoded(const fw_decoded *r)
 static int cmd_decode(fw_client *c, const options *o)
 {
     fw_decoded r;
-    int st = fw_decode(c, o->level < 0 ? 255u : (unsigned)o->level, &r);
+    int st = fw_decode(c, o->level < 0 ? 255u : (unsigned)o->level, (unsigned)o->part - 1u, &r);
     if (st != FW_OK) {
         int rc = fail("decode", st);
         if (st == FW_E_DECODE || st == FW_E_MEMORY)
@@ -386,7 +390,7 @@ enum { C_LIST, C_INFO, C_WRITE, C_ACTIVATE, C_DECODE, C_ERASE };
  * go on, EX_USAGE (said why), or -1 for --help (printed). */
 static int parse_args(int argc, char **argv, options *o, int *cmd, const char **file)
 {
-    *o = (options){.vid = 0x1209, .pid = 0x0001, .timeout_ms = 2000, .retries = 3, .level = -1,
+    *o = (options){.vid = 0x1209, .pid = 0x0001, .timeout_ms = 2000, .retries = 3, .level = -1, .part = 1,
                    .slot = 255};
     const char *command = NULL;
     *file = NULL;
@@ -418,6 +422,9 @@ static int parse_args(int argc, char **argv, options *o, int *cmd, const char **
             o->force = 1;
         } else if (!strcmp(a, "--restart")) {
             o->restart = 1;
+        } else if (!strcmp(a, "--part") && more) {
+            if ((o->part = cli_parse_count(argv[++i], 256)) < 1)
+                return bad_usage("--part takes a part of the stream (1 .. 256), not '%s'", argv[i]);
         } else if (!strcmp(a, "--level") && more) {
             if ((o->level = cli_parse_count(argv[++i], SGI_MAX_LEVELS)) < 0)
                 return bad_usage("--level takes a wavelet level (0 .. 12), not '%s'", argv[i]);
