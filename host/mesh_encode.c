@@ -14,6 +14,7 @@ typedef struct {
     const sgi_trimesh *m;
     sgi_gim_options go;
     const sgi_encode_params *cp;
+    const sgi_side_data *side;
     int rotations, measure_all, passes;
     int threads;               /* 2: the job runs alone, its reprojection may use both cores */
     float *xyz, *trial;
@@ -42,11 +43,22 @@ static int code_rotation(job *j, sgi_remesher *r, const sgi_gim_stats *front, in
     c->param = settings(j);
     c->rotation = i;
     c->gim = *front;
-    if (sgi_gim_image(r, i, j->trial, &c->gim, c->err, sizeof c->err) < 0 ||
-        sgi_encode_image(j->trial, n, j->cp, stream, len, &c->code, c->err, sizeof c->err) < 0)
+    sgi_encode_params cp = *j->cp;
+    if (sgi_gim_image(r, i, j->trial, &c->gim, c->err, sizeof c->err) < 0)
+        return -1;
+    if (j->side) { /* the budget less what the file holds beside the stream */
+        c->side_bytes = j->side->bytes(j->side->ctx, j->trial, n);
+        if (c->side_bytes < 0 || (size_t)c->side_bytes >= cp.max_bytes) {
+            snprintf(c->err, sizeof c->err, c->side_bytes < 0 ? "out of memory"
+                     : "what the file holds beside the stream takes the whole budget");
+            return -1;
+        }
+        cp.max_bytes -= (size_t)c->side_bytes;
+    }
+    if (sgi_encode_image(j->trial, n, &cp, stream, len, &c->code, c->err, sizeof c->err) < 0)
         return -1;
     if (j->passes > 0 || j->measure_all || r->rotations > 1) {
-        if (sgi_reproject_passes(j->m, n, j->cp, j->passes, j->threads, &c->rp, &c->code, stream,
+        if (sgi_reproject_passes(j->m, n, &cp, j->passes, j->threads, &c->rp, &c->code, stream,
                                  len, c->err, sizeof c->err) < 0)
             return -1;
     }
@@ -139,10 +151,11 @@ static double best_fit(const job *jobs, int nb)
 }
 
 static void job_setup(job *j, const sgi_trimesh *m, const sgi_gim_options *go,
-                      const sgi_encode_params *cp, const sgi_param_options *param, int rotations,
-                      int passes, int measure_all, int progress, int threads)
+                      const sgi_encode_params *cp, const sgi_side_data *side,
+                      const sgi_param_options *param, int rotations, int passes, int measure_all,
+                      int progress, int threads)
 {
-    j->m = m, j->go = *go, j->cp = cp, j->threads = threads;
+    j->m = m, j->go = *go, j->cp = cp, j->side = side, j->threads = threads;
     j->rotations = rotations, j->measure_all = measure_all, j->passes = passes;
     j->go.param = *param;
     if (progress) /* one progress bar */
@@ -153,7 +166,8 @@ static void job_setup(job *j, const sgi_trimesh *m, const sgi_gim_options *go,
 
 int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_encode_params *cp,
                     const sgi_param_options *params, int nb, const sgi_param_options *limb,
-                    int rotations, int passes, sgi_mesh_stream *out, char *err, size_t errlen)
+                    int rotations, int passes, const sgi_side_data *side, sgi_mesh_stream *out,
+                    char *err, size_t errlen)
 {
     memset(out, 0, sizeof *out);
     if (nb < 1 || nb > SGI_MAX_PARAMS || rotations < 1 || rotations > SGI_ORIENT_MAX ||
@@ -171,8 +185,8 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
         return -1;
     }
     for (int i = 0; i < nb; i++)
-        job_setup(&jobs[i], m, go, cp, &params[i], rotations, passes, nb > 1 || limb != NULL, i == 0,
-                  nb > 1 ? 1 : 2);
+        job_setup(&jobs[i], m, go, cp, side, &params[i], rotations, passes, nb > 1 || limb != NULL,
+                  i == 0, nb > 1 ? 1 : 2);
     /* the first parametrization in this thread, the others beside it (in
      * turn if a thread cannot be had) */
     for (int i = 1; i < nb; i++)
@@ -187,7 +201,7 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
     /* a shape the sphere fits badly: the limb parametrization too */
     out->fit = best_fit(jobs, nb);
     if (limb && nb < SGI_MAX_PARAMS && out->fit > 0 && out->fit < SGI_LIMBED_EFFICIENCY) {
-        job_setup(&jobs[nb], m, go, cp, limb, rotations, passes, 1, 1, 2); /* alone */
+        job_setup(&jobs[nb], m, go, cp, side, limb, rotations, passes, 1, 1, 2); /* alone */
         run(&jobs[nb++]);
         out->limbed = 1;
     }

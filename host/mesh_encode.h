@@ -61,8 +61,18 @@
 #define SGI_ROTATIONS 1 /* rotations coded per parametrization, by default: more
                         * measured +0.03 dB on average for 0.8 s each */
 
+/* What a file holds beside a candidate's stream, at a cost of its budget
+ * (a part's hole mask, parts_encode.h): asked of each candidate's image,
+ * as remeshed, before it is coded, from the candidate's thread; its
+ * stream is coded to the budget less what it answers (-1: failure). */
+typedef struct {
+    long (*bytes)(void *ctx, const float *xyz, int n);
+    void *ctx;
+} sgi_side_data;
+
 typedef struct {
     sgi_param_options param; /* the parametrization's settings (progress unset) */
+    long side_bytes;       /* the bytes beside its stream (sgi_side_data) */
     int rotation;          /* rank among its parametrization's rotations, 0 best */
     sgi_reprojection rp;   /* its stream against the mesh, pass after pass (the
                             * image as remeshed the first) */
@@ -119,12 +129,14 @@ sgi_param_options sgi_limb_params(const sgi_param_options *base, size_t bytes);
  * decode up to `passes` (0..SGI_MAX_PASSES) times; with one candidate in
  * all and no passes nothing is measured.  When `limb` is not NULL and
  * the sphere fits none of them well (image stretch efficiency under
- * SGI_LIMBED_EFFICIENCY), *limb is tried after them (np < SGI_MAX_PARAMS).  Returns 0 (a failed candidate is reported in
- * its cand[] entry and passed over), or -1 with err when every candidate
- * failed. */
+ * SGI_LIMBED_EFFICIENCY), *limb is tried after them (np < SGI_MAX_PARAMS).
+ * side (or NULL) says what each candidate's file holds beside its stream.
+ * Returns 0 (a failed candidate is reported in its cand[] entry and passed
+ * over), or -1 with err when every candidate failed. */
 int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_encode_params *cp,
                     const sgi_param_options *params, int np, const sgi_param_options *limb,
-                    int rotations, int passes, sgi_mesh_stream *out, char *err, size_t errlen);
+                    int rotations, int passes, const sgi_side_data *side, sgi_mesh_stream *out,
+                    char *err, size_t errlen);
 void sgi_mesh_stream_free(sgi_mesh_stream *s);
 
 #endif

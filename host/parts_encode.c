@@ -1,6 +1,7 @@
 /* parts_encode.c - parts one after another, each with its mask. */
 #include "parts_encode.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -45,89 +46,151 @@ static int log2_of(int n)
     return k;
 }
 
-/* bytes kept for a part's mask before its parametrization is known */
-static size_t mask_reserve(int holes, size_t share)
+/* At most this share of a part's bytes goes to its mask when a coarser
+ * mask keeps the part's surface and holes: each grid coarser halves what
+ * the mask costs, and moves its boundary by a sample of the finer grid */
+#define MASK_SHARE 0.03
+
+/* the (2^m+1)^2 samples of the n x n image xyz every 2^(k-m)-th */
+static float *subsample(const float *xyz, int n, int m)
 {
-    size_t r = holes ? 24 + 40 * (size_t)holes : 0, cap = share / 5;
-    return r < cap ? r : cap;
+    int w = (1 << m) + 1, s = (n - 1) / (w - 1);
+    float *c = malloc(sizeof(float) * 3 * (size_t)w * w);
+    for (int y = 0; c && y < w; y++)
+        for (int x = 0; x < w; x++)
+            memcpy(c + 3 * ((size_t)y * w + x), xyz + 3 * ((size_t)y * s * n + (size_t)x * s),
+                   3 * sizeof(float));
+    return c;
 }
 
-/* One part, coded into *stream as a version 3 stream under `budget`, its
- * mask into *mask (NULL without holes). */
-static int code_part(const sgi_mesh_part *p, const sgi_mesh_settings *s, size_t budget,
-                     sgi_part_report *r, uint8_t **stream, size_t *len, uint8_t **mask,
-                     size_t *mask_len, char *err, size_t errlen)
+/* the n x n hole samples a decoder stamps from the (2^m+1)^2 mask hole:
+ * within half a mask spacing of a hole (docs/FORMAT.md, 6.2) */
+static void stamp(const uint8_t *hole, int m, uint8_t *full, int n)
+{
+    int w = (1 << m) + 1, s = (n - 1) / (w - 1), h = s / 2;
+    memset(full, 0, (size_t)n * n);
+    for (int j = 0; j < w; j++)
+        for (int i = 0; i < w; i++)
+            if (hole[(size_t)j * w + i])
+                for (int y = j * s - h; y <= j * s + h; y++)
+                    for (int x = i * s - h; x <= i * s + h; x++)
+                        if (x >= 0 && y >= 0 && x < n && y < n)
+                            full[(size_t)y * n + x] = 1;
+}
+
+/* The mask of the (2^m+1)^2 grid for image xyz (n x n), coded (NULL when
+ * out of memory), *len its bytes; *ok when the n x n image's surface,
+ * stamped with it, is one piece with its loops (in *loops). */
+static uint8_t *mask_at(const sgi_mesh_part *p, const float *xyz, int n, int m, size_t *len,
+                        int *loops, int *ok)
+{
+    int w = (1 << m) + 1, pieces = 0;
+    float *c = w == n ? NULL : subsample(xyz, n, m);
+    uint8_t *hole = malloc((size_t)w * w), *full = w == n ? NULL : malloc((size_t)n * n);
+    uint8_t *mask = NULL;
+    sgi_hole_mask_stats hs;
+    *ok = 0;
+    if (hole && (w == n || (c && full)) && sgi_hole_mask(p, c ? c : xyz, w, hole, &hs) == 0 &&
+        (mask = sgi_mask_encode(hole, (unsigned)m, len)) != NULL) {
+        *loops = hs.holes;
+        *ok = w == n;
+        if (w != n) {
+            stamp(hole, m, full, n);
+            *ok = sgi_grid_surface_counts(full, n, loops, &pieces) == 0 && pieces == 1 &&
+                  *loops == hs.holes;
+        }
+    }
+    free(c);
+    free(hole);
+    free(full);
+    return mask;
+}
+
+/* A part's mask for its image xyz (n x n) and a share of `share` bytes,
+ * coded (NULL when out of memory): the finest grid whose mask takes at
+ * most MASK_SHARE of it, down to a quarter of the image's, or the coarsest
+ * of those that keeps the surface whole.  *m its grid, *len its bytes,
+ * *loops the boundary loops left. */
+static uint8_t *part_mask(const sgi_mesh_part *p, const float *xyz, int n, size_t share, int *m,
+                          size_t *len, int *loops)
+{
+    int k = log2_of(n), ok;
+    *m = k;
+    uint8_t *best = mask_at(p, xyz, n, k, len, loops, &ok);
+    for (int c = k - 1; best && c >= k - 2 && c >= 6 && *len > MASK_SHARE * share; c--) {
+        size_t l;
+        int lp;
+        uint8_t *t = mask_at(p, xyz, n, c, &l, &lp, &ok);
+        if (!t)
+            break;
+        if (!ok || l >= *len) {
+            free(t);
+            continue;
+        }
+        free(best);
+        best = t, *m = c, *len = l, *loops = lp;
+    }
+    return best;
+}
+
+typedef struct {
+    const sgi_mesh_part *p;
+    size_t share;
+} side_ctx;
+
+/* what a candidate's part stream holds beside its version 3 stream: the
+ * part fields and, with holes, the mask its image asks for */
+static long side_bytes(void *ctx, const float *xyz, int n)
+{
+    const side_ctx *sc = ctx;
+    size_t len = 0;
+    int loops, m;
+    if (sc->p->holes) {
+        uint8_t *mask = part_mask(sc->p, xyz, n, sc->share, &m, &len, &loops);
+        if (!mask)
+            return -1;
+        free(mask);
+        if (len > SGI_MAX_MASK_BYTES)
+            return LONG_MAX / 2; /* past what a decoder keeps: no budget holds it */
+    }
+    return (long)sgi_part_overhead(len);
+}
+
+/* Part i of np as a version 4 part stream within its share: each
+ * candidate coded to the share less its own mask (sgi_side_data). */
+static uint8_t *encode_part(const sgi_mesh_part *p, int i, int np, const sgi_mesh_settings *s,
+                            sgi_part_report *r, size_t *len, char *err, size_t errlen)
 {
     sgi_gim_options go = s->gim;
     sgi_encode_params cp = s->code;
     go.size = r->grid;
-    cp.max_bytes = budget;
+    cp.max_bytes = r->share;
+    side_ctx sc = {p, r->share};
+    sgi_side_data side = {side_bytes, &sc};
     sgi_mesh_stream ms;
+    char why[256];
     if (sgi_encode_mesh(&p->mesh, &go, &cp, s->params, s->nparams, s->limb, s->rotations,
-                        s->passes, &ms, err, errlen) < 0)
-        return -1;
-    const sgi_candidate *c = &ms.cand[ms.kept];
-    r->psnr = sgi_reprojection_psnr(&c->rp);
-    *mask = NULL;
-    *mask_len = 0;
-    r->loops = 0;
-    int rc = 0;
-    if (p->holes) {
-        size_t nn = (size_t)go.size * go.size;
-        uint8_t *hole = malloc(nn);
-        sgi_hole_mask_stats hs;
-        rc = hole && sgi_hole_mask(p, ms.xyz, go.size, hole, &hs) == 0 ? 0 : -1;
-        if (rc == 0 && !(*mask = sgi_mask_encode(hole, (unsigned)log2_of(go.size), mask_len)))
-            rc = -1;
-        r->loops = hs.holes;
-        free(hole);
-        if (rc < 0)
-            snprintf(err, errlen, "out of memory");
+                        s->passes, &side, &ms, why, sizeof why) < 0) {
+        snprintf(err, errlen, "part %d of %d: %s", i + 1, np, why);
+        return NULL;
     }
-    *stream = ms.stream;
-    *len = ms.len;
-    ms.stream = NULL;
+    r->psnr = sgi_reprojection_psnr(&ms.cand[ms.kept].rp);
+    size_t mask_len = 0;
+    int m = 0;
+    uint8_t *mask = p->holes ? part_mask(p, ms.xyz, go.size, r->share, &m, &mask_len, &r->loops)
+                             : NULL;
+    uint8_t *out = NULL;
+    r->mask_grid = mask ? (1 << m) + 1 : 0;
+    if (!p->holes || mask)
+        out = sgi_write_part(ms.stream, ms.len, (unsigned)i, (unsigned)np, mask ? (unsigned)m : 0,
+                             mask, mask_len, len);
+    if (!out)
+        snprintf(err, errlen, "part %d of %d: out of memory", i + 1, np);
+    r->mask_bytes = mask_len;
+    r->bytes = out ? *len : 0;
+    free(mask);
     sgi_mesh_stream_free(&ms);
-    return rc;
-}
-
-/* Part i as a version 4 part stream within `share`: coded once with room
- * kept for the mask, again if the mask needs more. */
-static uint8_t *encode_part(const sgi_mesh_part *p, int i, int np, const sgi_mesh_settings *s,
-                            sgi_part_report *r, size_t *len, char *err, size_t errlen)
-{
-    size_t reserve = mask_reserve(p->holes, r->share);
-    for (int attempt = 0; attempt < 2; attempt++) {
-        uint8_t *v3, *mask;
-        size_t v3_len, mask_len;
-        size_t fixed = sgi_part_overhead(0) + reserve;
-        if (r->share < fixed + SGI_PART_MIN_BYTES / 2) {
-            snprintf(err, errlen, "part %d of %d: its share, %zu bytes, cannot hold its mask", i + 1,
-                     np, r->share);
-            return NULL;
-        }
-        if (code_part(p, s, r->share - fixed, r, &v3, &v3_len, &mask, &mask_len, err, errlen) < 0)
-            return NULL;
-        uint8_t *out = NULL;
-        if (mask_len > SGI_MAX_MASK_BYTES)
-            snprintf(err, errlen, "part %d of %d: its hole mask takes %zu bytes, past the %d a "
-                     "decoder keeps", i + 1, np, mask_len, SGI_MAX_MASK_BYTES);
-        else if (v3_len + sgi_part_overhead(mask_len) <= r->share || attempt == 1)
-            out = sgi_write_part(v3, v3_len, (unsigned)i, (unsigned)np,
-                                 mask ? (unsigned)log2_of(r->grid) : 0, mask, mask_len, len);
-        free(v3);
-        free(mask);
-        if (out) {
-            r->mask_bytes = mask_len;
-            r->bytes = *len;
-            return out;
-        }
-        if (mask_len > SGI_MAX_MASK_BYTES)
-            return NULL;
-        reserve = mask_len + 8; /* the mask measured: code the part again with room for it */
-    }
-    snprintf(err, errlen, "part %d of %d: out of memory", i + 1, np);
-    return NULL;
+    return out;
 }
 
 int sgi_encode_parts(const sgi_mesh_part *parts, int np, const sgi_mesh_settings *s,

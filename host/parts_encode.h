@@ -36,6 +36,7 @@ typedef struct {
     size_t share;      /* its share of the budget */
     size_t bytes;      /* its part stream, mask and all */
     size_t mask_bytes; /* the mask's */
+    int mask_grid;     /* its samples per side */
     int loops;         /* boundary loops of its grid once masked */
     double psnr;       /* its stream against its closed mesh, as the encoder measured it */
 } sgi_part_report;

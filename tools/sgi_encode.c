@@ -238,7 +238,7 @@ static int from_closed(const options *o, const sgi_trimesh *m, double read_s, gi
     go.param.progress_ctx = &sp;
     sgi_mesh_stream ms;
     int rc = sgi_encode_mesh(m, &go, &o->code, o->params, o->nparams, o->use_limb ? &o->limb : NULL,
-                             o->rotations, o->passes, &ms, err, errlen);
+                             o->rotations, o->passes, NULL, &ms, err, errlen);
     if (rc == 0 && ms.limbed) {
         fprintf(stderr,
                 "sgi-encode: the sphere fits this shape badly (stretch efficiency %.3f, under "
@@ -294,8 +294,8 @@ static int from_parts(const options *o, const sgi_mesh_part *parts, int np, uint
         const sgi_part_report *r = &rep[i];
         fprintf(stderr, "sgi-encode: part %d: %zu bytes of %zu", i + 1, r->bytes, r->share);
         if (r->holes)
-            fprintf(stderr, ", its mask %zu bytes, %d boundary loop%s", r->mask_bytes, r->loops,
-                    r->loops == 1 ? "" : "s");
+            fprintf(stderr, ", its mask %zu bytes (%dx%d), %d boundary loop%s", r->mask_bytes,
+                    r->mask_grid, r->mask_grid, r->loops, r->loops == 1 ? "" : "s");
         fprintf(stderr, "; %.2f dB against its closed mesh\n", r->psnr);
         if (r->holes && r->loops != r->holes)
             fprintf(stderr, "sgi-encode: part %d: note: its decode has %d boundary loops where "
