@@ -60,7 +60,7 @@ TESTS := test_rc test_wavelet test_decoder test_parts test_codec test_mesh test_
 # keep the objects the pattern rules chain through
 .SECONDARY:
 
-.PHONY: all deps deps-bench install-debs demo device-demo test usb-test qemu-test check sanitize fuzz fuzz-replay arm bench bench-limbs creatures install clean help meshes mutate mutate-gen layers
+.PHONY: all deps deps-bench install-debs demo device-demo test usb-test qemu-test check sanitize fuzz fuzz-replay arm bench bench-limbs bench-holes creatures install clean help meshes mutate mutate-gen layers
 all: $(addprefix $(BIN)/,$(TOOLS)) $(LIB)/libsgidec.a
 
 help:
@@ -71,6 +71,7 @@ help:
 	@echo "make test      every test: unit, codec, USB device path, sanitizers, Cortex-M, fuzz replay"
 	@echo "make bench     benchmarks (results in BENCHMARKS.md)"
 	@echo "make bench-limbs  sgi against the peer on shapes with long limbs"
+	@echo "make bench-holes  shapes with holes and of several parts: what sgi takes, their decodes, the peer"
 	@echo "make creatures the limbed test shapes (sgi-creature) into meshes/"
 	@echo "make mutate    plant each bug of tests/mutations.txt and check a test catches it"
 	@echo "make mutate-gen  the same for mutants a program writes (MUTGEN_SEED=1), docs/TESTING.md"
@@ -288,6 +289,7 @@ bench: all $(BIN)/bench_decode | deps-bench meshes
 	@sh tools/bench_meshes.sh $(BIN) meshes docs $(BENCH_MESHES)
 	@echo
 	@$(MAKE) --no-print-directory bench-limbs
+	@$(MAKE) --no-print-directory bench-holes
 
 # Shapes with long limbs: CGAL's and sgi-creature's, the creatures of
 # CREATURES_HELDOUT never tuned on and reported apart (each new creature
@@ -302,6 +304,11 @@ creatures: $(CREATURES)
 bench-limbs: all $(CREATURES) | deps-bench meshes
 	@sh tools/bench_limbs.sh $(BIN) meshes docs $(LIMB_MESHES) $(CREATURES_TUNED:%=creature-%) \
 	  -- $(CREATURES_HELDOUT:%=creature-%)
+
+# shapes with holes and of several parts (BENCHMARKS.md, "Holes and parts")
+HOLE_PEERS ?= mannequin-devil ChineseDragon-10kv lion-head
+bench-holes: all | deps-bench meshes
+	@sh tools/bench_holes.sh $(BIN) meshes $(HOLE_PEERS)
 
 $(BIN)/bench_decode: $(OBJ)/tools/bench_decode.o $(HOST_LIBS)
 	@mkdir -p $(BIN)

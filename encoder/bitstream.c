@@ -128,10 +128,11 @@ static uint8_t *put_layer(uint8_t *w, const sgi_packet *pk, const sgi_layout *lo
     *w++ = (uint8_t)(first << 4 | last);
     for (int p = first; p <= last; p++)
         w = put_leb(w, to[p] - from[p]);
-    for (int p = first; p <= last; p++) {
-        memcpy(w, pk[p].bytes + from[p], to[p] - from[p]);
-        w += to[p] - from[p];
-    }
+    for (int p = first; p <= last; p++)
+        if (to[p] > from[p]) { /* a packet of no bytes may have no buffer */
+            memcpy(w, pk[p].bytes + from[p], to[p] - from[p]);
+            w += to[p] - from[p];
+        }
     return w;
 }
 
@@ -178,7 +179,8 @@ uint8_t *sgi_write_part(const uint8_t *v3, size_t len, unsigned part, unsigned p
     w = put_leb(put_leb(w + planes, in.payload_bytes), mask_len);
     sgi_put16(w, sgi_crc32(0, out, (size_t)(w - out)) & 0xFFFFu);
     w += SGI_HDR_CHECK_SIZE;
-    memcpy(w, mask, mask_len);
+    if (mask_len)
+        memcpy(w, mask, mask_len);
     memcpy(w + mask_len, v3 + in.header_bytes, in.payload_bytes);
     sgi_put32(out + SGI_HDR_CRC, sgi_crc32(0, out, total));
     *out_len = total;

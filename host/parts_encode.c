@@ -47,21 +47,11 @@ static int log2_of(int n)
 }
 
 /* At most this share of a part's bytes goes to its mask when a coarser
- * mask keeps the part's surface and holes: each grid coarser halves what
- * the mask costs, and moves its boundary by a sample of the finer grid */
+ * mask keeps the part's surface and holes: each grid coarser about halves
+ * what the mask costs, and moves its boundary by a sample of the finer
+ * grid (3%: mannequin-devil at 3000 B 69.89 dB with its 513 x 513 mask of
+ * 99 bytes, 70.46 with the 257 x 257 one of 50; lion 69.04 -> 69.46) */
 #define MASK_SHARE 0.03
-
-/* the (2^m+1)^2 samples of the n x n image xyz every 2^(k-m)-th */
-static float *subsample(const float *xyz, int n, int m)
-{
-    int w = (1 << m) + 1, s = (n - 1) / (w - 1);
-    float *c = malloc(sizeof(float) * 3 * (size_t)w * w);
-    for (int y = 0; c && y < w; y++)
-        for (int x = 0; x < w; x++)
-            memcpy(c + 3 * ((size_t)y * w + x), xyz + 3 * ((size_t)y * s * n + (size_t)x * s),
-                   3 * sizeof(float));
-    return c;
-}
 
 /* the n x n hole samples a decoder stamps from the (2^m+1)^2 mask hole:
  * within half a mask spacing of a hole (docs/FORMAT.md, 6.2) */
@@ -78,58 +68,61 @@ static void stamp(const uint8_t *hole, int m, uint8_t *full, int n)
                             full[(size_t)y * n + x] = 1;
 }
 
-/* The mask of the (2^m+1)^2 grid for image xyz (n x n), coded (NULL when
- * out of memory), *len its bytes; *ok when the n x n image's surface,
- * stamped with it, is one piece with its loops (in *loops). */
-static uint8_t *mask_at(const sgi_mesh_part *p, const float *xyz, int n, int m, size_t *len,
-                        int *loops, int *ok)
+/* The (2^m+1)^2 mask whose stamp comes nearest the n x n hole samples
+ * `full`: a mask sample is a hole when most of the samples it stamps are,
+ * so that the stamp's boundary errs by half a mask spacing either way. */
+static void coarsen(const uint8_t *full, int n, int m, uint8_t *hole)
 {
-    int w = (1 << m) + 1, pieces = 0;
-    float *c = w == n ? NULL : subsample(xyz, n, m);
-    uint8_t *hole = malloc((size_t)w * w), *full = w == n ? NULL : malloc((size_t)n * n);
-    uint8_t *mask = NULL;
-    sgi_hole_mask_stats hs;
-    *ok = 0;
-    if (hole && (w == n || (c && full)) && sgi_hole_mask(p, c ? c : xyz, w, hole, &hs) == 0 &&
-        (mask = sgi_mask_encode(hole, (unsigned)m, len)) != NULL) {
-        *loops = hs.holes;
-        *ok = w == n;
-        if (w != n) {
-            stamp(hole, m, full, n);
-            *ok = sgi_grid_surface_counts(full, n, loops, &pieces) == 0 && pieces == 1 &&
-                  *loops == hs.holes;
+    int w = (1 << m) + 1, s = (n - 1) / (w - 1), h = s / 2;
+    for (int j = 0; j < w; j++)
+        for (int i = 0; i < w; i++) {
+            int in = 0, all = 0;
+            for (int y = j * s - h; y <= j * s + h; y++)
+                for (int x = i * s - h; x <= i * s + h; x++)
+                    if (x >= 0 && y >= 0 && x < n && y < n)
+                        all++, in += full[(size_t)y * n + x];
+            hole[(size_t)j * w + i] = 2 * in > all;
         }
-    }
-    free(c);
-    free(hole);
-    free(full);
-    return mask;
 }
 
 /* A part's mask for its image xyz (n x n) and a share of `share` bytes,
- * coded (NULL when out of memory): the finest grid whose mask takes at
- * most MASK_SHARE of it, down to a quarter of the image's, or the coarsest
- * of those that keeps the surface whole.  *m its grid, *len its bytes,
- * *loops the boundary loops left. */
+ * coded (NULL when out of memory): on the image's grid, or on the finest
+ * coarser one (down to a quarter of it) whose mask takes at most
+ * MASK_SHARE of the share and, stamped, leaves the surface in one piece
+ * with the same holes.  *m its grid, *len its bytes, *loops the boundary
+ * loops left. */
 static uint8_t *part_mask(const sgi_mesh_part *p, const float *xyz, int n, size_t share, int *m,
                           size_t *len, int *loops)
 {
-    int k = log2_of(n), ok;
+    int k = log2_of(n);
+    size_t nn = (size_t)n * n;
+    uint8_t *full = malloc(nn), *stamped = malloc(nn), *hole = malloc(nn), *best = NULL;
+    sgi_hole_mask_stats hs = {0, 0};
+    if (full && stamped && hole && sgi_hole_mask(p, xyz, n, full, &hs) == 0)
+        best = sgi_mask_encode(full, (unsigned)k, len);
     *m = k;
-    uint8_t *best = mask_at(p, xyz, n, k, len, loops, &ok);
-    for (int c = k - 1; best && c >= k - 2 && c >= 6 && *len > MASK_SHARE * share; c--) {
+    *loops = hs.holes;
+    for (int c = k - 1; best && c >= k - 2 && c >= SGI_MIN_MASK_LOG2 && *len > MASK_SHARE * share;
+         c--) {
+        int lp, pieces;
         size_t l;
-        int lp;
-        uint8_t *t = mask_at(p, xyz, n, c, &l, &lp, &ok);
+        coarsen(full, n, c, hole);
+        stamp(hole, c, stamped, n);
+        if (sgi_grid_surface_counts(stamped, n, &lp, &pieces) < 0 || pieces != 1 || lp != hs.holes)
+            continue;
+        uint8_t *t = sgi_mask_encode(hole, (unsigned)c, &l);
         if (!t)
             break;
-        if (!ok || l >= *len) {
+        if (l >= *len) {
             free(t);
             continue;
         }
         free(best);
         best = t, *m = c, *len = l, *loops = lp;
     }
+    free(full);
+    free(stamped);
+    free(hole);
     return best;
 }
 

@@ -252,7 +252,10 @@ static int place_near(const embed *e, const int *ring, int n, int at, double *x)
                            (pa[2] - p1[2]) * (pa[2] - p1[2])),
                       sqrt((pb[0] - p1[0]) * (pb[0] - p1[0]) + (pb[1] - p1[1]) * (pb[1] - p1[1]) +
                            (pb[2] - p1[2]) * (pb[2] - p1[2])));
-    for (double t = 0.25 * len; t > 1e-9 * len; t *= 0.5) {
+    /* down to 1e-15 of the edge: a neighbouring face squeezed to an
+     * orientation of 1e-9 (small patched parts of boeing, mushroom) leaves a
+     * wedge that thin */
+    for (double t = 0.25 * len; t > 1e-15 * len; t *= 0.5) {
         for (int k = 0; k < 3; k++)
             c[k] = p1[k] + t * d[k];
         sg_normalize(c);
