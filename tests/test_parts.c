@@ -293,6 +293,38 @@ static void mask_finds_the_hole(void **state)
     sgi_trimesh_free(&m);
 }
 
+/* A decoded image with holes keeps the mesh's orientation: a sphere's
+ * faces, a few samples in a hole, all face outward, and the hole's
+ * triangles and samples are gone. */
+static void holed_decode_outward(void **state)
+{
+    (void)state;
+    gim g = th_shape(GIM_SPHERE, 33);
+    const int holes[3] = {5 * 33 + 7, 20 * 33 + 11, 16 * 33 + 16};
+    for (int i = 0; i < 3; i++)
+        g.xyz[3 * holes[i]] = g.xyz[3 * holes[i] + 1] = g.xyz[3 * holes[i] + 2] = NAN;
+    gim_mesh whole, holed;
+    gim g2 = th_shape(GIM_SPHERE, 33);
+    assert_int_equal(gim_to_mesh(&g2, &whole), 0);
+    assert_int_equal(gim_to_mesh(&g, &holed), 0);
+    assert_int_equal(holed.nv, whole.nv - 3);
+    /* two samples of six triangles, the pole at the centre of four */
+    assert_int_equal(holed.nf, whole.nf - 6 - 6 - 4);
+    for (int f = 0; f < holed.nf; f++) {
+        const float *a = holed.v + 3 * holed.f[3 * f], *b = holed.v + 3 * holed.f[3 * f + 1],
+                    *c = holed.v + 3 * holed.f[3 * f + 2];
+        double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+        double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+        assert_true(n[0] * (a[0] + b[0] + c[0]) + n[1] * (a[1] + b[1] + c[1]) + n[2] * (a[2] + b[2] + c[2]) > 0);
+        for (int k = 0; k < 9; k++)
+            assert_false(isnan(holed.v[3 * holed.f[3 * f + k / 3] + k % 3]));
+    }
+    gim_mesh_free(&whole);
+    gim_mesh_free(&holed);
+    gim_free(&g);
+    gim_free(&g2);
+}
+
 /* ---- part streams ------------------------------------------------------ */
 
 static uint8_t *v3;
@@ -563,6 +595,7 @@ int main(void)
         cmocka_unit_test(refused_precisely),
         cmocka_unit_test(grid_counts),
         cmocka_unit_test(mask_finds_the_hole),
+        cmocka_unit_test(holed_decode_outward),
     };
     const struct CMUnitTest streams[] = {
         cmocka_unit_test(plain_part_decodes_as_v3),

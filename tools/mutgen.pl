@@ -24,11 +24,11 @@ use warnings;
 # part => [files (globs), suites]
 my @PARTS = (
     [decoder  => 'decoder/*.c decoder/*.h decoder/shared/*.c decoder/shared/*.h',
-                 'unit:test_rc unit:test_wavelet unit:test_decoder pinned unit:test_codec'],
+                 'unit:test_rc unit:test_wavelet unit:test_decoder unit:test_parts pinned unit:test_codec'],
     [encoder  => 'encoder/*.c encoder/param/*.c encoder/remesh/*.c encoder/mesh/*.cc',
-                 'unit:test_mesh_input unit:test_mesh unit:test_wavelet robust unit:test_codec unit:test_param cli'],
+                 'unit:test_mesh_input unit:test_mesh unit:test_parts unit:test_wavelet robust unit:test_codec unit:test_param cli'],
     [host     => 'host/*.c',
-                 'unit:test_cli unit:test_mesh unit:test_metric unit:test_creature robust unit:test_codec unit:test_param cli'],
+                 'unit:test_cli unit:test_mesh unit:test_parts unit:test_metric unit:test_creature robust unit:test_codec unit:test_param cli'],
     [tools    => 'tools/sgi_*.c',
                  'robust cli'],
     [firmware => 'firmware_demo/*.c firmware_demo/qemu/*.c',
