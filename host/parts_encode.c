@@ -52,6 +52,9 @@ static int log2_of(int n)
  * grid (3%: mannequin-devil at 3000 B 69.89 dB with its 513 x 513 mask of
  * 99 bytes, 70.46 with the 257 x 257 one of 50; lion 69.04 -> 69.46) */
 #define MASK_SHARE 0.03
+/* the bytes a part stream needs beside its mask: part fields, header,
+ * layer table and the coarsest levels */
+#define MASK_STARVED 80
 
 /* the n x n hole samples a decoder stamps from the (2^m+1)^2 mask hole:
  * within half a mask spacing of a hole (docs/FORMAT.md, 6.2) */
@@ -102,8 +105,13 @@ static uint8_t *part_mask(const sgi_mesh_part *p, const float *xyz, int n, size_
         best = sgi_mask_encode(full, (unsigned)k, len);
     *m = k;
     *loops = hs.holes;
-    for (int c = k - 1; best && c >= k - 2 && c >= SGI_MIN_MASK_LOG2 && *len > MASK_SHARE * share;
-         c--) {
+    /* coarser while the mask takes more than its share of the bytes, down
+     * to a quarter of the grid, or further while it leaves too few for the
+     * coarsest levels (a small part's) */
+    for (int c = k - 1; best && c >= SGI_MIN_MASK_LOG2; c--) {
+        int starved = *len + MASK_STARVED > share;
+        if (!starved && (c < k - 2 || *len <= MASK_SHARE * share))
+            break;
         int lp, pieces;
         size_t l;
         coarsen(full, n, c, hole);
@@ -149,11 +157,27 @@ static long side_bytes(void *ctx, const float *xyz, int n)
     return (long)sgi_part_overhead(len);
 }
 
-/* Part i of np as a version 4 part stream within its share: each
- * candidate coded to the share less its own mask (sgi_side_data). */
-static uint8_t *encode_part(const sgi_mesh_part *p, int i, int np, const sgi_mesh_settings *s,
-                            sgi_part_report *r, size_t *len, char *err, size_t errlen)
+/* the least a part stream of a candidate needs: its mask and part fields,
+ * a header and the coarsest levels (0 when no candidate got so far) */
+static size_t least_share(const sgi_mesh_stream *ms)
 {
+    size_t least = 0;
+    for (int c = 0; c < ms->count; c++)
+        if (ms->cand[c].side_bytes > 0 &&
+            (least == 0 || (size_t)ms->cand[c].side_bytes + MASK_STARVED < least))
+            least = (size_t)ms->cand[c].side_bytes + MASK_STARVED;
+    return least;
+}
+
+/* Part i of np as a version 4 part stream within its share: each
+ * candidate coded to the share less its own mask (sgi_side_data).  When
+ * the share cannot hold a candidate's mask and coarsest levels, *need says
+ * how much would. */
+static uint8_t *encode_part(const sgi_mesh_part *p, int i, int np, const sgi_mesh_settings *s,
+                            sgi_part_report *r, size_t *len, size_t *need, char *err,
+                            size_t errlen)
+{
+    *need = 0;
     sgi_gim_options go = s->gim;
     sgi_encode_params cp = s->code;
     go.size = r->grid;
@@ -164,7 +188,16 @@ static uint8_t *encode_part(const sgi_mesh_part *p, int i, int np, const sgi_mes
     char why[256];
     if (sgi_encode_mesh(&p->mesh, &go, &cp, s->params, s->nparams, s->limb, s->rotations,
                         s->passes, &side, &ms, why, sizeof why) < 0) {
-        snprintf(err, errlen, "part %d of %d: %s", i + 1, np, why);
+        size_t least = least_share(&ms);
+        if (least > r->share) {
+            *need = least;
+            snprintf(err, errlen, "part %d of %d (%d faces, %d hole(s)): its mask and coarsest levels "
+                     "need %zu bytes, past what the budget leaves it; more --bytes", i + 1, np,
+                     p->nf_own, p->holes, least);
+        } else {
+            snprintf(err, errlen, "part %d of %d: %s", i + 1, np, why);
+        }
+        sgi_mesh_stream_free(&ms);
         return NULL;
     }
     r->psnr = sgi_reprojection_psnr(&ms.cand[ms.kept].rp);
@@ -214,11 +247,21 @@ int sgi_encode_parts(const sgi_mesh_part *parts, int np, const sgi_mesh_settings
         if (i == np - 1)
             given = budget;
         r->share = given - used; /* with what the parts before left */
+        size_t room = budget - used - (size_t)(np - 1 - i) * floor; /* the floors of those after */
+        if (r->share > room)
+            r->share = room;
         r->grid = part_grid(r->faces, r->share, s->gim.size);
         fprintf(stderr, "sgi-encode: part %d of %d: %d faces, %d hole%s; %zu bytes, %dx%d\n",
                 i + 1, np, r->faces, r->holes, r->holes == 1 ? "" : "s", r->share, r->grid, r->grid);
-        size_t plen;
-        uint8_t *ps = encode_part(&parts[i], i, np, s, r, &plen, err, errlen);
+        size_t plen, need;
+        uint8_t *ps = encode_part(&parts[i], i, np, s, r, &plen, &need, err, errlen);
+        /* a part whose mask its share cannot hold takes what it needs from
+         * the parts after it, while they keep their floor */
+        if (!ps && need && used + need + (size_t)(np - 1 - i) * floor <= budget) {
+            r->share = need;
+            given = used + need;
+            ps = encode_part(&parts[i], i, np, s, r, &plen, &need, err, errlen);
+        }
         uint8_t *grown = ps ? realloc(file, used + plen) : NULL;
         if (!grown) {
             if (ps)

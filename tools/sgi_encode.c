@@ -1,5 +1,5 @@
-/* sgi-encode - compresses a closed genus-0 mesh, or a geometry image, into
- * an .sgi stream. */
+/* sgi-encode - compresses a mesh (its parts genus 0, closed or with
+ * holes), or a geometry image, into an .sgi stream. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -19,9 +19,13 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: sgi-encode IN -o OUT.sgi [--bytes N] [options]\n"
-            "Compresses a closed genus-0 mesh (OFF, OBJ, PLY, STL) or a spherical geometry\n"
-            "image (PFM, 2^k+1 square) with 9/7 wavelets on the flat octahedron or\n"
-            "lifted Butterfly spherical wavelets on the regular one.\n"
+            "Compresses a mesh (OFF, OBJ, PLY, STL) whose parts are each genus 0, closed or\n"
+            "with holes, or a spherical geometry image (PFM, 2^k+1 square), with 9/7\n"
+            "wavelets on the flat octahedron or lifted Butterfly spherical wavelets on the\n"
+            "regular one.  A shape of several parts or with holes is a file of parts, one\n"
+            "geometry image each, the budget shared by area, each hole closed for the\n"
+            "parametrization and kept in a mask (the options apply to every part; --size\n"
+            "is the largest grid a part gets, a small part gets less).\n"
             "  -o FILE             output stream (never one of the inputs)\n"
             "  --size N            geometry image samples per side, 2^k+1 from 65 to 1025\n"
             "                      (default 513; meshes only)\n"
