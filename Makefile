@@ -2,37 +2,35 @@
 # `make help` lists the targets.
 
 PREFIX ?= /usr/local
-BUILD  := build
+BUILD  ?= build
 OBJ    := $(BUILD)/obj
 LIB    := $(BUILD)/lib
 BIN    := $(BUILD)/bin
 
-CC      ?= cc
-CLANG   ?= clang
-OPT     ?= -O2
+# The user's tools and flags are honoured: CC, CXX, AR, CFLAGS, CXXFLAGS,
+# CPPFLAGS, LDFLAGS (CFLAGS and CXXFLAGS hold the optimization; the
+# language standard, warnings and include paths are the project's).
+CFLAGS   ?= -O2
+CXXFLAGS ?= -O2
+CLANG    ?= clang
+PKG_CONFIG ?= pkg-config
 WARN    := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wno-unused-parameter
 SAN     ?=
-CXX     ?= g++
 LDLIBS_HOST := -lOpenMeshTools -lOpenMeshCore -lpng -lstdc++ -lm -lpthread
 
 # What each part may include (docs/DESIGN.md has the map; tests/check_layers.sh
 # refuses an include that crosses it):
 #   decoder, firmware: include/ and their own folders only
-#   encoder: include/, decoder/shared/ (what both sides share), its own
-#     folders, and host/timer.h
+#   encoder: include/, decoder/shared/ (what both sides share), its own folders
 #   host library: include/, the encoder's API and mesh layer, itself
 #   tools and tests: everything they need
 INC_DEC  := -Iinclude
-INC_ENC  := -Iinclude -Idecoder/shared -Iencoder -Iencoder/mesh -Iencoder/param -Iencoder/remesh -Ihost
+INC_ENC  := -Iinclude -Idecoder/shared -Iencoder -Iencoder/mesh -Iencoder/param -Iencoder/remesh
 INC_HOST := -Iinclude -Ihost -Iencoder -Iencoder/mesh -Iencoder/param -Iencoder/remesh
 INC_FW   := -Iinclude -Ifirmware_demo
 INC_TOOL := $(INC_HOST) -Idecoder/shared -Itools/flash -Itools/usb_emu -Ifirmware_demo
 INC_TEST := $(INC_TOOL) -I. -Idecoder/shared
-HOST_STD := -std=c11 -D_POSIX_C_SOURCE=200809L $(OPT) $(WARN) $(SAN)
-CFLAGS_DEC := -std=c99 $(OPT) $(WARN) -Wpedantic $(INC_DEC) $(SAN)
-# the mesh layer without assertions: in OpenMesh's headers each property
-# access asserts a comparison of type names (encoder/mesh/pm.cc)
-CXXFLAGS_MESH := -std=c++17 $(OPT) -DNDEBUG -Wall -Wextra -Wno-maybe-uninitialized -Iencoder/mesh $(SAN)
+HOST_STD := -std=c11 -D_POSIX_C_SOURCE=200809L
 
 # ---- Debian packages the build and the tests need ------------------------
 DEB_BUILD := build-essential pkg-config libopenmesh-dev libpng-dev libusb-1.0-0-dev \
@@ -41,6 +39,15 @@ DEB_TEST  := libcmocka-dev clang libclang-rt-14-dev gcc-arm-none-eabi libnewlib-
              qemu-system-arm
 DEB_BENCH := draco gnuplot-nox time meshlab xvfb xauth
 DEB_ALL   := $(DEB_BUILD) $(DEB_TEST)
+
+# ---- what this machine can build --------------------------------------------
+# The decoder library needs a C compiler only; the tools need OpenMesh and
+# libpng (and a C++ compiler), sgi-flash libusb, sgi-usb-emu umockdev.
+# `make` builds what it can and names the packages of what it cannot.
+have_pc = $(shell $(PKG_CONFIG) --exists $(1) 2>/dev/null && echo y)
+HAVE_TOOLS := $(and $(call have_pc,openmesh),$(call have_pc,libpng),$(shell command -v $(CXX)))
+HAVE_USB   := $(and $(HAVE_TOOLS),$(call have_pc,libusb-1.0))
+HAVE_EMU   := $(and $(HAVE_TOOLS),$(call have_pc,umockdev-1.0))
 
 DEC_SRC := $(wildcard decoder/*.c decoder/shared/*.c)
 ENC_SRC := $(wildcard encoder/*.c encoder/param/*.c encoder/remesh/*.c)
@@ -53,136 +60,147 @@ ENC_OBJ := $(ENC_SRC:%.c=$(OBJ)/%.o) $(MESH_SRC:%.cc=$(OBJ)/%.o)
 HOST_OBJ := $(HOST_SRC:%.c=$(OBJ)/%.o)
 FW_OBJ := $(FW_HOST_SRC:%.c=$(OBJ)/%.o)
 
-TOOLS := sgi-encode sgi-decode sgi-info sgi-shape sgi-creature sgi-compare sgi-metric sgi-decimate sgi-render \
-         sgi-flash sgi-usb-emu
+MESH_TOOLS := sgi-encode sgi-decode sgi-info sgi-shape sgi-creature sgi-compare sgi-metric sgi-decimate sgi-render
+TOOLS := $(MESH_TOOLS) sgi-flash sgi-usb-emu
 TESTS := test_rc test_wavelet test_decoder test_parts test_codec test_mesh test_mesh_input test_param test_firmware test_metric test_cli test_creature
+
+BUILT := $(LIB)/libsgidec.a \
+         $(if $(HAVE_TOOLS),$(addprefix $(BIN)/,$(MESH_TOOLS))) \
+         $(if $(HAVE_USB),$(BIN)/sgi-flash) $(if $(HAVE_EMU),$(BIN)/sgi-usb-emu)
+NOT_BUILT := $(if $(HAVE_TOOLS),,"the tools (sgi-encode, sgi-decode, sgi-info, ...): libopenmesh-dev libpng-dev g++") \
+             $(if $(HAVE_USB),,"sgi-flash: libusb-1.0-0-dev and the tools' packages") \
+             $(if $(HAVE_EMU),,"sgi-usb-emu: libumockdev-dev umockdev and the tools' packages")
 
 # keep the objects the pattern rules chain through
 .SECONDARY:
 
-.PHONY: all deps deps-bench install-debs demo device-demo test usb-test qemu-test check sanitize fuzz fuzz-replay arm bench bench-limbs bench-holes creatures install clean help meshes mutate mutate-gen layers
-all: $(addprefix $(BIN)/,$(TOOLS)) $(LIB)/libsgidec.a
+.PHONY: all lib deps deps-bench demo device-demo test test-suites usb-test qemu-test check sanitize fuzz \
+        fuzz-replay arm bench bench-limbs bench-holes creatures install clean help meshes mutate mutate-gen \
+        demo-run layers need-check need-arm need-qemu need-fuzz need-bench
+all: $(BUILT)
+	@for s in $(NOT_BUILT); do echo "make: not built, for want of packages (make deps): $$s" >&2; done
+lib: $(LIB)/libsgidec.a
 
 help:
+	@echo "make           build what this machine can: libsgidec.a, and the tools when their packages are here"
+	@echo "make lib       the decoder library alone (a C compiler is all it needs)"
+	@echo "make install   PREFIX=/usr/local DESTDIR=: what was built, the headers, libsgidec.a, sgidec.pc"
 	@echo "make deps      install the Debian packages the build and tests need (as root)"
-	@echo "make           build libraries and tools into build/"
 	@echo "make demo      the main job: encode a default shape, decode it, report size and quality"
 	@echo "make device-demo  the same stream flashed to the emulated USB device and decoded there"
-	@echo "make test      every test: unit, codec, USB device path, sanitizers, Cortex-M, fuzz replay"
-	@echo "make bench     benchmarks (results in BENCHMARKS.md)"
+	@echo "make test      install what the tests need and run every test (the suites below)"
+	@echo "  make layers     no include crosses a layer (docs/DESIGN.md)"
+	@echo "  make check      unit, codec, mesh and CLI tests, pinned decodes, generated tables, install"
+	@echo "  make usb-test   sgi-flash against the emulated USB device (USB_MODES=host qemu)"
+	@echo "  make sanitize   check and usb-test again under ASan and UBSan (build/asan)"
+	@echo "  make arm        the decoder built for a Cortex-M4: no allocator, floats or libm; its size"
+	@echo "  make qemu-test  the firmware and the decoder tests on an emulated Cortex-M4"
+	@echo "  make fuzz-replay  both fuzz corpora replayed, then a short fuzz run of each"
+	@echo "make fuzz      fuzz the decoder and the firmware (FUZZ_SECONDS=60)"
+	@echo "make mutate    plant each bug of tests/mutations.txt and check a test catches it"
+	@echo "make mutate-gen  the same for mutants a program writes (MUTGEN_SEED=1), docs/TESTING.md"
+	@echo "make bench     benchmarks (BENCHMARKS.md; make deps-bench installs the peer's packages)"
 	@echo "make bench-limbs  sgi against the peer on shapes with long limbs"
 	@echo "make bench-holes  shapes with holes and of several parts: what sgi takes, their decodes, the peer"
 	@echo "make creatures the limbed test shapes (sgi-creature) into meshes/"
-	@echo "make mutate    plant each bug of tests/mutations.txt and check a test catches it"
-	@echo "make mutate-gen  the same for mutants a program writes (MUTGEN_SEED=1), docs/TESTING.md"
-	@echo "make fuzz      fuzz the decoder (FUZZ_SECONDS=60)"
-	@echo "make install   PREFIX=/usr/local: tools, headers, libsgidec.a, sgidec.pc"
 	@echo "make meshes    fetch the test meshes (Debian libcgal-demo) into meshes/"
+	@echo "make clean     remove build/"
 
 # Installs only what is missing; quiet when everything is there.
 deps:
-	@$(MAKE) --no-print-directory install-debs PKGS="$(DEB_ALL)"
+	@sh tools/debs.sh install $(DEB_ALL)
 deps-bench: deps
-	@$(MAKE) --no-print-directory install-debs PKGS="$(DEB_BENCH)"
-install-debs:
-	@missing=$$(for p in $(PKGS); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | \
-	  grep -q 'ok installed' || echo $$p; done); \
-	if [ -n "$$missing" ]; then \
-	  echo "installing:$$(echo $$missing)"; \
-	  if [ "$$(id -u)" != 0 ]; then echo "make deps: run as root to install packages" >&2; exit 1; fi; \
-	  export DEBIAN_FRONTEND=noninteractive; \
-	  apt-get update -qq && apt-get install -y -qq --no-install-recommends $$missing >/dev/null; \
-	fi
+	@sh tools/debs.sh install $(DEB_BENCH)
+# the targets that need packages say which when one is missing
+need-check:
+	@sh tools/debs.sh need "make check" $(DEB_BUILD) libcmocka-dev
+need-arm:
+	@sh tools/debs.sh need "the Cortex-M4 build" gcc-arm-none-eabi libnewlib-arm-none-eabi
+need-qemu: need-arm
+	@sh tools/debs.sh need "make qemu-test" qemu-system-arm
+need-fuzz:
+	@sh tools/debs.sh need "the fuzzers" clang libclang-rt-14-dev
+need-bench:
+	@sh tools/debs.sh need "make bench" $(DEB_BENCH)
 
-# one rule per part, each with its own include path
-ALL_H := $(wildcard include/*.h include/*.inc decoder/*.h decoder/shared/*.h encoder/*.h encoder/*/*.h \
-           host/*.h firmware_demo/*.h tools/*/*.h)
-$(OBJ)/decoder/%.o: decoder/%.c $(ALL_H) | deps
-	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_DEC) -c $< -o $@
-$(OBJ)/encoder/%.o: encoder/%.c $(ALL_H) | deps
-	@mkdir -p $(dir $@)
-	$(CC) $(HOST_STD) $(INC_ENC) -c $< -o $@
-$(OBJ)/encoder/%.o: encoder/%.cc encoder/mesh/sgi_mesh.h encoder/mesh/om_mesh.hh | deps
-	@mkdir -p $(dir $@)
-	$(CXX) $(CXXFLAGS_MESH) -c $< -o $@
-$(OBJ)/host/%.o: host/%.c $(ALL_H) | deps
-	@mkdir -p $(dir $@)
-	$(CC) $(HOST_STD) $(INC_HOST) -c $< -o $@
-$(OBJ)/firmware_demo/%.o: firmware_demo/%.c $(ALL_H) | deps
-	@mkdir -p $(dir $@)
-	$(CC) $(HOST_STD) $(INC_FW) -c $< -o $@
-$(OBJ)/tools/%.o: tools/%.c $(ALL_H) | deps
-	@mkdir -p $(dir $@)
-	$(CC) $(HOST_STD) $(INC_TOOL) $(TOOL_CFLAGS) -c $< -o $@
-$(OBJ)/tests/%.o: tests/%.c $(ALL_H) | deps
-	@mkdir -p $(dir $@)
-	$(CC) $(HOST_STD) $(INC_TEST) -c $< -o $@
+# One compile rule for C and one for C++; each part brings its own flags
+# (its include path above), and -MMD -MP lists the headers each object
+# includes, so that touching a header rebuilds only what includes it.
+$(OBJ)/decoder/%.o: PART_FLAGS = -std=c99 -Wpedantic $(INC_DEC)
+$(OBJ)/encoder/%.o: PART_FLAGS = $(HOST_STD) $(INC_ENC)
+$(OBJ)/host/%.o: PART_FLAGS = $(HOST_STD) $(INC_HOST)
+$(OBJ)/firmware_demo/%.o: PART_FLAGS = $(HOST_STD) $(INC_FW)
+$(OBJ)/tools/%.o: PART_FLAGS = $(HOST_STD) $(INC_TOOL) $(TOOL_CFLAGS)
+$(OBJ)/tests/%.o: PART_FLAGS = $(HOST_STD) $(INC_TEST)
+$(OBJ)/%.o: %.c
+	@mkdir -p $(@D)
+	$(CC) $(PART_FLAGS) $(WARN) $(CPPFLAGS) $(CFLAGS) $(SAN) -MMD -MP -c $< -o $@
+# the mesh layer without assertions: in OpenMesh's headers each property
+# access asserts a comparison of type names (encoder/mesh/pm.cc)
+$(OBJ)/%.o: %.cc
+	@mkdir -p $(@D)
+	$(CXX) -std=c++17 -DNDEBUG -Wall -Wextra -Wno-maybe-uninitialized -Iencoder/mesh $(CPPFLAGS) $(CXXFLAGS) \
+	  $(SAN) -MMD -MP -c $< -o $@
+-include $(wildcard $(OBJ)/*/*.d $(OBJ)/*/*/*.d $(OBJ)/*/*/*/*.d)
 
 $(LIB)/libsgidec.a: $(DEC_OBJ)
-	@mkdir -p $(LIB)
-	rm -f $@ && $(AR) rcs $@ $^
 $(LIB)/libsgienc.a: $(ENC_OBJ)
-	@mkdir -p $(LIB)
-	rm -f $@ && $(AR) rcs $@ $^
 $(LIB)/libsgihost.a: $(HOST_OBJ)
-	@mkdir -p $(LIB)
-	rm -f $@ && $(AR) rcs $@ $^
 # the firmware core built for the host: the USB emulator's device and its tests
 $(LIB)/libsgifw.a: $(FW_OBJ)
-	@mkdir -p $(LIB)
+$(LIB)/%.a:
+	@mkdir -p $(@D)
 	rm -f $@ && $(AR) rcs $@ $^
 
 HOST_LIBS := $(LIB)/libsgihost.a $(LIB)/libsgienc.a $(LIB)/libsgidec.a
+# a program: its objects, the libraries, then EXTRA_LIBS and the host's
+LINK = $(CC) $(LDFLAGS) $(SAN) $(filter %.o,$^) $(filter %.a,$^) $(EXTRA_LIBS) $(LDLIBS_HOST) -o $@
 
 $(BIN)/sgi-%: $(OBJ)/tools/sgi_%.o $(HOST_LIBS)
-	@mkdir -p $(BIN)
-	$(CC) $(SAN) $< $(HOST_LIBS) $(LDLIBS_HOST) -o $@
+	@mkdir -p $(@D)
+	$(LINK)
+# the program that computed include/sgi_step_table*.inc (run_tests.sh checks
+# that it still computes them), and the decoder's benchmark
+$(BIN)/gen_step_table $(BIN)/bench_decode: $(BIN)/%: $(OBJ)/tools/%.o $(HOST_LIBS)
+	@mkdir -p $(@D)
+	$(LINK)
 
 # The device path: the libusb flashing tool and the umockdev USB device
-# emulator, each in its folder.  pkg-config runs when the recipe does,
-# after `deps`.
-USB_CFLAGS = $(shell pkg-config --cflags libusb-1.0)
-USB_LIBS   = $(shell pkg-config --libs libusb-1.0)
-EMU_CFLAGS = $(shell pkg-config --cflags umockdev-1.0)
-EMU_LIBS   = $(shell pkg-config --libs umockdev-1.0) -lpthread
+# emulator, each in its folder.  pkg-config runs when the recipe does.
 FLASH_OBJ := $(patsubst %.c,$(OBJ)/%.o,$(wildcard tools/flash/*.c))
 EMU_OBJ   := $(patsubst %.c,$(OBJ)/%.o,$(wildcard tools/usb_emu/*.c))
-$(FLASH_OBJ): TOOL_CFLAGS = $(USB_CFLAGS)
-$(EMU_OBJ): TOOL_CFLAGS = $(EMU_CFLAGS)
+$(FLASH_OBJ): TOOL_CFLAGS = $(shell $(PKG_CONFIG) --cflags libusb-1.0)
+$(EMU_OBJ): TOOL_CFLAGS = $(shell $(PKG_CONFIG) --cflags umockdev-1.0)
+$(BIN)/sgi-flash: EXTRA_LIBS = $(shell $(PKG_CONFIG) --libs libusb-1.0)
+$(BIN)/sgi-usb-emu: EXTRA_LIBS = $(shell $(PKG_CONFIG) --libs umockdev-1.0) -lpthread
 $(BIN)/sgi-flash: $(FLASH_OBJ) $(HOST_LIBS)
-	@mkdir -p $(BIN)
-	$(CC) $(SAN) $(FLASH_OBJ) $(HOST_LIBS) $(USB_LIBS) $(LDLIBS_HOST) -o $@
+	@mkdir -p $(@D)
+	$(LINK)
 $(BIN)/sgi-usb-emu: $(EMU_OBJ) $(LIB)/libsgifw.a $(HOST_LIBS)
-	@mkdir -p $(BIN)
-	$(CC) $(SAN) $(EMU_OBJ) $(LIB)/libsgifw.a $(HOST_LIBS) $(EMU_LIBS) $(LDLIBS_HOST) -o $@
+	@mkdir -p $(@D)
+	$(LINK)
 
 # ---- tests ----------------------------------------------------------------
+$(BIN)/tests/%: EXTRA_LIBS = -lcmocka
 $(BIN)/tests/%: $(OBJ)/tests/%.o $(OBJ)/tests/helpers.o $(LIB)/libsgifw.a $(HOST_LIBS)
-	@mkdir -p $(dir $@)
-	$(CC) $(SAN) $< $(OBJ)/tests/helpers.o $(LIB)/libsgifw.a $(HOST_LIBS) -lcmocka $(LDLIBS_HOST) -o $@
+	@mkdir -p $(@D)
+	$(LINK)
 
-# the program that computed include/sgi_step_table.inc (run_tests.sh checks
-# that it still computes it)
-$(BIN)/gen_step_table: $(OBJ)/tools/gen_step_table.o $(HOST_LIBS)
-	@mkdir -p $(BIN)
-	$(CC) $(SAN) $< $(HOST_LIBS) $(LDLIBS_HOST) -o $@
-
-check: $(addprefix $(BIN)/tests/,$(TESTS)) $(addprefix $(BIN)/,$(TOOLS)) $(BIN)/gen_step_table | meshes
+check: need-check $(addprefix $(BIN)/tests/,$(TESTS)) $(addprefix $(BIN)/,$(TOOLS)) $(BIN)/gen_step_table | meshes
 	@BIN=$(BIN) sh tests/run_tests.sh $(TESTS)
 
 # The whole suite again under AddressSanitizer and UBSan, in its own tree,
 # at -O2: a third less time than -O1 for the encodes (SANITIZED leaves a few
 # checks of the encoder's choices to the default tree, tests/cli_tests.sh).
 # (umockdev's preload library comes before the ASan runtime in the USB tests.)
-sanitize: | deps
+sanitize: need-check
 	@SKIP_INSTALL_TEST=1 SANITIZED=1 ASAN_OPTIONS=verify_asan_link_order=0 \
-	  $(MAKE) --no-print-directory BUILD=build/asan OPT="-O2 -g" \
+	  $(MAKE) --no-print-directory BUILD=build/asan CFLAGS="-O2 -g" CXXFLAGS="-O2 -g" \
 	  SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" \
 	  USB_MODES=host check usb-test
 
 # The decoder must build for a Cortex-M4 without allocator, floats or libm.
-arm: | deps
+arm: need-arm
 	@sh tests/check_arm.sh
 
 FUZZ_SECONDS ?= 60
@@ -190,13 +208,13 @@ FUZZ_BIN := $(BUILD)/fuzz/fuzz_decoder
 # without libFuzzer's comparison tracing: the bit-plane scan compares in its
 # inner loop, and the tracing cost 80% of the time (5x the executions a
 # second and more coverage in the same minute, README's fuzzing section)
-$(FUZZ_BIN): tests/fuzz/fuzz_decoder.c $(DEC_SRC) | deps
+$(FUZZ_BIN): tests/fuzz/fuzz_decoder.c $(DEC_SRC) $(wildcard include/*.h decoder/*.h decoder/shared/*.h) | need-fuzz
 	@mkdir -p $(dir $@)
 	$(CLANG) -g -O1 -std=c99 $(INC_DEC) -fsanitize=fuzzer,address,undefined \
 	  -fno-sanitize-coverage=trace-cmp -fno-sanitize-recover=undefined $< $(DEC_SRC) -o $@
 # The firmware's command handler: what a USB host sends is untrusted too.
 FUZZ_FW_BIN := $(BUILD)/fuzz/fuzz_firmware
-$(FUZZ_FW_BIN): tests/fuzz/fuzz_firmware.c $(FW_SRC) $(DEC_SRC) $(wildcard firmware_demo/*.h) | deps
+$(FUZZ_FW_BIN): tests/fuzz/fuzz_firmware.c $(FW_SRC) $(DEC_SRC) $(wildcard include/*.h decoder/*.h firmware_demo/*.h) | need-fuzz
 	@mkdir -p $(dir $@)
 	$(CLANG) -g -O1 -std=c99 $(INC_DEC) -Ifirmware_demo -fsanitize=fuzzer,address,undefined \
 	  -fno-sanitize-recover=undefined $< $(FW_SRC) $(DEC_SRC) -o $@
@@ -216,23 +234,26 @@ fuzz-replay: $(FUZZ_BIN) $(FUZZ_FW_BIN)
 # both modes: the host build of the firmware behind the emulator, and the
 # Cortex-M4 image in QEMU behind it (the sanitizer tree runs the first)
 USB_MODES ?= host qemu
-usb-test: all
+usb-test: need-check $(addprefix $(BIN)/,sgi-flash sgi-usb-emu sgi-encode sgi-decode sgi-info sgi-metric)
 	@for m in $(USB_MODES); do USB_MODE=$$m sh tests/usb_tests.sh $(BIN) || exit 1; done
 
 # The firmware on an emulated Cortex-M4, against the host decoder.
-qemu-test: all | deps
+qemu-test: need-qemu $(addprefix $(BIN)/,$(TOOLS))
 	@sh tests/qemu_tests.sh $(BIN)
 
 # No include may cross the layers of docs/DESIGN.md.
 layers:
 	@sh tests/check_layers.sh
 
-test: layers check usb-test sanitize arm qemu-test fuzz-replay
+# the packages first, then the suites in a make that sees them
+test: deps
+	@$(MAKE) --no-print-directory test-suites
+test-suites: layers check usb-test sanitize arm qemu-test fuzz-replay
 	@echo "make test: all suites passed"
 
 # Plant every mutation of tests/mutations.txt in a scratch copy, one at a
 # time, and fail if a suite does not catch one (not part of make test).
-mutate: all | deps meshes
+mutate: need-check $(addprefix $(BIN)/,$(TOOLS)) | meshes
 	@sh tools/mutate.sh
 
 # Mutants written by a program (tools/mutgen.pl: every source file of every
@@ -240,7 +261,7 @@ mutate: all | deps meshes
 # fails on a survivor that tests/mutgen_triage.txt does not explain as an
 # equivalent mutant (docs/TESTING.md has the last run's table).
 MUTGEN_SEED ?= 1
-mutate-gen: all | deps meshes
+mutate-gen: need-check $(addprefix $(BIN)/,$(TOOLS)) | meshes
 	@mkdir -p $(BUILD)/mutgen
 	@perl tools/mutgen.pl --seed $(MUTGEN_SEED) >$(BUILD)/mutgen/mutants.txt
 	@MUTATE_LIST=$(BUILD)/mutgen/mutants.txt MUTATE_OUT=$(BUILD)/mutgen/run MUTATE_TIMEOUT=240 \
@@ -251,7 +272,10 @@ mutate-gen: all | deps meshes
 DEMO_MESH  ?= bunny00
 DEMO_BYTES ?= 3000
 DEMO := $(BUILD)/demo/$(DEMO_MESH)
-demo: all | meshes
+# (it installs what it needs first, then runs in a make that sees it)
+demo: deps
+	@$(MAKE) --no-print-directory demo-run
+demo-run: $(addprefix $(BIN)/,sgi-encode sgi-decode sgi-metric) | meshes
 	@mkdir -p $(BUILD)/demo
 	$(BIN)/sgi-encode meshes/$(DEMO_MESH).off -o $(DEMO).sgi --bytes $(DEMO_BYTES) --write-png $(DEMO).png
 	$(BIN)/sgi-decode $(DEMO).sgi -o $(DEMO).ply
@@ -263,12 +287,12 @@ demo: all | meshes
 # decoded there, read back and measured against the mesh.
 # the shipped firmware image with 1 MiB of RAM, for QEMU
 FW_ELF := $(BUILD)/arm/fw-1048576.elf
-$(FW_ELF): $(DEC_SRC) $(FW_SRC) $(wildcard firmware_demo/*.h firmware_demo/qemu/*) | deps
+$(FW_ELF): $(DEC_SRC) $(FW_SRC) $(wildcard include/*.h decoder/*.h firmware_demo/*.h firmware_demo/qemu/*) | need-arm
 	@sh firmware_demo/qemu/arm_build.sh 1048576 $@
 
 # the device is the Cortex-M4 image in QEMU when it builds and QEMU is
 # there, else the host build of the firmware
-device-demo: demo
+device-demo: demo $(addprefix $(BIN)/,sgi-flash sgi-usb-emu)
 	@rm -f $(DEMO)-flash.bin
 	@if $(MAKE) --no-print-directory $(FW_ELF) && command -v qemu-system-arm >/dev/null; then \
 	  dev="--qemu $(FW_ELF)"; echo "device: the Cortex-M4 firmware image in QEMU"; else \
@@ -281,7 +305,7 @@ device-demo: demo
 # the dense closed genus-0 meshes of the CGAL set (10K vertices and more),
 # then two smaller ones
 BENCH_MESHES ?= bunny00 armadillo diplodocus man fandisk_large bear bear_bis camel fandisk cow
-bench: all $(BIN)/bench_decode | deps-bench meshes
+bench: need-bench $(addprefix $(BIN)/,$(TOOLS)) $(BIN)/bench_decode | meshes
 	@sh tools/bench.sh $(BIN)
 	@echo
 	@echo "## Real meshes (make meshes) against Draco after decimation"
@@ -301,27 +325,26 @@ CREATURES := $(patsubst %,meshes/creature-%.off,$(CREATURES_TUNED) $(CREATURES_H
 meshes/creature-%.off: $(BIN)/sgi-creature | meshes
 	$(BIN)/sgi-creature --seed $* -o $@
 creatures: $(CREATURES)
-bench-limbs: all $(CREATURES) | deps-bench meshes
+bench-limbs: need-bench $(addprefix $(BIN)/,$(TOOLS)) $(CREATURES) | meshes
 	@sh tools/bench_limbs.sh $(BIN) meshes docs $(LIMB_MESHES) $(CREATURES_TUNED:%=creature-%) \
 	  -- $(CREATURES_HELDOUT:%=creature-%)
 
 # shapes with holes and of several parts (BENCHMARKS.md, "Holes and parts")
 HOLE_PEERS ?= mannequin-devil ChineseDragon-10kv lion-head
-bench-holes: all | deps-bench meshes
+bench-holes: need-bench $(addprefix $(BIN)/,$(TOOLS)) | meshes
 	@sh tools/bench_holes.sh $(BIN) meshes $(HOLE_PEERS)
 
-$(BIN)/bench_decode: $(OBJ)/tools/bench_decode.o $(HOST_LIBS)
-	@mkdir -p $(BIN)
-	$(CC) $< $(HOST_LIBS) $(LDLIBS_HOST) -o $@
-
 # ---- test meshes (Debian package libcgal-demo) ------------------------------
-meshes: | deps
+# (downloaded with apt-get, not installed)
+meshes:
 	@sh tools/fetch_meshes.sh meshes
 
 # ---- install ----------------------------------------------------------------
+# what `make` built of the tools, the decoder's headers, library and pkg-config file
+INSTALL_TOOLS = $(filter $(addprefix $(BIN)/,sgi-encode sgi-decode sgi-info sgi-flash),$(BUILT))
 install: all
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/include/sgi $(DESTDIR)$(PREFIX)/lib/pkgconfig
-	install -m 755 $(addprefix $(BIN)/,sgi-encode sgi-decode sgi-info sgi-flash) $(DESTDIR)$(PREFIX)/bin
+	$(if $(INSTALL_TOOLS),install -m 755 $(INSTALL_TOOLS) $(DESTDIR)$(PREFIX)/bin)
 	install -m 644 include/sgi_decoder.h include/sgi_format.h include/sgi_grid.h \
 	  include/sgi_step_table.inc include/sgi_step_table_bfly.inc $(DESTDIR)$(PREFIX)/include/sgi
 	install -m 644 $(LIB)/libsgidec.a $(DESTDIR)$(PREFIX)/lib

@@ -86,12 +86,6 @@ size_t sgi_layers_bytes(const sgi_layout *lo, int layers)
     return n;
 }
 
-size_t sgi_stream_bytes(const sgi_layout *lo)
-{
-    size_t payload = sgi_layers_bytes(lo, lo->nlayers);
-    return sgi_header_bytes(lo->npackets, payload) + payload;
-}
-
 static uint8_t *put_header(uint8_t *out, const sgi_stream_params *sp, const sgi_packet *pk,
                            const sgi_layout *lo, size_t payload)
 {

@@ -41,10 +41,9 @@ size_t sgi_layer_table_bytes(int npackets, const size_t *from, const size_t *to)
 const size_t *sgi_layout_below(const sgi_layout *lo, int j);
 
 /* Bytes of the tables of the first `layers` layers; of those layers, tables
- * and pieces; and of the file. */
+ * and pieces. */
 size_t sgi_tables_bytes(const sgi_layout *lo, int layers);
 size_t sgi_layers_bytes(const sgi_layout *lo, int layers);
-size_t sgi_stream_bytes(const sgi_layout *lo);
 
 /* Assemble the stream.  Returns a malloc'd buffer (length in *len), or NULL
  * when out of memory. */

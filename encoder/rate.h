@@ -20,11 +20,9 @@
 /* Layer sizes for a file of `budget` bytes, the last at the budget: 0
  * layers asks for the ladder SGI_RATE_FIRST_LAYER * SGI_RATE_LAYER_RATIO^j
  * below the budget, nlayers for that many, geometric from
- * SGI_RATE_FIRST_LAYER.  Returns the layer count.  With 1.25 the prefixes
- * from 1 KB on measure a mean of 0.3-0.5 dB under files of their size
- * (worst 1.1 dB, most of it the files' own search), at about 0.15 dB for
- * the tables; 1.15 gained the prefixes about 0.1 dB and cost the small
- * files up to 0.06 dB more (BENCHMARKS.md, "Prefixes"). */
+ * SGI_RATE_FIRST_LAYER.  Returns the layer count.  The ratio trades the
+ * prefixes' quality against the cost of the layer tables in small files
+ * (BENCHMARKS.md, "Prefixes", has what each ratio measured). */
 #define SGI_RATE_FIRST_LAYER 800
 #define SGI_RATE_LAYER_RATIO 1.25
 int sgi_rate_layer_sizes(size_t budget, int nlayers, size_t *sizes);

@@ -8,12 +8,11 @@
  * curvature, or the points and their normals: density.h) decide how the
  * geometry image samples long extremities and creases, and which settings
  * code best depends on the mesh: the normals alone with a strong barrier
- * are worth up to 1 dB on shapes with limbs and necks and cost up to 2 dB
- * on CAD shapes, where the density and the normals with the weak barrier
- * do better.  Where
- * the sphere's rotation puts the image's seams and cone points matters too:
- * the best few rotations (orient.h) sample the surface equally evenly and
- * still code a shape up to a dB apart.  So the mesh is parametrized with
+ * suit shapes with limbs and necks, and the density and the normals with
+ * the weak barrier CAD shapes.  Where the sphere's rotation puts the
+ * image's seams and cone points matters too: the best few rotations
+ * (orient.h) sample the surface equally evenly and still code a shape
+ * differently.  So the mesh is parametrized with
  * each settings of a short list, in parallel, each parametrization is
  * sampled under its best few rotations, each geometry image is coded to the
  * budget, each stream is decoded and measured against the mesh as
@@ -21,8 +20,8 @@
  * samples), and the closest is kept.
  *
  * Each candidate is then coded again from its own decode, reprojected onto
- * the mesh (reproject.h): the same bytes code the shape closer (+0.4 to
- * +1.4 dB at 3 KB).
+ * the mesh (reproject.h): the same bytes code the shape closer
+ * (BENCHMARKS.md, "Reprojection").
  */
 #ifndef SGI_MESH_ENCODE_H
 #define SGI_MESH_ENCODE_H
@@ -41,9 +40,9 @@
 
 /* the parametrization tried beside the default one (sgi_param_defaults)
  * when none is given: a barrier strong enough to keep limbs and necks from
- * being squeezed, and the normals alone, without the density (with it, the
- * shapes with limbs lose up to 0.5 dB), lighter than the default's (of
- * 0.04-0.35, 0.08 measured best on them) */
+ * being squeezed, and the normals alone, without the density (which the
+ * shapes with limbs code worse with), lighter than the default's (the
+ * value measured best on them) */
 #define SGI_STRONG_BARRIER 2e-4
 #define SGI_STRONG_NORMALS 0.08
 /* For a shape the sphere fits badly, most of all one with long limbs (the
@@ -59,7 +58,7 @@
 #define SGI_LIMB_BARRIER 1e-3
 #define SGI_LIMB_NORMALS 0.25
 #define SGI_ROTATIONS 1 /* rotations coded per parametrization, by default: more
-                        * measured +0.03 dB on average for 0.8 s each */
+                        * gain too little for their encode time */
 
 /* What a file holds beside a candidate's stream, at a cost of its budget
  * (a part's hole mask, parts_encode.h): asked of each candidate's image,
@@ -98,10 +97,8 @@ typedef struct {
  * grow as (SGI_NORMALS_FULL_BYTES / bytes)^SGI_NORMALS_POWER, to 2.83
  * times at SGI_NORMALS_LOW_BYTES and under:
  * that little of a stream codes the image's 33 and 65 levels, whose error
- * where the surface turns falls as the samples crowd across the turn.
- * Measured from the meshes, defaults, at 1.5 KB: -0.07 to +1.94 dB on the
- * ten bench meshes, a mean of +0.48; at 3 KB twice the scales lost 0.05 on
- * average (BENCHMARKS.md, "The normals at low budgets"). */
+ * where the surface turns falls as the samples crowd across the turn
+ * (BENCHMARKS.md, "The normals at low budgets"). */
 #define SGI_NORMALS_FULL_BYTES 3000
 #define SGI_NORMALS_LOW_BYTES 1500
 #define SGI_NORMALS_POWER 1.5

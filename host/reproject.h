@@ -27,12 +27,10 @@
 #define SGI_MAX_PASSES 4
 /* A pass codes each decoded sample's nearest point of the surface moved on
  * by this share of the way from the sample to it: the coding falls short
- * of the detail it is given, and asking a quarter more gained on 18 of the
- * 20 points at 1.5 and 3 KB on the ten bench meshes (means +0.17 / +0.12
- * dB, +0.02 at 12 KB); half lost 0.18 dB to it at 3 KB (seven meshes), the
- * whole way 0.5-1.5 dB (BENCHMARKS.md, "Reprojection") */
+ * of the detail it is given, so a pass asks a quarter more; half or the
+ * whole way more measured worse (BENCHMARKS.md, "Reprojection") */
 #define SGI_REPROJECT_OVERSHOOT 0.25
-#define SGI_CHOICE_SAMPLES 100000 /* per direction: repeated seeds agree to ~0.1 dB */
+#define SGI_CHOICE_SAMPLES 100000 /* per direction: enough that seeds agree on the choice */
 /* the choice's own samples, apart from sgi-metric's default seed (1), so a
  * benchmark measuring the kept stream does not reuse the points that chose it */
 #define SGI_CHOICE_SEED 1000
@@ -40,14 +38,13 @@
 /* A second start: its first pass projects the decode of the stream's first
  * half, the passes after it the whole stream's decode.  That first pass
  * moves the samples where a coarser decode puts them; it often measures
- * worse by itself, and the next pass then gains much more than a second
- * pass from the whole decode does (the bunny at 3 KB: 68.76 -> 69.88 dB,
- * against 68.93 -> 69.02).  Both starts are coded and the closer kept. */
+ * worse by itself, and the next pass then often gains much more than a
+ * second pass from the whole decode does.  Both starts are coded and the
+ * closer kept. */
 #define SGI_REPROJECT_HALF 0.5
 enum { SGI_START_WHOLE, SGI_START_HALF, SGI_STARTS };
 /* passes coded from both starts; the closer start then goes on alone (a
- * third pass from both starts gave the same streams on the ten bench
- * meshes at 1.5 / 3 / 12 KB, for a pass more per candidate) */
+ * third pass from both rarely changes which start is closer) */
 #define SGI_RACE_PASSES 2
 
 typedef struct {
@@ -77,8 +74,7 @@ int sgi_reproject(const sgi_trimesh *m, const gim *g, float *xyz);
  * to `passes` from the closer one; none with 0), the closest to m kept in
  * *stream, *len and *code; r reports the passes.  The caller's
  * image is left as it is: a reprojected image suits only the budget whose
- * decode made it (the camel's at 3 KB samples the mesh to 74.7 dB,
- * against 87.3 for the remesh).  With `threads` 2 the two starts' first
+ * decode made it, and samples the mesh worse than the remesh.  With `threads` 2 the two starts' first
  * passes run side by side (the same streams, for a core that would
  * otherwise idle, and the memory of a second start's decodes).  0, or -1
  * with err (the kept stream stays). */

@@ -3,7 +3,7 @@
 # (docs/DESIGN.md, the map):
 #   decoder/          include/, decoder/, decoder/shared/
 #   decoder/shared/   include/, decoder/shared/ (both sides compile it)
-#   encoder/          include/, decoder/shared/, encoder/, host/timer.h
+#   encoder/          include/, decoder/shared/, encoder/
 #   host/             include/, host/, encoder/
 #   firmware_demo/    include/, firmware_demo/ (and its qemu/ folder)
 #   tools/X/          include/, host/, encoder/, firmware_demo/, tools/X/
@@ -21,7 +21,7 @@ allowed() {
     case $1 in
     decoder/shared/*) echo "include decoder/shared" ;;
     decoder/*) echo "include decoder decoder/shared" ;;
-    encoder/*) echo "include decoder/shared encoder encoder/mesh encoder/param encoder/remesh host/timer.h" ;;
+    encoder/*) echo "include decoder/shared encoder encoder/mesh encoder/param encoder/remesh" ;;
     host/*) echo "include host encoder encoder/mesh encoder/param encoder/remesh" ;;
     firmware_demo/qemu/*) echo "include firmware_demo firmware_demo/qemu" ;;
     firmware_demo/*) echo "include firmware_demo" ;;

@@ -9,9 +9,12 @@ done
 if BIN="$BIN" sh tests/cli_tests.sh; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAILED: cli_tests"; fi
 if BIN="$BIN" sh tests/robust_tests.sh; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAILED: robust_tests"; fi
 if sh tests/pinned_tests.sh "$BIN"; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAILED: pinned_tests"; fi
-# the format's step table is what its program computes
-if "$BIN/gen_step_table" | cmp -s - include/sgi_step_table.inc; then pass=$((pass + 1)); else
-    fail=$((fail + 1)); echo "FAILED: include/sgi_step_table.inc is not what tools/gen_step_table.c computes"; fi
+# the format's step tables (9/7 and Butterfly) are what their program computes
+for w in cdf97 butterfly; do
+    inc=include/sgi_step_table$([ $w = butterfly ] && echo _bfly).inc
+    if "$BIN/gen_step_table" $([ $w = butterfly ] && echo butterfly) | cmp -s - $inc; then pass=$((pass + 1)); else
+        fail=$((fail + 1)); echo "FAILED: $inc is not what tools/gen_step_table.c computes"; fi
+done
 # the install check builds the default tree, so it runs once, not under sanitizers
 if [ -z "${SKIP_INSTALL_TEST:-}" ]; then
     if sh tests/install_test.sh; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAILED: install_test"; fi

@@ -6,6 +6,11 @@
 # efficiency, the remesh's error each way) and rate-distortion at 1.5, 3
 # and 12 KB; writes OUTDIR/rd-MESH.dat and, with gnuplot, OUTDIR/rd-MESH.png.
 #
+# Each plot and its .dat come whole from one run, stamped with the commit
+# it measured (a run never patches single points into an older plot), and
+# every sgi point of it is a file encoded from the mesh as a user encodes
+# it.
+#
 # The peer's search takes minutes per mesh and does not depend on sgi, so
 # its results are kept in build/bench/peer-MESH-KIND.txt, keyed by a
 # checksum of the mesh and bench_peer.sh's PEER_VERSION; delete them to
@@ -17,6 +22,8 @@ OUT=$3
 shift 3
 . tools/bench_lib.sh
 BUDGETS="1500 3000 12000"
+# what the plots and .dat files say they measured
+RUN="commit $(git rev-parse --short HEAD 2>/dev/null || echo unknown)$(git diff --quiet HEAD 2>/dev/null || echo +changes), $(date -u +%Y-%m-%d)"
 PLOT_BUDGETS="1000 2000 4500 6500 9000 18000 24000"
 # prefixes of a 12,000-byte stream against files of the same size, on
 # sizes between the layer ends (800 * 1.25^j)
@@ -116,17 +123,17 @@ for m in "$@"; do
     rem=$(psnr <"$T/rem")
     dirs=$(sed 's/.*A->B \([0-9.e+-]*\), B->A \([0-9.e+-]*\)).*/\1 \2/' "$T/rem" | awk '{printf "%.3g / %.3g (%.2fx)", $1, $2, $2 / $1}')
     echo "| $m | $nv | $(echo "$stages" | awk '{printf "%.2f / %.2f / %.2f", $1 + $2, $3, $4}') / $code ($total) | $peak | $seff / $geff | $rem dB | $dirs |"
-    # rate-distortion: the three budgets precisely, more points for the plot
-    : >"$OUT/rd-$m.dat"
+    # rate-distortion: the three budgets precisely, more points for the
+    # plot; every one from the mesh, as a user encodes it (the
+    # parametrization chosen at that budget)
+    dat="$T/rd-$m.dat"
+    echo "# $m: sgi and the peers, PSNR (dB) against file size (B); $RUN, tools/bench_meshes.sh" >"$dat"
     : >"$T/ours"
     for b in $BUDGETS $PLOT_BUDGETS; do
-        # the headline budgets from the mesh, as a user encodes it (the
-        # parametrization chosen at that budget); the plot's from the image
+        "$BIN/sgi-encode" "$src" -o "$T/o.sgi" --bytes "$b" >/dev/null 2>"$T/enc.log" ||
+            { cat "$T/enc.log" >&2; exit 1; }
         case " $BUDGETS " in
-        *" $b "*) "$BIN/sgi-encode" "$src" -o "$T/o.sgi" --bytes "$b" >/dev/null 2>"$T/enc.log" ||
-                { cat "$T/enc.log" >&2; exit 1; }
-            echo "$m $b $(sed -n 's/.*; kept \([^,]*\),.*/\1/p' "$T/enc.log")" >>"$T/kept" ;;
-        *) "$BIN/sgi-encode" "$T/$m.pfm" -o "$T/o.sgi" --bytes "$b" >/dev/null ;;
+        *" $b "*) echo "$m $b $(sed -n 's/.*; kept \([^,]*\),.*/\1/p' "$T/enc.log")" >>"$T/kept" ;;
         esac
         [ "$b" = 1500 ] && cp "$T/o.sgi" "$T/$m-1500.sgi"
         "$BIN/sgi-decode" "$T/o.sgi" -o "$T/o.ply" 2>/dev/null
@@ -134,14 +141,15 @@ for m in "$@"; do
         *" $b "*) p=$(metric "$src" "$T/o.ply" | psnr); echo "$b $p" >>"$T/ours" ;;
         *) p=$(metric "$src" "$T/o.ply" 300000 | psnr) ;;
         esac
-        echo "sgi $(size "$T/o.sgi") $p" >>"$OUT/rd-$m.dat"
+        echo "sgi $(size "$T/o.sgi") $p" >>"$dat"
     done
     case " $PREFIX_MESHES " in *" $m "*) prefixes "$m" "$src" "$T/$m.pfm" ;; esac
     spherical "$m" "$src" "$T/$m.pfm"
     peer "$m" meshlab >"$T/meshlab"
     peer "$m" openmesh >"$T/openmesh"
-    awk '$1 == "point" {print "meshlab", $2, $3}' "$T/meshlab" >>"$OUT/rd-$m.dat"
-    awk '$1 == "point" {print "openmesh", $2, $3}' "$T/openmesh" >>"$OUT/rd-$m.dat"
+    awk '$1 == "point" {print "meshlab", $2, $3}' "$T/meshlab" >>"$dat"
+    awk '$1 == "point" {print "openmesh", $2, $3}' "$T/openmesh" >>"$dat"
+    mv "$dat" "$OUT/rd-$m.dat"
     ours=$(awk '{print $2}' "$T/ours" | paste -sd/ | sed 's|/| / |g')
     ml=$(for b in $BUDGETS; do best "$b" "$T/meshlab" "$nf"; echo; done | paste -sd/ | sed 's|/| / |g')
     om=$(for b in $BUDGETS; do best "$b" "$T/openmesh" "$nf" | awk '{print $1}'; done | paste -sd/ | sed 's|/| / |g')
@@ -157,7 +165,7 @@ for m in "$@"; do
         gnuplot <<GP
 set terminal png size 760,500
 set output "$OUT/rd-$m.png"
-set title "$m: surface PSNR (symmetric RMS distance, as Metro) against file size"
+set title "$m: surface PSNR (symmetric RMS distance, as Metro) against file size\n$RUN"
 set xlabel "bytes"; set ylabel "PSNR (dB)"; set logscale x; set key bottom right; set grid
 set xrange [900:30000]
 plot "< grep '^sgi ' $OUT/rd-$m.dat | sort -n -k2" using 2:3 with linespoints lw 2 pt 7 title "sgi", \

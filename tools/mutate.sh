@@ -45,7 +45,7 @@ build() { # in a scratch copy
 # scratch copy, as `make sanitize` builds it): for the mutants whose bug is
 # a read or write out of bounds or a leak, which only the sanitizers see
 asan_build() {
-    make -s BUILD=build/asan OPT="-O1 -g" \
+    make -s BUILD=build/asan CFLAGS="-O1 -g" CXXFLAGS="-O1 -g" \
         SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" \
         all $(for t in $TESTS; do echo build/asan/bin/tests/$t; done) >asan.log 2>&1
 }

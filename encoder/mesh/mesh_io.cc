@@ -243,7 +243,7 @@ extern "C" int sgi_mesh_validate(const sgi_trimesh *m, char *err, size_t errlen)
 // (inf, nan, 1e39), stops OpenMesh's reader in the middle of the vertex
 // list, so that what it reports is faces referring to vertices that do not
 // exist.  This finds the vertex and says what is wrong with it.
-std::string bad_text_coordinate(const char *path, const std::string &ext)
+static std::string bad_text_coordinate(const char *path, const std::string &ext)
 {
     FILE *f = std::fopen(path, "rb");
     if (!f)

@@ -39,10 +39,10 @@ int sgi_sampling_density(const sgi_trimesh *m, double exponent, double *rho);
  * of the mesh's area (so the weight does not depend on the mesh's size).
  */
 /* with the density and the default barrier (sgi_param_defaults), the
- * settings the CAD meshes keep: of 0.04, 0.08, 0.1, 0.15, 0.3 and 0.6, 0.15
- * coded best (by up to 0.5 dB over 0.1) but took fandisk's image
- * efficiency to 0.746, under the floor of 0.76 that shows a surface sampled
- * everywhere; 0.1 keeps it at 0.778 */
+ * settings the CAD meshes keep: the largest scale that keeps fandisk's
+ * image stretch efficiency over the floor of 0.76 that shows a surface
+ * sampled everywhere (a larger one coded closer but left parts of the
+ * surface undersampled) */
 #define SGI_NORMAL_SCALE 0.1
 
 /* n[3 v] for every vertex of m.  Returns 0, or -1 when out of memory. */

@@ -10,8 +10,8 @@
  * encoder rotates it to the orientation whose geometry image has the best
  * stretch efficiency (gim_stretch.h): quasi-uniform rotations scored on a
  * 65 x 65 image, the best few refined by a pattern search on 129 x 129.
- * Rotations of nearly equal efficiency can code a shape up to a dB apart,
- * so the search returns its best few for the encoder to code and compare.
+ * Rotations of nearly equal efficiency can code a shape differently, so
+ * the search returns its best few for the encoder to code and compare.
  */
 #ifndef SGI_ORIENT_H
 #define SGI_ORIENT_H

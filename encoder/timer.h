@@ -1,4 +1,4 @@
-/* timer.h - wall-clock seconds for the per-stage timing (host only). */
+/* timer.h - wall-clock seconds for the per-stage timing of the encoder and its tools (host only). */
 #ifndef SGI_TIMER_H
 #define SGI_TIMER_H
 
