@@ -30,11 +30,11 @@ int sgi_mesh_to_remesher(const sgi_trimesh *m, const sgi_gim_options *o, int rot
     return rc;
 }
 
-int sgi_gim_image(sgi_remesher *r, int i, float *xyz, sgi_gim_stats *stats, char *err,
+int sgi_gim_image(sgi_remesher *r, int i, float *xyz, int *face, sgi_gim_stats *stats, char *err,
                   size_t errlen)
 {
     double t0 = sgi_seconds();
-    int rc = sgi_remesher_image(r, i, xyz, err, errlen);
+    int rc = sgi_remesher_image(r, i, xyz, face, err, errlen);
     stats->seconds_remesh += sgi_seconds() - t0;
     stats->remesh = r->stats;
     return rc;
@@ -52,7 +52,7 @@ int sgi_mesh_to_gim(const sgi_trimesh *m, const sgi_gim_options *o, float *xyz, 
     if (!s)
         snprintf(err, errlen, "out of memory");
     else if (sgi_mesh_to_remesher(m, o, 1, s, &r, stats, err, errlen) == 0) {
-        rc = sgi_gim_image(&r, 0, xyz, stats, err, errlen);
+        rc = sgi_gim_image(&r, 0, xyz, NULL, stats, err, errlen);
         sgi_remesher_free(&r);
     }
     if (!sphere)

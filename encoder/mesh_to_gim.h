@@ -33,9 +33,10 @@ int sgi_mesh_to_remesher(const sgi_trimesh *m, const sgi_gim_options *o, int rot
                          double *sphere, sgi_remesher *r, sgi_gim_stats *stats, char *err,
                          size_t errlen);
 
-/* r's image under rotation i into xyz[3 size^2], its time and rotation
+/* r's image under rotation i into xyz[3 size^2] (and, face not NULL, the
+ * mesh face of each sample into face[size^2]), its time and rotation
  * added to stats.  Returns 0, or -1 with err. */
-int sgi_gim_image(sgi_remesher *r, int i, float *xyz, sgi_gim_stats *stats, char *err,
+int sgi_gim_image(sgi_remesher *r, int i, float *xyz, int *face, sgi_gim_stats *stats, char *err,
                   size_t errlen);
 
 /* Parametrize m on the sphere (sphere[3 nv], may be NULL) and resample it

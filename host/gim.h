@@ -58,9 +58,10 @@ int gim_from_decoded(const int32_t *v, int n, const uint32_t offset_bits[3], uin
 
 /* Watertight triangle mesh: boundary twins welded, octahedron diagonals;
  * the triangles touching a sample in a hole (NaN) left out, and the
- * samples no triangle uses.  An image without holes is turned outward (its
- * volume positive); one with holes keeps the grid's orientation, which is
- * the mesh's own. */
+ * samples no triangle uses.  The triangles face outward: an image without
+ * holes by its volume, one with holes (whose volume says nothing) as every
+ * closed image is, the grid's triangles running against the mesh's own
+ * orientation. */
 typedef struct {
     int nv, nf;
     float *v; /* nv xyz */

@@ -234,19 +234,11 @@ int sgi_grid_surface_counts(const uint8_t *hole_in, int n, int *loops, int *piec
     return rc;
 }
 
-/* hole[] over canonical samples: far from the part's own faces */
-static int far_samples(const sgi_mesh_part *p, const float *xyz, int n, uint8_t *hole)
+/* the area of the part's closed mesh, which the image samples */
+static double closed_area(const sgi_mesh_part *p)
 {
-    size_t nn = (size_t)n * n;
-    double *pts = malloc(sizeof(double) * 3 * nn), *d = malloc(sizeof(double) * nn), area = 0;
-    if (!pts || !d) {
-        free(pts);
-        free(d);
-        return -1;
-    }
-    for (size_t i = 0; i < 3 * nn; i++)
-        pts[i] = xyz[i];
     const sgi_trimesh *m = &p->mesh;
+    double area = 0;
     for (int f = 0; f < m->nf; f++) {
         const double *a = m->v + 3 * m->f[3 * f], *b = m->v + 3 * m->f[3 * f + 1],
                      *c = m->v + 3 * m->f[3 * f + 2];
@@ -256,20 +248,112 @@ static int far_samples(const sgi_mesh_part *p, const float *xyz, int n, uint8_t 
                z = u[0] * w[1] - u[1] * w[0];
         area += 0.5 * sqrt(x * x + y * y + z * z);
     }
-    sgi_trimesh own = {m->nv, p->nf_own, m->v, m->f};
-    int rc = sgi_point_distances(&own, pts, (long)nn, d);
-    double far = 0.5 * sqrt(area) / (n - 1); /* half a sample spacing */
-    for (int y = 0; rc == 0 && y < n; y++)
-        for (int x = 0; x < n; x++)
-            if (d[(size_t)y * n + x] > far)
+    return area;
+}
+
+static int cmp_edge(const void *a, const void *b)
+{
+    const int *e = a, *f = b;
+    return e[0] != f[0] ? (e[0] > f[0]) - (e[0] < f[0]) : (e[1] > f[1]) - (e[1] < f[1]);
+}
+
+/* The rim of the holes: the edges of the part's own faces that no other
+ * own face shares, as vertex pairs into *rim; their count, or -1 when out
+ * of memory. */
+static long rim_edges(const sgi_mesh_part *p, int **rim)
+{
+    const int *f = p->mesh.f;
+    long ne = 3L * p->nf_own, nr = 0;
+    int *e = malloc(sizeof(int) * 2 * (size_t)(ne + 1));
+    if (!e)
+        return -1;
+    for (long i = 0; i < ne; i++) {
+        int a = f[i], b = f[i % 3 == 2 ? i - 2 : i + 1];
+        e[2 * i] = a < b ? a : b, e[2 * i + 1] = a < b ? b : a;
+    }
+    qsort(e, (size_t)ne, 2 * sizeof(int), cmp_edge);
+    for (long i = 0; i < ne; i++) {
+        int twin = (i > 0 && !cmp_edge(e + 2 * i, e + 2 * i - 2)) ||
+                   (i + 1 < ne && !cmp_edge(e + 2 * i, e + 2 * i + 2));
+        if (!twin)
+            e[2 * nr] = e[2 * i], e[2 * nr + 1] = e[2 * i + 1], nr++;
+    }
+    *rim = e;
+    return nr;
+}
+
+/* whether point q lies within sqrt(r2) of one of the nr rim edges */
+static int near_rim(const double *v, const int *rim, long nr, const float *q, double r2)
+{
+    for (long i = 0; i < nr; i++) {
+        const double *a = v + 3 * rim[2 * i], *b = v + 3 * rim[2 * i + 1];
+        double ab[3], aq[3], l = 0, t = 0, d = 0;
+        for (int k = 0; k < 3; k++) {
+            ab[k] = b[k] - a[k], aq[k] = q[k] - a[k];
+            l += ab[k] * ab[k], t += ab[k] * aq[k];
+        }
+        t = l > 0 ? fmin(1, fmax(0, t / l)) : 0;
+        for (int k = 0; k < 3; k++)
+            d += (aq[k] - t * ab[k]) * (aq[k] - t * ab[k]);
+        if (d <= r2)
+            return 1;
+    }
+    return 0;
+}
+
+/* hole[] over canonical samples, with no faces: far from the part's own
+ * faces */
+static int far_from_own(const sgi_mesh_part *p, const float *xyz, int n, double far, uint8_t *hole)
+{
+    size_t nn = (size_t)n * n;
+    double *pts = malloc(sizeof(double) * 3 * nn), *d = malloc(sizeof(double) * nn);
+    int rc = pts && d ? 0 : -1;
+    for (size_t i = 0; rc == 0 && i < 3 * nn; i++)
+        pts[i] = xyz[i];
+    sgi_trimesh own = {p->mesh.nv, p->nf_own, p->mesh.v, p->mesh.f};
+    if (rc == 0)
+        rc = sgi_point_distances(&own, pts, (long)nn, d);
+    for (size_t i = 0; rc == 0 && i < nn; i++)
+        if (d[i] > far)
+            hole[canonical(n, (int)(i % (size_t)n), (int)(i / (size_t)n))] = 1;
+    free(pts);
+    free(d);
+    return rc;
+}
+
+/* hole[] over canonical samples: in a patch face and off the rim */
+static int in_patches(const sgi_mesh_part *p, const float *xyz, const int *face, int n, double far,
+                      uint8_t *hole)
+{
+    int *rim;
+    long nr = rim_edges(p, &rim);
+    if (nr < 0)
+        return -1;
+    for (int y = 0; y < n; y++)
+        for (int x = 0; x < n; x++) {
+            size_t i = (size_t)y * n + x;
+            if (face[i] >= p->nf_own && !near_rim(p->mesh.v, rim, nr, xyz + 3 * i, far * far))
                 hole[canonical(n, x, y)] = 1;
+        }
+    free(rim);
+    return 0;
+}
+
+/* hole[] over canonical samples: in the patches (in_patches, or without
+ * faces far_from_own), and the sample nearest each patch's centre */
+static int hole_samples(const sgi_mesh_part *p, const float *xyz, const int *face, int n,
+                        uint8_t *hole)
+{
+    double far = 0.5 * sqrt(closed_area(p)) / (n - 1); /* half a sample spacing */
+    int rc = face ? in_patches(p, xyz, face, n, far, hole) : far_from_own(p, xyz, n, far, hole);
     /* the sample nearest each patch's centre, so that no hole is lost */
+    size_t nn = (size_t)n * n;
     for (int h = 0; rc == 0 && h < p->holes; h++) {
-        const double *c = m->v + 3 * p->centre[h];
+        const double *c = p->mesh.v + 3 * p->centre[h];
         double best = INFINITY;
         size_t at = 0;
         for (size_t i = 0; i < nn; i++) {
-            double dx = pts[3 * i] - c[0], dy = pts[3 * i + 1] - c[1], dz = pts[3 * i + 2] - c[2],
+            double dx = xyz[3 * i] - c[0], dy = xyz[3 * i + 1] - c[1], dz = xyz[3 * i + 2] - c[2],
                    e = dx * dx + dy * dy + dz * dz;
             if (e < best) {
                 best = e;
@@ -278,12 +362,10 @@ static int far_samples(const sgi_mesh_part *p, const float *xyz, int n, uint8_t 
         }
         hole[canonical(n, (int)(at % (size_t)n), (int)(at / (size_t)n))] = 1;
     }
-    free(pts);
-    free(d);
     return rc;
 }
 
-int sgi_hole_mask(const sgi_mesh_part *p, const float *xyz, int n, uint8_t *hole,
+int sgi_hole_mask(const sgi_mesh_part *p, const float *xyz, const int *face, int n, uint8_t *hole,
                   sgi_hole_mask_stats *st)
 {
     size_t nn = (size_t)n * n;
@@ -292,7 +374,7 @@ int sgi_hole_mask(const sgi_mesh_part *p, const float *xyz, int n, uint8_t *hole
     if (grid_mesh_init(&g, n) < 0)
         return -1;
     int *label = malloc(sizeof(int) * (size_t)g.nt), *stack = malloc(sizeof(int) * (size_t)g.nt);
-    int rc = label && stack ? far_samples(p, xyz, n, hole) : -1;
+    int rc = label && stack ? hole_samples(p, xyz, face, n, hole) : -1;
     long changed = 1;
     while (rc == 0 && changed > 0)
         if ((changed = grow(&g, hole, label, stack)) < 0)

@@ -3,9 +3,12 @@
  * patches that closed its holes (sgi_mesh_parts), as the mask a version 4
  * stream carries (docs/FORMAT.md, 6.2).
  *
- * A sample more than half a sample spacing from the part's own faces is in
- * a hole; so is the sample nearest each patch's centre, so that no hole is
- * lost, however small.  The triangles of the decoded grid that touch a hole
+ * A sample that the parametrization puts in a patch face is in a hole
+ * unless it lies within half a sample spacing of the hole's rim (so that
+ * the decoded boundary reaches the rim); where a patch lies on the surface
+ * itself (the flat patch of a flat open sheet), its place says nothing,
+ * and its face does.  The sample nearest each patch's centre is in its
+ * hole too, so that no hole is lost, however small.  The triangles of the decoded grid that touch a hole
  * sample are dropped, so the mask is then grown until what is left is a
  * surface: one piece, with no vertex where two fans of triangles meet.
  */
@@ -22,8 +25,11 @@ typedef struct {
 } sgi_hole_mask_stats;
 
 /* hole[n * n] for the n x n image xyz of part p (its closed mesh, as
- * remeshed).  Returns 0, or -1 when out of memory. */
-int sgi_hole_mask(const sgi_mesh_part *p, const float *xyz, int n, uint8_t *hole,
+ * remeshed), whose samples lie in p's mesh faces face[n * n].  (Without
+ * faces, NULL, a sample is in a hole when it lies more than half a spacing
+ * from the part's own faces: a patch on the surface is then kept.)
+ * Returns 0, or -1 when out of memory. */
+int sgi_hole_mask(const sgi_mesh_part *p, const float *xyz, const int *face, int n, uint8_t *hole,
                   sgi_hole_mask_stats *st);
 
 /* Boundary loops and pieces of the n x n grid's surface with the hole

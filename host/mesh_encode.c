@@ -18,6 +18,7 @@ typedef struct {
     int rotations, measure_all, passes;
     int threads;               /* 2: the job runs alone, its reprojection may use both cores */
     float *xyz, *trial;
+    int *face, *face_trial; /* with a side hook: the faces of xyz and trial */
     double *sphere;
     uint8_t *stream;
     size_t len;
@@ -44,10 +45,10 @@ static int code_rotation(job *j, sgi_remesher *r, const sgi_gim_stats *front, in
     c->rotation = i;
     c->gim = *front;
     sgi_encode_params cp = *j->cp;
-    if (sgi_gim_image(r, i, j->trial, &c->gim, c->err, sizeof c->err) < 0)
+    if (sgi_gim_image(r, i, j->trial, j->face_trial, &c->gim, c->err, sizeof c->err) < 0)
         return -1;
     if (j->side) { /* the budget less what the file holds beside the stream */
-        c->side_bytes = j->side->bytes(j->side->ctx, j->trial, n);
+        c->side_bytes = j->side->bytes(j->side->ctx, j->trial, j->face_trial, n);
         if (c->side_bytes < 0 || (size_t)c->side_bytes >= cp.max_bytes) {
             snprintf(c->err, sizeof c->err, c->side_bytes < 0 ? "out of memory"
                      : "what the file holds beside the stream takes the whole budget");
@@ -77,8 +78,12 @@ static void *run(void *arg)
     j->xyz = malloc(sizeof(float) * 3 * (size_t)n * (size_t)n);
     j->trial = malloc(sizeof(float) * 3 * (size_t)n * (size_t)n);
     j->sphere = malloc(sizeof(double) * 3 * (size_t)j->m->nv);
+    if (j->side) {
+        j->face = malloc(sizeof(int) * (size_t)n * (size_t)n);
+        j->face_trial = malloc(sizeof(int) * (size_t)n * (size_t)n);
+    }
     j->count = 1;
-    if (!j->xyz || !j->trial || !j->sphere) {
+    if (!j->xyz || !j->trial || !j->sphere || (j->side && (!j->face || !j->face_trial))) {
         snprintf(j->c[0].err, sizeof j->c[0].err, "out of memory");
         return NULL;
     }
@@ -97,6 +102,8 @@ static void *run(void *arg)
         }
         float *t = j->xyz; /* the best so far */
         j->xyz = j->trial, j->trial = t;
+        int *f = j->face;
+        j->face = j->face_trial, j->face_trial = f;
         free(j->stream);
         j->stream = s, j->len = len, j->kept = i;
     }
@@ -219,8 +226,10 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
     }
     for (int i = 0; i < nb; i++) {
         free(jobs[i].trial);
+        free(jobs[i].face_trial);
         if (&jobs[i] != k) {
             free(jobs[i].xyz);
+            free(jobs[i].face);
             free(jobs[i].sphere);
             free(jobs[i].stream);
         }
@@ -230,7 +239,7 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
         snprintf(err, errlen, "%s", out->cand[0].err);
         rc = -1;
     } else {
-        out->xyz = k->xyz, out->sphere = k->sphere;
+        out->xyz = k->xyz, out->face = k->face, out->sphere = k->sphere;
         out->stream = k->stream, out->len = k->len;
     }
     free(jobs);
@@ -240,6 +249,7 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
 void sgi_mesh_stream_free(sgi_mesh_stream *s)
 {
     free(s->xyz);
+    free(s->face);
     free(s->sphere);
     free(s->stream);
     memset(s, 0, sizeof *s);

@@ -62,10 +62,11 @@
 
 /* What a file holds beside a candidate's stream, at a cost of its budget
  * (a part's hole mask, parts_encode.h): asked of each candidate's image,
- * as remeshed, before it is coded, from the candidate's thread; its
- * stream is coded to the budget less what it answers (-1: failure). */
+ * as remeshed (xyz, and face: the mesh face each sample lies in), before
+ * it is coded, from the candidate's thread; its stream is coded to the
+ * budget less what it answers (-1: failure). */
 typedef struct {
-    long (*bytes)(void *ctx, const float *xyz, int n);
+    long (*bytes)(void *ctx, const float *xyz, const int *face, int n);
     void *ctx;
 } sgi_side_data;
 
@@ -82,6 +83,7 @@ typedef struct {
 } sgi_candidate;
 
 typedef struct {
+    int *face;             /* with a side hook: the mesh face of each of its samples */
     float *xyz;            /* the kept candidate's geometry image, go->size^2 xyz, as
                             * remeshed (before any reprojection pass) */
     double *sphere;        /* its spherical map, xyz per mesh vertex, unrotated */

@@ -88,20 +88,21 @@ static void coarsen(const uint8_t *full, int n, int m, uint8_t *hole)
         }
 }
 
-/* A part's mask for its image xyz (n x n) and a share of `share` bytes,
+/* A part's mask for its image xyz (n x n, its samples in the mesh faces
+ * face) and a share of `share` bytes,
  * coded (NULL when out of memory): on the image's grid, or on the finest
  * coarser one (down to a quarter of it) whose mask takes at most
  * MASK_SHARE of the share and, stamped, leaves the surface in one piece
  * with the same holes.  *m its grid, *len its bytes, *loops the boundary
  * loops left. */
-static uint8_t *part_mask(const sgi_mesh_part *p, const float *xyz, int n, size_t share, int *m,
-                          size_t *len, int *loops)
+static uint8_t *part_mask(const sgi_mesh_part *p, const float *xyz, const int *face, int n,
+                          size_t share, int *m, size_t *len, int *loops)
 {
     int k = log2_of(n);
     size_t nn = (size_t)n * n;
     uint8_t *full = malloc(nn), *stamped = malloc(nn), *hole = malloc(nn), *best = NULL;
     sgi_hole_mask_stats hs = {0, 0};
-    if (full && stamped && hole && sgi_hole_mask(p, xyz, n, full, &hs) == 0)
+    if (full && stamped && hole && sgi_hole_mask(p, xyz, face, n, full, &hs) == 0)
         best = sgi_mask_encode(full, (unsigned)k, len);
     *m = k;
     *loops = hs.holes;
@@ -141,13 +142,13 @@ typedef struct {
 
 /* what a candidate's part stream holds beside its version 3 stream: the
  * part fields and, with holes, the mask its image asks for */
-static long side_bytes(void *ctx, const float *xyz, int n)
+static long side_bytes(void *ctx, const float *xyz, const int *face, int n)
 {
     const side_ctx *sc = ctx;
     size_t len = 0;
     int loops, m;
     if (sc->p->holes) {
-        uint8_t *mask = part_mask(sc->p, xyz, n, sc->share, &m, &len, &loops);
+        uint8_t *mask = part_mask(sc->p, xyz, face, n, sc->share, &m, &len, &loops);
         if (!mask)
             return -1;
         free(mask);
@@ -203,7 +204,7 @@ static uint8_t *encode_part(const sgi_mesh_part *p, int i, int np, const sgi_mes
     r->psnr = sgi_reprojection_psnr(&ms.cand[ms.kept].rp);
     size_t mask_len = 0;
     int m = 0;
-    uint8_t *mask = p->holes ? part_mask(p, ms.xyz, go.size, r->share, &m, &mask_len, &r->loops)
+    uint8_t *mask = p->holes ? part_mask(p, ms.xyz, ms.face, go.size, r->share, &m, &mask_len, &r->loops)
                              : NULL;
     uint8_t *out = NULL;
     r->mask_grid = mask ? (1 << m) + 1 : 0;

@@ -450,7 +450,7 @@ static void rotations_ranked_and_distinct(void **state)
             assert_true(acos(fmax(-1, fmin(1, (t - 1) / 2))) >= SGI_ORIENT_SAME);
         }
         img[i] = malloc(bytes);
-        assert_int_equal(sgi_gim_image(&r, i, img[i], &st, err, sizeof err), 0);
+        assert_int_equal(sgi_gim_image(&r, i, img[i], NULL, &st, err, sizeof err), 0);
         assert_memory_equal(st.remesh.rotation, R, sizeof st.remesh.rotation);
         /* the efficiency reported is the image's own, on its 129 x 129 grid */
         assert_true(fabs(sgi_gim_stretch_efficiency(img[i], 129) - r.efficiency[i]) < 1e-6);
@@ -460,7 +460,7 @@ static void rotations_ranked_and_distinct(void **state)
             assert_true(memcmp(img[i], img[0], bytes) != 0);
         print_message("cow: rotation %d, efficiency %.4f\n", i + 1, r.efficiency[i]);
     }
-    assert_int_equal(sgi_gim_image(&r, r.rotations, one, &st, err, sizeof err), -1);
+    assert_int_equal(sgi_gim_image(&r, r.rotations, one, NULL, &st, err, sizeof err), -1);
     for (int i = 0; i < r.rotations; i++)
         free(img[i]);
     free(one);

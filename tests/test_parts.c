@@ -266,7 +266,7 @@ static void mask_finds_the_hole(void **state)
     assert_int_equal(sgi_mesh_to_gim(&p->mesh, &o, xyz, NULL, NULL, err, sizeof err), 0);
     uint8_t *hole = malloc((size_t)n * n);
     sgi_hole_mask_stats st;
-    assert_int_equal(sgi_hole_mask(p, xyz, n, hole, &st), 0);
+    assert_int_equal(sgi_hole_mask(p, xyz, NULL, n, hole, &st), 0);
     assert_int_equal(st.holes, 1);
     assert_true(st.masked > 0);
     int loops, pieces;
@@ -291,6 +291,224 @@ static void mask_finds_the_hole(void **state)
     free(xyz);
     sgi_mesh_parts_free(p, 1);
     sgi_trimesh_free(&m);
+}
+
+/* part p remeshed onto an n x n image: xyz and each sample's face */
+static void part_image(const sgi_mesh_part *p, int n, float *xyz, int *face)
+{
+    sgi_gim_options o;
+    sgi_gim_defaults(&o);
+    o.size = n;
+    sgi_remesher r;
+    sgi_gim_stats st;
+    char err[256];
+    double *sph = malloc(sizeof(double) * 3 * (size_t)p->mesh.nv);
+    assert_int_equal(sgi_mesh_to_remesher(&p->mesh, &o, 1, sph, &r, &st, err, sizeof err), 0);
+    assert_int_equal(sgi_gim_image(&r, 0, xyz, face, &st, err, sizeof err), 0);
+    sgi_remesher_free(&r);
+    free(sph);
+}
+
+/* the largest count of boundary edges at one vertex of the grid's surface
+ * with the hole samples' triangles dropped, as a decoder builds it (2 on a
+ * surface; a vertex where two fans meet has 4) */
+static int most_boundary_edges(const float *xyz, const uint8_t *hole, int n)
+{
+    gim g = {n, malloc(sizeof(float) * 3 * (size_t)n * n)};
+    memcpy(g.xyz, xyz, sizeof(float) * 3 * (size_t)n * n);
+    for (int i = 0; i < n * n; i++)
+        if (hole[i])
+            g.xyz[3 * i] = g.xyz[3 * i + 1] = g.xyz[3 * i + 2] = NAN;
+    gim_mesh d;
+    assert_int_equal(gim_to_mesh(&g, &d), 0);
+    /* each undirected edge's uses, by sorting its vertex pairs */
+    long ne = 3L * d.nf;
+    long long *e = malloc(sizeof(long long) * (size_t)ne);
+    for (long i = 0; i < ne; i++) {
+        long long a = d.f[i], b = d.f[i % 3 == 2 ? i - 2 : i + 1];
+        e[i] = a < b ? a * d.nv + b : b * d.nv + a;
+    }
+    for (long i = 1; i < ne; i++) /* insertion sort: the grids are small */
+        for (long j = i; j > 0 && e[j - 1] > e[j]; j--) {
+            long long t = e[j];
+            e[j] = e[j - 1], e[j - 1] = t;
+        }
+    int *count = calloc((size_t)d.nv, sizeof(int)), most = 0;
+    for (long i = 0; i < ne; i++)
+        if ((i == 0 || e[i - 1] != e[i]) && (i + 1 == ne || e[i + 1] != e[i])) {
+            int a = (int)(e[i] / d.nv), b = (int)(e[i] % d.nv);
+            count[a]++, count[b]++;
+            most = count[a] > most ? count[a] : most;
+            most = count[b] > most ? count[b] : most;
+        }
+    free(count);
+    free(e);
+    gim_mesh_free(&d);
+    gim_free(&g);
+    return most;
+}
+
+/* A hole smaller than half a sample spacing, which no sample lies far
+ * inside, still gets its hole sample, the one nearest the patch's centre:
+ * the decode keeps the hole. */
+static void mask_keeps_a_tiny_hole(void **state)
+{
+    (void)state;
+    sgi_trimesh m;
+    sphere(&m, 128, 24, origin, 1, 1, 0); /* the pole's fan: a radius of 0.025 */
+    sgi_mesh_part *p;
+    char err[512];
+    assert_int_equal(sgi_mesh_parts(&m, &p, err, sizeof err), 1);
+    int n = 65; /* half a spacing: 0.028 */
+    float *xyz = malloc(sizeof(float) * 3 * (size_t)n * n);
+    int *face = malloc(sizeof(int) * (size_t)n * n);
+    uint8_t *hole = malloc((size_t)n * n);
+    part_image(p, n, xyz, face);
+    sgi_hole_mask_stats st;
+    assert_int_equal(sgi_hole_mask(p, xyz, face, n, hole, &st), 0);
+    assert_int_equal(st.holes, 1);
+    assert_true(st.masked >= 1);
+    free(hole);
+    free(face);
+    free(xyz);
+    sgi_mesh_parts_free(p, 1);
+    sgi_trimesh_free(&m);
+}
+
+/* A flat open sheet: its patch lies on the sheet itself, where a sample's
+ * place cannot tell the two apart, and its face does.  About half the
+ * image samples the patch, and the mask holds exactly the samples in patch
+ * faces off the rim: the decode is the sheet, not the sheet twice. */
+static void mask_of_a_flat_sheet(void **state)
+{
+    (void)state;
+    enum { K = 17 };
+    sgi_trimesh m = {K * K, 2 * (K - 1) * (K - 1), malloc(sizeof(double) * 3 * K * K),
+                     malloc(sizeof(int) * 6 * (K - 1) * (K - 1))};
+    for (int y = 0; y < K; y++)
+        for (int x = 0; x < K; x++) {
+            double *v = m.v + 3 * (y * K + x);
+            v[0] = x / (K - 1.0), v[1] = y / (K - 1.0), v[2] = 0;
+        }
+    for (int y = 0, *f = m.f; y < K - 1; y++)
+        for (int x = 0; x < K - 1; x++, f += 6) {
+            int a = y * K + x, b = a + 1, c = a + K, d = c + 1;
+            int q[6] = {a, b, d, a, d, c};
+            memcpy(f, q, sizeof q);
+        }
+    sgi_mesh_part *p;
+    char err[512];
+    assert_int_equal(sgi_mesh_parts(&m, &p, err, sizeof err), 1);
+    int n = 65;
+    float *xyz = malloc(sizeof(float) * 3 * (size_t)n * n);
+    int *face = malloc(sizeof(int) * (size_t)n * n);
+    uint8_t *hole = malloc((size_t)n * n);
+    part_image(p, n, xyz, face);
+    sgi_hole_mask_stats st;
+    assert_int_equal(sgi_hole_mask(p, xyz, face, n, hole, &st), 0);
+    assert_int_equal(st.holes, 1);
+    long in_patch = 0, deep = 0, deep_masked = 0, rim = 0, rim_masked = 0;
+    for (int i = 0; i < n * n; i++) {
+        int patch = face[i] >= p->nf_own;
+        in_patch += patch;
+        if (hole[i])
+            assert_true(patch || i == 0); /* (or the centre's sample) */
+        /* more than a spacing inside the square's rim */
+        double e = fmin(fmin(xyz[3 * i], 1 - xyz[3 * i]), fmin(xyz[3 * i + 1], 1 - xyz[3 * i + 1]));
+        if (patch && e > 2.0 / (n - 1)) {
+            deep++;
+            deep_masked += hole[i];
+        }
+        /* at the rim, within a third of the half spacing (0.011) the mask
+         * leaves a patch sample, so that the decoded boundary reaches it */
+        if (patch && e < 0.004) {
+            rim++;
+            rim_masked += hole[i];
+        }
+    }
+    assert_true(rim > 8);
+    assert_true(rim_masked < rim / 4);
+    assert_true(in_patch > n * n / 4 && in_patch < 3 * n * n / 4);
+    assert_true(deep > n * n / 8);
+    assert_int_equal(deep_masked, deep);
+    free(hole);
+    free(face);
+    free(xyz);
+    sgi_mesh_parts_free(p, 1);
+    sgi_trimesh_free(&m);
+}
+
+/* Holes that meet at a corner would leave a vertex where two fans of
+ * triangles meet: the mask grows until the decoded grid is a surface. */
+static void mask_leaves_no_pinch(void **state)
+{
+    (void)state;
+    sgi_trimesh m;
+    sphere(&m, 16, 24, origin, 1, 3, 0);
+    sgi_mesh_part *p;
+    char err[512];
+    assert_int_equal(sgi_mesh_parts(&m, &p, err, sizeof err), 1);
+    int n = 65;
+    float *xyz = malloc(sizeof(float) * 3 * (size_t)n * n);
+    int *face = malloc(sizeof(int) * (size_t)n * n);
+    uint8_t *hole = malloc((size_t)n * n);
+    part_image(p, n, xyz, face);
+    /* pairs of patch samples two apart on a row, far from the hole: the
+     * triangles around each touch only at the sample between them, which
+     * two fans of kept triangles then meet at (wherever the grid's
+     * diagonals run); around a sample of the southern half away from the
+     * image's edges */
+    int at = (n / 2) * n + n / 2;
+    for (int y = 8; y < n - 8; y++)
+        for (int x = 8; x < n - 8; x++)
+            if (fabs(xyz[3 * (y * n + x) + 2] + 0.6) < fabs(xyz[3 * at + 2] + 0.6))
+                at = y * n + x;
+    int cx = at % n, cy = at / n, marked = 0;
+    for (int k = -1; k <= 1; k++)
+        for (int d = 0; d <= 2; d += 2) {
+            int x = cx + 6 * k + d, y = cy;
+            if (x > 0 && x < n - 1) {
+                face[y * n + x] = p->nf_own;
+                marked++;
+            }
+        }
+    assert_true(marked >= 4);
+    sgi_hole_mask_stats st;
+    assert_int_equal(sgi_hole_mask(p, xyz, face, n, hole, &st), 0);
+    assert_true(most_boundary_edges(xyz, hole, n) <= 2);
+    free(hole);
+    free(face);
+    free(xyz);
+    sgi_mesh_parts_free(p, 1);
+    sgi_trimesh_free(&m);
+}
+
+/* Off the origin, with half of it a hole, a shape's volume has the wrong
+ * sign for its orientation: a decode with holes is turned as every closed
+ * one is, whatever its volume says. */
+static void holed_decode_outward_off_centre(void **state)
+{
+    (void)state;
+    gim g = th_shape(GIM_SPHERE, 33);
+    for (int i = 0; i < 33 * 33; i++) {
+        float *q = g.xyz + 3 * i;
+        if (q[0] > 0.1f)
+            q[0] = q[1] = q[2] = NAN;
+        else
+            q[0] += 10;
+    }
+    gim_mesh d;
+    assert_int_equal(gim_to_mesh(&g, &d), 0);
+    assert_true(d.nf > 100);
+    for (int f = 0; f < d.nf; f++) {
+        const float *a = d.v + 3 * d.f[3 * f], *b = d.v + 3 * d.f[3 * f + 1], *c = d.v + 3 * d.f[3 * f + 2];
+        double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+        double nrm[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+        double o[3] = {(a[0] + b[0] + c[0]) / 3 - 10, (a[1] + b[1] + c[1]) / 3, (a[2] + b[2] + c[2]) / 3};
+        assert_true(nrm[0] * o[0] + nrm[1] * o[1] + nrm[2] * o[2] > 0);
+    }
+    gim_mesh_free(&d);
+    gim_free(&g);
 }
 
 /* A decoded image with holes keeps the mesh's orientation: a sphere's
@@ -596,6 +814,10 @@ int main(void)
         cmocka_unit_test(grid_counts),
         cmocka_unit_test(mask_finds_the_hole),
         cmocka_unit_test(holed_decode_outward),
+        cmocka_unit_test(holed_decode_outward_off_centre),
+        cmocka_unit_test(mask_keeps_a_tiny_hole),
+        cmocka_unit_test(mask_of_a_flat_sheet),
+        cmocka_unit_test(mask_leaves_no_pinch),
     };
     const struct CMUnitTest streams[] = {
         cmocka_unit_test(plain_part_decodes_as_v3),

@@ -28,7 +28,7 @@ void sgi_rotate(const double R[9], const double *p, double *out)
 }
 
 int sgi_locate_grid(sgi_locator *L, const double R[9], const double *dir, int n, float *xyz,
-                    int bad[2])
+                    int *face, int bad[2])
 {
     /* each sample's walk starts from the face of the one before it, each
      * row's from the face of the row above's first sample (from the row
@@ -49,9 +49,13 @@ int sgi_locate_grid(sgi_locator *L, const double R[9], const double *dir, int n,
                 row = hint, first = 0;
             for (int k = 0; k < 3; k++)
                 xyz[3 * ((size_t)y * n + x) + k] = (float)q[k];
+            if (face)
+                face[(size_t)y * n + x] = hint;
         }
     }
     sgi_grid_copy_twins(xyz, n, 3 * sizeof(float));
+    if (face)
+        sgi_grid_copy_twins(face, n, sizeof(int));
     return 0;
 }
 
@@ -126,7 +130,7 @@ static double score(scorer *S, const double R[9])
 {
     int bad[2];
     S->evaluations++;
-    if (sgi_locate_grid(S->L, R, S->dir, S->m, S->xyz, bad) < 0)
+    if (sgi_locate_grid(S->L, R, S->dir, S->m, S->xyz, NULL, bad) < 0)
         return -1;
     return sgi_gim_stretch_efficiency(S->xyz, S->m);
 }

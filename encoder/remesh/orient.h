@@ -46,9 +46,10 @@ void sgi_rotate(const double R[9], const double *p, double *out);
 
 /* The n x n geometry image (xyz float triples) of grid directions dir
  * turned by R: each sample the surface point over its direction, the
- * boundary twins copies of their canonical samples.  Returns 0, or -1
- * with the sample that could not be located in bad (x, y). */
+ * boundary twins copies of their canonical samples; face (n x n, or NULL)
+ * the mesh face each sample lies in.  Returns 0, or -1 with the sample
+ * that could not be located in bad (x, y). */
 int sgi_locate_grid(sgi_locator *L, const double R[9], const double *dir, int n, float *xyz,
-                    int bad[2]);
+                    int *face, int bad[2]);
 
 #endif

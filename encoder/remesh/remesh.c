@@ -57,7 +57,7 @@ fail:
     return -1;
 }
 
-int sgi_remesher_image(sgi_remesher *r, int i, float *xyz, char *err, size_t errlen)
+int sgi_remesher_image(sgi_remesher *r, int i, float *xyz, int *face, char *err, size_t errlen)
 {
     int n = r->n, bad[2];
     if (i < 0 || i >= r->rotations) {
@@ -66,7 +66,7 @@ int sgi_remesher_image(sgi_remesher *r, int i, float *xyz, char *err, size_t err
     }
     const double *R = r->R[i];
     long steps0 = r->L.steps;
-    if (sgi_locate_grid(&r->L, R, r->dir, n, xyz, bad) < 0) {
+    if (sgi_locate_grid(&r->L, R, r->dir, n, xyz, face, bad) < 0) {
         snprintf(err, errlen, "sample (%d, %d) could not be located on the sphere", bad[0], bad[1]);
         return -1;
     }

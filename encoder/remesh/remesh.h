@@ -48,9 +48,10 @@ int sgi_remesher_init(sgi_remesher *r, const sgi_trimesh *m, const double *spher
                       const sgi_octa_options *o, int rotations, char *err, size_t errlen);
 
 /* The image under rotation i (0 .. r->rotations - 1): xyz[3 (y n + x) ..],
- * boundary twins equal exactly.  r->stats then holds its rotation and its
+ * boundary twins equal exactly, and (face not NULL) face[y n + x] the mesh
+ * face each sample lies in.  r->stats then holds its rotation and its
  * efficiency as orient_after.  Returns 0, or -1 with err. */
-int sgi_remesher_image(sgi_remesher *r, int i, float *xyz, char *err, size_t errlen);
+int sgi_remesher_image(sgi_remesher *r, int i, float *xyz, int *face, char *err, size_t errlen);
 
 void sgi_remesher_free(sgi_remesher *r);
 
