@@ -36,7 +36,7 @@ HOST_STD := -std=c11 -D_POSIX_C_SOURCE=200809L
 DEB_BUILD := build-essential pkg-config libopenmesh-dev libpng-dev libusb-1.0-0-dev \
              libumockdev-dev umockdev
 DEB_TEST  := libcmocka-dev clang libclang-rt-14-dev gcc-arm-none-eabi libnewlib-arm-none-eabi \
-             qemu-system-arm
+             qemu-system-arm lld nodejs
 DEB_BENCH := draco gnuplot-nox time meshlab xvfb xauth
 DEB_ALL   := $(DEB_BUILD) $(DEB_TEST)
 
@@ -76,7 +76,7 @@ NOT_BUILT := $(if $(HAVE_TOOLS),,"the tools (sgi-encode, sgi-decode, sgi-info, .
 
 .PHONY: all lib deps deps-bench demo device-demo test test-suites usb-test qemu-test check sanitize fuzz \
         fuzz-replay arm bench bench-limbs bench-holes creatures install clean help meshes mutate mutate-gen \
-        demo-run layers need-check need-arm need-qemu need-fuzz need-bench
+        demo-run layers need-check need-arm need-qemu need-fuzz need-bench web web-test need-web need-node
 all: $(BUILT)
 	@for s in $(NOT_BUILT); do echo "make: not built, for want of packages (make deps): $$s" >&2; done
 lib: $(LIB)/libsgidec.a
@@ -95,7 +95,9 @@ help:
 	@echo "  make sanitize   check and usb-test again under ASan and UBSan (build/asan)"
 	@echo "  make arm        the decoder built for a Cortex-M4: no allocator, floats or libm; its size"
 	@echo "  make qemu-test  the firmware and the decoder tests on an emulated Cortex-M4"
+	@echo "  make web-test   the WebAssembly decoder under Node: bit for bit the native one's decodes"
 	@echo "  make fuzz-replay  both fuzz corpora replayed, then a short fuzz run of each"
+	@echo "make web       the decoder for WebAssembly and its JavaScript module, in build/web/"
 	@echo "make fuzz      fuzz the decoder and the firmware (FUZZ_SECONDS=60)"
 	@echo "make mutate    plant each bug of tests/mutations.txt and check a test catches it"
 	@echo "make mutate-gen  the same for mutants a program writes (MUTGEN_SEED=1), docs/TESTING.md"
@@ -120,6 +122,10 @@ need-qemu: need-arm
 	@sh tools/debs.sh need "make qemu-test" qemu-system-arm
 need-fuzz:
 	@sh tools/debs.sh need "the fuzzers" clang libclang-rt-14-dev
+need-web:
+	@sh tools/debs.sh need "the WebAssembly build" clang lld
+need-node: need-web
+	@sh tools/debs.sh need "make web-test" nodejs
 need-bench:
 	@sh tools/debs.sh need "make bench" $(DEB_BENCH)
 
@@ -230,6 +236,26 @@ fuzz-replay: $(FUZZ_BIN) $(FUZZ_FW_BIN)
 	$(FUZZ_BIN) -max_total_time=20 -max_len=4096 -timeout=10 $(BUILD)/fuzz/corpus tests/fuzz/corpus
 	$(FUZZ_FW_BIN) -max_total_time=15 -max_len=8192 -timeout=10 $(BUILD)/fuzz/corpus_fw tests/fuzz/corpus_fw
 
+# The decoder in a web browser: its C source, unmodified, built for
+# WebAssembly with clang alone (it calls no C library function), beside
+# web/sgi_web.c (its structs' layout for JavaScript) and the ES module that
+# calls it on memory it lends (web/sgi.mjs).
+WEB := $(BUILD)/web
+WASM_EXPORTS := sgi_decoder_init sgi_decoder_feed sgi_decoder_feed_part sgi_decoder_finish \
+                sgi_decoder_info sgi_read_header sgi_level_grid sgi_status_str sgi_image_checksum \
+                sgi_web_layout __heap_base
+$(WEB)/sgi.wasm: $(DEC_SRC) web/sgi_web.c $(wildcard include/*.h include/*.inc decoder/*.h decoder/shared/*.h) | need-web
+	@mkdir -p $(@D)
+	$(CLANG) --target=wasm32 -O2 -std=c99 -ffreestanding -nostdlib -mbulk-memory $(WARN) $(INC_DEC) \
+	  -Wl,--no-entry $(WASM_EXPORTS:%=-Wl,--export=%) $(DEC_SRC) web/sgi_web.c -o $@
+$(WEB)/sgi.mjs: web/sgi.mjs
+	@mkdir -p $(@D)
+	cp $< $@
+web: $(WEB)/sgi.wasm $(WEB)/sgi.mjs
+# the WebAssembly decoder under Node against the native one
+web-test: web need-node $(BIN)/sgi-decode
+	@sh tests/web_tests.sh $(WEB) $(BIN)
+
 # sgi-flash against the umockdev USB device emulator: flashing, decoding, faults.
 # both modes: the host build of the firmware behind the emulator, and the
 # Cortex-M4 image in QEMU behind it (the sanitizer tree runs the first)
@@ -248,7 +274,7 @@ layers:
 # the packages first, then the suites in a make that sees them
 test: deps
 	@$(MAKE) --no-print-directory test-suites
-test-suites: layers check usb-test sanitize arm qemu-test fuzz-replay
+test-suites: layers check usb-test sanitize arm qemu-test web-test fuzz-replay
 	@echo "make test: all suites passed"
 
 # Plant every mutation of tests/mutations.txt in a scratch copy, one at a
