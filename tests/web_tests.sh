@@ -39,5 +39,14 @@ for s in tests/fuzz/corpus/blob-257-2000.sgi tests/fuzz/corpus/parts-blobby-65-9
     check "$n: bytes past its end: said so" 'line padded | grep -q "^padded -7 "'
 done
 
+# streaming: fed in pieces of 16 bytes (less than any two layer ends
+# apart), a picture at every layer's end, each its prefix's decode, the
+# last the whole file's
+for s in tests/fuzz/corpus/blob-257-2000.sgi tests/fuzz/corpus/parts-blobby-65-900.sgi; do
+    node tests/web/stream.mjs "$WEB/sgi.wasm" "$s" 16 >"$T/s" 2>&1
+    check "$(basename "$s" .sgi) streamed: $(grep -c '^layer ' "$T/s") pictures, $(tail -1 "$T/s")" \
+        '[ "$(tail -1 "$T/s")" = ok ]'
+done
+
 echo "web: $pass passed, $fail failed"
-[ "$fail" -eq 0 ] && [ "$pass" -eq 16 ] # every check ran
+[ "$fail" -eq 0 ] && [ "$pass" -eq 18 ] # every check ran

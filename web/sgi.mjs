@@ -21,7 +21,7 @@ const SGI_HOLE = -2147483648;
 // sgi_web_layout's fields, in web/sgi_web.c's order
 const LAYOUT = ['stateBytes', 'imageBytes', 'infoBytes', 'imageSamples', 'imageGrid', 'imageLevel',
     'version', 'gridLog2', 'levels', 'layers', 'offsetBits', 'scaleBits', 'headerBytes',
-    'payloadBytes', 'part', 'parts', 'maskBytes'];
+    'payloadBytes', 'part', 'parts', 'maskBytes', 'layerBytes', 'layerLength'];
 
 // Instantiate the decoder from `source`: a URL (or its string), a Response,
 // the .wasm bytes (ArrayBuffer or typed array) or a WebAssembly.Module.
@@ -91,9 +91,42 @@ export class SGIDecoder {
             offset: [f32(L.offsetBits), f32(L.offsetBits + 4), f32(L.offsetBits + 8)],
             scale: f32(L.scaleBits),
         };
-        h.bytes = u32(L.headerBytes) + u32(L.maskBytes) + u32(L.payloadBytes);
+        h.layersAt = u32(L.headerBytes) + u32(L.maskBytes);
+        h.payload = u32(L.payloadBytes);
+        h.bytes = h.layersAt + h.payload;
         h.grid = (1 << h.gridLog2) + 1;
         return h;
+    }
+
+    // Where each quality layer of each part of `bytes` ends (the offsets
+    // of the file's cuts that decode to a whole layer), as far as the
+    // layer tables in `bytes` tell.
+    layerEnds(bytes) {
+        const ends = [], L = this.layout;
+        for (let pos = 0; pos < bytes.length;) {
+            const h = this.header(bytes.subarray(pos));
+            if (h.status !== SGI_OK)
+                break;
+            // the header() left its info at this.base; a layer table after it
+            const info = this.base, layer = align(info + L.infoBytes, 16), data = layer + 64;
+            let at = pos + h.layersAt, left = h.payload;
+            for (let j = 0; j < h.layers; j++) {
+                const n = Math.min(bytes.length - at, HEADER_MOST);
+                if (n <= 0)
+                    return ends;
+                this.reserve(data - this.base + n);
+                new Uint8Array(this.x.memory.buffer, data, n).set(bytes.subarray(at, at + n));
+                if (this.x.sgi_read_layer(data, n, info, j, left, layer) !== SGI_OK)
+                    return ends;
+                const len = new DataView(this.x.memory.buffer).getUint32(layer + L.layerLength, true);
+                at += len, left -= len;
+                ends.push(at);
+            }
+            pos += h.bytes;
+            if (h.part + 1 >= h.parts)
+                break;
+        }
+        return ends;
     }
 
     // Decode every part of the file `bytes` (a Uint8Array, whole or a
@@ -176,4 +209,44 @@ export async function decodePositions(wasm, bytes, options) {
     if (r.status < 0)
         throw new Error(`sgi: ${r.message}`);
     return r.parts.map((p) => ({ grid: p.grid, positions: p.positions }));
+}
+
+// Decode a stream as it arrives: `chunks` a ReadableStream (a fetch
+// Response's body) or any async iterable of Uint8Array pieces.  Each time
+// the bytes so far end a quality layer (of any part; of several that one
+// piece completes, the last), onLayer(result,
+// bytes) is called with decoder.decode() of that prefix; the result of the
+// whole stream is returned (and handed to onLayer too, if it ends between
+// layers, as a damaged or cut stream may).
+export async function decodeStream(decoder, chunks, onLayer, options) {
+    let bytes = new Uint8Array(0), next = 0, shown = -1;
+    const iterate = chunks.getReader
+        ? async function* () {
+            const reader = chunks.getReader();
+            for (;;) {
+                const { done, value } = await reader.read();
+                if (done)
+                    return;
+                yield value;
+            }
+        }()
+        : chunks;
+    for await (const chunk of iterate) {
+        const grown = new Uint8Array(bytes.length + chunk.length);
+        grown.set(bytes);
+        grown.set(chunk, bytes.length);
+        bytes = grown;
+        const ends = decoder.layerEnds(bytes);
+        let cut = -1;
+        while (next < ends.length && ends[next] <= bytes.length)
+            cut = ends[next++];
+        if (cut > shown) {
+            shown = cut;
+            onLayer(decoder.decode(bytes.subarray(0, cut), options), cut);
+        }
+    }
+    const last = decoder.decode(bytes, options);
+    if (shown !== bytes.length)
+        onLayer(last, bytes.length);
+    return last;
 }

@@ -23,7 +23,9 @@ enum {
     SGI_WEB_INFO_PAYLOAD_BYTES,
     SGI_WEB_INFO_PART,
     SGI_WEB_INFO_PARTS,
-    SGI_WEB_INFO_MASK_BYTES
+    SGI_WEB_INFO_MASK_BYTES,
+    SGI_WEB_LAYER_BYTES,
+    SGI_WEB_LAYER_LENGTH
 };
 
 /* the size or byte offset `what` (the enum above, in sgi.mjs's order) */
@@ -47,6 +49,8 @@ unsigned sgi_web_layout(int what)
         offsetof(sgi_info, part),
         offsetof(sgi_info, parts),
         offsetof(sgi_info, mask_bytes),
+        sizeof(sgi_layer),
+        offsetof(sgi_layer, bytes),
     };
     return what >= 0 && what < (int)(sizeof at / sizeof at[0]) ? at[what] : 0;
 }
