@@ -4,7 +4,8 @@
  * Encodes an analytic 513x513 shape to a byte budget, then decodes it many
  * times (whole stream, and the 129x129 level), reporting the median and
  * best wall-clock times.  Usage: bench_decode [BYTES] [RUNS] [SHAPE] [WAVELET]
- * (WAVELET cdf97, the default, or butterfly)
+ * [OUT.sgi] (WAVELET cdf97, the default, or butterfly; OUT.sgi keeps the
+ * stream, for another decoder to be timed on the same bytes)
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -72,6 +73,11 @@ int main(int argc, char **argv)
         return 1;
     }
     double enc = sgi_seconds() - t0;
+    FILE *out = argc > 5 ? fopen(argv[5], "wb") : NULL;
+    if (argc > 5 && (!out || fwrite(s, 1, len, out) != len || fclose(out) != 0)) {
+        fprintf(stderr, "bench_decode: %s: cannot write the stream\n", argv[5]);
+        return 1;
+    }
     size_t size = SGI_DECODER_BUFFER_SIZE(513);
     int32_t *buf = malloc(size);
     double best, best129;

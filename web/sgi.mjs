@@ -16,7 +16,6 @@ export const SGI_OK = 0;
 export const SGI_NEED_MORE = 1;
 export const SGI_PARTIAL = 2;
 export const SGI_LEVEL_FINEST = 255;
-const SGI_HOLE = -2147483648;
 
 // sgi_web_layout's fields, in web/sgi_web.c's order
 const LAYOUT = ['stateBytes', 'imageBytes', 'infoBytes', 'imageSamples', 'imageGrid', 'imageLevel',
@@ -133,8 +132,8 @@ export class SGIDecoder {
     // prefix) at `level` (0 the coarsest; default the finest).  Returns
     // { status, message, parts }, each part { part, parts, grid, level,
     // samples (Int32Array), positions (Float32Array, NaN in holes),
-    // checksum (as sgi-decode --checksum prints it) }.
-    decode(bytes, { level = SGI_LEVEL_FINEST } = {}) {
+    // checksum (as sgi-decode --checksum prints it, with `checksum: true`) }.
+    decode(bytes, { level = SGI_LEVEL_FINEST, checksum = false } = {}) {
         bytes = bytes instanceof Uint8Array ? bytes : new Uint8Array(bytes);
         // the parts' headers first: the buffer the largest needs
         const heads = [];
@@ -170,7 +169,7 @@ export class SGIDecoder {
             st = this.x.sgi_decoder_finish(state, image);
             if (st < 0)
                 return { status: st, message: this.message(st), parts };
-            parts.push(this.part(h, image));
+            parts.push(this.part(h, image, checksum));
             if (st === SGI_PARTIAL) {
                 status = SGI_PARTIAL;
                 break;
@@ -183,20 +182,23 @@ export class SGIDecoder {
         return { status, message: this.message(status), parts };
     }
 
-    // the decoded image at `image` as part of header h
-    part(h, image) {
-        const L = this.layout, view = new DataView(this.x.memory.buffer);
+    // the decoded image at `image` as part of header h (its checksum, a
+    // CRC over its samples, only when asked for: it takes longer than the
+    // positions)
+    part(h, image, checksum) {
+        const L = this.layout;
+        let view = new DataView(this.x.memory.buffer);
         const grid = view.getUint32(image + L.imageGrid, true);
         const at = view.getUint32(image + L.imageSamples, true);
-        const samples = new Int32Array(this.x.memory.buffer, at, grid * grid * 3).slice();
-        const positions = new Float32Array(samples.length);
-        for (let i = 0; i < samples.length; i++) {
-            const v = samples[i];
-            positions[i] = v === SGI_HOLE ? NaN : h.offset[i % 3] + v * h.scale;
-        }
+        const level = view.getUint8(image + L.imageLevel);
+        const n = grid * grid * 3, out = align(at + 4 * n, 16);
+        this.reserve(out + 4 * n - this.base);
+        this.x.sgi_web_positions(image, out);
+        const samples = new Int32Array(this.x.memory.buffer, at, n).slice();
+        const positions = new Float32Array(this.x.memory.buffer, out, n).slice();
         return {
-            part: h.part, parts: h.parts, grid, level: view.getUint8(image + L.imageLevel),
-            samples, positions, checksum: this.x.sgi_image_checksum(image) >>> 0,
+            part: h.part, parts: h.parts, grid, level,
+            samples, positions, checksum: checksum ? this.x.sgi_image_checksum(image) >>> 0 : undefined,
         };
     }
 }

@@ -54,3 +54,22 @@ unsigned sgi_web_layout(int what)
     };
     return what >= 0 && what < (int)(sizeof at / sizeof at[0]) ? at[what] : 0;
 }
+
+/* The world positions of decoded image img into out (grid^2 xyz floats):
+ * offset + sample * scale, NaN for a sample in a hole.  Here, not in
+ * JavaScript, where the loop took twice the decode's own time. */
+void sgi_web_positions(const sgi_image *img, float *out)
+{
+    union {
+        uint32_t u;
+        float f;
+    } o[3], s, nan = {0x7fc00000u};
+    for (int k = 0; k < 3; k++)
+        o[k].u = img->info->offset_bits[k];
+    s.u = img->info->scale_bits;
+    size_t n = (size_t)img->grid * img->grid * 3;
+    for (size_t i = 0; i < n; i++) {
+        int32_t v = img->samples[i];
+        out[i] = v == SGI_HOLE ? nan.f : o[i % 3].f + (float)v * s.f;
+    }
+}

@@ -13,7 +13,7 @@ const hex = (x) => x.toString(16).padStart(8, '0');
 for (const f of readdirSync(corpus).filter((n) => files.has(n)).sort()) {
     const bytes = readFileSync(`${corpus}/${f}`);
     for (const level of [undefined, 1]) {
-        const r = sgi.decode(bytes, level === undefined ? {} : { level });
+        const r = sgi.decode(bytes, level === undefined ? { checksum: true } : { level, checksum: true });
         if (r.status !== 0) {
             console.log(`${f} does not decode: ${r.message}`);
             continue;

@@ -9,7 +9,7 @@ const [wasm, stream] = process.argv.slice(2);
 const sgi = await loadDecoder(readFileSync(wasm));
 const good = readFileSync(stream);
 const show = (name, bytes) => {
-    const r = sgi.decode(bytes);
+    const r = sgi.decode(bytes, { checksum: true });
     const last = r.parts.length ? r.parts[r.parts.length - 1].checksum.toString(16).padStart(8, '0') : '-';
     console.log(`${name} ${r.status} ${r.parts.length} ${last} ${r.message}`);
 };

@@ -18,7 +18,7 @@ const seen = [];
 const last = await decodeStream(sgi, pieces(), (r, bytes) => {
     seen.push({ r, bytes });
     console.log(`layer ${bytes} ${r.parts.length} ${sums(r)}`);
-});
+}, { checksum: true });
 const fail = [];
 const ends = sgi.layerEnds(file);
 if (seen.length !== ends.length)
@@ -26,9 +26,9 @@ if (seen.length !== ends.length)
 seen.forEach(({ r, bytes }, i) => {
     if (bytes !== ends[i])
         fail.push(`picture ${i} at ${bytes} bytes, layer end ${ends[i]}`);
-    if (sums(r) !== sums(sgi.decode(file.subarray(0, bytes))))
+    if (sums(r) !== sums(sgi.decode(file.subarray(0, bytes), { checksum: true })))
         fail.push(`picture ${i} is not the decode of its prefix`);
 });
-if (sums(last) !== sums(sgi.decode(file)) || last.status !== 0 || seen.at(-1).bytes !== file.length)
+if (sums(last) !== sums(sgi.decode(file, { checksum: true })) || last.status !== 0 || seen.at(-1).bytes !== file.length)
     fail.push('the last picture is not the whole file\'s');
 console.log(fail.length ? `FAIL ${fail.join('; ')}` : 'ok');
