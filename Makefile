@@ -331,8 +331,12 @@ device-demo: demo $(addprefix $(BIN)/,sgi-flash sgi-usb-emu)
 # the dense closed genus-0 meshes of the CGAL set (10K vertices and more),
 # then two smaller ones
 BENCH_MESHES ?= bunny00 armadillo diplodocus man fandisk_large bear bear_bis camel fandisk cow
-bench: need-bench $(addprefix $(BIN)/,$(TOOLS)) $(BIN)/bench_decode | meshes
+bench: need-bench $(addprefix $(BIN)/,$(TOOLS)) $(BIN)/bench_decode web | meshes
 	@sh tools/bench.sh $(BIN)
+	@echo
+	@echo "## The decoder in WebAssembly against the native build"
+	@echo
+	@sh tools/bench_web.sh $(BIN) $(WEB)
 	@echo
 	@echo "## Real meshes (make meshes) against Draco after decimation"
 	@echo
