@@ -243,7 +243,7 @@ fuzz-replay: $(FUZZ_BIN) $(FUZZ_FW_BIN)
 WEB := $(BUILD)/web
 WASM_EXPORTS := sgi_decoder_init sgi_decoder_feed sgi_decoder_feed_part sgi_decoder_finish \
                 sgi_decoder_info sgi_read_header sgi_read_layer sgi_level_grid sgi_status_str sgi_image_checksum \
-                sgi_web_layout sgi_web_positions __heap_base
+                sgi_web_layout sgi_web_positions sgi_web_triangles __heap_base
 $(WEB)/sgi.wasm: $(DEC_SRC) web/sgi_web.c $(wildcard include/*.h include/*.inc decoder/*.h decoder/shared/*.h) | need-web
 	@mkdir -p $(@D)
 	$(CLANG) --target=wasm32 -O2 -std=c99 -ffreestanding -nostdlib -mbulk-memory $(WARN) $(INC_DEC) \

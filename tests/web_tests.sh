@@ -3,7 +3,8 @@
 # run by Node: its decodes of every pinned stream are the native decoder's,
 # bit for bit (tests/pinned.txt); a stream cut short decodes to what the
 # native decoder makes of the same prefix; a damaged, foreign or padded
-# one gives its clear message and no part; the .wasm within 64 KiB.
+# one gives its clear message and no part; streamed, a picture at each
+# layer; the mesh it hands a page is sgi-decode's; the .wasm within 64 KiB.
 set -u
 WEB=${1:-build/web}
 BIN=${2:-build/bin}
@@ -48,5 +49,12 @@ for s in tests/fuzz/corpus/blob-257-2000.sgi tests/fuzz/corpus/parts-blobby-65-9
         '[ "$(tail -1 "$T/s")" = ok ]'
 done
 
+# the mesh a page draws is sgi-decode's: closed, of parts, with holes
+for s in blob-257-2000 parts-blobby-65-900 holes-head-65-600; do
+    "$BIN/sgi-decode" "tests/fuzz/corpus/$s.sgi" -o "$T/$s.off" 2>/dev/null
+    node tests/web/mesh.mjs "$WEB/sgi.wasm" "tests/fuzz/corpus/$s.sgi" "$T/$s.off" >"$T/m" 2>&1
+    check "$s: the page's mesh is sgi-decode's: $(cat "$T/m")" 'grep -q "^ok" "$T/m"'
+done
+
 echo "web: $pass passed, $fail failed"
-[ "$fail" -eq 0 ] && [ "$pass" -eq 18 ] # every check ran
+[ "$fail" -eq 0 ] && [ "$pass" -eq 21 ] # every check ran

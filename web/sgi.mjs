@@ -131,7 +131,8 @@ export class SGIDecoder {
     // Decode every part of the file `bytes` (a Uint8Array, whole or a
     // prefix) at `level` (0 the coarsest; default the finest).  Returns
     // { status, message, parts }, each part { part, parts, grid, level,
-    // samples (Int32Array), positions (Float32Array, NaN in holes),
+    // samples (Int32Array), positions (Float32Array, NaN in holes), index
+    // (Uint32Array: the decoder's triangles, as sgi-decode forms them),
     // checksum (as sgi-decode --checksum prints it, with `checksum: true`) }.
     decode(bytes, { level = SGI_LEVEL_FINEST, checksum = false } = {}) {
         bytes = bytes instanceof Uint8Array ? bytes : new Uint8Array(bytes);
@@ -194,11 +195,15 @@ export class SGIDecoder {
         const n = grid * grid * 3, out = align(at + 4 * n, 16);
         this.reserve(out + 4 * n - this.base);
         this.x.sgi_web_positions(image, out);
+        const tri = align(out + 4 * n, 16), most = 2 * (grid - 1) * (grid - 1);
+        this.reserve(tri + 12 * most - this.base);
+        const nt = this.x.sgi_web_triangles(image, out, tri);
         const samples = new Int32Array(this.x.memory.buffer, at, n).slice();
         const positions = new Float32Array(this.x.memory.buffer, out, n).slice();
+        const index = new Uint32Array(this.x.memory.buffer, tri, 3 * nt).slice();
         return {
             part: h.part, parts: h.parts, grid, level,
-            samples, positions, checksum: checksum ? this.x.sgi_image_checksum(image) >>> 0 : undefined,
+            samples, positions, index, checksum: checksum ? this.x.sgi_image_checksum(image) >>> 0 : undefined,
         };
     }
 }

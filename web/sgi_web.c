@@ -5,6 +5,7 @@
 #include <stddef.h>
 
 #include "sgi_decoder.h"
+#include "sgi_grid.h"
 
 enum {
     SGI_WEB_STATE_BYTES,
@@ -72,4 +73,49 @@ void sgi_web_positions(const sgi_image *img, float *out)
         int32_t v = img->samples[i];
         out[i] = v == SGI_HOLE ? nan.f : o[i % 3].f + (float)v * s.f;
     }
+}
+
+/* The decoder's mesh of image img, whose positions sgi_web_positions wrote:
+ * the grid's triangles (sgi_grid_cell_slash) over canonical samples (a
+ * boundary twin's index is its canonical sample's), those touching a hole
+ * left out, as vertex triples into out (at most 2 (grid-1)^2 of them),
+ * turned outward as sgi-decode turns them (host/gim_mesh.c: an image with
+ * holes always, a closed one when its volume is negative).  Returns the
+ * count of triangles. */
+uint32_t sgi_web_triangles(const sgi_image *img, const float *pos, uint32_t *out)
+{
+    int m = (int)img->grid, holes = 0;
+    uint32_t nt = 0;
+    float volume = 0;
+    for (int y = 0; y < m - 1; y++)
+        for (int x = 0; x < m - 1; x++) {
+            int cx[4] = {x, x + 1, x, x + 1}, cy[4] = {y, y, y + 1, y + 1};
+            uint32_t c[4];
+            for (int k = 0; k < 4; k++) {
+                sgi_grid_canonical(m, &cx[k], &cy[k]);
+                c[k] = (uint32_t)(cy[k] * m + cx[k]);
+            }
+            /* a, c, b and b, c, d, or a, c, d and a, d, b (a b / c d) */
+            static const int slash[6] = {0, 2, 1, 1, 2, 3}, back[6] = {0, 2, 3, 0, 3, 1};
+            const int *q = sgi_grid_cell_slash(m, x, y) ? slash : back;
+            for (int t = 0; t < 6; t += 3) {
+                uint32_t v[3] = {c[q[t]], c[q[t + 1]], c[q[t + 2]]};
+                if (img->samples[3 * v[0]] == SGI_HOLE || img->samples[3 * v[1]] == SGI_HOLE ||
+                    img->samples[3 * v[2]] == SGI_HOLE) {
+                    holes = 1;
+                    continue;
+                }
+                const float *a = pos + 3 * v[0], *b = pos + 3 * v[1], *d = pos + 3 * v[2];
+                volume += a[0] * (b[1] * d[2] - b[2] * d[1]) - a[1] * (b[0] * d[2] - b[2] * d[0]) +
+                          a[2] * (b[0] * d[1] - b[1] * d[0]);
+                out[3 * nt] = v[0], out[3 * nt + 1] = v[1], out[3 * nt + 2] = v[2];
+                nt++;
+            }
+        }
+    if (holes || volume < 0)
+        for (uint32_t t = 0; t < nt; t++) {
+            uint32_t s = out[3 * t + 1];
+            out[3 * t + 1] = out[3 * t + 2], out[3 * t + 2] = s;
+        }
+    return nt;
 }
