@@ -9,6 +9,13 @@
 #include "sgi_grid.h"
 #include "surface_distance.h"
 
+/* A patch sample this many sample spacings from the rim or nearer is kept:
+ * the triangles between the last kept sample and the first hole sample
+ * are dropped, so with half a spacing the decode fell short of the rim and
+ * measured farther, at the price of a band of patch up to a spacing wide
+ * whose normals turn away (BENCHMARKS.md, "Holes and parts"). */
+#define RIM_KEEP 1.0
+
 /* The grid's triangles over canonical samples (boundary twins as one
  * vertex), and each vertex's triangles. */
 typedef struct {
@@ -321,8 +328,9 @@ static int far_from_own(const sgi_mesh_part *p, const float *xyz, int n, double 
     return rc;
 }
 
-/* hole[] over canonical samples: in a patch face and off the rim */
-static int in_patches(const sgi_mesh_part *p, const float *xyz, const int *face, int n, double far,
+/* hole[] over canonical samples: in a patch face and more than `keep` off
+ * the rim */
+static int in_patches(const sgi_mesh_part *p, const float *xyz, const int *face, int n, double keep,
                       uint8_t *hole)
 {
     int *rim;
@@ -332,7 +340,7 @@ static int in_patches(const sgi_mesh_part *p, const float *xyz, const int *face,
     for (int y = 0; y < n; y++)
         for (int x = 0; x < n; x++) {
             size_t i = (size_t)y * n + x;
-            if (face[i] >= p->nf_own && !near_rim(p->mesh.v, rim, nr, xyz + 3 * i, far * far))
+            if (face[i] >= p->nf_own && !near_rim(p->mesh.v, rim, nr, xyz + 3 * i, keep * keep))
                 hole[canonical(n, x, y)] = 1;
         }
     free(rim);
@@ -344,8 +352,9 @@ static int in_patches(const sgi_mesh_part *p, const float *xyz, const int *face,
 static int hole_samples(const sgi_mesh_part *p, const float *xyz, const int *face, int n,
                         uint8_t *hole)
 {
-    double far = 0.5 * sqrt(closed_area(p)) / (n - 1); /* half a sample spacing */
-    int rc = face ? in_patches(p, xyz, face, n, far, hole) : far_from_own(p, xyz, n, far, hole);
+    double spacing = sqrt(closed_area(p)) / (n - 1);
+    int rc = face ? in_patches(p, xyz, face, n, RIM_KEEP * spacing, hole)
+                  : far_from_own(p, xyz, n, 0.5 * spacing, hole);
     /* the sample nearest each patch's centre, so that no hole is lost */
     size_t nn = (size_t)n * n;
     for (int h = 0; rc == 0 && h < p->holes; h++) {

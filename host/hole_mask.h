@@ -4,8 +4,8 @@
  * stream carries (docs/FORMAT.md, 6.2).
  *
  * A sample that the parametrization puts in a patch face is in a hole
- * unless it lies within half a sample spacing of the hole's rim (so that
- * the decoded boundary reaches the rim); where a patch lies on the surface
+ * unless it lies within a sample spacing of the hole's rim (so that the
+ * decoded boundary reaches the rim); where a patch lies on the surface
  * itself (the flat patch of a flat open sheet), its place says nothing,
  * and its face does.  The sample nearest each patch's centre is in its
  * hole too, so that no hole is lost, however small.  The triangles of the decoded grid that touch a hole

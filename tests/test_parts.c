@@ -419,7 +419,7 @@ static void mask_of_a_flat_sheet(void **state)
             deep++;
             deep_masked += hole[i];
         }
-        /* at the rim, within a third of the half spacing (0.011) the mask
+        /* at the rim, within a sixth of the spacing (0.022) the mask
          * leaves a patch sample, so that the decoded boundary reaches it */
         if (patch && e < 0.004) {
             rim++;
