@@ -36,7 +36,7 @@ HOST_STD := -std=c11 -D_POSIX_C_SOURCE=200809L
 DEB_BUILD := build-essential pkg-config libopenmesh-dev libpng-dev libusb-1.0-0-dev \
              libumockdev-dev umockdev
 DEB_TEST  := libcmocka-dev clang libclang-rt-14-dev gcc-arm-none-eabi libnewlib-arm-none-eabi \
-             qemu-system-arm lld nodejs
+             qemu-system-arm lld nodejs chromium
 DEB_BENCH := draco gnuplot-nox time meshlab xvfb xauth
 DEB_ALL   := $(DEB_BUILD) $(DEB_TEST)
 
@@ -60,7 +60,7 @@ ENC_OBJ := $(ENC_SRC:%.c=$(OBJ)/%.o) $(MESH_SRC:%.cc=$(OBJ)/%.o)
 HOST_OBJ := $(HOST_SRC:%.c=$(OBJ)/%.o)
 FW_OBJ := $(FW_HOST_SRC:%.c=$(OBJ)/%.o)
 
-MESH_TOOLS := sgi-encode sgi-decode sgi-info sgi-shape sgi-creature sgi-compare sgi-metric sgi-decimate sgi-render
+MESH_TOOLS := sgi-encode sgi-decode sgi-info sgi-shape sgi-creature sgi-compare sgi-metric sgi-decimate sgi-render sgi-view
 TOOLS := $(MESH_TOOLS) sgi-flash sgi-usb-emu
 TESTS := test_rc test_wavelet test_decoder test_parts test_codec test_mesh test_mesh_input test_param test_firmware test_metric test_cli test_creature
 
@@ -76,7 +76,8 @@ NOT_BUILT := $(if $(HAVE_TOOLS),,"the tools (sgi-encode, sgi-decode, sgi-info, .
 
 .PHONY: all lib deps deps-bench demo device-demo test test-suites usb-test qemu-test check sanitize fuzz \
         fuzz-replay arm bench bench-limbs bench-holes creatures install clean help meshes mutate mutate-gen \
-        demo-run layers need-check need-arm need-qemu need-fuzz need-bench web web-test need-web need-node
+        demo-run layers need-check need-arm need-qemu need-fuzz need-bench web web-test need-web need-node \
+        web-three view need-npm need-browser
 all: $(BUILT)
 	@for s in $(NOT_BUILT); do echo "make: not built, for want of packages (make deps): $$s" >&2; done
 lib: $(LIB)/libsgidec.a
@@ -95,9 +96,11 @@ help:
 	@echo "  make sanitize   check and usb-test again under ASan and UBSan (build/asan)"
 	@echo "  make arm        the decoder built for a Cortex-M4: no allocator, floats or libm; its size"
 	@echo "  make qemu-test  the firmware and the decoder tests on an emulated Cortex-M4"
-	@echo "  make web-test   the WebAssembly decoder under Node: bit for bit the native one's decodes"
+	@echo "  make web-test   the WebAssembly decoder under Node (bit for bit the native one's), the viewer in Chromium"
 	@echo "  make fuzz-replay  both fuzz corpora replayed, then a short fuzz run of each"
-	@echo "make web       the decoder for WebAssembly and its JavaScript module, in build/web/"
+	@echo "make web       the decoder for WebAssembly, its JavaScript modules and the viewer, in build/web/"
+	@echo "make web-three the same with three.js beside the viewer (npm), for sgi-view"
+	@echo "make view      the demo's bunny in the viewer: one page (sgi-view), opened from the disk"
 	@echo "make fuzz      fuzz the decoder and the firmware (FUZZ_SECONDS=60)"
 	@echo "make mutate    plant each bug of tests/mutations.txt and check a test catches it"
 	@echo "make mutate-gen  the same for mutants a program writes (MUTGEN_SEED=1), docs/TESTING.md"
@@ -111,6 +114,7 @@ help:
 # Installs only what is missing; quiet when everything is there.
 deps:
 	@sh tools/debs.sh install $(DEB_ALL)
+	@command -v npm >/dev/null || sh tools/debs.sh install npm
 deps-bench: deps
 	@sh tools/debs.sh install $(DEB_BENCH)
 # the targets that need packages say which when one is missing
@@ -126,6 +130,10 @@ need-web:
 	@sh tools/debs.sh need "the WebAssembly build" clang lld
 need-node: need-web
 	@sh tools/debs.sh need "make web-test" nodejs
+need-npm: need-node
+	@command -v npm >/dev/null || sh tools/debs.sh need "three.js and puppeteer-core" npm
+need-browser: need-node
+	@sh tools/debs.sh need "the browser tests" chromium
 need-bench:
 	@sh tools/debs.sh need "make bench" $(DEB_BENCH)
 
@@ -248,13 +256,35 @@ $(WEB)/sgi.wasm: $(DEC_SRC) web/sgi_web.c $(wildcard include/*.h include/*.inc d
 	@mkdir -p $(@D)
 	$(CLANG) --target=wasm32 -O2 -std=c99 -ffreestanding -nostdlib -mbulk-memory $(WARN) $(INC_DEC) \
 	  -Wl,--no-entry $(WASM_EXPORTS:%=-Wl,--export=%) $(DEC_SRC) web/sgi_web.c -o $@
-$(WEB)/sgi.mjs: web/sgi.mjs
+WEB_FILES := sgi.mjs SGILoader.mjs viewer.html
+$(WEB)/%: web/%
 	@mkdir -p $(@D)
 	cp $< $@
-web: $(WEB)/sgi.wasm $(WEB)/sgi.mjs
-# the WebAssembly decoder under Node against the native one
-web-test: web need-node $(BIN)/sgi-decode
+web: $(WEB)/sgi.wasm $(addprefix $(WEB)/,$(WEB_FILES))
+
+# three.js and puppeteer-core from npm, at the versions of the lock file;
+# three.js is laid out beside the viewer as its import map expects
+NODE_MODULES := tests/web/node_modules/.package-lock.json
+$(NODE_MODULES): tests/web/package.json tests/web/package-lock.json | need-npm
+	cd tests/web && npm ci --no-audit --no-fund --loglevel=error
+THREE := tests/web/node_modules/three
+$(WEB)/three/three.module.js: $(NODE_MODULES)
+	@mkdir -p $(WEB)/three/addons/controls
+	cp $(THREE)/build/three.module.min.js $@
+	cp $(THREE)/examples/jsm/controls/OrbitControls.js $(WEB)/three/addons/controls/
+web-three: web $(WEB)/three/three.module.js
+
+# the WebAssembly decoder under Node against the native one, then the
+# viewer in headless Chromium
+web-test: web-three need-browser $(addprefix $(BIN)/,sgi-decode sgi-render sgi-view)
 	@sh tests/web_tests.sh $(WEB) $(BIN)
+
+# the demo's bunny in the viewer: one page, opened from the disk
+view: web-three $(BIN)/sgi-view
+	@test -f $(DEMO).sgi || $(MAKE) --no-print-directory demo-run
+	$(BIN)/sgi-view $(DEMO).sgi -o $(DEMO).html
+	@if command -v xdg-open >/dev/null && [ -n "$${DISPLAY:-}$${WAYLAND_DISPLAY:-}" ]; then \
+	  xdg-open $(DEMO).html; else echo "open file://$(abspath $(DEMO).html) in a browser"; fi
 
 # sgi-flash against the umockdev USB device emulator: flashing, decoding, faults.
 # both modes: the host build of the firmware behind the emulator, and the
@@ -379,6 +409,9 @@ install: all
 	  include/sgi_step_table.inc include/sgi_step_table_bfly.inc $(DESTDIR)$(PREFIX)/include/sgi
 	install -m 644 $(LIB)/libsgidec.a $(DESTDIR)$(PREFIX)/lib
 	sed -e 's|@PREFIX@|$(PREFIX)|' tools/sgidec.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/sgidec.pc
+	@# the viewer's files, for sgi-view, when make web-three built them
+	if [ -f $(WEB)/three/three.module.js ]; then install -d $(DESTDIR)$(PREFIX)/share/sgi/web && \
+	  cp -r $(WEB)/sgi.wasm $(addprefix $(WEB)/,$(WEB_FILES)) $(WEB)/three $(DESTDIR)$(PREFIX)/share/sgi/web; fi
 
 clean:
 	rm -rf $(BUILD)

@@ -10,7 +10,7 @@ trap 'rm -rf "$T"' EXIT
 # Under the sanitizers (SANITIZED=1, make sanitize) two encodes that check
 # what the encoder chooses, whose code the other mesh encodes run as well,
 # are left to the default tree: they cost a minute there.
-PLANNED=$([ -n "${SANITIZED:-}" ] && echo 212 || echo 218)
+PLANNED=$([ -n "${SANITIZED:-}" ] && echo 216 || echo 222)
 chooses() { [ -z "${SANITIZED:-}" ]; }
 pass=0
 fail=0
@@ -36,7 +36,7 @@ says() {
 }
 
 for t in sgi-encode sgi-decode sgi-info sgi-shape sgi-creature sgi-compare sgi-metric sgi-decimate \
-    sgi-render sgi-flash sgi-usb-emu; do
+    sgi-render sgi-view sgi-flash sgi-usb-emu; do
     expect 0 "$t --help" "$BIN/$t" --help
     says usage "$t --help prints usage"
     # sgi-usb-emu passes on its command's status; its own errors are 125

@@ -5,6 +5,10 @@
 # native decoder makes of the same prefix; a damaged, foreign or padded
 # one gives its clear message and no part; streamed, a picture at each
 # layer; the mesh it hands a page is sgi-decode's; the .wasm within 64 KiB.
+# Then the viewer (web/viewer.html) in headless Chromium: each part drawn
+# from the native decode (checksums), its silhouette sgi-render's; a slow
+# stream drawn at each layer, its last picture the whole file's; a cut or
+# damaged stream's message on the page; sgi-view's page opened from the disk.
 set -u
 WEB=${1:-build/web}
 BIN=${2:-build/bin}
@@ -56,5 +60,52 @@ for s in blob-257-2000 parts-blobby-65-900 holes-head-65-600; do
     check "$s: the page's mesh is sgi-decode's: $(cat "$T/m")" 'grep -q "^ok" "$T/m"'
 done
 
+# ---- the viewer in headless Chromium (tests/web/browser.mjs) ----
+C=tests/fuzz/corpus
+cases=""
+for s in blob-257-2000 parts-blobby-65-900 holes-head-65-600; do
+    "$BIN/sgi-decode" "$C/$s.sgi" -o "$T/$s.off" >/dev/null 2>&1
+    "$BIN/sgi-render" "$T/$s.off" "$T/$s.png"
+    cases="$cases $s=$C/$s.sgi,ref=$T/$s.png"
+done
+b=$C/blob-257-2000.sgi
+n=$(wc -c <"$b")
+head -c $((n / 2)) "$b" >"$T/half.sgi"
+head -c 20 "$b" >"$T/headcut.sgi"
+cp "$b" "$T/flipped.sgi"
+printf '\377' | dd of="$T/flipped.sgi" bs=1 seek=$((n - 100)) conv=notrunc 2>/dev/null
+"$BIN/sgi-view" "$C/parts-blobby-65-900.sgi" -o "$T/page.html" >/dev/null
+node tests/web/browser.mjs "$WEB" $cases "slow=$b,slow=16/40,same=blob-257-2000" \
+    "half=$T/half.sgi" "headcut=$T/headcut.sgi" "flipped=$T/flipped.sgi" \
+    "page=$T/page.html,html,same=parts-blobby-65-900" >"$T/b" 2>&1
+field() { sed -n "s/^$1 .* $2 \([^ ]*\).*/\1/p" "$T/b"; }
+native() { "$BIN/sgi-decode" "$1" --checksum 2>/dev/null | awk '{print $NF}' | paste -sd, -; }
+for s in blob-257-2000 parts-blobby-65-900 holes-head-65-600; do
+    want=$(native "$C/$s.sgi")
+    check "browser: $s drawn from the native decode ($want): $(field $s sums)" '[ "$(field $s sums)" = "$want" ]'
+    iou=$(sed -n "s/^$s iou //p" "$T/b")
+    check "browser: $s's silhouette is sgi-render's (IoU ${iou:-none}, at least 0.97)" \
+        'awk -v x="${iou:-0}" "BEGIN { exit !(x >= 0.97) }"'
+done
+layers=$(node tests/web/stream.mjs "$WEB/sgi.wasm" "$b" 16 | grep -c '^layer ')
+frames=$(field slow frames)
+check "browser: streamed 16 bytes at a time, 40 ms apart, a picture at each of its $layers layers ($(field slow layers))" \
+    '[ "$(field slow layers)" = "$layers" ]'
+check "browser: each layer drawn before the next came (frames $frames)" \
+    'echo "$frames" | tr , "\n" | awk "NR > 1 && \$1 <= p { bad = 1 } { p = \$1 } END { exit bad || NR < 2 }"'
+check "browser: the last picture is the whole file's (differing pixels: $(sed -n 's/^slow same //p' "$T/b"))" \
+    '[ "$(field slow sums)" = "$(native "$b")" ] && [ "$(sed -n "s/^slow same //p" "$T/b")" = 0.00000 ]'
+check "browser: half a stream drawn as the native decoder decodes it, and said" \
+    '[ "$(field half sums)" = "$(native "$T/half.sgi")" ] && grep -q "^half status 2 .* class error message .*half: stream cut short" "$T/b"'
+check "browser: a stream cut in its header: a message, no picture" \
+    'grep -q "^headcut status error .* class error message sgi: .*headcut: [a-z]" "$T/b"'
+check "browser: a damaged stream: the integrity check's message" \
+    'grep -q "^flipped status error .* class error message sgi: .*integrity check failed" "$T/b"'
+check "browser: sgi-view's page, opened from the disk: the native decode, the server's picture" \
+    '[ "$(field page sums)" = "$(native "$C/parts-blobby-65-900.sgi")" ] && grep -qx "page same 0.00000" "$T/b"'
+"$BIN/sgi-view" "$T/headcut.sgi" -o "$T/bad.html" 2>"$T/e"
+check "sgi-view: a cut stream refused ($(cat "$T/e"))" '[ $? -eq 1 ] && [ ! -e "$T/bad.html" ] && [ -s "$T/e" ]'
+[ "$fail" -eq 0 ] || sed 's/^/  browser: /' "$T/b"
+
 echo "web: $pass passed, $fail failed"
-[ "$fail" -eq 0 ] && [ "$pass" -eq 21 ] # every check ran
+[ "$fail" -eq 0 ] && [ "$pass" -eq 34 ] # every check ran

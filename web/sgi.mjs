@@ -224,7 +224,8 @@ export async function decodePositions(wasm, bytes, options) {
 // piece completes, the last), onLayer(result,
 // bytes) is called with decoder.decode() of that prefix; the result of the
 // whole stream is returned (and handed to onLayer too, if it ends between
-// layers, as a damaged or cut stream may).
+// layers, as a damaged or cut stream may); onLayer's third argument is the
+// decode's time in ms.
 export async function decodeStream(decoder, chunks, onLayer, options) {
     let bytes = new Uint8Array(0), next = 0, shown = -1;
     const iterate = chunks.getReader
@@ -249,11 +250,12 @@ export async function decodeStream(decoder, chunks, onLayer, options) {
             cut = ends[next++];
         if (cut > shown) {
             shown = cut;
-            onLayer(decoder.decode(bytes.subarray(0, cut), options), cut);
+            const t0 = performance.now(), r = decoder.decode(bytes.subarray(0, cut), options);
+            onLayer(r, cut, performance.now() - t0);
         }
     }
-    const last = decoder.decode(bytes, options);
+    const t0 = performance.now(), last = decoder.decode(bytes, options);
     if (shown !== bytes.length)
-        onLayer(last, bytes.length);
+        onLayer(last, bytes.length, performance.now() - t0);
     return last;
 }
