@@ -36,7 +36,7 @@ HOST_STD := -std=c11 -D_POSIX_C_SOURCE=200809L
 DEB_BUILD := build-essential pkg-config libopenmesh-dev libpng-dev libusb-1.0-0-dev \
              libumockdev-dev umockdev
 DEB_TEST  := libcmocka-dev clang libclang-rt-14-dev gcc-arm-none-eabi libnewlib-arm-none-eabi \
-             qemu-system-arm lld nodejs chromium
+             qemu-system-arm lld nodejs chromium fonts-liberation
 DEB_BENCH := draco gnuplot-nox time meshlab xvfb xauth
 DEB_ALL   := $(DEB_BUILD) $(DEB_TEST)
 
@@ -133,7 +133,7 @@ need-node: need-web
 need-npm: need-node
 	@command -v npm >/dev/null || sh tools/debs.sh need "three.js and puppeteer-core" npm
 need-browser: need-node
-	@sh tools/debs.sh need "the browser tests" chromium
+	@sh tools/debs.sh need "the browser tests" chromium fonts-liberation
 need-bench:
 	@sh tools/debs.sh need "make bench" $(DEB_BENCH)
 
