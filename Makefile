@@ -77,7 +77,7 @@ NOT_BUILT := $(if $(HAVE_TOOLS),,"the tools (sgi-encode, sgi-decode, sgi-info, .
 .PHONY: all lib deps deps-bench demo device-demo test test-suites usb-test qemu-test check sanitize fuzz \
         fuzz-replay arm bench bench-limbs bench-holes creatures install clean help meshes mutate mutate-gen \
         demo-run layers need-check need-arm need-qemu need-fuzz need-bench web web-test need-web need-node \
-        web-three view need-npm need-browser
+        web-three view need-npm need-browser bench-web
 all: $(BUILT)
 	@for s in $(NOT_BUILT); do echo "make: not built, for want of packages (make deps): $$s" >&2; done
 lib: $(LIB)/libsgidec.a
@@ -105,6 +105,7 @@ help:
 	@echo "make mutate    plant each bug of tests/mutations.txt and check a test catches it"
 	@echo "make mutate-gen  the same for mutants a program writes (MUTGEN_SEED=1), docs/TESTING.md"
 	@echo "make bench     benchmarks (BENCHMARKS.md; make deps-bench installs the peer's packages)"
+	@echo "make bench-web the WebAssembly decoder in Node and Chromium against the native build"
 	@echo "make bench-limbs  sgi against the peer on shapes with long limbs"
 	@echo "make bench-holes  shapes with holes and of several parts: what sgi takes, their decodes, the peer"
 	@echo "make creatures the limbed test shapes (sgi-creature) into meshes/"
@@ -251,7 +252,7 @@ fuzz-replay: $(FUZZ_BIN) $(FUZZ_FW_BIN)
 WEB := $(BUILD)/web
 WASM_EXPORTS := sgi_decoder_init sgi_decoder_feed sgi_decoder_feed_part sgi_decoder_finish \
                 sgi_decoder_info sgi_read_header sgi_read_layer sgi_level_grid sgi_status_str sgi_image_checksum \
-                sgi_web_layout sgi_web_positions sgi_web_triangles __heap_base
+                sgi_web_layout sgi_web_positions sgi_web_triangles sgi_web_normals __heap_base
 $(WEB)/sgi.wasm: $(DEC_SRC) web/sgi_web.c $(wildcard include/*.h include/*.inc decoder/*.h decoder/shared/*.h) | need-web
 	@mkdir -p $(@D)
 	$(CLANG) --target=wasm32 -O2 -std=c99 -ffreestanding -nostdlib -mbulk-memory $(WARN) $(INC_DEC) \
@@ -361,7 +362,7 @@ device-demo: demo $(addprefix $(BIN)/,sgi-flash sgi-usb-emu)
 # the dense closed genus-0 meshes of the CGAL set (10K vertices and more),
 # then two smaller ones
 BENCH_MESHES ?= bunny00 armadillo diplodocus man fandisk_large bear bear_bis camel fandisk cow
-bench: need-bench $(addprefix $(BIN)/,$(TOOLS)) $(BIN)/bench_decode web | meshes
+bench: need-bench need-browser $(addprefix $(BIN)/,$(TOOLS)) $(BIN)/bench_decode web-three | meshes
 	@sh tools/bench.sh $(BIN)
 	@echo
 	@echo "## The decoder in WebAssembly against the native build"
@@ -388,6 +389,10 @@ creatures: $(CREATURES)
 bench-limbs: need-bench $(addprefix $(BIN)/,$(TOOLS)) $(CREATURES) | meshes
 	@sh tools/bench_limbs.sh $(BIN) meshes docs $(LIMB_MESHES) $(CREATURES_TUNED:%=creature-%) \
 	  -- $(CREATURES_HELDOUT:%=creature-%)
+
+# the decoder in WebAssembly, in Node and Chromium, against the native build
+bench-web: need-browser $(BIN)/bench_decode web-three
+	@sh tools/bench_web.sh $(BIN) $(WEB)
 
 # shapes with holes and of several parts (BENCHMARKS.md, "Holes and parts")
 HOLE_PEERS ?= mannequin-devil ChineseDragon-10kv lion-head

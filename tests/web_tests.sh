@@ -108,4 +108,4 @@ check "sgi-view: a cut stream refused ($(cat "$T/e"))" '[ $? -eq 1 ] && [ ! -e "
 [ "$fail" -eq 0 ] || sed 's/^/  browser: /' "$T/b"
 
 echo "web: $pass passed, $fail failed"
-[ "$fail" -eq 0 ] && [ "$pass" -eq 34 ] # every check ran
+[ "$fail" -eq 0 ] && [ "$pass" -eq 35 ] # every check ran

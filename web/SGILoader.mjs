@@ -12,28 +12,35 @@
 import { BufferAttribute, BufferGeometry, Loader } from 'three';
 import { decodeStream, loadDecoder } from './sgi.mjs';
 
-// every part of a decode (SGIDecoder.decode's result) as one geometry
+// every part of a decode (SGIDecoder.decode's result) as one geometry,
+// its normals the decoder's
 export function sgiGeometry(result) {
     let nv = 0, ni = 0;
     for (const p of result.parts)
         nv += p.positions.length, ni += p.index.length;
-    const position = new Float32Array(nv), index = new Uint32Array(ni);
+    const position = new Float32Array(nv), normal = new Float32Array(nv), index = new Uint32Array(ni);
     let v = 0, i = 0;
     for (const p of result.parts) {
+        position.set(p.positions, v);
+        normal.set(p.normals, v);
         // a hole's sample (NaN) is in no triangle; it takes a real sample's
         // place so that the bounding box and sphere stay the shape's
         const real = p.index.length ? 3 * p.index[0] : 0;
-        for (let k = 0; k < p.positions.length; k += 3)
-            for (let c = 0; c < 3; c++)
-                position[v + k + c] = Number.isNaN(p.positions[k]) ? p.positions[real + c] : p.positions[k + c];
-        for (let k = 0; k < p.index.length; k++)
-            index[i + k] = p.index[k] + v / 3;
+        for (let k = 0; p.holes && k < p.positions.length; k += 3)
+            if (Number.isNaN(p.positions[k]))
+                for (let c = 0; c < 3; c++)
+                    position[v + k + c] = p.positions[real + c];
+        if (v === 0)
+            index.set(p.index, i);
+        else
+            for (let k = 0; k < p.index.length; k++)
+                index[i + k] = p.index[k] + v / 3;
         v += p.positions.length, i += p.index.length;
     }
     const g = new BufferGeometry();
     g.setAttribute('position', new BufferAttribute(position, 3));
+    g.setAttribute('normal', new BufferAttribute(normal, 3));
     g.setIndex(new BufferAttribute(index, 1));
-    g.computeVertexNormals();
     g.userData.sgi = {
         status: result.status, message: result.message, parts: result.parts.length,
         level: result.parts.length ? result.parts[0].level : 0,
@@ -96,7 +103,7 @@ export class SGILoader extends Loader {
             }
         }
         const decoder = await this.getDecoder();
-        const options = { checksum: this.checksum };
+        const options = { checksum: this.checksum, copy: false }; // sgiGeometry copies
         if (this.level !== undefined)
             options.level = this.level;
         const last = await decodeStream(decoder, chunks(), (r, bytes, ms) => {
@@ -111,7 +118,10 @@ export class SGILoader extends Loader {
 
     // the geometry of a whole file already in memory
     async parse(bytes) {
-        const r = (await this.getDecoder()).decode(bytes, this.level === undefined ? {} : { level: this.level });
+        const options = { copy: false };
+        if (this.level !== undefined)
+            options.level = this.level;
+        const r = (await this.getDecoder()).decode(bytes, options);
         if (r.status < 0 || !r.parts.length)
             throw new Error(`sgi: ${r.message}`);
         return sgiGeometry(r);

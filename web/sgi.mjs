@@ -131,10 +131,17 @@ export class SGIDecoder {
     // Decode every part of the file `bytes` (a Uint8Array, whole or a
     // prefix) at `level` (0 the coarsest; default the finest).  Returns
     // { status, message, parts }, each part { part, parts, grid, level,
-    // samples (Int32Array), positions (Float32Array, NaN in holes), index
-    // (Uint32Array: the decoder's triangles, as sgi-decode forms them),
+    // holes (how many samples are in holes), samples (Int32Array),
+    // positions (Float32Array, NaN in holes), index (Uint32Array: the
+    // decoder's triangles, as sgi-decode forms them), normals (Float32Array,
+    // each vertex's, from those triangles),
     // checksum (as sgi-decode --checksum prints it, with `checksum: true`) }.
-    decode(bytes, { level = SGI_LEVEL_FINEST, checksum = false } = {}) {
+    // With `copy: false`, positions, normals and index are views of this
+    // decoder's memory, valid until its next call, and samples is null: a
+    // page that copies them into its own buffers at once saves two copies.
+    // With `mesh: false`, only the samples (as a shader that draws the
+    // image itself wants them; with `copy: false` too, a view).
+    decode(bytes, { level = SGI_LEVEL_FINEST, checksum = false, copy = true, mesh = true } = {}) {
         bytes = bytes instanceof Uint8Array ? bytes : new Uint8Array(bytes);
         // the parts' headers first: the buffer the largest needs
         const heads = [];
@@ -154,12 +161,21 @@ export class SGIDecoder {
         const state = this.base, image = align(state + L.stateBytes, 16);
         const used = align(image + L.imageBytes, 16), data = used + 16;
         const buffer = align(data + bytes.length, 16), bufferBytes = grid * grid * 12;
-        this.reserve(buffer + bufferBytes - this.base);
+        // then each part's positions and triangles, all reserved now (a
+        // later grow would detach the views of the parts before)
+        let out = align(buffer + bufferBytes, 16);
+        const outs = heads.map((h) => {
+            const at = out, tri = align(at + 12 * h.grid * h.grid, 16);
+            const nrm = align(tri + 24 * (h.grid - 1) * (h.grid - 1), 16);
+            out = align(nrm + 12 * h.grid * h.grid, 16);
+            return { at, tri, nrm };
+        });
+        this.reserve(out - this.base);
         new Uint8Array(this.x.memory.buffer, data, bytes.length).set(bytes);
 
         const parts = [];
         let pos = 0, status = SGI_OK;
-        for (const h of heads) {
+        for (const [i, h] of heads.entries()) {
             let st = this.x.sgi_decoder_init(state, buffer, bufferBytes, level);
             if (st === SGI_OK)
                 st = this.x.sgi_decoder_feed_part(state, data + pos, bytes.length - pos, used);
@@ -170,7 +186,7 @@ export class SGIDecoder {
             st = this.x.sgi_decoder_finish(state, image);
             if (st < 0)
                 return { status: st, message: this.message(st), parts };
-            parts.push(this.part(h, image, checksum));
+            parts.push(this.part(h, image, outs[i], { checksum, copy, mesh }));
             if (st === SGI_PARTIAL) {
                 status = SGI_PARTIAL;
                 break;
@@ -183,27 +199,37 @@ export class SGIDecoder {
         return { status, message: this.message(status), parts };
     }
 
-    // the decoded image at `image` as part of header h (its checksum, a
-    // CRC over its samples, only when asked for: it takes longer than the
-    // positions)
-    part(h, image, checksum) {
-        const L = this.layout;
-        let view = new DataView(this.x.memory.buffer);
+    // the decoded image at `image` as part of header h, its positions,
+    // triangles and normals written at o.at, o.tri and o.nrm (its samples
+    // at o.at without the mesh and the copy; its checksum, a CRC over its
+    // samples, only when asked for: it takes longer than the positions)
+    part(h, image, o, { checksum, copy, mesh }) {
+        const L = this.layout, mem = this.x.memory.buffer, view = new DataView(mem);
         const grid = view.getUint32(image + L.imageGrid, true);
         const at = view.getUint32(image + L.imageSamples, true);
         const level = view.getUint8(image + L.imageLevel);
-        const n = grid * grid * 3, out = align(at + 4 * n, 16);
-        this.reserve(out + 4 * n - this.base);
-        this.x.sgi_web_positions(image, out);
-        const tri = align(out + 4 * n, 16), most = 2 * (grid - 1) * (grid - 1);
-        this.reserve(tri + 12 * most - this.base);
-        const nt = this.x.sgi_web_triangles(image, out, tri);
-        const samples = new Int32Array(this.x.memory.buffer, at, n).slice();
-        const positions = new Float32Array(this.x.memory.buffer, out, n).slice();
-        const index = new Uint32Array(this.x.memory.buffer, tri, 3 * nt).slice();
+        const n = grid * grid * 3;
+        if (!mesh) { // the next part decodes into the same buffer: a view of a copy
+            const samples = copy ? new Int32Array(mem, at, n).slice() : new Int32Array(mem, o.at, n);
+            if (!copy)
+                samples.set(new Int32Array(mem, at, n));
+            return {
+                part: h.part, parts: h.parts, grid, level, samples,
+                checksum: checksum ? this.x.sgi_image_checksum(image) >>> 0 : undefined,
+            };
+        }
+        const holes = this.x.sgi_web_positions(image, o.at);
+        const nt = this.x.sgi_web_triangles(image, o.at, o.tri);
+        this.x.sgi_web_normals(o.at, grid * grid, o.tri, nt, o.nrm);
+        const positions = new Float32Array(mem, o.at, n), index = new Uint32Array(mem, o.tri, 3 * nt);
+        const normals = new Float32Array(mem, o.nrm, n);
         return {
-            part: h.part, parts: h.parts, grid, level,
-            samples, positions, index, checksum: checksum ? this.x.sgi_image_checksum(image) >>> 0 : undefined,
+            part: h.part, parts: h.parts, grid, level, holes,
+            samples: copy ? new Int32Array(mem, at, n).slice() : null,
+            positions: copy ? positions.slice() : positions,
+            normals: copy ? normals.slice() : normals,
+            index: copy ? index.slice() : index,
+            checksum: checksum ? this.x.sgi_image_checksum(image) >>> 0 : undefined,
         };
     }
 }
@@ -225,7 +251,8 @@ export async function decodePositions(wasm, bytes, options) {
 // bytes) is called with decoder.decode() of that prefix; the result of the
 // whole stream is returned (and handed to onLayer too, if it ends between
 // layers, as a damaged or cut stream may); onLayer's third argument is the
-// decode's time in ms.
+// decode's time in ms.  With options.copy false, a result is good only
+// until onLayer returns.
 export async function decodeStream(decoder, chunks, onLayer, options) {
     let bytes = new Uint8Array(0), next = 0, shown = -1;
     const iterate = chunks.getReader

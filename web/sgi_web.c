@@ -58,9 +58,11 @@ unsigned sgi_web_layout(int what)
 
 /* The world positions of decoded image img into out (grid^2 xyz floats):
  * offset + sample * scale, NaN for a sample in a hole.  Here, not in
- * JavaScript, where the loop took twice the decode's own time. */
-void sgi_web_positions(const sgi_image *img, float *out)
+ * JavaScript, where the loop took twice the decode's own time.  Returns
+ * the count of samples in holes. */
+uint32_t sgi_web_positions(const sgi_image *img, float *out)
 {
+    uint32_t holes = 0;
     union {
         uint32_t u;
         float f;
@@ -72,7 +74,9 @@ void sgi_web_positions(const sgi_image *img, float *out)
     for (size_t i = 0; i < n; i++) {
         int32_t v = img->samples[i];
         out[i] = v == SGI_HOLE ? nan.f : o[i % 3].f + (float)v * s.f;
+        holes += v == SGI_HOLE && i % 3 == 0;
     }
+    return holes;
 }
 
 /* The decoder's mesh of image img, whose positions sgi_web_positions wrote:
@@ -118,4 +122,30 @@ uint32_t sgi_web_triangles(const sgi_image *img, const float *pos, uint32_t *out
             out[3 * t + 1] = out[3 * t + 2], out[3 * t + 2] = s;
         }
     return nt;
+}
+
+/* Each of the nv vertices' normal from the nt triangles over them: the sum
+ * of their faces' cross products (area-weighted), made unit length (0 0 0
+ * for a vertex in no triangle); three.js's computeVertexNormals, which took
+ * ten times the decode's time on a 513 x 513 grid. */
+void sgi_web_normals(const float *pos, uint32_t nv, const uint32_t *tri, uint32_t nt, float *out)
+{
+    for (uint32_t i = 0; i < 3 * nv; i++)
+        out[i] = 0;
+    for (uint32_t t = 0; t < nt; t++) {
+        const uint32_t *v = tri + 3 * t;
+        const float *a = pos + 3 * v[0], *b = pos + 3 * v[1], *c = pos + 3 * v[2];
+        float u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+        float n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+        for (int j = 0; j < 3; j++)
+            for (int k = 0; k < 3; k++)
+                out[3 * v[j] + k] += n[k];
+    }
+    for (uint32_t i = 0; i < nv; i++) {
+        float *n = out + 3 * i, l2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+        if (l2 > 0) {
+            float r = 1 / __builtin_sqrtf(l2);
+            n[0] *= r, n[1] *= r, n[2] *= r;
+        }
+    }
 }

@@ -13,48 +13,15 @@
 //               differ from case NAME's picture
 //   ref=FILE    also print "NAME iou I": the silhouettes' intersection over
 //               union against sgi-render's picture FILE (black background)
-import { createServer } from 'node:http';
-import { readFileSync, writeFileSync, existsSync } from 'node:fs';
-import { extname, resolve } from 'node:path';
-import puppeteer from 'puppeteer-core';
+import { readFileSync } from 'node:fs';
+import { resolve } from 'node:path';
+import { serve, launch, sleep } from './chromium.mjs';
 
 const [webdir, ...cases] = process.argv.slice(2);
 const SIZE = 512;
-const types = { '.html': 'text/html', '.mjs': 'text/javascript', '.js': 'text/javascript',
-                '.wasm': 'application/wasm', '.sgi': 'application/octet-stream', '.png': 'image/png' };
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-
-// /web/...: WEBDIR; /file/N?slow=B/MS: the stream of case N, throttled
 const files = new Map();
-const server = createServer(async (req, res) => {
-    const url = new URL(req.url, 'http://x');
-    if (url.pathname.startsWith('/file/')) {
-        const data = files.get(url.pathname.slice(6));
-        if (!data)
-            return res.writeHead(404).end();
-        res.writeHead(200, { 'Content-Type': types['.sgi'], 'Content-Length': data.length });
-        const [b, ms] = (url.searchParams.get('slow') || `${data.length}/0`).split('/').map(Number);
-        for (let i = 0; i < data.length; i += b) {
-            res.write(data.subarray(i, i + b));
-            if (ms)
-                await sleep(ms);
-        }
-        return res.end();
-    }
-    const path = resolve(webdir, '.' + decodeURIComponent(url.pathname.replace(/^\/web/, '')));
-    if (!path.startsWith(resolve(webdir)) || !existsSync(path))
-        return res.writeHead(404).end();
-    res.writeHead(200, { 'Content-Type': types[extname(path)] || 'application/octet-stream' });
-    res.end(readFileSync(path));
-});
-await new Promise((r) => server.listen(0, '127.0.0.1', r));
-const base = `http://127.0.0.1:${server.address().port}`;
-
-const browser = await puppeteer.launch({
-    executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
-    headless: true,
-    args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
-});
+const server = await serve(webdir, files), base = server.base;
+const browser = await launch();
 
 // the canvas's pixels, read in the page (preserveDrawingBuffer keeps them)
 async function pixels(page) {

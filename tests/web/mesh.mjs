@@ -1,7 +1,8 @@
 // mesh.mjs WASM STREAM OFF - the mesh web/sgi.mjs hands a page (every
 // part's positions and triangles) against sgi-decode's OFF of the same
 // stream: as many triangles, the same area and the same signed volume
-// (so the same orientation).  Prints "ok" or what differs.
+// (so the same orientation); and its normals each vertex's from its
+// triangles.  Prints "ok" or what differs.
 import { readFileSync } from 'node:fs';
 import { loadDecoder } from '../../web/sgi.mjs';
 
@@ -38,4 +39,27 @@ if (!close(web.area, nat.area))
     bad.push(`area ${web.area}, sgi-decode ${nat.area}`);
 if (!close(web.volume, nat.volume))
     bad.push(`volume ${web.volume}, sgi-decode ${nat.volume}`);
-console.log(bad.length ? bad.join('; ') : `ok (${web.faces} triangles, volume ${web.volume.toPrecision(4)})`);
+// the normals: each vertex's the unit sum of its triangles' cross products
+// (so outward, as the triangles turn); a vertex in no triangle 0 0 0
+let worst = 0;
+for (const q of r.parts) {
+    const want = new Float64Array(q.positions.length), t = q.index, p = q.positions;
+    for (let i = 0; i < t.length; i += 3) {
+        const a = 3 * t[i], b = 3 * t[i + 1], c = 3 * t[i + 2];
+        const u = [p[b] - p[a], p[b + 1] - p[a + 1], p[b + 2] - p[a + 2]];
+        const w = [p[c] - p[a], p[c + 1] - p[a + 1], p[c + 2] - p[a + 2]];
+        const n = [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]];
+        for (const v of [a, b, c])
+            for (let k = 0; k < 3; k++)
+                want[v + k] += n[k];
+    }
+    for (let v = 0; v < want.length; v += 3) {
+        const l = Math.hypot(want[v], want[v + 1], want[v + 2]), g = q.normals;
+        const d = l > 0 ? Math.hypot(g[v] - want[v] / l, g[v + 1] - want[v + 1] / l, g[v + 2] - want[v + 2] / l)
+                        : Math.hypot(g[v], g[v + 1], g[v + 2]);
+        worst = Math.max(worst, d);
+    }
+}
+if (!(worst <= 1e-4))
+    bad.push(`normals off by ${worst}`);
+console.log(bad.length ? bad.join('; ') : `ok (${web.faces} triangles, volume ${web.volume.toPrecision(4)}, normals within ${worst.toExponential(1)})`);
