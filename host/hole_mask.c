@@ -9,12 +9,18 @@
 #include "sgi_grid.h"
 #include "surface_distance.h"
 
-/* A patch sample this many sample spacings from the rim or nearer is kept:
+/* A patch sample `keep` sample spacings from the rim or nearer is kept:
  * the triangles between the last kept sample and the first hole sample
- * are dropped, so with half a spacing the decode fell short of the rim and
- * measured farther, at the price of a band of patch up to a spacing wide
- * whose normals turn away (BENCHMARKS.md, "Holes and parts"). */
-#define RIM_KEEP 1.0
+ * are dropped, so with half a spacing a coarse decode fell short of the
+ * rim and measured farther, while a fine one, close to the rim, measured
+ * farther with a whole spacing of patch beyond it (BENCHMARKS.md, "Holes
+ * and parts"): a spacing up to 3000 bytes, half from 12000 on, between
+ * them by the budget's logarithm. */
+double sgi_rim_keep(size_t share)
+{
+    double t = log((double)share / 3000.0) / log(4.0);
+    return t <= 0 ? 1.0 : t >= 1 ? 0.5 : 1.0 - 0.5 * t;
+}
 
 /* The grid's triangles over canonical samples (boundary twins as one
  * vertex), and each vertex's triangles. */
@@ -349,11 +355,11 @@ static int in_patches(const sgi_mesh_part *p, const float *xyz, const int *face,
 
 /* hole[] over canonical samples: in the patches (in_patches, or without
  * faces far_from_own), and the sample nearest each patch's centre */
-static int hole_samples(const sgi_mesh_part *p, const float *xyz, const int *face, int n,
+static int hole_samples(const sgi_mesh_part *p, const float *xyz, const int *face, int n, double keep,
                         uint8_t *hole)
 {
     double spacing = sqrt(closed_area(p)) / (n - 1);
-    int rc = face ? in_patches(p, xyz, face, n, RIM_KEEP * spacing, hole)
+    int rc = face ? in_patches(p, xyz, face, n, keep * spacing, hole)
                   : far_from_own(p, xyz, n, 0.5 * spacing, hole);
     /* the sample nearest each patch's centre, so that no hole is lost */
     size_t nn = (size_t)n * n;
@@ -374,8 +380,8 @@ static int hole_samples(const sgi_mesh_part *p, const float *xyz, const int *fac
     return rc;
 }
 
-int sgi_hole_mask(const sgi_mesh_part *p, const float *xyz, const int *face, int n, uint8_t *hole,
-                  sgi_hole_mask_stats *st)
+int sgi_hole_mask(const sgi_mesh_part *p, const float *xyz, const int *face, int n, double keep,
+                  uint8_t *hole, sgi_hole_mask_stats *st)
 {
     size_t nn = (size_t)n * n;
     grid_mesh g;
@@ -383,7 +389,7 @@ int sgi_hole_mask(const sgi_mesh_part *p, const float *xyz, const int *face, int
     if (grid_mesh_init(&g, n) < 0)
         return -1;
     int *label = malloc(sizeof(int) * (size_t)g.nt), *stack = malloc(sizeof(int) * (size_t)g.nt);
-    int rc = label && stack ? hole_samples(p, xyz, face, n, hole) : -1;
+    int rc = label && stack ? hole_samples(p, xyz, face, n, keep, hole) : -1;
     long changed = 1;
     while (rc == 0 && changed > 0)
         if ((changed = grow(&g, hole, label, stack)) < 0)

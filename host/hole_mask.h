@@ -25,12 +25,17 @@ typedef struct {
 } sgi_hole_mask_stats;
 
 /* hole[n * n] for the n x n image xyz of part p (its closed mesh, as
- * remeshed), whose samples lie in p's mesh faces face[n * n].  (Without
+ * remeshed), whose samples lie in p's mesh faces face[n * n]: a sample in
+ * a patch face, unless within `keep` sample spacings of the rim.  (Without
  * faces, NULL, a sample is in a hole when it lies more than half a spacing
  * from the part's own faces: a patch on the surface is then kept.)
  * Returns 0, or -1 when out of memory. */
-int sgi_hole_mask(const sgi_mesh_part *p, const float *xyz, const int *face, int n, uint8_t *hole,
-                  sgi_hole_mask_stats *st);
+int sgi_hole_mask(const sgi_mesh_part *p, const float *xyz, const int *face, int n, double keep,
+                  uint8_t *hole, sgi_hole_mask_stats *st);
+
+/* The `keep` for a part coded in `share` bytes: how much patch beyond the
+ * rim its decode wants (a coarse decode falls short of the rim) */
+double sgi_rim_keep(size_t share);
 
 /* Boundary loops and pieces of the n x n grid's surface with the hole
  * samples' triangles dropped (hole may be NULL: none).  Returns 0, or -1

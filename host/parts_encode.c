@@ -102,7 +102,7 @@ static uint8_t *part_mask(const sgi_mesh_part *p, const float *xyz, const int *f
     size_t nn = (size_t)n * n;
     uint8_t *full = malloc(nn), *stamped = malloc(nn), *hole = malloc(nn), *best = NULL;
     sgi_hole_mask_stats hs = {0, 0};
-    if (full && stamped && hole && sgi_hole_mask(p, xyz, face, n, full, &hs) == 0)
+    if (full && stamped && hole && sgi_hole_mask(p, xyz, face, n, sgi_rim_keep(share), full, &hs) == 0)
         best = sgi_mask_encode(full, (unsigned)k, len);
     *m = k;
     *loops = hs.holes;

@@ -15,6 +15,8 @@ for w in cdf97 butterfly; do
     if "$BIN/gen_step_table" $([ $w = butterfly ] && echo butterfly) | cmp -s - $inc; then pass=$((pass + 1)); else
         fail=$((fail + 1)); echo "FAILED: $inc is not what tools/gen_step_table.c computes"; fi
 done
+# every planted bug of make mutate still applies
+if sh tests/check_mutations.sh; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAILED: check_mutations"; fi
 # the install check builds the default tree, so it runs once, not under sanitizers
 if [ -z "${SKIP_INSTALL_TEST:-}" ]; then
     if sh tests/install_test.sh; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAILED: install_test"; fi

@@ -266,7 +266,7 @@ static void mask_finds_the_hole(void **state)
     assert_int_equal(sgi_mesh_to_gim(&p->mesh, &o, xyz, NULL, NULL, err, sizeof err), 0);
     uint8_t *hole = malloc((size_t)n * n);
     sgi_hole_mask_stats st;
-    assert_int_equal(sgi_hole_mask(p, xyz, NULL, n, hole, &st), 0);
+    assert_int_equal(sgi_hole_mask(p, xyz, NULL, n, 1.0, hole, &st), 0);
     assert_int_equal(st.holes, 1);
     assert_true(st.masked > 0);
     int loops, pieces;
@@ -351,6 +351,22 @@ static int most_boundary_edges(const float *xyz, const uint8_t *hole, int n)
 /* A hole smaller than half a sample spacing, which no sample lies far
  * inside, still gets its hole sample, the one nearest the patch's centre:
  * the decode keeps the hole. */
+/* the patch kept beyond the rim: a spacing up to 3000 bytes, half from
+ * 12000, shrinking between */
+static void rim_keep_by_budget(void **state)
+{
+    (void)state;
+    assert_true(sgi_rim_keep(800) == 1.0 && sgi_rim_keep(3000) == 1.0);
+    assert_true(sgi_rim_keep(12000) == 0.5 && sgi_rim_keep(48000) == 0.5);
+    double last = 1.0;
+    for (size_t b = 3100; b < 12000; b += 100) {
+        double k = sgi_rim_keep(b);
+        assert_true(k < last && k > 0.5);
+        last = k;
+    }
+    assert_true(fabs(sgi_rim_keep(6000) - 0.75) < 1e-9);
+}
+
 static void mask_keeps_a_tiny_hole(void **state)
 {
     (void)state;
@@ -365,7 +381,7 @@ static void mask_keeps_a_tiny_hole(void **state)
     uint8_t *hole = malloc((size_t)n * n);
     part_image(p, n, xyz, face);
     sgi_hole_mask_stats st;
-    assert_int_equal(sgi_hole_mask(p, xyz, face, n, hole, &st), 0);
+    assert_int_equal(sgi_hole_mask(p, xyz, face, n, 1.0, hole, &st), 0);
     assert_int_equal(st.holes, 1);
     assert_true(st.masked >= 1);
     free(hole);
@@ -405,7 +421,7 @@ static void mask_of_a_flat_sheet(void **state)
     uint8_t *hole = malloc((size_t)n * n);
     part_image(p, n, xyz, face);
     sgi_hole_mask_stats st;
-    assert_int_equal(sgi_hole_mask(p, xyz, face, n, hole, &st), 0);
+    assert_int_equal(sgi_hole_mask(p, xyz, face, n, 1.0, hole, &st), 0);
     assert_int_equal(st.holes, 1);
     long in_patch = 0, deep = 0, deep_masked = 0, rim = 0, rim_masked = 0;
     for (int i = 0; i < n * n; i++) {
@@ -474,7 +490,7 @@ static void mask_leaves_no_pinch(void **state)
         }
     assert_true(marked >= 4);
     sgi_hole_mask_stats st;
-    assert_int_equal(sgi_hole_mask(p, xyz, face, n, hole, &st), 0);
+    assert_int_equal(sgi_hole_mask(p, xyz, face, n, 1.0, hole, &st), 0);
     assert_true(most_boundary_edges(xyz, hole, n) <= 2);
     free(hole);
     free(face);
@@ -815,6 +831,7 @@ int main(void)
         cmocka_unit_test(mask_finds_the_hole),
         cmocka_unit_test(holed_decode_outward),
         cmocka_unit_test(holed_decode_outward_off_centre),
+        cmocka_unit_test(rim_keep_by_budget),
         cmocka_unit_test(mask_keeps_a_tiny_hole),
         cmocka_unit_test(mask_of_a_flat_sheet),
         cmocka_unit_test(mask_leaves_no_pinch),
