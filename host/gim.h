@@ -56,6 +56,11 @@ void gim_octahedral_dir(int n, int x, int y, double d[3]);
 int gim_from_decoded(const int32_t *v, int n, const uint32_t offset_bits[3], uint32_t scale_bits,
                      gim *g);
 
+/* The n x n image of stream s[0 .. len) (one part, whole or a prefix),
+ * decoded at its finest level into world coordinates (NaN in holes).  0,
+ * or -1 when it does not decode or out of memory. */
+int gim_decode(const uint8_t *s, size_t len, int n, gim *g);
+
 /* Watertight triangle mesh: boundary twins welded, octahedron diagonals;
  * the triangles touching a sample in a hole (NaN) left out, and the
  * samples no triangle uses.  The triangles face outward: an image without

@@ -8,6 +8,7 @@
 #include "cli.h"
 #include "gim.h"
 #include "grid_twins.h"
+#include "sgi_decoder.h"
 #include "sgi_grid.h"
 
 static void add_tri(gim_mesh *m, const int *id, int n, int a, int b, int c)
@@ -226,5 +227,23 @@ int gim_to_trimesh(const gim *g, sgi_trimesh *t)
         return -1;
     int rc = gim_mesh_to_trimesh(&m, t);
     gim_mesh_free(&m);
+    return rc;
+}
+
+int gim_decode(const uint8_t *s, size_t len, int n, gim *g)
+{
+    int32_t *buf = malloc(SGI_DECODER_BUFFER_SIZE((uint32_t)n));
+    if (!buf)
+        return -1;
+    sgi_decoder d;
+    sgi_image im;
+    int rc = -1;
+    g->n = 0, g->xyz = NULL;
+    if (sgi_decoder_init(&d, buf, SGI_DECODER_BUFFER_SIZE((uint32_t)n), SGI_LEVEL_FINEST) >= 0 &&
+        sgi_decoder_feed(&d, s, len) >= 0 && sgi_decoder_finish(&d, &im) >= 0) {
+        const sgi_info *in = sgi_decoder_info(&d);
+        rc = gim_from_decoded(im.samples, (int)im.grid, in->offset_bits, in->scale_bits, g);
+    }
+    free(buf);
     return rc;
 }

@@ -10,6 +10,8 @@
 #include "bitstream.h"
 #include "hole_mask.h"
 #include "mask_coder.h"
+#include "reproject.h"
+#include "surface_distance.h"
 
 static double own_area(const sgi_mesh_part *p)
 {
@@ -170,6 +172,23 @@ static size_t least_share(const sgi_mesh_stream *ms)
     return least;
 }
 
+/* Part stream s (n x n) decoded, its holes dropped, against the part's
+ * own faces, without the patches: its symmetric RMS distance; -1 when out
+ * of memory. */
+static double own_rms(const sgi_mesh_part *p, const uint8_t *s, size_t len, int n)
+{
+    gim g = {0, NULL};
+    sgi_trimesh dm = {0, 0, NULL, NULL}, own = {p->mesh.nv, p->nf_own, p->mesh.v, p->mesh.f};
+    sgi_surface_error e;
+    double rms = -1;
+    if (gim_decode(s, len, n, &g) == 0 && gim_to_trimesh(&g, &dm) == 0 &&
+        sgi_surface_distance(&own, &dm, SGI_CHOICE_SAMPLES, SGI_CHOICE_SEED, &e) == 0)
+        rms = e.rms;
+    gim_free(&g);
+    sgi_trimesh_free(&dm);
+    return rms;
+}
+
 /* Part i of np as a version 4 part stream within its share: each
  * candidate coded to the share less its own mask (sgi_side_data).  When
  * the share cannot hold a candidate's mask and coarsest levels, *need says
@@ -215,27 +234,22 @@ static uint8_t *encode_part(const sgi_mesh_part *p, int i, int np, const sgi_mes
         snprintf(err, errlen, "part %d of %d: out of memory", i + 1, np);
     r->mask_bytes = mask_len;
     r->bytes = out ? *len : 0;
+    r->rms = out ? own_rms(p, out, *len, go.size) : -1;
     free(mask);
     sgi_mesh_stream_free(&ms);
     return out;
 }
 
-int sgi_encode_parts(const sgi_mesh_part *parts, int np, const sgi_mesh_settings *s,
-                     uint8_t **out, size_t *len, sgi_part_report *rep, char *err, size_t errlen)
+/* The np parts one after another, part i given the floor and the share
+ * w[i] / sum(w) of the rest of the budget (with what the parts before it
+ * left); *file, *used and rep[] what came out.  0, or -1 with err. */
+static int encode_split(const sgi_mesh_part *parts, int np, const sgi_mesh_settings *s, const double *w,
+                        uint8_t **out, size_t *len, sgi_part_report *rep, char *err, size_t errlen)
 {
     size_t budget = s->code.max_bytes, floor = SGI_PART_MIN_BYTES;
-    if (budget < (size_t)np * floor) {
-        snprintf(err, errlen, "%d parts need at least %zu bytes (--bytes), %zu a part", np,
-                 (size_t)np * floor, floor);
-        return -1;
-    }
-    double total = 0, *area = malloc(sizeof(double) * (size_t)np);
-    if (!area) {
-        snprintf(err, errlen, "out of memory");
-        return -1;
-    }
+    double total = 0;
     for (int i = 0; i < np; i++)
-        total += area[i] = own_area(&parts[i]);
+        total += w[i];
     uint8_t *file = NULL;
     size_t used = 0, given = 0, spare = budget - (size_t)np * floor;
     int rc = 0;
@@ -244,7 +258,7 @@ int sgi_encode_parts(const sgi_mesh_part *parts, int np, const sgi_mesh_settings
         memset(r, 0, sizeof *r);
         r->faces = parts[i].nf_own;
         r->holes = parts[i].holes;
-        given += floor + (size_t)((double)spare * area[i] / total);
+        given += floor + (size_t)((double)spare * w[i] / total);
         if (i == np - 1)
             given = budget;
         r->share = given - used; /* with what the parts before left */
@@ -276,7 +290,6 @@ int sgi_encode_parts(const sgi_mesh_part *parts, int np, const sgi_mesh_settings
         used += plen;
         free(ps);
     }
-    free(area);
     if (rc == 0 && used > budget) {
         snprintf(err, errlen, "the parts came to %zu bytes, past the budget of %zu", used, budget);
         rc = -1;
@@ -288,4 +301,108 @@ int sgi_encode_parts(const sgi_mesh_part *parts, int np, const sgi_mesh_settings
     *out = file;
     *len = used;
     return 0;
+}
+
+/* The squared surface error of a part coded as r reports it, over its
+ * own area: its decode's RMS distance to its own faces squared; -1 when
+ * not measured. */
+static double part_error(const sgi_part_report *r, double area)
+{
+    return r->rms >= 0 ? area * r->rms * r->rms : -1;
+}
+
+/* The shares at equal rate-distortion slope, from one coding of every
+ * part: each part's error e taken to fall as (coded bytes)^-SLOPE_GAMMA,
+ * the total error is least where every part's slope is the same, at coded
+ * bytes in proportion to (e c^g)^(1 / (g + 1)).  Into w (the weights of
+ * encode_split); 0 when they differ from the first shares by less than
+ * SPLIT_CHANGE, or a part's error was not measured. */
+#define SLOPE_GAMMA 2.3  /* bunny00 at 1.5 / 3 / 6 / 12 KB: 6.8, 8.7, 6.9 dB a doubling */
+#define SPLIT_CHANGE 0.1
+static int equal_slope(int np, const sgi_part_report *rep, const double *area, size_t budget, double *w)
+{
+    double sum = 0, fixed = 0, change = 0, *t = malloc(sizeof(double) * 2 * (size_t)np), *over = t + np;
+    if (!t)
+        return 0;
+    for (int i = 0; i < np; i++) {
+        double e = part_error(&rep[i], area[i]);
+        over[i] = SGI_HDR_PARTS_FIXED_SIZE + (double)rep[i].mask_bytes; /* what is not the image's */
+        double c = (double)rep[i].bytes - over[i];
+        if (e < 0 || c <= 0) {
+            free(t);
+            return 0;
+        }
+        t[i] = pow(e * pow(c, SLOPE_GAMMA), 1 / (SLOPE_GAMMA + 1));
+        sum += t[i], fixed += over[i];
+    }
+    for (int i = 0; i < np; i++) {
+        double want = over[i] + ((double)budget - fixed) * t[i] / sum; /* its bytes at equal slope */
+        change = fmax(change, fabs(want - (double)rep[i].share) / (double)rep[i].share);
+        w[i] = fmax(want - SGI_PART_MIN_BYTES, 1);
+    }
+    free(t);
+    return change >= SPLIT_CHANGE;
+}
+
+/* the parts' total error, from their reports; -1 if one was not measured */
+static double total_error(int np, const sgi_part_report *rep, const double *area)
+{
+    double sum = 0;
+    for (int i = 0; i < np; i++) {
+        double e = part_error(&rep[i], area[i]);
+        if (e < 0)
+            return -1;
+        sum += e;
+    }
+    return sum;
+}
+
+/* The budget split by area first; a shape of several parts is then coded
+ * again at equal rate-distortion slope from what the first coding
+ * measured, and the file of less total error is kept. */
+int sgi_encode_parts(const sgi_mesh_part *parts, int np, const sgi_mesh_settings *s,
+                     uint8_t **out, size_t *len, sgi_part_report *rep, char *err, size_t errlen)
+{
+    size_t budget = s->code.max_bytes, floor = SGI_PART_MIN_BYTES;
+    if (budget < (size_t)np * floor) {
+        snprintf(err, errlen, "%d parts need at least %zu bytes (--bytes), %zu a part", np,
+                 (size_t)np * floor, floor);
+        return -1;
+    }
+    double *area = malloc(sizeof(double) * (size_t)np), *w = malloc(sizeof(double) * (size_t)np);
+    sgi_part_report *again = malloc(sizeof *again * (size_t)np);
+    int rc = -1;
+    if (!area || !w || !again) {
+        snprintf(err, errlen, "out of memory");
+        goto done;
+    }
+    for (int i = 0; i < np; i++)
+        area[i] = own_area(&parts[i]);
+    if ((rc = encode_split(parts, np, s, area, out, len, rep, err, errlen)) < 0)
+        goto done;
+    if (np > 1 && equal_slope(np, rep, area, budget, w)) {
+        uint8_t *file;
+        size_t used;
+        char why[256];
+        fprintf(stderr, "sgi-encode: the parts again, at equal rate-distortion slope\n");
+        double before = total_error(np, rep, area);
+        if (encode_split(parts, np, s, w, &file, &used, again, why, sizeof why) == 0) {
+            double after = total_error(np, again, area);
+            int better = after >= 0 && after < before;
+            fprintf(stderr, "sgi-encode: the parts' estimated error: by area %.4g, at equal slope %.4g: "
+                    "%s kept\n", before, after, better ? "equal slope" : "by area");
+            if (better) {
+                free(*out);
+                *out = file, *len = used;
+                memcpy(rep, again, sizeof *again * (size_t)np);
+            } else {
+                free(file);
+            }
+        }
+    }
+done:
+    free(area);
+    free(w);
+    free(again);
+    return rc;
 }

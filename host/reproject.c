@@ -7,28 +7,8 @@
 #include <string.h>
 
 #include "grid_twins.h"
-#include "sgi_decoder.h"
 #include "surface_distance.h"
 #include "timer.h"
-
-/* the stream decoded, as world coordinates; 0, or -1 when out of memory */
-static int decode_image(const uint8_t *s, size_t len, int n, gim *g)
-{
-    int32_t *buf = malloc(SGI_DECODER_BUFFER_SIZE((uint32_t)n));
-    if (!buf)
-        return -1;
-    sgi_decoder d;
-    sgi_image im;
-    int rc = -1;
-    g->n = 0, g->xyz = NULL;
-    if (sgi_decoder_init(&d, buf, SGI_DECODER_BUFFER_SIZE((uint32_t)n), SGI_LEVEL_FINEST) >= 0 &&
-        sgi_decoder_feed(&d, s, len) >= 0 && sgi_decoder_finish(&d, &im) >= 0) {
-        const sgi_info *in = sgi_decoder_info(&d);
-        rc = gim_from_decoded(im.samples, (int)im.grid, in->offset_bits, in->scale_bits, g);
-    }
-    free(buf);
-    return rc;
-}
 
 /* the symmetric surface distance from surface m to a decoded image, as
  * PSNR; -1 when out of memory */
@@ -95,7 +75,7 @@ static int code_pass(const sgi_trimesh *m, const gim *from, int n, const sgi_enc
     }
     if (sgi_encode_image(img, n, cp, &t->s, &t->len, &t->code, err, errlen) < 0)
         return -1;
-    if (decode_image(t->s, t->len, n, &t->dec) < 0 || (t->psnr = measure(m, &t->dec)) < 0) {
+    if (gim_decode(t->s, t->len, n, &t->dec) < 0 || (t->psnr = measure(m, &t->dec)) < 0) {
         snprintf(err, errlen, "out of memory measuring the decoded stream");
         return -1;
     }
@@ -124,7 +104,7 @@ static int passes_from(const sgi_trimesh *m, int n, const sgi_encode_params *cp,
         coded t = {0};
         gim half = {0, NULL};
         int first_half = s == SGI_START_HALF && k == 1;
-        if (first_half && decode_image(zero->s, (size_t)(zero->len * SGI_REPROJECT_HALF), n, &half) < 0) {
+        if (first_half && gim_decode(zero->s, (size_t)(zero->len * SGI_REPROJECT_HALF), n, &half) < 0) {
             snprintf(err, errlen, "out of memory decoding half the stream");
             return -1;
         }
@@ -220,7 +200,7 @@ int sgi_reproject_passes(const sgi_trimesh *m, int n, const sgi_encode_params *c
     memset(st, 0, sizeof st);
     memset(c, 0, sizeof *c);
     float *img = malloc(sizeof(float) * 3 * (size_t)n * (size_t)n);
-    if (!img || decode_image(*stream, *len, n, &zero.dec) < 0 || (zero.psnr = measure(m, &zero.dec)) < 0) {
+    if (!img || gim_decode(*stream, *len, n, &zero.dec) < 0 || (zero.psnr = measure(m, &zero.dec)) < 0) {
         snprintf(err, errlen, "out of memory measuring the decoded stream");
         goto done;
     }

@@ -10,7 +10,7 @@ trap 'rm -rf "$T"' EXIT
 # Under the sanitizers (SANITIZED=1, make sanitize) two encodes that check
 # what the encoder chooses, whose code the other mesh encodes run as well,
 # are left to the default tree: they cost a minute there.
-PLANNED=$([ -n "${SANITIZED:-}" ] && echo 216 || echo 222)
+PLANNED=$([ -n "${SANITIZED:-}" ] && echo 219 || echo 225)
 chooses() { [ -z "${SANITIZED:-}" ]; }
 pass=0
 fail=0
@@ -369,6 +369,14 @@ expect 1 "parts to one image refused" "$BIN/sgi-decode" "$T/b.sgi" -o "$T/b.pfm"
 says "not one .pfm" "why: several parts"
 expect 0 "a cut file of parts decodes" "$BIN/sgi-decode" "$T/b.sgi" -o "$T/b2.ply" --bytes 1200
 says "the parts it holds" "what a cut file of parts gives"
+# two parts coded again at equal rate-distortion slope, and the file of
+# less estimated error kept
+expect 0 "two parts split at equal slope" "$BIN/sgi-encode" "$MESHES/mask_cone.off" -o "$T/mc.sgi" \
+    --bytes 3000 --size 65 --reproject 0 --search off
+says "the parts again, at equal rate-distortion slope" "the parts coded again at equal slope"
+if sed -n 's/.*estimated error: by area \([^,]*\), at equal slope \([^:]*\): \(.*\) kept$/\1 \2 \3/p' "$T/err" |
+    awk '{ exit !(NF >= 3 && (($1 + 0 <= $2 + 0) == ($3 == "by"))) }'; then pass=$((pass + 1)); else
+    fail=$((fail + 1)); echo "FAIL: the split of less estimated error kept:"; cat "$T/err"; fi
 expect 0 "a mesh sgi takes, described" "$BIN/sgi-info" "$MESHES/head.off"
 says "takes it" "taken"
 expect 1 "a mesh sgi refuses, described" "$BIN/sgi-info" "$MESHES/elephant.off"
