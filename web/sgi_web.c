@@ -89,29 +89,36 @@ uint32_t sgi_web_positions(const sgi_image *img, float *out)
 uint32_t sgi_web_triangles(const sgi_image *img, const float *pos, uint32_t *out)
 {
     int m = (int)img->grid, holes = 0;
+    for (size_t i = 0; i < (size_t)m * (size_t)m && !holes; i++)
+        holes = img->samples[3 * i] == SGI_HOLE;
     uint32_t nt = 0;
     float volume = 0;
     for (int y = 0; y < m - 1; y++)
         for (int x = 0; x < m - 1; x++) {
-            int cx[4] = {x, x + 1, x, x + 1}, cy[4] = {y, y, y + 1, y + 1};
             uint32_t c[4];
-            for (int k = 0; k < 4; k++) {
-                sgi_grid_canonical(m, &cx[k], &cy[k]);
-                c[k] = (uint32_t)(cy[k] * m + cx[k]);
+            if (x > 0 && y > 0 && x < m - 2 && y < m - 2) { /* no corner on the boundary */
+                c[0] = (uint32_t)(y * m + x), c[1] = c[0] + 1, c[2] = c[0] + (uint32_t)m, c[3] = c[2] + 1;
+            } else {
+                int cx[4] = {x, x + 1, x, x + 1}, cy[4] = {y, y, y + 1, y + 1};
+                for (int k = 0; k < 4; k++) {
+                    sgi_grid_canonical(m, &cx[k], &cy[k]);
+                    c[k] = (uint32_t)(cy[k] * m + cx[k]);
+                }
             }
             /* a, c, b and b, c, d, or a, c, d and a, d, b (a b / c d) */
             static const int slash[6] = {0, 2, 1, 1, 2, 3}, back[6] = {0, 2, 3, 0, 3, 1};
             const int *q = sgi_grid_cell_slash(m, x, y) ? slash : back;
             for (int t = 0; t < 6; t += 3) {
                 uint32_t v[3] = {c[q[t]], c[q[t + 1]], c[q[t + 2]]};
-                if (img->samples[3 * v[0]] == SGI_HOLE || img->samples[3 * v[1]] == SGI_HOLE ||
-                    img->samples[3 * v[2]] == SGI_HOLE) {
-                    holes = 1;
-                    continue;
+                if (holes) { /* a triangle touching a hole is left out; the orientation is known */
+                    if (img->samples[3 * v[0]] == SGI_HOLE || img->samples[3 * v[1]] == SGI_HOLE ||
+                        img->samples[3 * v[2]] == SGI_HOLE)
+                        continue;
+                } else { /* a closed image: its volume says which way it turns */
+                    const float *a = pos + 3 * v[0], *b = pos + 3 * v[1], *d = pos + 3 * v[2];
+                    volume += a[0] * (b[1] * d[2] - b[2] * d[1]) - a[1] * (b[0] * d[2] - b[2] * d[0]) +
+                              a[2] * (b[0] * d[1] - b[1] * d[0]);
                 }
-                const float *a = pos + 3 * v[0], *b = pos + 3 * v[1], *d = pos + 3 * v[2];
-                volume += a[0] * (b[1] * d[2] - b[2] * d[1]) - a[1] * (b[0] * d[2] - b[2] * d[0]) +
-                          a[2] * (b[0] * d[1] - b[1] * d[0]);
                 out[3 * nt] = v[0], out[3 * nt + 1] = v[1], out[3 * nt + 2] = v[2];
                 nt++;
             }
