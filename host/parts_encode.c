@@ -234,7 +234,7 @@ static uint8_t *encode_part(const sgi_mesh_part *p, int i, int np, const sgi_mes
         snprintf(err, errlen, "part %d of %d: out of memory", i + 1, np);
     r->mask_bytes = mask_len;
     r->bytes = out ? *len : 0;
-    r->rms = out ? own_rms(p, out, *len, go.size) : -1;
+    r->rms = out && np > 1 ? own_rms(p, out, *len, go.size) : -1; /* for the split across parts */
     free(mask);
     sgi_mesh_stream_free(&ms);
     return out;

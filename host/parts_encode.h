@@ -39,7 +39,8 @@ typedef struct {
     int mask_grid;     /* its samples per side */
     int loops;         /* boundary loops of its grid once masked */
     double psnr;       /* its stream against its closed mesh, as the encoder measured it */
-    double rms;        /* its decode, holes dropped, against its own faces (no patch); -1 unmeasured */
+    double rms;        /* its decode, holes dropped, against its own faces (no patch), for a shape
+                          of several parts; -1 unmeasured */
 } sgi_part_report;
 
 /* Encode the np parts into one file (*out, malloc'd, *len bytes) of at
