@@ -309,6 +309,35 @@ static void part_image(const sgi_mesh_part *p, int n, float *xyz, int *face)
     free(sph);
 }
 
+/* mesh m as one part remeshed onto an n x n image, with room for its
+ * hole mask: what the mask tests start from */
+typedef struct {
+    sgi_mesh_part *p;
+    int n;
+    float *xyz;
+    int *face;
+    uint8_t *hole;
+} part_grid_t;
+
+static void part_grid_init(const sgi_trimesh *m, int n, part_grid_t *g)
+{
+    char err[512];
+    assert_int_equal(sgi_mesh_parts(m, &g->p, err, sizeof err), 1);
+    g->n = n;
+    g->xyz = malloc(sizeof(float) * 3 * (size_t)n * n);
+    g->face = malloc(sizeof(int) * (size_t)n * n);
+    g->hole = malloc((size_t)n * n);
+    part_image(g->p, n, g->xyz, g->face);
+}
+
+static void part_grid_free(part_grid_t *g)
+{
+    free(g->hole);
+    free(g->face);
+    free(g->xyz);
+    sgi_mesh_parts_free(g->p, 1);
+}
+
 /* the largest count of boundary edges at one vertex of the grid's surface
  * with the hole samples' triangles dropped, as a decoder builds it (2 on a
  * surface; a vertex where two fans meet has 4) */
@@ -372,22 +401,13 @@ static void mask_keeps_a_tiny_hole(void **state)
     (void)state;
     sgi_trimesh m;
     sphere(&m, 128, 24, origin, 1, 1, 0); /* the pole's fan: a radius of 0.025 */
-    sgi_mesh_part *p;
-    char err[512];
-    assert_int_equal(sgi_mesh_parts(&m, &p, err, sizeof err), 1);
-    int n = 65; /* half a spacing: 0.028 */
-    float *xyz = malloc(sizeof(float) * 3 * (size_t)n * n);
-    int *face = malloc(sizeof(int) * (size_t)n * n);
-    uint8_t *hole = malloc((size_t)n * n);
-    part_image(p, n, xyz, face);
+    part_grid_t g;
+    part_grid_init(&m, 65, &g); /* half a spacing: 0.028 */
     sgi_hole_mask_stats st;
-    assert_int_equal(sgi_hole_mask(p, xyz, face, n, 1.0, hole, &st), 0);
+    assert_int_equal(sgi_hole_mask(g.p, g.xyz, g.face, g.n, 1.0, g.hole, &st), 0);
     assert_int_equal(st.holes, 1);
     assert_true(st.masked >= 1);
-    free(hole);
-    free(face);
-    free(xyz);
-    sgi_mesh_parts_free(p, 1);
+    part_grid_free(&g);
     sgi_trimesh_free(&m);
 }
 
@@ -412,45 +432,36 @@ static void mask_of_a_flat_sheet(void **state)
             int q[6] = {a, b, d, a, d, c};
             memcpy(f, q, sizeof q);
         }
-    sgi_mesh_part *p;
-    char err[512];
-    assert_int_equal(sgi_mesh_parts(&m, &p, err, sizeof err), 1);
-    int n = 65;
-    float *xyz = malloc(sizeof(float) * 3 * (size_t)n * n);
-    int *face = malloc(sizeof(int) * (size_t)n * n);
-    uint8_t *hole = malloc((size_t)n * n);
-    part_image(p, n, xyz, face);
+    part_grid_t g;
+    part_grid_init(&m, 65, &g);
     sgi_hole_mask_stats st;
-    assert_int_equal(sgi_hole_mask(p, xyz, face, n, 1.0, hole, &st), 0);
+    assert_int_equal(sgi_hole_mask(g.p, g.xyz, g.face, g.n, 1.0, g.hole, &st), 0);
     assert_int_equal(st.holes, 1);
     long in_patch = 0, deep = 0, deep_masked = 0, rim = 0, rim_masked = 0;
-    for (int i = 0; i < n * n; i++) {
-        int patch = face[i] >= p->nf_own;
+    for (int i = 0; i < g.n * g.n; i++) {
+        int patch = g.face[i] >= g.p->nf_own;
         in_patch += patch;
-        if (hole[i])
+        if (g.hole[i])
             assert_true(patch || i == 0); /* (or the centre's sample) */
         /* more than a spacing inside the square's rim */
-        double e = fmin(fmin(xyz[3 * i], 1 - xyz[3 * i]), fmin(xyz[3 * i + 1], 1 - xyz[3 * i + 1]));
-        if (patch && e > 2.0 / (n - 1)) {
+        double e = fmin(fmin(g.xyz[3 * i], 1 - g.xyz[3 * i]), fmin(g.xyz[3 * i + 1], 1 - g.xyz[3 * i + 1]));
+        if (patch && e > 2.0 / (g.n - 1)) {
             deep++;
-            deep_masked += hole[i];
+            deep_masked += g.hole[i];
         }
         /* at the rim, within a sixth of the spacing (0.022) the mask
          * leaves a patch sample, so that the decoded boundary reaches it */
         if (patch && e < 0.004) {
             rim++;
-            rim_masked += hole[i];
+            rim_masked += g.hole[i];
         }
     }
     assert_true(rim > 8);
     assert_true(rim_masked < rim / 4);
-    assert_true(in_patch > n * n / 4 && in_patch < 3 * n * n / 4);
-    assert_true(deep > n * n / 8);
+    assert_true(in_patch > g.n * g.n / 4 && in_patch < 3 * g.n * g.n / 4);
+    assert_true(deep > g.n * g.n / 8);
     assert_int_equal(deep_masked, deep);
-    free(hole);
-    free(face);
-    free(xyz);
-    sgi_mesh_parts_free(p, 1);
+    part_grid_free(&g);
     sgi_trimesh_free(&m);
 }
 
@@ -461,41 +472,32 @@ static void mask_leaves_no_pinch(void **state)
     (void)state;
     sgi_trimesh m;
     sphere(&m, 16, 24, origin, 1, 3, 0);
-    sgi_mesh_part *p;
-    char err[512];
-    assert_int_equal(sgi_mesh_parts(&m, &p, err, sizeof err), 1);
-    int n = 65;
-    float *xyz = malloc(sizeof(float) * 3 * (size_t)n * n);
-    int *face = malloc(sizeof(int) * (size_t)n * n);
-    uint8_t *hole = malloc((size_t)n * n);
-    part_image(p, n, xyz, face);
+    part_grid_t g;
+    part_grid_init(&m, 65, &g);
     /* pairs of patch samples two apart on a row, far from the hole: the
      * triangles around each touch only at the sample between them, which
      * two fans of kept triangles then meet at (wherever the grid's
      * diagonals run); around a sample of the southern half away from the
      * image's edges */
-    int at = (n / 2) * n + n / 2;
-    for (int y = 8; y < n - 8; y++)
-        for (int x = 8; x < n - 8; x++)
-            if (fabs(xyz[3 * (y * n + x) + 2] + 0.6) < fabs(xyz[3 * at + 2] + 0.6))
-                at = y * n + x;
-    int cx = at % n, cy = at / n, marked = 0;
+    int at = (g.n / 2) * g.n + g.n / 2;
+    for (int y = 8; y < g.n - 8; y++)
+        for (int x = 8; x < g.n - 8; x++)
+            if (fabs(g.xyz[3 * (y * g.n + x) + 2] + 0.6) < fabs(g.xyz[3 * at + 2] + 0.6))
+                at = y * g.n + x;
+    int cx = at % g.n, cy = at / g.n, marked = 0;
     for (int k = -1; k <= 1; k++)
         for (int d = 0; d <= 2; d += 2) {
             int x = cx + 6 * k + d, y = cy;
-            if (x > 0 && x < n - 1) {
-                face[y * n + x] = p->nf_own;
+            if (x > 0 && x < g.n - 1) {
+                g.face[y * g.n + x] = g.p->nf_own;
                 marked++;
             }
         }
     assert_true(marked >= 4);
     sgi_hole_mask_stats st;
-    assert_int_equal(sgi_hole_mask(p, xyz, face, n, 1.0, hole, &st), 0);
-    assert_true(most_boundary_edges(xyz, hole, n) <= 2);
-    free(hole);
-    free(face);
-    free(xyz);
-    sgi_mesh_parts_free(p, 1);
+    assert_int_equal(sgi_hole_mask(g.p, g.xyz, g.face, g.n, 1.0, g.hole, &st), 0);
+    assert_true(most_boundary_edges(g.xyz, g.hole, g.n) <= 2);
+    part_grid_free(&g);
     sgi_trimesh_free(&m);
 }
 
