@@ -19,6 +19,7 @@ typedef struct {
     int threads;               /* 2: the job runs alone, its reprojection may use both cores */
     float *xyz, *trial;
     int *face, *face_trial; /* with a side hook: the faces of xyz and trial */
+    uint8_t *hole;          /* with a side hook: trial's samples in holes */
     double *sphere;
     uint8_t *stream;
     size_t len;
@@ -48,7 +49,7 @@ static int code_rotation(job *j, sgi_remesher *r, const sgi_gim_stats *front, in
     if (sgi_gim_image(r, i, j->trial, j->face_trial, &c->gim, c->err, sizeof c->err) < 0)
         return -1;
     if (j->side) { /* the budget less what the file holds beside the stream */
-        c->side_bytes = j->side->bytes(j->side->ctx, j->trial, j->face_trial, n);
+        c->side_bytes = j->side->bytes(j->side->ctx, j->trial, j->face_trial, n, j->hole);
         if (c->side_bytes < 0 || (size_t)c->side_bytes >= cp.max_bytes) {
             snprintf(c->err, sizeof c->err, c->side_bytes < 0 ? "out of memory"
                      : "what the file holds beside the stream takes the whole budget");
@@ -59,7 +60,8 @@ static int code_rotation(job *j, sgi_remesher *r, const sgi_gim_stats *front, in
     if (sgi_encode_image(j->trial, n, &cp, stream, len, &c->code, c->err, sizeof c->err) < 0)
         return -1;
     if (j->passes > 0 || j->measure_all || r->rotations > 1) {
-        if (sgi_reproject_passes(j->m, n, &cp, j->passes, j->threads, &c->rp, &c->code, stream,
+        sgi_target t = {j->m, j->side ? j->side->own : NULL, j->side ? j->hole : NULL};
+        if (sgi_reproject_passes(&t, n, &cp, j->passes, j->threads, &c->rp, &c->code, stream,
                                  len, c->err, sizeof c->err) < 0)
             return -1;
     }
@@ -81,9 +83,10 @@ static void *run(void *arg)
     if (j->side) {
         j->face = malloc(sizeof(int) * (size_t)n * (size_t)n);
         j->face_trial = malloc(sizeof(int) * (size_t)n * (size_t)n);
+        j->hole = malloc((size_t)n * (size_t)n);
     }
     j->count = 1;
-    if (!j->xyz || !j->trial || !j->sphere || (j->side && (!j->face || !j->face_trial))) {
+    if (!j->xyz || !j->trial || !j->sphere || (j->side && (!j->face || !j->face_trial || !j->hole))) {
         snprintf(j->c[0].err, sizeof j->c[0].err, "out of memory");
         return NULL;
     }
@@ -227,6 +230,7 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
     for (int i = 0; i < nb; i++) {
         free(jobs[i].trial);
         free(jobs[i].face_trial);
+        free(jobs[i].hole);
         if (&jobs[i] != k) {
             free(jobs[i].xyz);
             free(jobs[i].face);

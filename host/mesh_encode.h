@@ -64,10 +64,14 @@
  * (a part's hole mask, parts_encode.h): asked of each candidate's image,
  * as remeshed (xyz, and face: the mesh face each sample lies in), before
  * it is coded, from the candidate's thread; its stream is coded to the
- * budget less what it answers (-1: failure). */
+ * budget less what it answers (-1: failure).  It also sets hole[n * n],
+ * the samples whose triangles a decoder drops, and the candidates are
+ * measured on those left against `own` (NULL: the whole mesh), the faces
+ * that count. */
 typedef struct {
-    long (*bytes)(void *ctx, const float *xyz, const int *face, int n);
+    long (*bytes)(void *ctx, const float *xyz, const int *face, int n, uint8_t *hole);
     void *ctx;
+    const sgi_trimesh *own;
 } sgi_side_data;
 
 typedef struct {

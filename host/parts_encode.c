@@ -96,9 +96,9 @@ static void coarsen(const uint8_t *full, int n, int m, uint8_t *hole)
  * coarser one (down to a quarter of it) whose mask takes at most
  * MASK_SHARE of the share and, stamped, leaves the surface in one piece
  * with the same holes.  *m its grid, *len its bytes, *loops the boundary
- * loops left. */
+ * loops left; dropped (n x n, or NULL) the samples a decoder drops by it. */
 static uint8_t *part_mask(const sgi_mesh_part *p, const float *xyz, const int *face, int n,
-                          size_t share, int *m, size_t *len, int *loops)
+                          size_t share, int *m, size_t *len, int *loops, uint8_t *dropped)
 {
     int k = log2_of(n);
     size_t nn = (size_t)n * n;
@@ -106,6 +106,8 @@ static uint8_t *part_mask(const sgi_mesh_part *p, const float *xyz, const int *f
     sgi_hole_mask_stats hs = {0, 0};
     if (full && stamped && hole && sgi_hole_mask(p, xyz, face, n, sgi_rim_keep(share), full, &hs) == 0)
         best = sgi_mask_encode(full, (unsigned)k, len);
+    if (best && dropped)
+        memcpy(dropped, full, nn);
     *m = k;
     *loops = hs.holes;
     /* coarser while the mask takes more than its share of the bytes, down
@@ -130,6 +132,8 @@ static uint8_t *part_mask(const sgi_mesh_part *p, const float *xyz, const int *f
         }
         free(best);
         best = t, *m = c, *len = l, *loops = lp;
+        if (dropped)
+            memcpy(dropped, stamped, nn);
     }
     free(full);
     free(stamped);
@@ -143,14 +147,16 @@ typedef struct {
 } side_ctx;
 
 /* what a candidate's part stream holds beside its version 3 stream: the
- * part fields and, with holes, the mask its image asks for */
-static long side_bytes(void *ctx, const float *xyz, const int *face, int n)
+ * part fields and, with holes, the mask its image asks for (its samples
+ * in hole) */
+static long side_bytes(void *ctx, const float *xyz, const int *face, int n, uint8_t *hole)
 {
     const side_ctx *sc = ctx;
     size_t len = 0;
     int loops, m;
+    memset(hole, 0, (size_t)n * n);
     if (sc->p->holes) {
-        uint8_t *mask = part_mask(sc->p, xyz, face, n, sc->share, &m, &len, &loops);
+        uint8_t *mask = part_mask(sc->p, xyz, face, n, sc->share, &m, &len, &loops, hole);
         if (!mask)
             return -1;
         free(mask);
@@ -203,7 +209,8 @@ static uint8_t *encode_part(const sgi_mesh_part *p, int i, int np, const sgi_mes
     go.size = r->grid;
     cp.max_bytes = r->share;
     side_ctx sc = {p, r->share};
-    sgi_side_data side = {side_bytes, &sc};
+    sgi_trimesh own = {p->mesh.nv, p->nf_own, p->mesh.v, p->mesh.f}; /* no patches */
+    sgi_side_data side = {side_bytes, &sc, &own};
     sgi_mesh_stream ms;
     char why[256];
     if (sgi_encode_mesh(&p->mesh, &go, &cp, s->params, s->nparams, s->limb, s->rotations,
@@ -223,7 +230,7 @@ static uint8_t *encode_part(const sgi_mesh_part *p, int i, int np, const sgi_mes
     r->psnr = sgi_reprojection_psnr(&ms.cand[ms.kept].rp);
     size_t mask_len = 0;
     int m = 0;
-    uint8_t *mask = p->holes ? part_mask(p, ms.xyz, ms.face, go.size, r->share, &m, &mask_len, &r->loops)
+    uint8_t *mask = p->holes ? part_mask(p, ms.xyz, ms.face, go.size, r->share, &m, &mask_len, &r->loops, NULL)
                              : NULL;
     uint8_t *out = NULL;
     r->mask_grid = mask ? (1 << m) + 1 : 0;

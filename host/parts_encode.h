@@ -38,7 +38,7 @@ typedef struct {
     size_t mask_bytes; /* the mask's */
     int mask_grid;     /* its samples per side */
     int loops;         /* boundary loops of its grid once masked */
-    double psnr;       /* its stream against its closed mesh, as the encoder measured it */
+    double psnr;       /* its stream against its own faces, holes dropped, as the encoder measured it */
     double rms;        /* its decode, holes dropped, against its own faces (no patch), for a shape
                           of several parts; -1 unmeasured */
 } sgi_part_report;

@@ -1,6 +1,7 @@
 /* reproject.c - a shape coded again from its own decode, moved onto the surface. */
 #include "reproject.h"
 
+#include <math.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -10,17 +11,25 @@
 #include "surface_distance.h"
 #include "timer.h"
 
-/* the symmetric surface distance from surface m to a decoded image, as
- * PSNR; -1 when out of memory */
-static double measure(const sgi_trimesh *m, const gim *g)
+double sgi_target_psnr(const sgi_target *t, const gim *g)
 {
+    size_t count = (size_t)g->n * (size_t)g->n;
+    gim holed = {g->n, t->hole ? malloc(sizeof(float) * 3 * count) : g->xyz};
     sgi_trimesh dm = {0, 0, NULL, NULL};
     sgi_surface_error e;
     double psnr = -1;
-    if (gim_to_trimesh(g, &dm) == 0 &&
-        sgi_surface_distance(m, &dm, SGI_CHOICE_SAMPLES, SGI_CHOICE_SEED, &e) == 0)
+    if (!holed.xyz)
+        return -1;
+    for (size_t i = 0; t->hole && i < count; i++)
+        for (int c = 0; c < 3; c++)
+            holed.xyz[3 * i + c] = t->hole[i] ? NAN : g->xyz[3 * i + c];
+    if (gim_to_trimesh(&holed, &dm) == 0 &&
+        sgi_surface_distance(t->own ? t->own : t->surface, &dm, SGI_CHOICE_SAMPLES,
+                             SGI_CHOICE_SEED, &e) == 0)
         psnr = e.psnr;
     sgi_trimesh_free(&dm);
+    if (t->hole)
+        free(holed.xyz);
     return psnr;
 }
 
@@ -29,7 +38,7 @@ static double measure(const sgi_trimesh *m, const gim *g)
  * it kept) is no longer detail to code, and the error the coding left is
  * asked back a little more than in full, as the next coding will again
  * fall short of it. */
-int sgi_reproject(const sgi_trimesh *m, const gim *g, float *xyz)
+int sgi_reproject(const sgi_target *t, const gim *g, float *xyz)
 {
     int n = g->n;
     size_t count = (size_t)n * (size_t)n;
@@ -38,9 +47,11 @@ int sgi_reproject(const sgi_trimesh *m, const gim *g, float *xyz)
         return -1;
     for (size_t i = 0; i < 3 * count; i++)
         p[i] = g->xyz[i];
-    int rc = sgi_closest_points(m, p, (long)count, p);
+    int rc = sgi_closest_points(t->surface, p, (long)count, p);
     for (size_t i = 0; rc == 0 && i < 3 * count; i++)
-        xyz[i] = (float)(p[i] + SGI_REPROJECT_OVERSHOOT * (p[i] - g->xyz[i]));
+        xyz[i] = t->hole && t->hole[i / 3]
+                     ? g->xyz[i]
+                     : (float)(p[i] + SGI_REPROJECT_OVERSHOOT * (p[i] - g->xyz[i]));
     /* boundary twins exactly equal, as the remesher leaves them */
     if (rc == 0)
         sgi_grid_copy_twins(xyz, n, 3 * sizeof(float));
@@ -64,18 +75,18 @@ static void coded_free(coded *c)
     memset(c, 0, sizeof *c);
 }
 
-/* One pass: the image moved onto m from decode `from`, coded into *t,
+/* One pass: the image moved onto tg's surface from decode `from`, coded into *t,
  * decoded and measured; 0, or -1 with err (*t for coded_free). */
-static int code_pass(const sgi_trimesh *m, const gim *from, int n, const sgi_encode_params *cp,
+static int code_pass(const sgi_target *tg, const gim *from, int n, const sgi_encode_params *cp,
                      float *img, coded *t, char *err, size_t errlen)
 {
-    if (sgi_reproject(m, from, img) < 0) {
+    if (sgi_reproject(tg, from, img) < 0) {
         snprintf(err, errlen, "out of memory reprojecting the decoded stream");
         return -1;
     }
     if (sgi_encode_image(img, n, cp, &t->s, &t->len, &t->code, err, errlen) < 0)
         return -1;
-    if (gim_decode(t->s, t->len, n, &t->dec) < 0 || (t->psnr = measure(m, &t->dec)) < 0) {
+    if (gim_decode(t->s, t->len, n, &t->dec) < 0 || (t->psnr = sgi_target_psnr(tg, &t->dec)) < 0) {
         snprintf(err, errlen, "out of memory measuring the decoded stream");
         return -1;
     }
@@ -94,7 +105,7 @@ typedef struct {
 } start_state;
 
 /* passes st->passes + 1 .. last from start s; 0, or -1 with err */
-static int passes_from(const sgi_trimesh *m, int n, const sgi_encode_params *cp, int last, int s,
+static int passes_from(const sgi_target *tg, int n, const sgi_encode_params *cp, int last, int s,
                        const coded *zero, start_state *st, double *psnr, float *img, char *err,
                        size_t errlen)
 {
@@ -108,7 +119,7 @@ static int passes_from(const sgi_trimesh *m, int n, const sgi_encode_params *cp,
             snprintf(err, errlen, "out of memory decoding half the stream");
             return -1;
         }
-        int rc = code_pass(m, first_half ? &half : &cur->dec, n, cp, img, &t, err, errlen);
+        int rc = code_pass(tg, first_half ? &half : &cur->dec, n, cp, img, &t, err, errlen);
         gim_free(&half);
         if (rc < 0) {
             coded_free(&t);
@@ -128,7 +139,7 @@ static int passes_from(const sgi_trimesh *m, int n, const sgi_encode_params *cp,
 
 /* one start's race, for a thread of its own */
 typedef struct {
-    const sgi_trimesh *m;
+    const sgi_target *tg;
     int n, last, s, rc;
     const sgi_encode_params *cp;
     const coded *zero;
@@ -141,7 +152,7 @@ typedef struct {
 static void *run_race(void *arg)
 {
     race *r = arg;
-    r->rc = passes_from(r->m, r->n, r->cp, r->last, r->s, r->zero, r->st, r->psnr, r->img, r->err,
+    r->rc = passes_from(r->tg, r->n, r->cp, r->last, r->s, r->zero, r->st, r->psnr, r->img, r->err,
                         sizeof r->err);
     return NULL;
 }
@@ -149,14 +160,14 @@ static void *run_race(void *arg)
 /* the starts' first passes, with `threads` 2 side by side: the half start
  * in a thread of its own (in turn if none can be had), with its own image; the two share
  * nothing they write, so the streams are those of one thread */
-static int race_starts(const sgi_trimesh *m, int n, const sgi_encode_params *cp, int last,
+static int race_starts(const sgi_target *tg, int n, const sgi_encode_params *cp, int last,
                        int threads, const coded *zero, start_state *st, sgi_reprojection *c,
                        float *img, char *err, size_t errlen)
 {
     race r[SGI_STARTS];
     pthread_t th;
     for (int s = 0; s < SGI_STARTS; s++) {
-        r[s] = (race){m, n, last, s, 0, cp, zero, &st[s], c->pass_psnr[s], img, ""};
+        r[s] = (race){tg, n, last, s, 0, cp, zero, &st[s], c->pass_psnr[s], img, ""};
         c->pass_psnr[s][0] = zero->psnr;
     }
     float *own = threads > 1 ? malloc(sizeof(float) * 3 * (size_t)n * (size_t)n) : NULL;
@@ -189,8 +200,8 @@ static int closer_start(const sgi_reprojection *c, const start_state *st)
                : SGI_START_WHOLE;
 }
 
-int sgi_reproject_passes(const sgi_trimesh *m, int n, const sgi_encode_params *cp, int passes,
-                         int threads,                         sgi_reprojection *c, sgi_encode_stats *code, uint8_t **stream, size_t *len,
+int sgi_reproject_passes(const sgi_target *tg, int n, const sgi_encode_params *cp, int passes,
+                         int threads, sgi_reprojection *c, sgi_encode_stats *code, uint8_t **stream, size_t *len,
                          char *err, size_t errlen)
 {
     int rc = -1;
@@ -200,7 +211,7 @@ int sgi_reproject_passes(const sgi_trimesh *m, int n, const sgi_encode_params *c
     memset(st, 0, sizeof st);
     memset(c, 0, sizeof *c);
     float *img = malloc(sizeof(float) * 3 * (size_t)n * (size_t)n);
-    if (!img || gim_decode(*stream, *len, n, &zero.dec) < 0 || (zero.psnr = measure(m, &zero.dec)) < 0) {
+    if (!img || gim_decode(*stream, *len, n, &zero.dec) < 0 || (zero.psnr = sgi_target_psnr(tg, &zero.dec)) < 0) {
         snprintf(err, errlen, "out of memory measuring the decoded stream");
         goto done;
     }
@@ -212,11 +223,11 @@ int sgi_reproject_passes(const sgi_trimesh *m, int n, const sgi_encode_params *c
     if (pass.search)
         pass.search = 2, pass.normal_weight = code->normal_weight;
     int first = passes < SGI_RACE_PASSES ? passes : SGI_RACE_PASSES;
-    if (race_starts(m, n, &pass, first, threads, &zero, st, c, img, err, errlen) < 0)
+    if (race_starts(tg, n, &pass, first, threads, &zero, st, c, img, err, errlen) < 0)
         goto done;
     /* the closer start goes on alone */
     c->start_kept = closer_start(c, st);
-    if (passes_from(m, n, &pass, passes, c->start_kept, &zero, &st[c->start_kept],
+    if (passes_from(tg, n, &pass, passes, c->start_kept, &zero, &st[c->start_kept],
                     c->pass_psnr[c->start_kept], img, err, errlen) < 0)
         goto done;
     for (int s = 0; s < SGI_STARTS; s++)
@@ -259,7 +270,8 @@ int sgi_encode_image_reprojected(const float *xyz, int n, int passes, const sgi_
     if (gim_to_trimesh(&g, &m) < 0)
         snprintf(err, errlen, "out of memory");
     else
-        rc = sgi_reproject_passes(&m, n, cp, passes, 2, c, code, stream, len, err, errlen);
+        rc = sgi_reproject_passes(&(sgi_target){&m, NULL, NULL}, n, cp, passes, 2, c, code, stream,
+                                  len, err, errlen);
     if (rc < 0) {
         free(*stream);
         *stream = NULL, *len = 0;

@@ -62,25 +62,41 @@ static inline double sgi_reprojection_psnr(const sgi_reprojection *r)
     return r->pass_psnr[r->start_kept][r->passes_kept];
 }
 
+/* What the passes work against: they move the decoded samples onto
+ * `surface`, and measure a decode against `own` (NULL: the surface itself)
+ * with the triangles that touch a `hole` sample (n x n flags, NULL: none)
+ * dropped, as a decoder drops them: a part whose holes were closed for its
+ * parametrization is measured on its own faces, not on the patches. */
+typedef struct {
+    const sgi_trimesh *surface, *own;
+    const uint8_t *hole;
+} sgi_target;
+
 /* Each sample of decoded image g (as world coordinates) moved to its
- * nearest point of m and on past it by SGI_REPROJECT_OVERSHOOT of the way
- * from the sample, into xyz (g->n^2 xyz; boundary twins equal): the image
- * a pass codes.  0, or -1 when out of memory. */
-int sgi_reproject(const sgi_trimesh *m, const gim *g, float *xyz);
+ * nearest point of t's surface and on past it by SGI_REPROJECT_OVERSHOOT
+ * of the way from the sample, into xyz (g->n^2 xyz; boundary twins equal):
+ * the image a pass codes.  A sample in a hole stays where g has it: what
+ * a decoder drops is no detail to spend bytes on.  0, or -1 when out of
+ * memory. */
+int sgi_reproject(const sgi_target *t, const gim *g, float *xyz);
+
+/* Decoded image g (no NaN) with t's holes dropped, against t's own
+ * surface: the symmetric surface distance as PSNR, SGI_CHOICE_SAMPLES
+ * each way; -1 when out of memory. */
+double sgi_target_psnr(const sgi_target *t, const gim *g);
 
 /* The n x n image's stream *stream (coded with cp; *code its coding)
- * measured against surface m, then coded again from its reprojected
- * decode, pass after pass (up to SGI_RACE_PASSES from each start, then up
- * to `passes` from the closer one; none with 0), the closest to m kept in
- * *stream, *len and *code; r reports the passes.  The caller's
- * image is left as it is: a reprojected image suits only the budget whose
- * decode made it, and samples the mesh worse than the remesh.  With `threads` 2 the two starts' first
- * passes run side by side (the same streams, for a core that would
+ * measured against target t, then coded again from its decode
+ * reprojected onto t's surface, pass after pass (up to SGI_RACE_PASSES
+ * from each start, then up to `passes` from the closer one; none with 0),
+ * the closest kept in *stream, *len and *code; r reports the passes.  The
+ * caller's image is left as it is: a reprojected image suits only the
+ * budget whose decode made it, and samples the mesh worse than the
+ * remesh.  With `threads` 2 the two starts' first passes run side by side (the same streams, for a core that would
  * otherwise idle, and the memory of a second start's decodes).  0, or -1
  * with err (the kept stream stays). */
-int sgi_reproject_passes(const sgi_trimesh *m, int n, const sgi_encode_params *cp, int passes,
-                         int threads,
-                         sgi_reprojection *r, sgi_encode_stats *code, uint8_t **stream, size_t *len,
+int sgi_reproject_passes(const sgi_target *t, int n, const sgi_encode_params *cp, int passes,
+                         int threads, sgi_reprojection *r, sgi_encode_stats *code, uint8_t **stream, size_t *len,
                          char *err, size_t errlen);
 
 /* A geometry image's stream: the n x n image (xyz triples, boundary twins

@@ -22,6 +22,7 @@
 #include "hole_mask.h"
 #include "mask_coder.h"
 #include "mesh_to_gim.h"
+#include "reproject.h"
 #include "sgi_decoder.h"
 #include "sgi_mesh.h"
 
@@ -408,6 +409,85 @@ static void mask_keeps_a_tiny_hole(void **state)
     assert_int_equal(st.holes, 1);
     assert_true(st.masked >= 1);
     part_grid_free(&g);
+    sgi_trimesh_free(&m);
+}
+
+/* ---- what the reprojection works against ------------------------------ */
+
+/* a sphere cut open at a pole, remeshed 65 x 65, its mask with a whole
+ * sample spacing of patch kept at the rim; *own its faces, no patches */
+static void holed_sphere_grid(sgi_trimesh *m, part_grid_t *g, sgi_trimesh *own)
+{
+    sphere(m, 12, 16, origin, 1, 3, 0);
+    part_grid_init(m, 65, g);
+    sgi_hole_mask_stats st;
+    assert_int_equal(sgi_hole_mask(g->p, g->xyz, g->face, g->n, 1.0, g->hole, &st), 0);
+    assert_true(st.masked >= 10);
+    *own = (sgi_trimesh){g->p->mesh.nv, g->p->nf_own, g->p->mesh.v, g->p->mesh.f};
+}
+
+/* A pass moves the samples onto the surface (those in the sphere's own
+ * faces onto the sphere, and past it inward), but those in a hole stay where the
+ * decode put them: the patch is no detail to code. */
+static void reprojection_leaves_holes(void **state)
+{
+    (void)state;
+    sgi_trimesh m, own;
+    part_grid_t pg;
+    holed_sphere_grid(&m, &pg, &own);
+    size_t count = (size_t)pg.n * pg.n;
+    gim dec = {pg.n, malloc(sizeof(float) * 3 * count)};
+    float *out = malloc(sizeof(float) * 3 * count);
+    for (size_t i = 0; i < 3 * count; i++)
+        dec.xyz[i] = 1.2f * pg.xyz[i]; /* a decode fallen outside the surface */
+    sgi_target t = {&pg.p->mesh, &own, pg.hole};
+    assert_int_equal(sgi_reproject(&t, &dec, out), 0);
+    int kept = 0, moved = 0;
+    for (size_t i = 0; i < count; i++) {
+        const float *q = out + 3 * i, *d = dec.xyz + 3 * i;
+        double r = sqrt((double)q[0] * q[0] + (double)q[1] * q[1] + (double)q[2] * q[2]);
+        int same = q[0] == d[0] && q[1] == d[1] && q[2] == d[2];
+        if (pg.hole[i])
+            kept += same;
+        else
+            moved += !same && (pg.face[i] >= pg.p->nf_own || (r > 0.9 && r < 1)); /* onto the sphere */
+    }
+    long holes = 0;
+    for (size_t i = 0; i < count; i++)
+        holes += pg.hole[i];
+    assert_int_equal(kept, holes);
+    assert_int_equal(moved, (long)count - holes);
+    free(out);
+    free(dec.xyz);
+    part_grid_free(&pg);
+    sgi_trimesh_free(&m);
+}
+
+/* A decode is measured on the part's own faces with its holes dropped:
+ * its samples in the hole can be anywhere, the figure is the same; the
+ * same image measured against the closed mesh sees them. */
+static void measure_ignores_patches(void **state)
+{
+    (void)state;
+    sgi_trimesh m, own;
+    part_grid_t pg;
+    holed_sphere_grid(&m, &pg, &own);
+    size_t count = (size_t)pg.n * pg.n;
+    gim dec = {pg.n, pg.xyz};
+    sgi_target t = {&pg.p->mesh, &own, pg.hole};
+    double before = sgi_target_psnr(&t, &dec);
+    for (size_t i = 0; i < count; i++)
+        if (pg.hole[i])
+            for (int c = 0; c < 3; c++)
+                pg.xyz[3 * i + c] *= 3; /* far off the patch */
+    double after = sgi_target_psnr(&t, &dec);
+    double closed = sgi_target_psnr(&(sgi_target){&pg.p->mesh, NULL, NULL}, &dec);
+    print_message("holes dropped %.2f dB, moved %.2f; against the closed mesh %.2f\n", before,
+                  after, closed);
+    assert_true(before > 40);
+    assert_true(before == after);
+    assert_true(closed < before - 20);
+    part_grid_free(&pg);
     sgi_trimesh_free(&m);
 }
 
@@ -836,6 +916,8 @@ int main(void)
         cmocka_unit_test(rim_keep_by_budget),
         cmocka_unit_test(mask_keeps_a_tiny_hole),
         cmocka_unit_test(mask_of_a_flat_sheet),
+        cmocka_unit_test(reprojection_leaves_holes),
+        cmocka_unit_test(measure_ignores_patches),
         cmocka_unit_test(mask_leaves_no_pinch),
     };
     const struct CMUnitTest streams[] = {

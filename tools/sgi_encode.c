@@ -301,7 +301,8 @@ static int from_parts(const options *o, const sgi_mesh_part *parts, int np, uint
         if (r->holes)
             fprintf(stderr, ", its mask %zu bytes (%dx%d), %d boundary loop%s", r->mask_bytes,
                     r->mask_grid, r->mask_grid, r->loops, r->loops == 1 ? "" : "s");
-        fprintf(stderr, "; %.2f dB against its closed mesh\n", r->psnr);
+        fprintf(stderr, "; %.2f dB against its own faces%s\n", r->psnr,
+                r->holes ? ", its holes dropped" : "");
         if (r->holes && r->loops != r->holes)
             fprintf(stderr, "sgi-encode: part %d: note: its decode has %d boundary loops where "
                     "the mesh has %d (holes closer than a sample merge)\n", i + 1, r->loops,
