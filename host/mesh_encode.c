@@ -60,7 +60,8 @@ static int code_rotation(job *j, sgi_remesher *r, const sgi_gim_stats *front, in
     if (sgi_encode_image(j->trial, n, &cp, stream, len, &c->code, c->err, sizeof c->err) < 0)
         return -1;
     if (j->passes > 0 || j->measure_all || r->rotations > 1) {
-        sgi_target t = {j->m, j->side ? j->side->own : NULL, j->side ? j->hole : NULL};
+        sgi_target t = {.surface = j->m, .own = j->side ? j->side->own : NULL,
+                        .hole = j->side ? j->hole : NULL};
         if (sgi_reproject_passes(&t, n, &cp, j->passes, j->threads, &c->rp, &c->code, stream,
                                  len, c->err, sizeof c->err) < 0)
             return -1;

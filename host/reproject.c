@@ -23,9 +23,11 @@ double sgi_target_psnr(const sgi_target *t, const gim *g)
     for (size_t i = 0; t->hole && i < count; i++)
         for (int c = 0; c < 3; c++)
             holed.xyz[3 * i + c] = t->hole[i] ? NAN : g->xyz[3 * i + c];
+    const sgi_surface *ready = t->own ? t->own_ready : t->surface_ready;
     if (gim_to_trimesh(&holed, &dm) == 0 &&
-        sgi_surface_distance(t->own ? t->own : t->surface, &dm, SGI_CHOICE_SAMPLES,
-                             SGI_CHOICE_SEED, &e) == 0)
+        (ready ? sgi_surface_distance_from(ready, &dm, SGI_CHOICE_SAMPLES, SGI_CHOICE_SEED, &e)
+               : sgi_surface_distance(t->own ? t->own : t->surface, &dm, SGI_CHOICE_SAMPLES,
+                                      SGI_CHOICE_SEED, &e)) == 0)
         psnr = e.psnr;
     sgi_trimesh_free(&dm);
     if (t->hole)
@@ -47,7 +49,11 @@ int sgi_reproject(const sgi_target *t, const gim *g, float *xyz)
         return -1;
     for (size_t i = 0; i < 3 * count; i++)
         p[i] = g->xyz[i];
-    int rc = sgi_closest_points(t->surface, p, (long)count, p);
+    int rc = 0;
+    if (t->surface_ready)
+        sgi_surface_closest(t->surface_ready, p, (long)count, p);
+    else
+        rc = sgi_closest_points(t->surface, p, (long)count, p);
     for (size_t i = 0; rc == 0 && i < 3 * count; i++)
         xyz[i] = t->hole && t->hole[i / 3]
                      ? g->xyz[i]
@@ -200,9 +206,9 @@ static int closer_start(const sgi_reprojection *c, const start_state *st)
                : SGI_START_WHOLE;
 }
 
-int sgi_reproject_passes(const sgi_target *tg, int n, const sgi_encode_params *cp, int passes,
-                         int threads, sgi_reprojection *c, sgi_encode_stats *code, uint8_t **stream, size_t *len,
-                         char *err, size_t errlen)
+int sgi_reproject_passes(const sgi_target *target, int n, const sgi_encode_params *cp, int passes,
+                         int threads, sgi_reprojection *c, sgi_encode_stats *code, uint8_t **stream,
+                         size_t *len, char *err, size_t errlen)
 {
     int rc = -1;
     double t0 = sgi_seconds();
@@ -210,8 +216,16 @@ int sgi_reproject_passes(const sgi_target *tg, int n, const sgi_encode_params *c
     start_state st[SGI_STARTS];
     memset(st, 0, sizeof st);
     memset(c, 0, sizeof *c);
+    /* the surfaces made ready once for every pass's queries */
+    sgi_target ready = *target, *tg = &ready;
+    sgi_surface *near = target->surface_ready ? NULL : sgi_surface_new(target->surface);
+    sgi_surface *own = target->own && !target->own_ready ? sgi_surface_new(target->own) : NULL;
+    if (near)
+        ready.surface_ready = near;
+    if (own)
+        ready.own_ready = own;
     float *img = malloc(sizeof(float) * 3 * (size_t)n * (size_t)n);
-    if (!img || gim_decode(*stream, *len, n, &zero.dec) < 0 || (zero.psnr = sgi_target_psnr(tg, &zero.dec)) < 0) {
+    if (!ready.surface_ready || (ready.own && !ready.own_ready) || !img || gim_decode(*stream, *len, n, &zero.dec) < 0 || (zero.psnr = sgi_target_psnr(tg, &zero.dec)) < 0) {
         snprintf(err, errlen, "out of memory measuring the decoded stream");
         goto done;
     }
@@ -246,6 +260,8 @@ done:
     for (int s = 0; s < SGI_STARTS; s++)
         coded_free(&st[s].out);
     free(img);
+    sgi_surface_free(near);
+    sgi_surface_free(own);
     return rc;
 }
 
@@ -270,7 +286,7 @@ int sgi_encode_image_reprojected(const float *xyz, int n, int passes, const sgi_
     if (gim_to_trimesh(&g, &m) < 0)
         snprintf(err, errlen, "out of memory");
     else
-        rc = sgi_reproject_passes(&(sgi_target){&m, NULL, NULL}, n, cp, passes, 2, c, code, stream,
+        rc = sgi_reproject_passes(&(sgi_target){.surface = &m}, n, cp, passes, 2, c, code, stream,
                                   len, err, errlen);
     if (rc < 0) {
         free(*stream);

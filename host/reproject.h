@@ -67,9 +67,13 @@ static inline double sgi_reprojection_psnr(const sgi_reprojection *r)
  * with the triangles that touch a `hole` sample (n x n flags, NULL: none)
  * dropped, as a decoder drops them: a part whose holes were closed for its
  * parametrization is measured on its own faces, not on the patches. */
+typedef struct sgi_surface sgi_surface;
 typedef struct {
     const sgi_trimesh *surface, *own;
     const uint8_t *hole;
+    /* the two made ready for queries (surface_distance.h), or NULL: made
+     * for each query (sgi_reproject_passes makes them once for its passes) */
+    const sgi_surface *surface_ready, *own_ready;
 } sgi_target;
 
 /* Each sample of decoded image g (as world coordinates) moved to its

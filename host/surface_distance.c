@@ -2,6 +2,7 @@
  * point-to-triangle distances. */
 #include "surface_distance.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -27,6 +28,7 @@ typedef struct {
     double lo[3], cell;
     int g[3];
     int *start, *items; /* CSR: triangles per cell */
+    float *ball;        /* per triangle: a bounding sphere's centre and radius */
     tri_tree tree;
 } tri_grid;
 
@@ -114,6 +116,27 @@ static void cell_of(const tri_grid *g, const double *p, int c[3])
     }
 }
 
+/* a sphere holding triangle f, in floats: about its corners' mean, out to
+ * the farthest corner, and on by what rounding the centre to floats moved
+ * it (under 2^-24 of its largest coordinate on each axis) */
+static void triangle_ball(const sgi_trimesh *m, int f, float *b)
+{
+    const double *v[3] = {m->v + 3 * m->f[3 * f], m->v + 3 * m->f[3 * f + 1], m->v + 3 * m->f[3 * f + 2]};
+    double c[3], r2 = 0, big = 0;
+    for (int k = 0; k < 3; k++) {
+        c[k] = (v[0][k] + v[1][k] + v[2][k]) / 3;
+        b[k] = (float)c[k];
+        big = fmax(big, fabs(c[k]));
+    }
+    for (int i = 0; i < 3; i++) {
+        double d[3];
+        sub(v[i], c, d);
+        r2 = fmax(r2, dot(d, d));
+    }
+    double r = sqrt(r2) * (1 + 1e-6) + big * 0x1p-21;
+    b[3] = nextafterf((float)r, INFINITY);
+}
+
 static int grid_build(tri_grid *g, const sgi_trimesh *m)
 {
     memset(g, 0, sizeof *g);
@@ -138,8 +161,11 @@ static int grid_build(tri_grid *g, const sgi_trimesh *m)
         cells *= g->g[k];
     }
     g->start = calloc((size_t)cells + 1, sizeof(int));
-    if (!g->start)
+    g->ball = malloc(sizeof(float) * 4 * (size_t)(m->nf ? m->nf : 1));
+    if (!g->start || !g->ball)
         return -1;
+    for (int f = 0; f < m->nf; f++) /* about the corners' mean */
+        triangle_ball(m, f, g->ball + 4 * f);
     /* two passes: count, then fill */
     for (int pass = 0; pass < 2; pass++) {
         int *fill = pass ? calloc((size_t)cells, sizeof(int)) : NULL;
@@ -206,8 +232,18 @@ typedef struct {
     int face;
 } hit;
 
-static void try_triangle(const sgi_trimesh *m, int f, const double *p, double *best, hit *h)
+static void try_triangle(const tri_grid *g, int f, const double *p, double *best, hit *h)
 {
+    /* no nearer than its bounding sphere: most of a cell's triangles are
+     * passed over on four products */
+    const float *b = g->ball + 4 * f;
+    double x = p[0] - b[0], y = p[1] - b[1], z = p[2] - b[2], c2 = x * x + y * y + z * z;
+    if (c2 > (double)b[3] * b[3]) {
+        double out = sqrt(c2) - b[3];
+        if (out * out >= *best)
+            return;
+    }
+    const sgi_trimesh *m = g->m;
     const int *t = m->f + 3 * f;
     double near[3];
     double d = closest_point_triangle(p, m->v + 3 * t[0], m->v + 3 * t[1], m->v + 3 * t[2], near);
@@ -349,7 +385,7 @@ static double tree_nearest(const tri_grid *g, const double *p, double best, hit 
         int leaf = i - (t->nodes - t->leaves);
         if (leaf >= 0) {
             for (long f = leaf_first(t, m->nf, leaf); f < leaf_first(t, m->nf, leaf + 1); f++)
-                try_triangle(m, t->tri[f], p, &best, closest);
+                try_triangle(g, t->tri[f], p, &best, closest);
             continue;
         }
         int l = 2 * i + 1, r = 2 * i + 2;
@@ -362,7 +398,7 @@ static double tree_nearest(const tri_grid *g, const double *p, double best, hit 
 
 static void grid_free(tri_grid *g)
 {
-    free(g->start), free(g->items), free(g->tree.tri), free(g->tree.node);
+    free(g->start), free(g->items), free(g->ball), free(g->tree.tri), free(g->tree.node);
 }
 
 /* ---- the nearest point ------------------------------------------------------ */
@@ -375,7 +411,6 @@ static double nearest(tri_grid *g, const double *p, hit *closest)
     int c[3];
     cell_of(g, p, c);
     double best = INFINITY;
-    const sgi_trimesh *m = g->m;
     int maxr = g->g[0] + g->g[1] + g->g[2];
     for (int r = 0; r <= maxr; r++) {
         /* each cell of shell r lies r cells from p's along some axis k, on
@@ -418,7 +453,7 @@ static double nearest(tri_grid *g, const double *p, hit *closest)
                         continue;
                     int ci = cell_index(g, x, y, z);
                     for (int i = g->start[ci]; i < g->start[ci + 1]; i++)
-                        try_triangle(m, g->items[i], p, &best, closest);
+                        try_triangle(g, g->items[i], p, &best, closest);
                 }
     }
     return sqrt(best);
@@ -454,15 +489,22 @@ static double next01(unsigned long long *s)
     return (double)(*s >> 11) * (1.0 / 9007199254740992.0);
 }
 
-typedef struct {
-    int cell;
-    long i;
-} keyed;
-
-static int by_cell(const void *x, const void *y)
+/* order[0 .. n): the sample indices sorted by their cells (cell[i], of
+ * `cells`), each cell's in increasing order (a counting sort); 0, or -1
+ * when out of memory or past int */
+static int sort_by_cell(const int *cell, long n, long cells, int *order)
 {
-    const keyed *a = x, *b = y;
-    return a->cell != b->cell ? (a->cell < b->cell ? -1 : 1) : (a->i < b->i ? -1 : a->i > b->i);
+    int *first = n <= INT_MAX ? calloc((size_t)cells + 1, sizeof(int)) : NULL;
+    if (!first)
+        return -1;
+    for (long i = 0; i < n; i++)
+        first[cell[i] + 1]++;
+    for (long c = 0; c < cells; c++)
+        first[c + 1] += first[c];
+    for (long i = 0; i < n; i++)
+        order[first[cell[i]]++] = (int)i;
+    free(first);
+    return 0;
 }
 
 /* RMS and maximum distance of `samples` area-uniform points of a to b.
@@ -474,10 +516,10 @@ static int one_way(const sgi_trimesh *a, tri_grid *gb, long samples, unsigned se
 {
     double *cdf = malloc(sizeof(double) * (size_t)a->nf);
     double *pts = malloc(sizeof(double) * 3 * (size_t)samples);
-    keyed *order = malloc(sizeof(keyed) * (size_t)samples);
-    int *face = malloc(sizeof(int) * (size_t)samples);
-    if (!cdf || !pts || !order || !face) {
-        free(cdf), free(pts), free(order), free(face);
+    int *order = malloc(sizeof(int) * (size_t)samples);
+    int *face = malloc(sizeof(int) * (size_t)samples), *cell = malloc(sizeof(int) * (size_t)samples);
+    if (!cdf || !pts || !order || !face || !cell) {
+        free(cdf), free(pts), free(order), free(face), free(cell);
         return -1;
     }
     double acc = 0;
@@ -501,16 +543,20 @@ static int one_way(const sgi_trimesh *a, tri_grid *gb, long samples, unsigned se
             p[k] = (1 - u) * a->v[3 * t[0] + k] + u * (1 - v) * a->v[3 * t[1] + k] + u * v * a->v[3 * t[2] + k];
         int c[3];
         cell_of(gb, p, c);
-        order[i].cell = cell_index(gb, c[0], c[1], c[2]), order[i].i = i;
+        cell[i] = cell_index(gb, c[0], c[1], c[2]);
     }
-    qsort(order, (size_t)samples, sizeof *order, by_cell);
+    long cells = (long)gb->g[0] * gb->g[1] * gb->g[2];
+    if (sort_by_cell(cell, samples, cells, order) < 0) {
+        free(cdf), free(pts), free(order), free(face), free(cell);
+        return -1;
+    }
     double sum = 0, m = 0, nsum = 0;
     for (long i = 0; i < samples; i++) {
         hit q;
-        double d = nearest(gb, pts + 3 * order[i].i, &q);
+        double d = nearest(gb, pts + 3 * order[i], &q);
         sum += d * d;
         double na[3], nb[3], c;
-        face_normal(a, face[order[i].i], na);
+        face_normal(a, face[order[i]], na);
         face_normal(gb->m, q.face, nb);
         c = na[0] * nb[0] + na[1] * nb[1] + na[2] * nb[2];
         c = c > 1 ? 1 : c < -1 ? -1 : c;
@@ -518,7 +564,7 @@ static int one_way(const sgi_trimesh *a, tri_grid *gb, long samples, unsigned se
         if (d > m)
             m = d;
     }
-    free(cdf), free(pts), free(order), free(face);
+    free(cdf), free(pts), free(order), free(face), free(cell);
     *rms = sqrt(sum / (double)samples);
     *mx = m;
     *nrms = sqrt(nsum / (double)samples) * 57.29577951308232; /* degrees */
@@ -536,41 +582,108 @@ int sgi_point_distances(const sgi_trimesh *m, const double *pts, long n, double 
     return rc;
 }
 
+static void closest_in(tri_grid *g, const double *pts, long n, double *q)
+{
+    for (long i = 0; i < n; i++) {
+        hit c;
+        nearest(g, pts + 3 * i, &c);
+        memcpy(q + 3 * i, c.p, sizeof c.p);
+    }
+}
+
 int sgi_closest_points(const sgi_trimesh *m, const double *pts, long n, double *q)
 {
     tri_grid g;
     int rc = grid_build(&g, m);
-    for (long i = 0; rc == 0 && i < n; i++) {
-        hit c;
-        nearest(&g, pts + 3 * i, &c);
-        memcpy(q + 3 * i, c.p, sizeof c.p);
-    }
+    if (rc == 0)
+        closest_in(&g, pts, n, q);
     grid_free(&g);
     return rc;
 }
 
-int sgi_surface_distance(const sgi_trimesh *a, const sgi_trimesh *b, long samples,
-                         unsigned seed, sgi_surface_error *out)
+/* ---- a surface made ready once, for many queries ----------------------------- */
+
+struct sgi_surface {
+    tri_grid g; /* its tree built too: nothing in it is written again */
+    double diagonal;
+};
+
+static double diagonal_of(const sgi_trimesh *a)
 {
-    tri_grid ga, gb;
-    int rc = -1;
-    memset(&ga, 0, sizeof ga), memset(&gb, 0, sizeof gb); /* both freed whichever build fails */
-    memset(out, 0, sizeof *out);
-    if (grid_build(&ga, a) == 0 && grid_build(&gb, b) == 0 &&
-        one_way(a, &gb, samples, seed, &out->rms_ab, &out->max_ab, &out->normal_ab) == 0 &&
-        one_way(b, &ga, samples, seed + 1, &out->rms_ba, &out->max_ba, &out->normal_ba) == 0)
-        rc = 0;
-    grid_free(&ga), grid_free(&gb);
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (int i = 0; i < a->nv; i++)
         for (int k = 0; k < 3; k++)
             lo[k] = fmin(lo[k], a->v[3 * i + k]), hi[k] = fmax(hi[k], a->v[3 * i + k]);
-    out->diagonal = sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
-                         (hi[2] - lo[2]) * (hi[2] - lo[2]));
+    return sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                (hi[2] - lo[2]) * (hi[2] - lo[2]));
+}
+
+sgi_surface *sgi_surface_new(const sgi_trimesh *m)
+{
+    sgi_surface *s = calloc(1, sizeof *s);
+    if (!s)
+        return NULL;
+    if (grid_build(&s->g, m) < 0 || (m->nf > 0 && tree_ready(&s->g) < 0)) {
+        sgi_surface_free(s);
+        return NULL;
+    }
+    s->diagonal = diagonal_of(m);
+    return s;
+}
+
+void sgi_surface_free(sgi_surface *s)
+{
+    if (s)
+        grid_free(&s->g);
+    free(s);
+}
+
+/* the ready grid, for the searches that read it: its tree is built, so
+ * tree_ready writes nothing and threads may share it */
+static tri_grid *ready_grid(const sgi_surface *s)
+{
+    return (tri_grid *)&s->g;
+}
+
+void sgi_surface_closest(const sgi_surface *s, const double *pts, long n, double *q)
+{
+    closest_in(ready_grid(s), pts, n, q);
+}
+
+/* both ways between A (its grid ga, bounding-box diagonal diag) and b */
+static int distance_both(tri_grid *ga, double diag, const sgi_trimesh *b, long samples,
+                         unsigned seed, sgi_surface_error *out)
+{
+    tri_grid gb;
+    int rc = -1;
+    memset(out, 0, sizeof *out);
+    if (grid_build(&gb, b) == 0 &&
+        one_way(ga->m, &gb, samples, seed, &out->rms_ab, &out->max_ab, &out->normal_ab) == 0 &&
+        one_way(b, ga, samples, seed + 1, &out->rms_ba, &out->max_ba, &out->normal_ba) == 0)
+        rc = 0;
+    grid_free(&gb);
+    out->diagonal = diag;
     out->rms = fmax(out->rms_ab, out->rms_ba);
     out->hausdorff = fmax(out->max_ab, out->max_ba);
     out->normal = fmax(out->normal_ab, out->normal_ba);
     out->psnr = out->rms > 0 ? 20 * log10(out->diagonal / out->rms) : INFINITY;
     out->samples = samples;
+    return rc;
+}
+
+int sgi_surface_distance_from(const sgi_surface *a, const sgi_trimesh *b, long samples,
+                              unsigned seed, sgi_surface_error *out)
+{
+    return distance_both(ready_grid(a), a->diagonal, b, samples, seed, out);
+}
+
+int sgi_surface_distance(const sgi_trimesh *a, const sgi_trimesh *b, long samples,
+                         unsigned seed, sgi_surface_error *out)
+{
+    tri_grid ga;
+    int rc = grid_build(&ga, a) == 0 ? distance_both(&ga, diagonal_of(a), b, samples, seed, out) : -1;
+    if (rc < 0)
+        memset(out, 0, sizeof *out), out->diagonal = diagonal_of(a);
+    grid_free(&ga);
     return rc;
 }

@@ -37,4 +37,18 @@ int sgi_point_distances(const sgi_trimesh *m, const double *pts, long n, double 
  * points (q may be pts).  Returns 0, or -1 when out of memory. */
 int sgi_closest_points(const sgi_trimesh *m, const double *pts, long n, double *q);
 
+/* A surface made ready for many queries: its grid and tree built once,
+ * read-only after, so that threads may share it.  NULL when out of
+ * memory. */
+typedef struct sgi_surface sgi_surface;
+sgi_surface *sgi_surface_new(const sgi_trimesh *m);
+void sgi_surface_free(sgi_surface *s);
+
+/* sgi_closest_points on a ready surface (q may be pts) */
+void sgi_surface_closest(const sgi_surface *s, const double *pts, long n, double *q);
+
+/* sgi_surface_distance from a ready surface A (the same figures) */
+int sgi_surface_distance_from(const sgi_surface *a, const sgi_trimesh *b, long samples,
+                              unsigned seed, sgi_surface_error *out);
+
 #endif

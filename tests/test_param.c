@@ -497,7 +497,7 @@ static void reprojection_overshoots(void **state)
         g.xyz[i] *= 0.9f;
     float *xyz = malloc(sizeof(float) * 3 * count);
     assert_non_null(xyz);
-    assert_int_equal(sgi_reproject(&(sgi_target){&m, NULL, NULL}, &g, xyz), 0);
+    assert_int_equal(sgi_reproject(&(sgi_target){.surface = &m}, &g, xyz), 0);
     double want = r * (1 + SGI_REPROJECT_OVERSHOOT * 0.1), lo = INFINITY, hi = 0;
     for (size_t i = 0; i < count; i++) {
         const float *p = xyz + 3 * i;

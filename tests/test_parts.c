@@ -440,7 +440,7 @@ static void reprojection_leaves_holes(void **state)
     float *out = malloc(sizeof(float) * 3 * count);
     for (size_t i = 0; i < 3 * count; i++)
         dec.xyz[i] = 1.2f * pg.xyz[i]; /* a decode fallen outside the surface */
-    sgi_target t = {&pg.p->mesh, &own, pg.hole};
+    sgi_target t = {.surface = &pg.p->mesh, .own = &own, .hole = pg.hole};
     assert_int_equal(sgi_reproject(&t, &dec, out), 0);
     int kept = 0, moved = 0;
     for (size_t i = 0; i < count; i++) {
@@ -474,14 +474,14 @@ static void measure_ignores_patches(void **state)
     holed_sphere_grid(&m, &pg, &own);
     size_t count = (size_t)pg.n * pg.n;
     gim dec = {pg.n, pg.xyz};
-    sgi_target t = {&pg.p->mesh, &own, pg.hole};
+    sgi_target t = {.surface = &pg.p->mesh, .own = &own, .hole = pg.hole};
     double before = sgi_target_psnr(&t, &dec);
     for (size_t i = 0; i < count; i++)
         if (pg.hole[i])
             for (int c = 0; c < 3; c++)
                 pg.xyz[3 * i + c] *= 3; /* far off the patch */
     double after = sgi_target_psnr(&t, &dec);
-    double closed = sgi_target_psnr(&(sgi_target){&pg.p->mesh, NULL, NULL}, &dec);
+    double closed = sgi_target_psnr(&(sgi_target){.surface = &pg.p->mesh}, &dec);
     print_message("holes dropped %.2f dB, moved %.2f; against the closed mesh %.2f\n", before,
                   after, closed);
     assert_true(before > 40);
