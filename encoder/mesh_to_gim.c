@@ -9,6 +9,7 @@
 void sgi_gim_defaults(sgi_gim_options *o)
 {
     o->size = 513;
+    o->param_faces = SGI_PARAM_FACES;
     sgi_octa_defaults(&o->octa);
     sgi_param_defaults(&o->param);
 }

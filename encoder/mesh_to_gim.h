@@ -12,10 +12,18 @@
 #include "sgi_mesh.h"
 #include "sphere_param.h"
 
+/* A mesh of more faces is parametrized and remeshed simplified to this
+ * many (0: never), its reprojection passes and measures made on it whole
+ * (host/mesh_encode.c): a 1.2M-face scan at 3 KB in 31 s for 113, 70.16
+ * dB for 69.95 (BENCHMARKS.md, "Encoder speed and scale"); a 513 x 513
+ * image holds no more.  Every mesh of the bench has fewer. */
+#define SGI_PARAM_FACES 100000
+
 typedef struct {
     int size;              /* samples per side, 2^k+1 from 65 to 1025 (default 513) */
     sgi_octa_options octa; /* domain and grid-to-sphere map */
     sgi_param_options param; /* its progress callback reports both stages */
+    long param_faces;      /* SGI_PARAM_FACES by default */
 } sgi_gim_options;
 
 typedef struct {

@@ -7,11 +7,14 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "timer.h"
+
 
 /* one parametrization and the images of its best rotations: the best coded
  * one kept in xyz and stream */
 typedef struct {
     const sgi_trimesh *m;
+    const sgi_trimesh *pm;     /* the mesh parametrized and remeshed: m, or m simplified */
     sgi_gim_options go;
     const sgi_encode_params *cp;
     const sgi_side_data *side;
@@ -60,7 +63,7 @@ static int code_rotation(job *j, sgi_remesher *r, const sgi_gim_stats *front, in
     if (sgi_encode_image(j->trial, n, &cp, stream, len, &c->code, c->err, sizeof c->err) < 0)
         return -1;
     if (j->passes > 0 || j->measure_all || r->rotations > 1) {
-        sgi_target t = {.surface = j->m, .own = j->side ? j->side->own : NULL,
+        sgi_target t = {.surface = j->m, /* whole, however simplified pm is */ .own = j->side ? j->side->own : NULL,
                         .hole = j->side ? j->hole : NULL};
         if (sgi_reproject_passes(&t, n, &cp, j->passes, j->threads, &c->rp, &c->code, stream,
                                  len, c->err, sizeof c->err) < 0)
@@ -80,7 +83,7 @@ static void *run(void *arg)
     j->c[0].param = settings(j);
     j->xyz = malloc(sizeof(float) * 3 * (size_t)n * (size_t)n);
     j->trial = malloc(sizeof(float) * 3 * (size_t)n * (size_t)n);
-    j->sphere = malloc(sizeof(double) * 3 * (size_t)j->m->nv);
+    j->sphere = malloc(sizeof(double) * 3 * (size_t)j->pm->nv);
     if (j->side) {
         j->face = malloc(sizeof(int) * (size_t)n * (size_t)n);
         j->face_trial = malloc(sizeof(int) * (size_t)n * (size_t)n);
@@ -91,7 +94,7 @@ static void *run(void *arg)
         snprintf(j->c[0].err, sizeof j->c[0].err, "out of memory");
         return NULL;
     }
-    if (sgi_mesh_to_remesher(j->m, &j->go, j->rotations, j->sphere, &r, &front, j->c[0].err,
+    if (sgi_mesh_to_remesher(j->pm, &j->go, j->rotations, j->sphere, &r, &front, j->c[0].err,
                              sizeof j->c[0].err) < 0)
         return NULL;
     j->count = r.rotations;
@@ -161,12 +164,33 @@ static double best_fit(const job *jobs, int nb)
     return fit;
 }
 
-static void job_setup(job *j, const sgi_trimesh *m, const sgi_gim_options *go,
-                      const sgi_encode_params *cp, const sgi_side_data *side,
-                      const sgi_param_options *param, int rotations, int passes, int measure_all,
-                      int progress, int threads)
+/* The mesh to parametrize and remesh: m itself, or past go->param_faces
+ * faces (and with no side hook, whose faces are m's) m simplified into
+ * out->simple, when that is a mesh the parametrization takes.  The image
+ * samples the simplified surface; the reprojection passes then move its
+ * samples onto m, and every stream is measured against m. */
+static const sgi_trimesh *simplified(const sgi_trimesh *m, const sgi_gim_options *go,
+                                     const sgi_side_data *side, sgi_mesh_stream *out)
 {
-    j->m = m, j->go = *go, j->cp = cp, j->side = side, j->threads = threads;
+    char why[256];
+    if (side || go->param_faces <= 0 || m->nf <= go->param_faces)
+        return m;
+    double t0 = sgi_seconds();
+    if (sgi_mesh_decimate(m, (int)(go->param_faces / 2 + 2), &out->simple, why, sizeof why) < 0 ||
+        sgi_mesh_validate(&out->simple, why, sizeof why) < 0) {
+        sgi_trimesh_free(&out->simple);
+        return m; /* the whole mesh, slower */
+    }
+    out->seconds_simple = sgi_seconds() - t0;
+    return &out->simple;
+}
+
+static void job_setup(job *j, const sgi_trimesh *m, const sgi_trimesh *pm,
+                      const sgi_gim_options *go, const sgi_encode_params *cp,
+                      const sgi_side_data *side, const sgi_param_options *param, int rotations,
+                      int passes, int measure_all, int progress, int threads)
+{
+    j->m = m, j->pm = pm, j->go = *go, j->cp = cp, j->side = side, j->threads = threads;
     j->rotations = rotations, j->measure_all = measure_all, j->passes = passes;
     j->go.param = *param;
     if (progress) /* one progress bar */
@@ -188,6 +212,7 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
                  nb, rotations, passes, SGI_MAX_PARAMS, SGI_ORIENT_MAX, SGI_MAX_PASSES);
         return -1;
     }
+    const sgi_trimesh *pm = simplified(m, go, side, out);
     job *jobs = calloc((size_t)nb + 1, sizeof *jobs); /* and the limb job */
     pthread_t th[SGI_MAX_PARAMS];
     int started[SGI_MAX_PARAMS] = {0};
@@ -196,8 +221,8 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
         return -1;
     }
     for (int i = 0; i < nb; i++)
-        job_setup(&jobs[i], m, go, cp, side, &params[i], rotations, passes, nb > 1 || limb != NULL,
-                  i == 0, nb > 1 ? 1 : 2);
+        job_setup(&jobs[i], m, pm, go, cp, side, &params[i], rotations, passes,
+                  nb > 1 || limb != NULL, i == 0, nb > 1 ? 1 : 2);
     /* the first parametrization in this thread, the others beside it (in
      * turn if a thread cannot be had) */
     for (int i = 1; i < nb; i++)
@@ -212,7 +237,7 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
     /* a shape the sphere fits badly: the limb parametrization too */
     out->fit = best_fit(jobs, nb);
     if (limb && nb < SGI_MAX_PARAMS && out->fit > 0 && out->fit < SGI_LIMBED_EFFICIENCY) {
-        job_setup(&jobs[nb], m, go, cp, side, limb, rotations, passes, 1, 1, 2); /* alone */
+        job_setup(&jobs[nb], m, pm, go, cp, side, limb, rotations, passes, 1, 1, 2); /* alone */
         run(&jobs[nb++]);
         out->limbed = 1;
     }
@@ -257,5 +282,6 @@ void sgi_mesh_stream_free(sgi_mesh_stream *s)
     free(s->face);
     free(s->sphere);
     free(s->stream);
+    sgi_trimesh_free(&s->simple);
     memset(s, 0, sizeof *s);
 }

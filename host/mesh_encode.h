@@ -90,7 +90,11 @@ typedef struct {
     int *face;             /* with a side hook: the mesh face of each of its samples */
     float *xyz;            /* the kept candidate's geometry image, go->size^2 xyz, as
                             * remeshed (before any reprojection pass) */
-    double *sphere;        /* its spherical map, xyz per mesh vertex, unrotated */
+    double *sphere;        /* its spherical map, xyz per vertex of the mesh parametrized
+                            * (simple when it has faces, else the mesh), unrotated */
+    sgi_trimesh simple;    /* the mesh simplified for the parametrization
+                            * (sgi_gim_options.param_faces), or empty */
+    double seconds_simple; /* the simplification's time */
     uint8_t *stream;       /* its stream */
     size_t len;
     int kept, count;       /* index into cand[], candidates tried */

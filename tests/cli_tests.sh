@@ -10,7 +10,7 @@ trap 'rm -rf "$T"' EXIT
 # Under the sanitizers (SANITIZED=1, make sanitize) two encodes that check
 # what the encoder chooses, whose code the other mesh encodes run as well,
 # are left to the default tree: they cost a minute there.
-PLANNED=$([ -n "${SANITIZED:-}" ] && echo 219 || echo 225)
+PLANNED=$([ -n "${SANITIZED:-}" ] && echo 228 || echo 234)
 chooses() { [ -z "${SANITIZED:-}" ]; }
 pass=0
 fail=0
@@ -341,6 +341,24 @@ expect 0 "decode it" "$BIN/sgi-decode" "$T/octa.sgi" -o "$T/octa.ply"
 p=$("$BIN/sgi-metric" "$MESHES/cow.off" "$T/octa.ply" --samples 20000 2>&1 | awk '{print $(NF-1)}')
 if awk -v p="$p" 'BEGIN {exit !(p > 58)}'; then pass=$((pass + 1)); else  # measured 58.67 dB
     fail=$((fail + 1)); echo "FAIL: cow on the regular octahedron at 3000 bytes: psnr '$p'"; fi
+# a mesh past --param-faces is parametrized and remeshed simplified, and
+# its passes and measures are made on the whole mesh: the sphere written is
+# the simplified mesh's, and the file comes as close as the whole mesh's
+pfopts="--size 65 --bytes 3000 --barrier 2e-4 --reproject 1 --search off"
+expect 0 "encode simplified for the parametrization" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/pf.sgi" \
+    $pfopts --param-faces 2000 --write-sphere "$T/pf-sphere.off" -v
+says "simplified to [0-9]* faces (.*), measured against all 5804" "the simplification said"
+awk 'NR == 2 {exit !($2 > 1000 && $2 <= 2000)}' "$T/pf-sphere.off" && pass=$((pass + 1)) ||
+    { fail=$((fail + 1)); echo "FAIL: --param-faces 2000: the sphere written is not the simplified mesh's"; }
+expect 0 "decode it" "$BIN/sgi-decode" "$T/pf.sgi" -o "$T/pf.ply"
+expect 0 "encode the whole mesh" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/pw.sgi" $pfopts --param-faces 0
+expect 0 "decode it" "$BIN/sgi-decode" "$T/pw.sgi" -o "$T/pw.ply"
+p=$("$BIN/sgi-metric" "$MESHES/cow.off" "$T/pf.ply" --samples 20000 2>&1 | awk '{print $(NF-1)}')
+q=$("$BIN/sgi-metric" "$MESHES/cow.off" "$T/pw.ply" --samples 20000 2>&1 | awk '{print $(NF-1)}')
+if awk -v p="$p" -v q="$q" 'BEGIN {exit !(p > q - 1.7)}'; then pass=$((pass + 1)); else  # 58.27 against 59.56; projected onto the simplified mesh 57.33
+    fail=$((fail + 1)); echo "FAIL: parametrized simplified: $p dB against $q whole"; fi
+expect 2 "--param-faces not a count" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/x.sgi" --param-faces many
+says "face count" "the option's range said"
 expect 0 "render" "$BIN/sgi-render" "$T/cow.ply" "$T/cow-view.png" --size 64 --view side
 if head -c 8 "$T/cow-view.png" | od -An -c | grep -q 'P   N   G'; then pass=$((pass + 1)); else
     fail=$((fail + 1)); echo "FAIL: sgi-render wrote no PNG"; fi

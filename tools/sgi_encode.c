@@ -72,6 +72,10 @@ static void usage(FILE *f)
             "                      from an image, whose own surface it is then projected\n"
             "                      onto: the stream keeps its shape, not its samples'\n"
             "                      places)\n"
+            "  --param-faces F     parametrize and remesh a mesh of more than F faces\n"
+            "                      simplified to F (quadric edge collapses), then move the\n"
+            "                      samples onto the whole mesh in the reprojection passes\n"
+            "                      and measure against it (0: never; default %ld)\n"
             "  --write-gim F.pfm   also write the geometry image (from a mesh: as remeshed,\n"
             "                      before any reprojection pass)\n"
             "  --write-sphere F    also write the spherical parametrization (.off .obj .ply)\n"
@@ -91,7 +95,7 @@ static void usage(FILE *f)
             "                      1.25 times the one before): any prefix of the file decodes\n"
             "                      to about the best file of its size\n"
             "  -v                  per-stage time, memory and packet sizes on stderr\n"
-            "exit status: 0 ok, 1 failure, 2 usage error\n");
+            "exit status: 0 ok, 1 failure, 2 usage error\n", (long)SGI_PARAM_FACES);
 }
 
 static long peak_rss_mb(void)
@@ -215,6 +219,8 @@ static void print_candidates(const sgi_mesh_stream *ms)
 static int write_sphere(const char *path, const sgi_trimesh *m, const sgi_mesh_stream *ms,
                         char *err, size_t errlen)
 {
+    if (ms->simple.nf > 0)
+        m = &ms->simple; /* the mesh the sphere maps */
     gim_mesh sm = {m->nv, m->nf, malloc(sizeof(float) * 3 * (size_t)m->nv), m->f};
     const double *R = ms->cand[ms->kept].gim.remesh.rotation;
     for (int i = 0; sm.v && i < m->nv; i++) {
@@ -244,6 +250,9 @@ static int from_closed(const options *o, const sgi_trimesh *m, double read_s, gi
     sgi_mesh_stream ms;
     int rc = sgi_encode_mesh(m, &go, &o->code, o->params, o->nparams, o->use_limb ? &o->limb : NULL,
                              o->rotations, o->passes, NULL, &ms, err, errlen);
+    if (ms.simple.nf > 0)
+        fprintf(stderr, "sgi-encode: parametrized and remeshed simplified to %d faces (%.2f s), "
+                "measured against all %d\n", ms.simple.nf, ms.seconds_simple, m->nf);
     if (rc == 0 && ms.limbed) {
         fprintf(stderr,
                 "sgi-encode: the sphere fits this shape badly (stretch efficiency %.3f, under "
@@ -454,6 +463,13 @@ static int parse_args(int argc, char **argv, options *o)
                 return CLI_USAGE;
             }
             o->passes = (int)k;
+        } else if (!strcmp(a, "--param-faces") && v) {
+            long k = cli_parse_count(argv[++i], 1L << 30);
+            if (k < 0) {
+                fprintf(stderr, "sgi-encode: --param-faces takes a face count (0: never), not '%s'\n", v);
+                return CLI_USAGE;
+            }
+            o->gim.param_faces = k;
         } else if (!strcmp(a, "--rotations") && v) {
             if (count(a, argv[++i], SGI_ORIENT_MAX, &o->rotations) < 0)
                 return CLI_USAGE;
