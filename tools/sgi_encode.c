@@ -241,8 +241,11 @@ static int write_sphere(const char *path, const sgi_trimesh *m, const sgi_mesh_s
 static int from_closed(const options *o, const sgi_trimesh *m, double read_s, gim *g, uint8_t **s,
                        size_t *len, sgi_encode_stats *cst, char *err, size_t errlen)
 {
-    fprintf(stderr, "sgi-encode: %s: %d vertices, %d faces; simplifying to a tetrahedron%s\n",
-            o->in, m->nv, m->nf, o->nparams > 1 ? " (two parametrizations in parallel)" : "");
+    char first[64] = "";
+    if (o->gim.param_faces > 0 && m->nf > o->gim.param_faces)
+        snprintf(first, sizeof first, " to %ld faces, then", o->gim.param_faces);
+    fprintf(stderr, "sgi-encode: %s: %d vertices, %d faces; simplifying%s to a tetrahedron%s\n",
+            o->in, m->nv, m->nf, first, o->nparams > 1 ? " (two parametrizations in parallel)" : "");
     sgi_gim_options go = o->gim;
     stage_progress sp = {.gim = &o->gim};
     go.param.progress = on_progress;
