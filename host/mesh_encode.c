@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "surface_distance.h"
 #include "timer.h"
 
 
@@ -15,6 +16,8 @@
 typedef struct {
     const sgi_trimesh *m;
     const sgi_trimesh *pm;     /* the mesh parametrized and remeshed: m, or m simplified */
+    const sgi_surface *ready, *own_ready; /* m and the side hook's own faces made ready for
+                                           * queries once for all jobs (or NULL) */
     sgi_gim_options go;
     const sgi_encode_params *cp;
     const sgi_side_data *side;
@@ -63,8 +66,11 @@ static int code_rotation(job *j, sgi_remesher *r, const sgi_gim_stats *front, in
     if (sgi_encode_image(j->trial, n, &cp, stream, len, &c->code, c->err, sizeof c->err) < 0)
         return -1;
     if (j->passes > 0 || j->measure_all || r->rotations > 1) {
-        sgi_target t = {.surface = j->m, /* whole, however simplified pm is */ .own = j->side ? j->side->own : NULL,
-                        .hole = j->side ? j->hole : NULL};
+        sgi_target t = {.surface = j->m, /* whole, however simplified pm is */
+                        .own = j->side ? j->side->own : NULL,
+                        .hole = j->side ? j->hole : NULL,
+                        .surface_ready = j->ready,
+                        .own_ready = j->own_ready};
         if (sgi_reproject_passes(&t, n, &cp, j->passes, j->threads, &c->rp, &c->code, stream,
                                  len, c->err, sizeof c->err) < 0)
             return -1;
@@ -220,9 +226,16 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
         snprintf(err, errlen, "out of memory");
         return -1;
     }
+    /* the surfaces every job's passes query, made ready once and shared
+     * (read only); without them (out of memory) each pass makes its own */
+    int measured = passes > 0 || nb > 1 || limb || rotations > 1;
+    sgi_surface *whole = measured ? sgi_surface_new(m) : NULL;
+    sgi_surface *own = measured && side && side->own ? sgi_surface_new(side->own) : NULL;
     for (int i = 0; i < nb; i++)
         job_setup(&jobs[i], m, pm, go, cp, side, &params[i], rotations, passes,
                   nb > 1 || limb != NULL, i == 0, nb > 1 ? 1 : 2);
+    for (int i = 0; i <= nb; i++)
+        jobs[i].ready = whole, jobs[i].own_ready = own;
     /* the first parametrization in this thread, the others beside it (in
      * turn if a thread cannot be had) */
     for (int i = 1; i < nb; i++)
@@ -238,6 +251,7 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
     out->fit = best_fit(jobs, nb);
     if (limb && nb < SGI_MAX_PARAMS && out->fit > 0 && out->fit < SGI_LIMBED_EFFICIENCY) {
         job_setup(&jobs[nb], m, pm, go, cp, side, limb, rotations, passes, 1, 1, 2); /* alone */
+        jobs[nb].ready = whole, jobs[nb].own_ready = own;
         run(&jobs[nb++]);
         out->limbed = 1;
     }
@@ -273,6 +287,8 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
         out->stream = k->stream, out->len = k->len;
     }
     free(jobs);
+    sgi_surface_free(whole);
+    sgi_surface_free(own);
     return rc;
 }
 

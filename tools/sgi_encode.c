@@ -344,6 +344,8 @@ static int from_mesh(const options *o, gim *g, uint8_t **s, size_t *len, sgi_enc
         snprintf(err, errlen, "%s: %s", o->in, why);
         rc = -1;
     } else if (np == 1 && !parts[0].holes) {
+        sgi_mesh_parts_free(parts, np); /* the part is the mesh: no copy held through the encode */
+        parts = NULL, np = 0;
         rc = from_closed(o, &m, sgi_seconds() - t0, g, s, len, cst, err, errlen);
     } else {
         g->n = 0;

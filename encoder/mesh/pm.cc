@@ -99,6 +99,9 @@ typedef OpenMesh::Decimater::ModNormalFlippingT<DecMesh>::Handle ModFlip;
 
 bool build(Mesh &m, const sgi_trimesh *t)
 {
+    // sized once: grown by doubling, the arrays of a million-face mesh
+    // held up to twice their size, and both copies while they moved
+    m.reserve((size_t)t->nv, (size_t)t->nf * 3 / 2, (size_t)t->nf);
     std::vector<Mesh::VertexHandle> vh(t->nv);
     for (int i = 0; i < t->nv; i++)
         vh[i] = m.add_vertex(Mesh::Point(t->v[3 * i], t->v[3 * i + 1], t->v[3 * i + 2]));
