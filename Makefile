@@ -75,7 +75,7 @@ NOT_BUILT := $(if $(HAVE_TOOLS),,"the tools (sgi-encode, sgi-decode, sgi-info, .
 .SECONDARY:
 
 .PHONY: all lib deps deps-bench demo device-demo test test-suites usb-test qemu-test check sanitize fuzz \
-        fuzz-replay arm bench bench-limbs bench-holes creatures install clean help meshes mutate mutate-gen \
+        fuzz-replay arm bench bench-limbs bench-holes bench-scale creatures install clean help meshes mutate mutate-gen \
         demo-run layers need-check need-arm need-qemu need-fuzz need-bench web web-test need-web need-node \
         web-three view need-npm need-browser bench-web
 all: $(BUILT)
@@ -108,6 +108,7 @@ help:
 	@echo "make bench-web the WebAssembly decoder in Node and Chromium against the native build"
 	@echo "make bench-limbs  sgi against the peer on shapes with long limbs"
 	@echo "make bench-holes  shapes with holes and of several parts: what sgi takes, their decodes, the peer"
+	@echo "make bench-scale  the encoder's time and memory from 75K to 2.4M faces"
 	@echo "make creatures the limbed test shapes (sgi-creature) into meshes/"
 	@echo "make meshes    fetch the test meshes (Debian libcgal-demo) into meshes/"
 	@echo "make clean     remove build/"
@@ -375,6 +376,7 @@ bench: need-bench need-browser $(addprefix $(BIN)/,$(TOOLS)) $(BIN)/bench_decode
 	@echo
 	@$(MAKE) --no-print-directory bench-limbs
 	@$(MAKE) --no-print-directory bench-holes
+	@$(MAKE) --no-print-directory bench-scale
 
 # Shapes with long limbs: CGAL's and sgi-creature's, the creatures of
 # CREATURES_HELDOUT never tuned on and reported apart (each new creature
@@ -398,6 +400,10 @@ bench-web: need-browser $(BIN)/bench_decode web-three
 HOLE_PEERS ?= mannequin-devil ChineseDragon-10kv lion-head
 bench-holes: need-bench $(addprefix $(BIN)/,$(TOOLS)) | meshes
 	@sh tools/bench_holes.sh $(BIN) meshes $(HOLE_PEERS)
+
+# the encoder's time and memory from 75K to 2.4M faces (about 3 minutes)
+bench-scale: $(addprefix $(BIN)/,$(TOOLS)) | meshes
+	@sh tools/bench_scale.sh $(BIN) meshes
 
 # ---- test meshes (Debian package libcgal-demo) ------------------------------
 # (downloaded with apt-get, not installed)
