@@ -415,52 +415,63 @@ static void mask_keeps_a_tiny_hole(void **state)
 /* ---- what the reprojection works against ------------------------------ */
 
 /* a sphere cut open at a pole, remeshed 65 x 65, its mask with a whole
- * sample spacing of patch kept at the rim; *own its faces, no patches */
-static void holed_sphere_grid(sgi_trimesh *m, part_grid_t *g, sgi_trimesh *own)
+ * sample spacing of patch kept at the rim, and the target a part's passes
+ * work against: its closed mesh, its own faces (no patches), its holes */
+typedef struct {
+    sgi_trimesh m, own;
+    part_grid_t pg;
+    size_t count;
+    sgi_target t;
+} holed_sphere_t;
+
+static void holed_sphere_init(holed_sphere_t *h)
 {
-    sphere(m, 12, 16, origin, 1, 3, 0);
-    part_grid_init(m, 65, g);
+    sphere(&h->m, 12, 16, origin, 1, 3, 0);
+    part_grid_init(&h->m, 65, &h->pg);
     sgi_hole_mask_stats st;
-    assert_int_equal(sgi_hole_mask(g->p, g->xyz, g->face, g->n, 1.0, g->hole, &st), 0);
+    assert_int_equal(sgi_hole_mask(h->pg.p, h->pg.xyz, h->pg.face, h->pg.n, 1.0, h->pg.hole, &st), 0);
     assert_true(st.masked >= 10);
-    *own = (sgi_trimesh){g->p->mesh.nv, g->p->nf_own, g->p->mesh.v, g->p->mesh.f};
+    const sgi_trimesh *closed = &h->pg.p->mesh;
+    h->own = (sgi_trimesh){closed->nv, h->pg.p->nf_own, closed->v, closed->f};
+    h->count = (size_t)h->pg.n * h->pg.n;
+    h->t = (sgi_target){.surface = closed, .own = &h->own, .hole = h->pg.hole};
+}
+
+static void holed_sphere_free(holed_sphere_t *h)
+{
+    part_grid_free(&h->pg);
+    sgi_trimesh_free(&h->m);
 }
 
 /* A pass moves the samples onto the surface (those in the sphere's own
- * faces onto the sphere, and past it inward), but those in a hole stay where the
- * decode put them: the patch is no detail to code. */
+ * faces onto the sphere, and past it inward), but those in a hole stay
+ * where the decode put them: the patch is no detail to code. */
 static void reprojection_leaves_holes(void **state)
 {
     (void)state;
-    sgi_trimesh m, own;
-    part_grid_t pg;
-    holed_sphere_grid(&m, &pg, &own);
-    size_t count = (size_t)pg.n * pg.n;
-    gim dec = {pg.n, malloc(sizeof(float) * 3 * count)};
-    float *out = malloc(sizeof(float) * 3 * count);
-    for (size_t i = 0; i < 3 * count; i++)
-        dec.xyz[i] = 1.2f * pg.xyz[i]; /* a decode fallen outside the surface */
-    sgi_target t = {.surface = &pg.p->mesh, .own = &own, .hole = pg.hole};
-    assert_int_equal(sgi_reproject(&t, &dec, out), 0);
-    int kept = 0, moved = 0;
-    for (size_t i = 0; i < count; i++) {
+    holed_sphere_t h;
+    holed_sphere_init(&h);
+    gim dec = {h.pg.n, malloc(sizeof(float) * 3 * h.count)};
+    float *out = malloc(sizeof(float) * 3 * h.count);
+    for (size_t i = 0; i < 3 * h.count; i++)
+        dec.xyz[i] = 1.2f * h.pg.xyz[i]; /* a decode fallen outside the surface */
+    assert_int_equal(sgi_reproject(&h.t, &dec, out), 0);
+    long kept = 0, moved = 0, holes = 0;
+    for (size_t i = 0; i < h.count; i++) {
         const float *q = out + 3 * i, *d = dec.xyz + 3 * i;
         double r = sqrt((double)q[0] * q[0] + (double)q[1] * q[1] + (double)q[2] * q[2]);
         int same = q[0] == d[0] && q[1] == d[1] && q[2] == d[2];
-        if (pg.hole[i])
+        holes += h.pg.hole[i];
+        if (h.pg.hole[i])
             kept += same;
-        else
-            moved += !same && (pg.face[i] >= pg.p->nf_own || (r > 0.9 && r < 1)); /* onto the sphere */
+        else /* onto the sphere */
+            moved += !same && (h.pg.face[i] >= h.pg.p->nf_own || (r > 0.9 && r < 1));
     }
-    long holes = 0;
-    for (size_t i = 0; i < count; i++)
-        holes += pg.hole[i];
     assert_int_equal(kept, holes);
-    assert_int_equal(moved, (long)count - holes);
+    assert_int_equal(moved, (long)h.count - holes);
     free(out);
     free(dec.xyz);
-    part_grid_free(&pg);
-    sgi_trimesh_free(&m);
+    holed_sphere_free(&h);
 }
 
 /* A decode is measured on the part's own faces with its holes dropped:
@@ -469,26 +480,22 @@ static void reprojection_leaves_holes(void **state)
 static void measure_ignores_patches(void **state)
 {
     (void)state;
-    sgi_trimesh m, own;
-    part_grid_t pg;
-    holed_sphere_grid(&m, &pg, &own);
-    size_t count = (size_t)pg.n * pg.n;
-    gim dec = {pg.n, pg.xyz};
-    sgi_target t = {.surface = &pg.p->mesh, .own = &own, .hole = pg.hole};
-    double before = sgi_target_psnr(&t, &dec);
-    for (size_t i = 0; i < count; i++)
-        if (pg.hole[i])
+    holed_sphere_t h;
+    holed_sphere_init(&h);
+    gim dec = {h.pg.n, h.pg.xyz};
+    double before = sgi_target_psnr(&h.t, &dec);
+    for (size_t i = 0; i < h.count; i++)
+        if (h.pg.hole[i])
             for (int c = 0; c < 3; c++)
-                pg.xyz[3 * i + c] *= 3; /* far off the patch */
-    double after = sgi_target_psnr(&t, &dec);
-    double closed = sgi_target_psnr(&(sgi_target){.surface = &pg.p->mesh}, &dec);
+                h.pg.xyz[3 * i + c] *= 3; /* far off the patch */
+    double after = sgi_target_psnr(&h.t, &dec);
+    double closed = sgi_target_psnr(&(sgi_target){.surface = &h.pg.p->mesh}, &dec);
     print_message("holes dropped %.2f dB, moved %.2f; against the closed mesh %.2f\n", before,
                   after, closed);
     assert_true(before > 40);
     assert_true(before == after);
     assert_true(closed < before - 20);
-    part_grid_free(&pg);
-    sgi_trimesh_free(&m);
+    holed_sphere_free(&h);
 }
 
 /* A flat open sheet: its patch lies on the sheet itself, where a sample's
