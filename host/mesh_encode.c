@@ -234,7 +234,7 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
     for (int i = 0; i < nb; i++)
         job_setup(&jobs[i], m, pm, go, cp, side, &params[i], rotations, passes,
                   nb > 1 || limb != NULL, i == 0, nb > 1 ? 1 : 2);
-    for (int i = 0; i <= nb; i++)
+    for (int i = 0; i <= nb; i++) /* the limb job's too */
         jobs[i].ready = whole, jobs[i].own_ready = own;
     /* the first parametrization in this thread, the others beside it (in
      * turn if a thread cannot be had) */
@@ -251,7 +251,6 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
     out->fit = best_fit(jobs, nb);
     if (limb && nb < SGI_MAX_PARAMS && out->fit > 0 && out->fit < SGI_LIMBED_EFFICIENCY) {
         job_setup(&jobs[nb], m, pm, go, cp, side, limb, rotations, passes, 1, 1, 2); /* alone */
-        jobs[nb].ready = whole, jobs[nb].own_ready = own;
         run(&jobs[nb++]);
         out->limbed = 1;
     }
