@@ -323,7 +323,7 @@ static int far_from_own(const sgi_mesh_part *p, const float *xyz, int n, double 
     int rc = pts && d ? 0 : -1;
     for (size_t i = 0; rc == 0 && i < 3 * nn; i++)
         pts[i] = xyz[i];
-    sgi_trimesh own = {p->mesh.nv, p->nf_own, p->mesh.v, p->mesh.f};
+    sgi_trimesh own = sgi_part_own(p);
     if (rc == 0)
         rc = sgi_point_distances(&own, pts, (long)nn, d);
     for (size_t i = 0; rc == 0 && i < nn; i++)

@@ -184,7 +184,7 @@ static size_t least_share(const sgi_mesh_stream *ms)
 static double own_rms(const sgi_mesh_part *p, const uint8_t *s, size_t len, int n)
 {
     gim g = {0, NULL};
-    sgi_trimesh dm = {0, 0, NULL, NULL}, own = {p->mesh.nv, p->nf_own, p->mesh.v, p->mesh.f};
+    sgi_trimesh dm = {0, 0, NULL, NULL}, own = sgi_part_own(p);
     sgi_surface_error e;
     double rms = -1;
     if (gim_decode(s, len, n, &g) == 0 && gim_to_trimesh(&g, &dm) == 0 &&
@@ -209,7 +209,7 @@ static uint8_t *encode_part(const sgi_mesh_part *p, int i, int np, const sgi_mes
     go.size = r->grid;
     cp.max_bytes = r->share;
     side_ctx sc = {p, r->share};
-    sgi_trimesh own = {p->mesh.nv, p->nf_own, p->mesh.v, p->mesh.f}; /* no patches */
+    sgi_trimesh own = sgi_part_own(p);
     sgi_side_data side = {side_bytes, &sc, &own};
     sgi_mesh_stream ms;
     char why[256];

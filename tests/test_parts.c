@@ -431,10 +431,9 @@ static void holed_sphere_init(holed_sphere_t *h)
     sgi_hole_mask_stats st;
     assert_int_equal(sgi_hole_mask(h->pg.p, h->pg.xyz, h->pg.face, h->pg.n, 1.0, h->pg.hole, &st), 0);
     assert_true(st.masked >= 10);
-    const sgi_trimesh *closed = &h->pg.p->mesh;
-    h->own = (sgi_trimesh){closed->nv, h->pg.p->nf_own, closed->v, closed->f};
+    h->own = sgi_part_own(h->pg.p);
     h->count = (size_t)h->pg.n * h->pg.n;
-    h->t = (sgi_target){.surface = closed, .own = &h->own, .hole = h->pg.hole};
+    h->t = (sgi_target){.surface = &h->pg.p->mesh, .own = &h->own, .hole = h->pg.hole};
 }
 
 static void holed_sphere_free(holed_sphere_t *h)

@@ -43,6 +43,13 @@ typedef struct {
     int *centre;     /* holes: a vertex in the middle of each patch */
 } sgi_mesh_part;
 
+/* p's own faces, without the patches: a view into p's mesh (not to free) */
+static inline sgi_trimesh sgi_part_own(const sgi_mesh_part *p)
+{
+    sgi_trimesh own = {p->mesh.nv, p->nf_own, p->mesh.v, p->mesh.f};
+    return own;
+}
+
 /* Split m (checked by sgi_mesh_load_open or sgi_mesh_validate's per-face
  * checks) into its connected parts, largest first, and close the holes of
  * each.  Every part must be genus 0 with boundary loops that do not touch
