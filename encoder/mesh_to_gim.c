@@ -10,6 +10,7 @@ void sgi_gim_defaults(sgi_gim_options *o)
 {
     o->size = 513;
     o->param_faces = SGI_PARAM_FACES;
+    o->serve_cuts = 1;
     sgi_octa_defaults(&o->octa);
     sgi_param_defaults(&o->param);
 }

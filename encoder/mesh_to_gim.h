@@ -24,6 +24,9 @@ typedef struct {
     sgi_octa_options octa; /* domain and grid-to-sphere map */
     sgi_param_options param; /* its progress callback reports both stages */
     long param_faces;      /* SGI_PARAM_FACES by default */
+    int serve_cuts;        /* 1 (default): the reprojection passes serve the
+                            * stream's cuts too (host/reproject.h); 0: its
+                            * whole length alone */
 } sgi_gim_options;
 
 typedef struct {

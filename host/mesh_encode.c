@@ -70,7 +70,8 @@ static int code_rotation(job *j, sgi_remesher *r, const sgi_gim_stats *front, in
                         .own = j->side ? j->side->own : NULL,
                         .hole = j->side ? j->hole : NULL,
                         .surface_ready = j->ready,
-                        .own_ready = j->own_ready};
+                        .own_ready = j->own_ready,
+                        .cuts = j->go.serve_cuts};
         if (sgi_reproject_passes(&t, n, &cp, j->passes, j->threads, &c->rp, &c->code, stream,
                                  len, c->err, sizeof c->err) < 0)
             return -1;

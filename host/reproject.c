@@ -40,7 +40,7 @@ double sgi_target_psnr(const sgi_target *t, const gim *g)
  * it kept) is no longer detail to code, and the error the coding left is
  * asked back a little more than in full, as the next coding will again
  * fall short of it. */
-int sgi_reproject(const sgi_target *t, const gim *g, float *xyz)
+static int reproject_by(const sgi_target *t, const gim *g, double overshoot, float *xyz)
 {
     int n = g->n;
     size_t count = (size_t)n * (size_t)n;
@@ -57,12 +57,73 @@ int sgi_reproject(const sgi_target *t, const gim *g, float *xyz)
     for (size_t i = 0; rc == 0 && i < 3 * count; i++)
         xyz[i] = t->hole && t->hole[i / 3]
                      ? g->xyz[i]
-                     : (float)(p[i] + SGI_REPROJECT_OVERSHOOT * (p[i] - g->xyz[i]));
+                     : (float)(p[i] + overshoot * (p[i] - g->xyz[i]));
     /* boundary twins exactly equal, as the remesher leaves them */
     if (rc == 0)
         sgi_grid_copy_twins(xyz, n, 3 * sizeof(float));
     free(p);
     return rc;
+}
+
+int sgi_reproject(const sgi_target *t, const gim *g, float *xyz)
+{
+    return reproject_by(t, g, SGI_REPROJECT_OVERSHOOT, xyz);
+}
+
+/* the grid surface's normal at sample (i, j) of x (unnormalised, from
+ * the differences across it) and the sample spacing there */
+static double grid_normal(const float *x, int n, int i, int j, double nn[3])
+{
+    int i0 = i > 0 ? i - 1 : i, i1 = i < n - 1 ? i + 1 : i;
+    int j0 = j > 0 ? j - 1 : j, j1 = j < n - 1 ? j + 1 : j;
+    double a[3], b[3], s = 0;
+    for (int c = 0; c < 3; c++) {
+        a[c] = x[3 * ((size_t)j * n + i1) + c] - x[3 * ((size_t)j * n + i0) + c];
+        b[c] = x[3 * ((size_t)j1 * n + i) + c] - x[3 * ((size_t)j0 * n + i) + c];
+        s += a[c] * a[c] / ((i1 - i0) * (i1 - i0)) + b[c] * b[c] / ((j1 - j0) * (j1 - j0));
+    }
+    nn[0] = a[1] * b[2] - a[2] * b[1];
+    nn[1] = a[2] * b[0] - a[0] * b[2];
+    nn[2] = a[0] * b[1] - a[1] * b[0];
+    return sqrt(s / 2);
+}
+
+/* cut := x moved toward cut along x's grid surface: the part of each
+ * offset tangent there, at most `step` sample spacings.  Projected from
+ * there, a sample lands on the sheet it came from, where the cut's own
+ * (a coarse decode: a thin limb shrunk to a stub) would land on another. */
+static void along_surface(const gim *x, gim *cut, double step)
+{
+    int n = x->n;
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++) {
+            size_t k = 3 * ((size_t)j * n + i);
+            double nn[3], d[3], t[3], tl = 0;
+            double sp = grid_normal(x->xyz, n, i, j, nn);
+            double l2 = nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2];
+            for (int c = 0; c < 3; c++)
+                d[c] = cut->xyz[k + c] - x->xyz[k + c];
+            double dn = l2 > 0 ? (d[0] * nn[0] + d[1] * nn[1] + d[2] * nn[2]) / l2 : 0;
+            for (int c = 0; c < 3; c++) {
+                t[c] = l2 > 0 ? d[c] - dn * nn[c] : 0;
+                tl += t[c] * t[c];
+            }
+            tl = sqrt(tl);
+            double f = tl > step * sp ? step * sp / tl : 1;
+            for (int c = 0; c < 3; c++)
+                cut->xyz[k + c] = (float)(x->xyz[k + c] + f * t[c]);
+        }
+}
+
+/* the cuts of a stream of len bytes the half start serves (section in
+ * reproject.h), smallest first; 0 when fewer than two are large enough */
+static int cut_sizes(size_t len, size_t cut[SGI_CUTS])
+{
+    int nc = 0;
+    for (int k = SGI_CUTS; k >= 1; k--)
+        if ((len >> k) >= SGI_CUT_MIN_BYTES)
+            cut[nc++] = len >> k;
+    return nc >= 2 ? nc : 0;
 }
 
 /* A stream, its decode and how close that is to the surface. */
@@ -83,10 +144,10 @@ static void coded_free(coded *c)
 
 /* One pass: the image moved onto tg's surface from decode `from`, coded into *t,
  * decoded and measured; 0, or -1 with err (*t for coded_free). */
-static int code_pass(const sgi_target *tg, const gim *from, int n, const sgi_encode_params *cp,
-                     float *img, coded *t, char *err, size_t errlen)
+static int code_pass(const sgi_target *tg, const gim *from, double overshoot, int n,
+                     const sgi_encode_params *cp, float *img, coded *t, char *err, size_t errlen)
 {
-    if (sgi_reproject(tg, from, img) < 0) {
+    if (reproject_by(tg, from, overshoot, img) < 0) {
         snprintf(err, errlen, "out of memory reprojecting the decoded stream");
         return -1;
     }
@@ -101,38 +162,51 @@ static int code_pass(const sgi_target *tg, const gim *from, int n, const sgi_enc
 
 /* One start's passes after pass 0 (zero): each projects the decode of the
  * closest stream so far (zero or st->out), but the half start's first
- * projects the decode of the first half of zero's stream and is gone on
- * from whatever it measures.  st->passes counts those coded, st->kept the
- * one in *out (0: zero stays the closest), st->done says a pass came no
- * closer and the start is over. */
+ * projects the decode of the first half of zero's stream, and the cuts
+ * start's first st->ncuts the cuts st->cut of the stream the pass before
+ * coded; a start is gone on from whatever those measure.  st->passes
+ * counts those coded, st->kept the one in *out (0: zero stays the
+ * closest), st->done says a pass came no closer and the start is over. */
 typedef struct {
     coded out;
     int passes, kept, done;
+    int ncuts; /* the cuts start's: 0 (it codes nothing), or 2 .. SGI_CUTS */
+    size_t cut[SGI_CUTS];
 } start_state;
 
-/* passes st->passes + 1 .. last from start s; 0, or -1 with err */
+/* passes st->passes + 1 .. last from start s (the cuts start's cuts after
+ * the first on top); 0, or -1 with err */
 static int passes_from(const sgi_target *tg, int n, const sgi_encode_params *cp, int last, int s,
                        const coded *zero, start_state *st, double *psnr, float *img, char *err,
                        size_t errlen)
 {
+    int cuts = s == SGI_START_HALF ? 1 : s == SGI_START_CUTS ? st->ncuts : 0;
+    if (s == SGI_START_CUTS)
+        last = cuts ? last + cuts - 1 : 0;
     while (!st->done && st->passes < last) {
         int k = ++st->passes;
         const coded *cur = st->kept ? &st->out : zero;
         coded t = {0};
-        gim half = {0, NULL};
-        int first_half = s == SGI_START_HALF && k == 1;
-        if (first_half && gim_decode(zero->s, (size_t)(zero->len * SGI_REPROJECT_HALF), n, &half) < 0) {
-            snprintf(err, errlen, "out of memory decoding half the stream");
-            return -1;
+        gim from = {0, NULL};
+        int cutting = k <= cuts;
+        double over = SGI_REPROJECT_OVERSHOOT;
+        if (cutting) {
+            size_t bytes = s == SGI_START_CUTS ? st->cut[k - 1] : (size_t)(zero->len * SGI_REPROJECT_HALF);
+            if (gim_decode(cur->s, bytes, n, &from) < 0) {
+                snprintf(err, errlen, "out of memory decoding a cut of the stream");
+                return -1;
+            }
+            if (s == SGI_START_CUTS)
+                along_surface(&cur->dec, &from, SGI_CUT_STEP), over = 0;
         }
-        int rc = code_pass(tg, first_half ? &half : &cur->dec, n, cp, img, &t, err, errlen);
-        gim_free(&half);
+        int rc = code_pass(tg, cutting ? &from : &cur->dec, over, n, cp, img, &t, err, errlen);
+        gim_free(&from);
         if (rc < 0) {
             coded_free(&t);
             return -1;
         }
         psnr[k] = t.psnr;
-        if (!first_half && !(t.psnr > cur->psnr)) { /* no closer: the best so far stays */
+        if (!cutting && !(t.psnr > cur->psnr)) { /* no closer: the best so far stays */
             coded_free(&t);
             st->done = 1;
             break;
@@ -143,7 +217,7 @@ static int passes_from(const sgi_target *tg, int n, const sgi_encode_params *cp,
     return 0;
 }
 
-/* one start's race, for a thread of its own */
+/* one start's race */
 typedef struct {
     const sgi_target *tg;
     int n, last, s, rc;
@@ -155,38 +229,53 @@ typedef struct {
     char err[256];
 } race;
 
-static void *run_race(void *arg)
+/* starts raced one after another, in a thread of their own */
+typedef struct {
+    race *r[SGI_STARTS];
+    int n;
+} lane;
+
+static void *run_lane(void *arg)
 {
-    race *r = arg;
-    r->rc = passes_from(r->tg, r->n, r->cp, r->last, r->s, r->zero, r->st, r->psnr, r->img, r->err,
-                        sizeof r->err);
+    lane *l = arg;
+    for (int i = 0; i < l->n; i++) {
+        race *r = l->r[i];
+        r->rc = passes_from(r->tg, r->n, r->cp, r->last, r->s, r->zero, r->st, r->psnr, r->img,
+                            r->err, sizeof r->err);
+    }
     return NULL;
 }
 
-/* the starts' first passes, with `threads` 2 side by side: the half start
- * in a thread of its own (in turn if none can be had), with its own image; the two share
- * nothing they write, so the streams are those of one thread */
+/* The starts' first passes in two lanes, with `threads` 2 side by side:
+ * the whole start in this one, the half start beside it, or (when there
+ * are cuts) the half start after it and the cuts start beside the two,
+ * its cuts taking about as long.  The second lane has its own image (in
+ * turn if no thread can be had); the lanes share nothing they write, so
+ * the streams are those of one thread. */
 static int race_starts(const sgi_target *tg, int n, const sgi_encode_params *cp, int last,
                        int threads, const coded *zero, start_state *st, sgi_reprojection *c,
                        float *img, char *err, size_t errlen)
 {
     race r[SGI_STARTS];
-    pthread_t th;
     for (int s = 0; s < SGI_STARTS; s++) {
         r[s] = (race){tg, n, last, s, 0, cp, zero, &st[s], c->pass_psnr[s], img, ""};
         c->pass_psnr[s][0] = zero->psnr;
     }
+    lane here = {{&r[SGI_START_WHOLE]}, 1}, beside = {{&r[SGI_START_HALF]}, 1};
+    if (st[SGI_START_CUTS].ncuts)
+        here.r[here.n++] = &r[SGI_START_HALF], beside.r[0] = &r[SGI_START_CUTS];
     float *own = threads > 1 ? malloc(sizeof(float) * 3 * (size_t)n * (size_t)n) : NULL;
+    pthread_t th;
     int started = 0;
     if (own) {
-        r[SGI_START_HALF].img = own;
-        started = pthread_create(&th, NULL, run_race, &r[SGI_START_HALF]) == 0;
+        beside.r[0]->img = own;
+        started = pthread_create(&th, NULL, run_lane, &beside) == 0;
     }
-    run_race(&r[SGI_START_WHOLE]);
+    run_lane(&here);
     if (started)
         pthread_join(th, NULL);
     else
-        run_race(&r[SGI_START_HALF]);
+        run_lane(&beside);
     free(own);
     for (int s = 0; s < SGI_STARTS; s++)
         if (r[s].rc < 0) {
@@ -196,14 +285,18 @@ static int race_starts(const sgi_target *tg, int n, const sgi_encode_params *cp,
     return 0;
 }
 
-/* the start whose kept stream is closer; the whole start's is never
- * farther than zero */
+/* the start whose kept stream is closest (the whole start's is never
+ * farther than zero), or the cuts start within SGI_CUT_TOLERANCE of it */
 static int closer_start(const sgi_reprojection *c, const start_state *st)
 {
-    return c->pass_psnr[SGI_START_HALF][st[SGI_START_HALF].kept] >
-                   c->pass_psnr[SGI_START_WHOLE][st[SGI_START_WHOLE].kept]
-               ? SGI_START_HALF
-               : SGI_START_WHOLE;
+    int best = SGI_START_WHOLE;
+    for (int s = 1; s < SGI_STARTS; s++)
+        if (st[s].passes && c->pass_psnr[s][st[s].kept] > c->pass_psnr[best][st[best].kept])
+            best = s;
+    int cu = SGI_START_CUTS;
+    if (st[cu].passes && c->pass_psnr[cu][st[cu].kept] >= c->pass_psnr[best][st[best].kept] - SGI_CUT_TOLERANCE)
+        best = cu;
+    return best;
 }
 
 int sgi_reproject_passes(const sgi_target *target, int n, const sgi_encode_params *cp, int passes,
@@ -216,6 +309,8 @@ int sgi_reproject_passes(const sgi_target *target, int n, const sgi_encode_param
     start_state st[SGI_STARTS];
     memset(st, 0, sizeof st);
     memset(c, 0, sizeof *c);
+    if (target->cuts)
+        st[SGI_START_CUTS].ncuts = cut_sizes(*len, st[SGI_START_CUTS].cut);
     /* the surfaces made ready once for every pass's queries */
     sgi_target ready = *target, *tg = &ready;
     sgi_surface *near = target->surface_ready ? NULL : sgi_surface_new(target->surface);
@@ -265,8 +360,8 @@ done:
     return rc;
 }
 
-int sgi_encode_image_reprojected(const float *xyz, int n, int passes, const sgi_encode_params *cp,
-                                 uint8_t **stream, size_t *len, sgi_reprojection *c,
+int sgi_encode_image_reprojected(const float *xyz, int n, int passes, int cuts,
+                                 const sgi_encode_params *cp, uint8_t **stream, size_t *len, sgi_reprojection *c,
                                  sgi_encode_stats *code, char *err, size_t errlen)
 {
     memset(c, 0, sizeof *c);
@@ -286,7 +381,7 @@ int sgi_encode_image_reprojected(const float *xyz, int n, int passes, const sgi_
     if (gim_to_trimesh(&g, &m) < 0)
         snprintf(err, errlen, "out of memory");
     else
-        rc = sgi_reproject_passes(&(sgi_target){.surface = &m}, n, cp, passes, 2, c, code, stream,
+        rc = sgi_reproject_passes(&(sgi_target){.surface = &m, .cuts = cuts}, n, cp, passes, 2, c, code, stream,
                                   len, err, errlen);
     if (rc < 0) {
         free(*stream);

@@ -42,16 +42,32 @@
  * second pass from the whole decode does.  Both starts are coded and the
  * closer kept. */
 #define SGI_REPROJECT_HALF 0.5
-enum { SGI_START_WHOLE, SGI_START_HALF, SGI_STARTS };
+/* A stream large enough that an eighth, a quarter and a half of it are
+ * streams a viewer shows (at least SGI_CUT_MIN_BYTES, two of them or
+ * more) gets a third start that serves those cuts too: its first passes
+ * project the cuts in turn, coarse to fine, and only along the surface.
+ * Each moves the samples where a viewer's decode of that cut puts them,
+ * at most SGI_CUT_STEP sample spacings (the grid's own), without
+ * overshoot, so the coarse levels a cut keeps follow that cut's own
+ * drift, where the other starts' passes make them serve the whole stream
+ * alone.  It is kept when it measures within SGI_CUT_TOLERANCE dB of the
+ * closest start (BENCHMARKS.md, "Prefixes of a stream from a mesh"). */
+#define SGI_CUTS 3
+#define SGI_CUT_MIN_BYTES 1200
+#define SGI_CUT_STEP 1.0
+#define SGI_CUT_TOLERANCE 0.1
+enum { SGI_START_WHOLE, SGI_START_HALF, SGI_START_CUTS, SGI_STARTS };
+/* the passes a start may code: the cuts start's cuts take the place of one */
+#define SGI_MAX_START_PASSES (SGI_MAX_PASSES + SGI_CUTS - 1)
 /* passes coded from both starts; the closer start then goes on alone (a
  * third pass from both rarely changes which start is closer) */
 #define SGI_RACE_PASSES 2
 
 typedef struct {
     int passes[SGI_STARTS]; /* passes coded from each start */
-    int start_kept;        /* SGI_START_WHOLE or SGI_START_HALF */
+    int start_kept;        /* SGI_START_WHOLE, SGI_START_HALF or SGI_START_CUTS */
     int passes_kept;       /* the pass of that start whose stream was kept (0: the image as given) */
-    double pass_psnr[SGI_STARTS][SGI_MAX_PASSES + 1]; /* each pass's stream against the
+    double pass_psnr[SGI_STARTS][SGI_MAX_START_PASSES + 1]; /* each pass's stream against the
                                                          surface; [s][0]: the image as given */
     double seconds;        /* measuring and the passes */
 } sgi_reprojection;
@@ -74,6 +90,7 @@ typedef struct {
     /* the two made ready for queries (surface_distance.h), or NULL: made
      * for each query (sgi_reproject_passes makes them once for its passes) */
     const sgi_surface *surface_ready, *own_ready;
+    int cuts; /* 1: a third start serves the stream's cuts (above), 0: none */
 } sgi_target;
 
 /* Each sample of decoded image g (as world coordinates) moved to its
@@ -107,11 +124,12 @@ int sgi_reproject_passes(const sgi_target *t, int n, const sgi_encode_params *cp
  * equal) coded with cp, then, up to `passes` (0..SGI_MAX_PASSES) times,
  * coded again from its decode reprojected onto the image's own surface
  * (its triangles, as the decoder forms them), the stream measured closest
- * to that surface kept.  The stream then codes the image's shape, not
+ * to that surface kept, its cuts served too with `cuts` 1 (sgi_target).
+ * The stream then codes the image's shape, not
  * where on it each sample lies.  Returns 0 with *stream (malloc'd), *len,
  * *code and r, or -1 with err. */
-int sgi_encode_image_reprojected(const float *xyz, int n, int passes, const sgi_encode_params *cp,
-                                 uint8_t **stream, size_t *len, sgi_reprojection *r,
+int sgi_encode_image_reprojected(const float *xyz, int n, int passes, int cuts,
+                                 const sgi_encode_params *cp, uint8_t **stream, size_t *len, sgi_reprojection *r,
                                  sgi_encode_stats *code, char *err, size_t errlen);
 
 #endif

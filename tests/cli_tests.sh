@@ -10,7 +10,7 @@ trap 'rm -rf "$T"' EXIT
 # Under the sanitizers (SANITIZED=1, make sanitize) two encodes that check
 # what the encoder chooses, whose code the other mesh encodes run as well,
 # are left to the default tree: they cost a minute there.
-PLANNED=$([ -n "${SANITIZED:-}" ] && echo 228 || echo 234)
+PLANNED=$([ -n "${SANITIZED:-}" ] && echo 228 || echo 240)
 chooses() { [ -z "${SANITIZED:-}" ]; }
 pass=0
 fail=0
@@ -277,6 +277,31 @@ if chooses; then
         awk -F' -> ' '{print (NF == 3 && $3 + 0 > $2 + 0) ? "yes" : "no"}')
     if [ "$whole" = yes ]; then pass=$((pass + 1)); else
         fail=$((fail + 1)); echo "FAIL: the farther start not two passes, still gaining: $line"; fi
+fi
+# the cuts start: from 4800 bytes a third start's first passes project the
+# stream's 1/8, 1/4 and 1/2 cuts (of 1200 bytes or more) along the surface,
+# so a viewer's prefix of the stream is a good stream of its size too.  On
+# the bunny at 257 x 257 and 6000 bytes it is kept, and its 1500-byte cut
+# measures 62.15 dB against 60.78 for the stream made without it (--cuts
+# off), the whole streams 78.82 and 78.85 (50,000 samples each way).
+if chooses; then
+    bunny_cut() { # STREAM BYTES: that prefix's PSNR against the bunny
+        "$BIN/sgi-decode" "$1" --bytes "$2" -o "$T/cut.ply" 2>/dev/null
+        "$BIN/sgi-metric" "$MESHES/bunny00.off" "$T/cut.ply" --samples 50000 2>&1 | awk '{print $(NF-1)}'
+    }
+    expect 0 "encode without the cuts start" "$BIN/sgi-encode" "$MESHES/bunny00.off" -o "$T/bcoff.sgi" \
+        --size 257 --bytes 6000 --rotations 1 --barrier 2e-4 --cuts off
+    lacks "from the cuts" "--cuts off codes no cuts start"
+    expect 0 "encode with the cuts start" "$BIN/sgi-encode" "$MESHES/bunny00.off" -o "$T/bcon.sgi" \
+        --size 257 --bytes 6000 --rotations 1 --barrier 2e-4
+    says "from the cuts\( -> [0-9.]*\)\{3,\} (pass [0-9] from the cuts kept)" \
+        "the cuts start's two cuts and a whole pass or more coded, and its stream kept"
+    c0=$(bunny_cut "$T/bcoff.sgi" 1500) c1=$(bunny_cut "$T/bcon.sgi" 1500)
+    if awk -v a="$c0" -v b="$c1" 'BEGIN {exit !(b > a + 0.5)}'; then pass=$((pass + 1)); else
+        fail=$((fail + 1)); echo "FAIL: the 1500-byte cut with the cuts start at $c1 dB, without $c0"; fi
+    w0=$(bunny_cut "$T/bcoff.sgi" 6000) w1=$(bunny_cut "$T/bcon.sgi" 6000)
+    if awk -v a="$w0" -v b="$w1" 'BEGIN {exit !(b > a - 0.3)}'; then pass=$((pass + 1)); else
+        fail=$((fail + 1)); echo "FAIL: the whole stream with the cuts start at $w1 dB, without $w0"; fi
 fi
 expect 2 "too many passes" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow1.sgi" --reproject 5
 says "reproject takes 0 to 4 passes" "pass count range named"

@@ -72,6 +72,11 @@ static void usage(FILE *f)
             "                      from an image, whose own surface it is then projected\n"
             "                      onto: the stream keeps its shape, not its samples'\n"
             "                      places)\n"
+            "  --cuts on|off       the passes also serve the stream's cuts, what a viewer\n"
+            "                      shows as it arrives: from 4800 bytes, the first half\n"
+            "                      start's passes project its 1/8, 1/4 and 1/2 prefixes\n"
+            "                      (those of 1200 bytes or more) in turn, along the\n"
+            "                      surface (default on; off: the file's own size alone)\n"
             "  --param-faces F     parametrize and remesh a mesh of more than F faces\n"
             "                      simplified to F (quadric edge collapses), then move the\n"
             "                      samples onto the whole mesh in the reprojection passes\n"
@@ -142,6 +147,10 @@ static void on_progress(void *ctx, const char *stage, long done, long total)
     }
 }
 
+/* the reprojection's starts, as -v names them */
+static const char *const start_names[SGI_STARTS] = {"whole", "half", "cuts"};
+static const char *const start_decodes[SGI_STARTS] = {"whole stream's", "half stream's", "cuts'"};
+
 /* what -v says about the front end of the candidate kept */
 static void print_front_end(const sgi_mesh_stream *ms, const sgi_gim_options *go, double read_s)
 {
@@ -157,11 +166,14 @@ static void print_front_end(const sgi_mesh_stream *ms, const sgi_gim_options *go
     const sgi_candidate *k = &ms->cand[ms->kept];
     if (!k->rp.passes[SGI_START_WHOLE])
         return;
-    fprintf(stderr, "sgi-encode: measured and reprojected in %.2f s (%d + %d passes coded, ",
-            k->rp.seconds, k->rp.passes[SGI_START_WHOLE], k->rp.passes[SGI_START_HALF]);
+    fprintf(stderr, "sgi-encode: measured and reprojected in %.2f s (%d + %d", k->rp.seconds,
+            k->rp.passes[SGI_START_WHOLE], k->rp.passes[SGI_START_HALF]);
+    if (k->rp.passes[SGI_START_CUTS])
+        fprintf(stderr, " + %d", k->rp.passes[SGI_START_CUTS]);
+    fprintf(stderr, " passes coded, ");
     if (k->rp.passes_kept)
-        fprintf(stderr, "pass %d from the %s stream's decode kept)\n", k->rp.passes_kept,
-                k->rp.start_kept == SGI_START_HALF ? "half" : "whole");
+        fprintf(stderr, "pass %d from the %s decode kept)\n", k->rp.passes_kept,
+                start_decodes[k->rp.start_kept]);
     else
         fprintf(stderr, "the image as remeshed kept)\n");
 }
@@ -172,19 +184,19 @@ static void print_param(const sgi_param_options *p)
     fprintf(stderr, "--barrier %g --density %g --normals %g", p->barrier, p->density, p->normals);
 }
 
-/* each start's passes (" a -> b -> c, from the half -> d -> e (pass 2
- * from the half kept)") */
+/* each start's passes (" a -> b -> c, from the half -> d -> e, from the
+ * cuts -> f -> g -> h (pass 2 from the half kept)") */
 static void print_passes(const sgi_reprojection *r)
 {
     for (int s = 0; s < SGI_STARTS; s++) {
         if (s && r->passes[s])
-            fprintf(stderr, ", from the half");
-        for (int k = s; k <= r->passes[s]; k++)
+            fprintf(stderr, ", from the %s", start_names[s]);
+        for (int k = s ? 1 : 0; k <= r->passes[s]; k++)
             fprintf(stderr, "%s%.2f", k ? " -> " : " ", r->pass_psnr[s][k]);
     }
     if (r->passes[SGI_START_WHOLE])
-        fprintf(stderr, " (pass %d%s kept)", r->passes_kept,
-                r->start_kept == SGI_START_HALF ? " from the half" : "");
+        fprintf(stderr, " (pass %d%s%s kept)", r->passes_kept,
+                r->start_kept ? " from the " : "", r->start_kept ? start_names[r->start_kept] : "");
 }
 
 /* the candidates tried, and which was kept (stderr, always: it is the
@@ -491,6 +503,10 @@ static int parse_args(int argc, char **argv, options *o)
             if ((c = choice(a, argv[++i], "on", "off")) < 0)
                 return CLI_USAGE;
             o->code.search = !c;
+        } else if (!strcmp(a, "--cuts") && v) {
+            if ((c = choice(a, argv[++i], "on", "off")) < 0)
+                return CLI_USAGE;
+            o->gim.serve_cuts = !c;
         } else if (!strcmp(a, "--rd-threshold") && v) {
             if ((c = choice(a, argv[++i], "on", "off")) < 0)
                 return CLI_USAGE;
@@ -579,7 +595,7 @@ static int from_image(const options *o, const gim *g, uint8_t **s, size_t *len, 
                       char *err, size_t errlen)
 {
     sgi_reprojection r;
-    if (sgi_encode_image_reprojected(g->xyz, g->n, o->passes, &o->code, s, len, &r, st, err, errlen) < 0)
+    if (sgi_encode_image_reprojected(g->xyz, g->n, o->passes, o->gim.serve_cuts, &o->code, s, len, &r, st, err, errlen) < 0)
         return -1;
     if (o->passes) {
         fprintf(stderr, "sgi-encode: measured against the image's own surface, by reprojection pass:");
