@@ -75,7 +75,7 @@ NOT_BUILT := $(if $(HAVE_TOOLS),,"the tools (sgi-encode, sgi-decode, sgi-info, .
 .SECONDARY:
 
 .PHONY: all lib deps deps-bench demo device-demo test test-suites usb-test qemu-test check sanitize fuzz \
-        fuzz-replay arm bench bench-limbs bench-holes bench-scale creatures install clean help meshes mutate mutate-gen \
+        fuzz-replay test-binaries arm bench bench-limbs bench-holes bench-scale bench-prefix creatures install clean help meshes mutate mutate-gen \
         demo-run layers need-check need-arm need-qemu need-fuzz need-bench web web-test need-web need-node \
         web-three view need-npm need-browser bench-web
 all: $(BUILT)
@@ -109,6 +109,7 @@ help:
 	@echo "make bench-limbs  sgi against the peer on shapes with long limbs"
 	@echo "make bench-holes  shapes with holes and of several parts: what sgi takes, their decodes, the peer"
 	@echo "make bench-scale  the encoder's time and memory from 75K to 2.4M faces"
+	@echo "make bench-prefix a viewer's cuts of a 12 KB stream against files of their sizes"
 	@echo "make creatures the limbed test shapes (sgi-creature) into meshes/"
 	@echo "make meshes    fetch the test meshes (Debian libcgal-demo) into meshes/"
 	@echo "make clean     remove build/"
@@ -211,9 +212,7 @@ check: need-check $(addprefix $(BIN)/tests/,$(TESTS)) $(addprefix $(BIN)/,$(TOOL
 # (umockdev's preload library comes before the ASan runtime in the USB tests.)
 sanitize: need-check
 	@SKIP_INSTALL_TEST=1 SANITIZED=1 ASAN_OPTIONS=verify_asan_link_order=0 \
-	  $(MAKE) --no-print-directory BUILD=build/asan CFLAGS="-O2 -g" CXXFLAGS="-O2 -g" \
-	  SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer" \
-	  USB_MODES=host check usb-test
+	  $(MAKE) --no-print-directory $(SAN_BUILD) USB_MODES=host check usb-test
 
 # The decoder must build for a Cortex-M4 without allocator, floats or libm.
 arm: need-arm
@@ -304,7 +303,14 @@ layers:
 	@sh tests/check_layers.sh
 
 # the packages first, then the suites in a make that sees them
+# make test builds the two trees first with both cores (the suites then
+# run one at a time, as their timings and emulators want)
+SAN_BUILD := BUILD=build/asan CFLAGS="-O2 -g" CXXFLAGS="-O2 -g" \
+             SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+test-binaries: need-check $(addprefix $(BIN)/tests/,$(TESTS)) $(addprefix $(BIN)/,$(TOOLS)) $(BIN)/gen_step_table
 test: deps
+	@$(MAKE) --no-print-directory -j2 test-binaries
+	@$(MAKE) --no-print-directory -j2 $(SAN_BUILD) test-binaries
 	@$(MAKE) --no-print-directory test-suites
 test-suites: layers check usb-test sanitize arm qemu-test web-test fuzz-replay
 	@echo "make test: all suites passed"
@@ -377,6 +383,7 @@ bench: need-bench need-browser $(addprefix $(BIN)/,$(TOOLS)) $(BIN)/bench_decode
 	@$(MAKE) --no-print-directory bench-limbs
 	@$(MAKE) --no-print-directory bench-holes
 	@$(MAKE) --no-print-directory bench-scale
+	@$(MAKE) --no-print-directory bench-prefix
 
 # Shapes with long limbs: CGAL's and sgi-creature's, the creatures of
 # CREATURES_HELDOUT never tuned on and reported apart (each new creature
@@ -404,6 +411,11 @@ bench-holes: need-bench $(addprefix $(BIN)/,$(TOOLS)) | meshes
 # the encoder's time and memory from 75K to 2.4M faces (about 3 minutes)
 bench-scale: $(addprefix $(BIN)/,$(TOOLS)) | meshes
 	@sh tools/bench_scale.sh $(BIN) meshes
+
+# a viewer's cuts of a 12 KB stream against files of their sizes
+PREFIX_MESHES ?= bunny00 camel bear man fandisk_large armadillo cow diplodocus
+bench-prefix: $(addprefix $(BIN)/,$(TOOLS)) | meshes
+	@sh tools/bench_prefix.sh $(BIN) meshes $(PREFIX_MESHES)
 
 # ---- test meshes (Debian package libcgal-demo) ------------------------------
 # (downloaded with apt-get, not installed)

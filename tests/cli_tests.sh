@@ -281,19 +281,20 @@ fi
 # the cuts start: from 4800 bytes a third start's first passes project the
 # stream's 1/8, 1/4 and 1/2 cuts (of 1200 bytes or more) along the surface,
 # so a viewer's prefix of the stream is a good stream of its size too.  On
-# the bunny at 257 x 257 and 6000 bytes it is kept, and its 1500-byte cut
-# measures 62.15 dB against 60.78 for the stream made without it (--cuts
-# off), the whole streams 78.82 and 78.85 (50,000 samples each way).
+# the bunny at 257 x 257 and 6000 bytes (parametrized simplified to 12,000
+# faces, for time) it is kept, and its 1500-byte cut measures 61.84 dB
+# against 60.90 for the stream made without it (--cuts off), the whole
+# streams 79.03 and 78.86 (50,000 samples each way).
 if chooses; then
     bunny_cut() { # STREAM BYTES: that prefix's PSNR against the bunny
         "$BIN/sgi-decode" "$1" --bytes "$2" -o "$T/cut.ply" 2>/dev/null
         "$BIN/sgi-metric" "$MESHES/bunny00.off" "$T/cut.ply" --samples 50000 2>&1 | awk '{print $(NF-1)}'
     }
     expect 0 "encode without the cuts start" "$BIN/sgi-encode" "$MESHES/bunny00.off" -o "$T/bcoff.sgi" \
-        --size 257 --bytes 6000 --rotations 1 --barrier 2e-4 --cuts off
+        --size 257 --bytes 6000 --rotations 1 --barrier 2e-4 --param-faces 12000 --cuts off
     lacks "from the cuts" "--cuts off codes no cuts start"
     expect 0 "encode with the cuts start" "$BIN/sgi-encode" "$MESHES/bunny00.off" -o "$T/bcon.sgi" \
-        --size 257 --bytes 6000 --rotations 1 --barrier 2e-4
+        --size 257 --bytes 6000 --rotations 1 --barrier 2e-4 --param-faces 12000
     says "from the cuts\( -> [0-9.]*\)\{3,\} (pass [0-9] from the cuts kept)" \
         "the cuts start's two cuts and a whole pass or more coded, and its stream kept"
     c0=$(bunny_cut "$T/bcoff.sgi" 1500) c1=$(bunny_cut "$T/bcon.sgi" 1500)
