@@ -54,7 +54,7 @@
  * closest start (BENCHMARKS.md, "Prefixes of a stream from a mesh"). */
 #define SGI_CUTS 3
 #define SGI_CUT_MIN_BYTES 1200
-#define SGI_CUT_STEP 1.0
+#define SGI_CUT_STEP 0.5
 #define SGI_CUT_TOLERANCE 0.1
 enum { SGI_START_WHOLE, SGI_START_HALF, SGI_START_CUTS, SGI_STARTS };
 /* the passes a start may code: the cuts start's cuts take the place of one */

@@ -282,9 +282,9 @@ fi
 # stream's 1/8, 1/4 and 1/2 cuts (of 1200 bytes or more) along the surface,
 # so a viewer's prefix of the stream is a good stream of its size too.  On
 # the bunny at 257 x 257 and 6000 bytes (parametrized simplified to 12,000
-# faces, for time) it is kept, and its 1500-byte cut measures 61.84 dB
+# faces, for time) it is kept, and its 1500-byte cut measures 61.85 dB
 # against 60.90 for the stream made without it (--cuts off), the whole
-# streams 79.03 and 78.86 (50,000 samples each way).
+# streams 78.92 and 78.86 (50,000 samples each way).
 if chooses; then
     bunny_cut() { # STREAM BYTES: that prefix's PSNR against the bunny
         "$BIN/sgi-decode" "$1" --bytes "$2" -o "$T/cut.ply" 2>/dev/null
