@@ -115,7 +115,7 @@ static void along_surface(const gim *x, gim *cut, double step)
         }
 }
 
-/* the cuts of a stream of len bytes the half start serves (section in
+/* the cuts of a stream of len bytes the cuts start serves (section in
  * reproject.h), smallest first; 0 when fewer than two are large enough */
 static int cut_sizes(size_t len, size_t cut[SGI_CUTS])
 {

@@ -59,8 +59,9 @@
 enum { SGI_START_WHOLE, SGI_START_HALF, SGI_START_CUTS, SGI_STARTS };
 /* the passes a start may code: the cuts start's cuts take the place of one */
 #define SGI_MAX_START_PASSES (SGI_MAX_PASSES + SGI_CUTS - 1)
-/* passes coded from both starts; the closer start then goes on alone (a
- * third pass from both rarely changes which start is closer) */
+/* passes coded from each start (the cuts start's cuts after its first on
+ * top); the closer start then goes on alone (a third pass from both of the
+ * first two rarely changed which was closer) */
 #define SGI_RACE_PASSES 2
 
 typedef struct {
