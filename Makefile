@@ -413,7 +413,7 @@ bench-scale: $(addprefix $(BIN)/,$(TOOLS)) | meshes
 	@sh tools/bench_scale.sh $(BIN) meshes
 
 # a viewer's cuts of a 12 KB stream against files of their sizes
-PREFIX_MESHES ?= bunny00 camel bear man fandisk_large armadillo cow diplodocus
+PREFIX_MESHES ?= bunny00 camel bear man fandisk_large armadillo cow diplodocus fandisk homer bear_bis dino
 bench-prefix: $(addprefix $(BIN)/,$(TOOLS)) | meshes
 	@sh tools/bench_prefix.sh $(BIN) meshes $(PREFIX_MESHES)
 
