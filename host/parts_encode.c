@@ -207,6 +207,9 @@ static uint8_t *encode_part(const sgi_mesh_part *p, int i, int np, const sgi_mes
     sgi_gim_options go = s->gim;
     sgi_encode_params cp = s->code;
     go.size = r->grid;
+    /* a prefix of a file of several parts holds its first parts whole:
+     * no cut of a part's own stream is what a viewer shows */
+    go.serve_cuts = go.serve_cuts && np == 1;
     cp.max_bytes = r->share;
     side_ctx sc = {p, r->share};
     sgi_trimesh own = sgi_part_own(p);
