@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "grid_twins.h"
+#include "sgi_grid.h"
 #include "surface_distance.h"
 #include "timer.h"
 
@@ -71,16 +72,18 @@ int sgi_reproject(const sgi_target *t, const gim *g, float *xyz)
 }
 
 /* the grid surface's normal at sample (i, j) of x (unnormalised, from
- * the differences across it) and the sample spacing there */
+ * the central differences across it, read past the image's edge by the
+ * spherical boundary rules as closed_loop.c reads them) and the sample
+ * spacing there */
 static double grid_normal(const float *x, int n, int i, int j, double nn[3])
 {
-    int i0 = i > 0 ? i - 1 : i, i1 = i < n - 1 ? i + 1 : i;
-    int j0 = j > 0 ? j - 1 : j, j1 = j < n - 1 ? j + 1 : j;
+    const float *p[4] = {x + sgi_grid_index(n, 1, n, i + 1, j), x + sgi_grid_index(n, 1, n, i - 1, j),
+                         x + sgi_grid_index(n, 1, n, i, j + 1), x + sgi_grid_index(n, 1, n, i, j - 1)};
     double a[3], b[3], s = 0;
     for (int c = 0; c < 3; c++) {
-        a[c] = x[3 * ((size_t)j * n + i1) + c] - x[3 * ((size_t)j * n + i0) + c];
-        b[c] = x[3 * ((size_t)j1 * n + i) + c] - x[3 * ((size_t)j0 * n + i) + c];
-        s += a[c] * a[c] / ((i1 - i0) * (i1 - i0)) + b[c] * b[c] / ((j1 - j0) * (j1 - j0));
+        a[c] = p[0][c] - p[1][c];
+        b[c] = p[2][c] - p[3][c];
+        s += (a[c] * a[c] + b[c] * b[c]) / 4;
     }
     nn[0] = a[1] * b[2] - a[2] * b[1];
     nn[1] = a[2] * b[0] - a[0] * b[2];
@@ -161,16 +164,17 @@ static int code_pass(const sgi_target *tg, const gim *from, double overshoot, in
 }
 
 /* One start's passes after pass 0 (zero): each projects the decode of the
- * closest stream so far (zero or st->out), but the half start's first
- * projects the decode of the first half of zero's stream, and the cuts
- * start's first st->ncuts the cuts st->cut of the stream the pass before
- * coded; a start is gone on from whatever those measure.  st->passes
+ * closest stream so far (zero or st->out), but a start's first st->ncuts
+ * project the cuts st->cut of the stream the pass before coded (the half
+ * start: the first half of zero's; the cuts start: its ladder, along the
+ * surface), and it is gone on from whatever those measure.  st->passes
  * counts those coded, st->kept the one in *out (0: zero stays the
  * closest), st->done says a pass came no closer and the start is over. */
 typedef struct {
     coded out;
     int passes, kept, done;
-    int ncuts; /* the cuts start's: 0 (it codes nothing), or 2 .. SGI_CUTS */
+    int ncuts; /* the whole start's 0, the half start's 1, the cuts start's 0 (it
+                * codes nothing) or 2 .. SGI_CUTS */
     size_t cut[SGI_CUTS];
 } start_state;
 
@@ -180,19 +184,17 @@ static int passes_from(const sgi_target *tg, int n, const sgi_encode_params *cp,
                        const coded *zero, start_state *st, double *psnr, float *img, char *err,
                        size_t errlen)
 {
-    int cuts = s == SGI_START_HALF ? 1 : s == SGI_START_CUTS ? st->ncuts : 0;
     if (s == SGI_START_CUTS)
-        last = cuts ? last + cuts - 1 : 0;
+        last = st->ncuts ? last + st->ncuts - 1 : 0;
     while (!st->done && st->passes < last) {
         int k = ++st->passes;
         const coded *cur = st->kept ? &st->out : zero;
         coded t = {0};
         gim from = {0, NULL};
-        int cutting = k <= cuts;
+        int cutting = k <= st->ncuts;
         double over = SGI_REPROJECT_OVERSHOOT;
         if (cutting) {
-            size_t bytes = s == SGI_START_CUTS ? st->cut[k - 1] : (size_t)(zero->len * SGI_REPROJECT_HALF);
-            if (gim_decode(cur->s, bytes, n, &from) < 0) {
+            if (gim_decode(cur->s, st->cut[k - 1], n, &from) < 0) {
                 snprintf(err, errlen, "out of memory decoding a cut of the stream");
                 return -1;
             }
@@ -309,6 +311,8 @@ int sgi_reproject_passes(const sgi_target *target, int n, const sgi_encode_param
     start_state st[SGI_STARTS];
     memset(st, 0, sizeof st);
     memset(c, 0, sizeof *c);
+    st[SGI_START_HALF].ncuts = 1;
+    st[SGI_START_HALF].cut[0] = (size_t)(*len * SGI_REPROJECT_HALF);
     if (target->cuts)
         st[SGI_START_CUTS].ncuts = cut_sizes(*len, st[SGI_START_CUTS].cut);
     /* the surfaces made ready once for every pass's queries */

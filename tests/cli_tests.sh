@@ -282,7 +282,7 @@ fi
 # stream's 1/8, 1/4 and 1/2 cuts (of 1200 bytes or more) along the surface,
 # so a viewer's prefix of the stream is a good stream of its size too.  On
 # the bunny at 257 x 257 and 6000 bytes (parametrized simplified to 12,000
-# faces, for time) it is kept, and its 1500-byte cut measures 61.85 dB
+# faces, for time) it is kept, and its 1500-byte cut measures 61.86 dB
 # against 60.90 for the stream made without it (--cuts off), the whole
 # streams 78.92 and 78.86 (50,000 samples each way).
 if chooses; then
