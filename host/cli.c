@@ -8,6 +8,9 @@
 #include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include "sgi_decoder.h"
 
@@ -257,6 +260,18 @@ int cli_commit_outputs(char *err, size_t errlen)
         if (outputs[i].waiting && outputs[i].tmp[0] && commit(&outputs[i], err, errlen) < 0)
             rc = -1;
     return rc;
+}
+
+void cli_keep_heap(void)
+{
+#ifdef __GLIBC__
+    /* buffers up to glibc's largest mmap threshold (32 MB on 64 bits:
+     * the 513 x 513 image's doubles, a decode's grid) from the heap, and
+     * the heap trimmed only past 1 GB free; both set, so that glibc's own
+     * sliding threshold does not undo them */
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
 }
 
 int cli_write_file(const char *path, const uint8_t *data, size_t len, char *err, size_t errlen)

@@ -39,6 +39,13 @@ int cli_close_written(FILE *f, int ok, const char *path, char *err, size_t errle
 void cli_defer_outputs(void);
 int cli_commit_outputs(char *err, size_t errlen);
 
+/* Keep freed memory in the heap rather than giving it back to the kernel
+ * (glibc; elsewhere nothing): a tool that allocates and frees image-sized
+ * buffers hundreds of times then pays their page faults once, not each
+ * time (sgi-encode on bunny00 at 3 KB: 9.8 -> 8.7 s, 1.0 -> 0.2 s of
+ * system time, 8 MB more peak memory). */
+void cli_keep_heap(void);
+
 /* 0 when `path` can be written (its directory exists and is writable, it
  * is not a directory), before any work; -1 with a message in err. */
 int cli_check_output(const char *path, char *err, size_t errlen);

@@ -609,6 +609,7 @@ static int from_image(const options *o, const gim *g, uint8_t **s, size_t *len, 
 int main(int argc, char **argv)
 {
     options o;
+    cli_keep_heap();
     int rc = parse_args(argc, argv, &o);
     if (rc != CLI_OK)
         return rc < 0 ? CLI_OK : rc;
