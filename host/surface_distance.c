@@ -555,19 +555,22 @@ static int one_way(const sgi_trimesh *a, tri_grid *gb, long samples, unsigned se
         hit q;
         double d = nearest(gb, pts + 3 * order[i], &q);
         sum += d * d;
-        double na[3], nb[3], c;
-        face_normal(a, face[order[i]], na);
-        face_normal(gb->m, q.face, nb);
-        c = na[0] * nb[0] + na[1] * nb[1] + na[2] * nb[2];
-        c = c > 1 ? 1 : c < -1 ? -1 : c;
-        nsum += acos(c) * acos(c);
+        if (nrms) {
+            double na[3], nb[3], c;
+            face_normal(a, face[order[i]], na);
+            face_normal(gb->m, q.face, nb);
+            c = na[0] * nb[0] + na[1] * nb[1] + na[2] * nb[2];
+            c = c > 1 ? 1 : c < -1 ? -1 : c;
+            nsum += acos(c) * acos(c);
+        }
         if (d > m)
             m = d;
     }
     free(cdf), free(pts), free(order), free(face), free(cell);
     *rms = sqrt(sum / (double)samples);
     *mx = m;
-    *nrms = sqrt(nsum / (double)samples) * 57.29577951308232; /* degrees */
+    if (nrms)
+        *nrms = sqrt(nsum / (double)samples) * 57.29577951308232; /* degrees */
     return 0;
 }
 
@@ -650,16 +653,20 @@ void sgi_surface_closest(const sgi_surface *s, const double *pts, long n, double
     closest_in(ready_grid(s), pts, n, q);
 }
 
-/* both ways between A (its grid ga, bounding-box diagonal diag) and b */
+/* both ways between A (its grid ga, bounding-box diagonal diag) and b;
+ * the normals' figures only if asked (they cost an encoder's measure a
+ * tenth of its time, and its choices read the distance alone) */
 static int distance_both(tri_grid *ga, double diag, const sgi_trimesh *b, long samples,
-                         unsigned seed, sgi_surface_error *out)
+                         unsigned seed, int normals, sgi_surface_error *out)
 {
     tri_grid gb;
     int rc = -1;
     memset(out, 0, sizeof *out);
     if (grid_build(&gb, b) == 0 &&
-        one_way(ga->m, &gb, samples, seed, &out->rms_ab, &out->max_ab, &out->normal_ab) == 0 &&
-        one_way(b, ga, samples, seed + 1, &out->rms_ba, &out->max_ba, &out->normal_ba) == 0)
+        one_way(ga->m, &gb, samples, seed, &out->rms_ab, &out->max_ab,
+                normals ? &out->normal_ab : NULL) == 0 &&
+        one_way(b, ga, samples, seed + 1, &out->rms_ba, &out->max_ba,
+                normals ? &out->normal_ba : NULL) == 0)
         rc = 0;
     grid_free(&gb);
     out->diagonal = diag;
@@ -674,14 +681,14 @@ static int distance_both(tri_grid *ga, double diag, const sgi_trimesh *b, long s
 int sgi_surface_distance_from(const sgi_surface *a, const sgi_trimesh *b, long samples,
                               unsigned seed, sgi_surface_error *out)
 {
-    return distance_both(ready_grid(a), a->diagonal, b, samples, seed, out);
+    return distance_both(ready_grid(a), a->diagonal, b, samples, seed, 0, out);
 }
 
 int sgi_surface_distance(const sgi_trimesh *a, const sgi_trimesh *b, long samples,
                          unsigned seed, sgi_surface_error *out)
 {
     tri_grid ga;
-    int rc = grid_build(&ga, a) == 0 ? distance_both(&ga, diagonal_of(a), b, samples, seed, out) : -1;
+    int rc = grid_build(&ga, a) == 0 ? distance_both(&ga, diagonal_of(a), b, samples, seed, 1, out) : -1;
     if (rc < 0)
         memset(out, 0, sizeof *out), out->diagonal = diagonal_of(a);
     grid_free(&ga);

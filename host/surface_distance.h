@@ -47,7 +47,8 @@ void sgi_surface_free(sgi_surface *s);
 /* sgi_closest_points on a ready surface (q may be pts) */
 void sgi_surface_closest(const sgi_surface *s, const double *pts, long n, double *q);
 
-/* sgi_surface_distance from a ready surface A (the same figures) */
+/* sgi_surface_distance from a ready surface A: the same distances, and
+ * no normals' figures (normal_ab, normal_ba and normal 0) */
 int sgi_surface_distance_from(const sgi_surface *a, const sgi_trimesh *b, long samples,
                               unsigned seed, sgi_surface_error *out);
 

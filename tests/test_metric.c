@@ -186,6 +186,31 @@ static void ripples_show_in_the_normals(void **state)
     assert_true(fabs(e.normal - (180 - alpha)) < 1e-6);
 }
 
+
+/* A surface made ready once measures what the plain call measures, bit for
+ * bit (the encoder's passes choose by it), and leaves the normals' figures
+ * out (0), which the encoder never reads. */
+static void ready_surface_measures_the_same(void **state)
+{
+    (void)state;
+    gim a = sphere(65, 1), b = sphere(33, 1.02);
+    for (long i = 0; i < 3L * 33 * 33; i += 3)
+        b.xyz[i] = (float)(b.xyz[i] * 1.1); /* an ellipsoid: distances that vary */
+    sgi_trimesh ma = mesh_of(&a), mb = mesh_of(&b);
+    sgi_surface_error plain, ready;
+    sgi_surface *s = sgi_surface_new(&ma);
+    assert_non_null(s);
+    assert_int_equal(sgi_surface_distance(&ma, &mb, 30000, 3, &plain), 0);
+    assert_int_equal(sgi_surface_distance_from(s, &mb, 30000, 3, &ready), 0);
+    assert_true(plain.rms > 0.005 && plain.normal > 0.1);
+    assert_true(ready.rms_ab == plain.rms_ab && ready.rms_ba == plain.rms_ba);
+    assert_true(ready.max_ab == plain.max_ab && ready.max_ba == plain.max_ba);
+    assert_true(ready.psnr == plain.psnr && ready.diagonal == plain.diagonal);
+    assert_true(ready.normal == 0 && ready.normal_ab == 0 && ready.normal_ba == 0);
+    sgi_surface_free(s);
+    sgi_trimesh_free(&ma), sgi_trimesh_free(&mb);
+    gim_free(&a), gim_free(&b);
+}
 /* A unit square against one twice as long: A's points all lie on B, B's
  * points past x = 1 are x - 1 from A's edge.  So one way is zero and the
  * other sqrt(1/6) (RMS) and 1 (maximum): the symmetric figures are the
@@ -360,6 +385,7 @@ int main(void)
         cmocka_unit_test(one_sided_distances),
         cmocka_unit_test(tilted_plane_measures_its_angle),
         cmocka_unit_test(ripples_show_in_the_normals),
+        cmocka_unit_test(ready_surface_measures_the_same),
         cmocka_unit_test(distance_that_varies),
         cmocka_unit_test(image_error_each_axis),
         cmocka_unit_test(far_apart_spheres),
