@@ -11,6 +11,7 @@ void sgi_gim_defaults(sgi_gim_options *o)
     o->size = 513;
     o->param_faces = SGI_PARAM_FACES;
     o->serve_cuts = 1;
+    o->drop_margin = SGI_DROP_MARGIN;
     sgi_octa_defaults(&o->octa);
     sgi_param_defaults(&o->param);
 }

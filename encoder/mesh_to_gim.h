@@ -18,6 +18,14 @@
  * dB for 69.95 (BENCHMARKS.md, "Encoder speed and scale"); a 513 x 513
  * image holds no more.  Every mesh of the bench has fewer. */
 #define SGI_PARAM_FACES 100000
+/* A parametrization whose first coding measures more than this (dB)
+ * under the closest one's codes no reprojection pass, and the closest
+ * takes both cores (host/mesh_encode.c).  The passes can turn the order round:
+ * on 12 meshes at 1.5 / 3 / 12 KB and the 1.2M-face bunny at 3 KB, a
+ * first coding ahead by up to 1.15 dB ended up to 1.0 dB behind (the
+ * largest swing 1.51 dB: the 1.2M bunny, 1.15 ahead, 0.36 behind), so
+ * the margin stands a third above that (BENCHMARKS.md). */
+#define SGI_DROP_MARGIN 2.0
 
 typedef struct {
     int size;              /* samples per side, 2^k+1 from 65 to 1025 (default 513) */
@@ -27,6 +35,9 @@ typedef struct {
     int serve_cuts;        /* 1 (default): the reprojection passes serve the
                             * stream's cuts too (host/reproject.h); 0: its
                             * whole length alone */
+    double drop_margin;    /* SGI_DROP_MARGIN by default: a
+                            * parametrization coded this many dB under the
+                            * closest one codes no reprojection pass */
 } sgi_gim_options;
 
 typedef struct {

@@ -31,7 +31,57 @@ typedef struct {
     size_t len;
     int count, kept;           /* candidates tried, best of them */
     sgi_candidate c[SGI_ORIENT_MAX];
+    struct decider *decider;   /* the parallel jobs' choice after their first coding, or NULL */
+    int index, posted;         /* this job's place in it; its figure given */
 } job;
+
+/* The parallel parametrizations, each coded once and measured, wait for
+ * one another: a job whose figure trails the closest by more than
+ * drop_margin codes no pass, and one left alone takes both cores for
+ * its passes.  A job that fails before its figure gives -INFINITY at its
+ * end; `off` (a job without a thread of its own, which runs only after
+ * the others) lets every job go on. */
+typedef struct decider {
+    pthread_mutex_t mu;
+    pthread_cond_t cv;
+    int count, posted, off;
+    double margin; /* sgi_gim_options' drop_margin */
+    double psnr[SGI_MAX_PARAMS];
+} decider;
+
+static void post(decider *d, job *j, double psnr)
+{
+    pthread_mutex_lock(&d->mu);
+    d->psnr[j->index] = psnr;
+    d->posted++;
+    j->posted = 1;
+    pthread_cond_broadcast(&d->cv);
+    pthread_mutex_unlock(&d->mu);
+}
+
+/* sgi_target's go_on: 0 (no pass) for a job far behind, else 1, or 2 when
+ * every other job is far behind or failed */
+static int go_on(void *ctx, double psnr)
+{
+    job *j = ctx;
+    decider *d = j->decider;
+    post(d, j, psnr);
+    pthread_mutex_lock(&d->mu);
+    while (d->posted < d->count && !d->off)
+        pthread_cond_wait(&d->cv, &d->mu);
+    int threads = 1;
+    if (!d->off) {
+        double best = -INFINITY;
+        for (int i = 0; i < d->count; i++)
+            best = fmax(best, d->psnr[i]);
+        int near = 0;
+        for (int i = 0; i < d->count; i++)
+            near += d->psnr[i] >= best - d->margin;
+        threads = psnr < best - d->margin ? 0 : near == 1 ? 2 : 1;
+    }
+    pthread_mutex_unlock(&d->mu);
+    return threads;
+}
 
 /* the job's parametrization settings, as a candidate reports them */
 static sgi_param_options settings(const job *j)
@@ -71,7 +121,9 @@ static int code_rotation(job *j, sgi_remesher *r, const sgi_gim_stats *front, in
                         .hole = j->side ? j->hole : NULL,
                         .surface_ready = j->ready,
                         .own_ready = j->own_ready,
-                        .cuts = j->go.serve_cuts};
+                        .cuts = j->go.serve_cuts,
+                        .go_on = j->decider ? go_on : NULL,
+                        .go_on_ctx = j};
         if (sgi_reproject_passes(&t, n, &cp, j->passes, j->threads, &c->rp, &c->code, stream,
                                  len, c->err, sizeof c->err) < 0)
             return -1;
@@ -122,6 +174,8 @@ static void *run(void *arg)
         j->stream = s, j->len = len, j->kept = i;
     }
     sgi_remesher_free(&r);
+    if (j->decider && !j->posted)
+        post(j->decider, j, -INFINITY);
     return NULL;
 }
 
@@ -237,10 +291,24 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
                   nb > 1 || limb != NULL, i == 0, nb > 1 ? 1 : 2);
     for (int i = 0; i <= nb; i++) /* the limb job's too */
         jobs[i].ready = whole, jobs[i].own_ready = own;
+    /* one coding each, then only those near the closest go on (one turn
+     * of the sphere each: with more, a job's later turns could still win) */
+    decider d = {.count = nb, .margin = go->drop_margin};
+    pthread_mutex_init(&d.mu, NULL);
+    pthread_cond_init(&d.cv, NULL);
+    for (int i = 0; nb > 1 && rotations == 1 && passes > 0 && i < nb; i++)
+        jobs[i].decider = &d, jobs[i].index = i;
     /* the first parametrization in this thread, the others beside it (in
      * turn if a thread cannot be had) */
     for (int i = 1; i < nb; i++)
         started[i] = pthread_create(&th[i], NULL, run, &jobs[i]) == 0;
+    for (int i = 1; i < nb; i++)
+        if (!started[i]) {
+            pthread_mutex_lock(&d.mu);
+            d.off = 1;
+            pthread_cond_broadcast(&d.cv);
+            pthread_mutex_unlock(&d.mu);
+        }
     run(&jobs[0]);
     for (int i = 1; i < nb; i++) {
         if (started[i])
@@ -248,6 +316,8 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
         else
             run(&jobs[i]);
     }
+    pthread_mutex_destroy(&d.mu);
+    pthread_cond_destroy(&d.cv);
     /* a shape the sphere fits badly: the limb parametrization too */
     out->fit = best_fit(jobs, nb);
     if (limb && nb < SGI_MAX_PARAMS && out->fit > 0 && out->fit < SGI_LIMBED_EFFICIENCY) {

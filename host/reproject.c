@@ -328,6 +328,12 @@ int sgi_reproject_passes(const sgi_target *target, int n, const sgi_encode_param
         snprintf(err, errlen, "out of memory measuring the decoded stream");
         goto done;
     }
+    c->pass_psnr[SGI_START_WHOLE][0] = zero.psnr;
+    if (tg->go_on && (threads = tg->go_on(tg->go_on_ctx, zero.psnr)) == 0) {
+        c->dropped = 1;
+        rc = 0;
+        goto done;
+    }
     /* the passes code with the normal weight the first coding's search
      * chose, open and closed loop (against the full search, from bunny00,
      * camel, armadillo and man at 1.5 / 3 / 12 KB: the same figure in 10 of

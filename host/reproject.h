@@ -71,6 +71,7 @@ typedef struct {
     double pass_psnr[SGI_STARTS][SGI_MAX_START_PASSES + 1]; /* each pass's stream against the
                                                          surface; [s][0]: the image as given */
     double seconds;        /* measuring and the passes */
+    int dropped;           /* 1: the target's go_on wanted no pass (the image as given kept) */
 } sgi_reprojection;
 
 /* the kept stream against the surface (dB); 0 if not measured */
@@ -92,6 +93,11 @@ typedef struct {
      * for each query (sgi_reproject_passes makes them once for its passes) */
     const sgi_surface *surface_ready, *own_ready;
     int cuts; /* 1: a third start serves the stream's cuts (above), 0: none */
+    /* asked once the image as given is measured (psnr), or NULL: the
+     * threads the passes may use from then on (sgi_reproject_passes'
+     * `threads`), or 0 to code none (r->dropped) */
+    int (*go_on)(void *ctx, double psnr);
+    void *go_on_ctx;
 } sgi_target;
 
 /* Each sample of decoded image g (as world coordinates) moved to its

@@ -10,7 +10,7 @@ trap 'rm -rf "$T"' EXIT
 # Under the sanitizers (SANITIZED=1, make sanitize) two encodes that check
 # what the encoder chooses, whose code the other mesh encodes run as well,
 # are left to the default tree: they cost a minute there.
-PLANNED=$([ -n "${SANITIZED:-}" ] && echo 228 || echo 240)
+PLANNED=$([ -n "${SANITIZED:-}" ] && echo 228 || echo 246)
 chooses() { [ -z "${SANITIZED:-}" ]; }
 pass=0
 fail=0
@@ -303,6 +303,24 @@ if chooses; then
     w0=$(bunny_cut "$T/bcoff.sgi" 6000) w1=$(bunny_cut "$T/bcon.sgi" 6000)
     if awk -v a="$w0" -v b="$w1" 'BEGIN {exit !(b > a - 0.3)}'; then pass=$((pass + 1)); else
         fail=$((fail + 1)); echo "FAIL: the whole stream with the cuts start at $w1 dB, without $w0"; fi
+fi
+# the parallel parametrizations' early choice: with --drop-margin 0 the one
+# whose first coding measures lower codes no pass, and the other, left
+# alone with both cores, codes the stream it codes when it is the only one
+# asked for (its --barrier, --density and --normals, as -v names them)
+if chooses; then
+    expect 0 "encode, the farther parametrization dropped" "$BIN/sgi-encode" "$MESHES/bunny00.off" \
+        -o "$T/drop.sgi" --size 257 --bytes 3000 --param-faces 12000 --drop-margin 0
+    says "(no pass: too far under the closest first coding)" "the farther parametrization codes no pass"
+    kept=$(sed -n 's/.*; kept \(--barrier [^,]*\), rotation 1$/\1/p' "$T/err")
+    # shellcheck disable=SC2086 # the kept options, word by word
+    expect 0 "encode with the kept parametrization alone" "$BIN/sgi-encode" "$MESHES/bunny00.off" \
+        -o "$T/alone.sgi" --size 257 --bytes 3000 --param-faces 12000 $kept
+    if [ -n "$kept" ] && cmp -s "$T/drop.sgi" "$T/alone.sgi"; then pass=$((pass + 1)); else
+        fail=$((fail + 1)); echo "FAIL: the stream left alone ($kept) is not its stream alone"; fi
+    expect 0 "encode, every parametrization going on" "$BIN/sgi-encode" "$MESHES/bunny00.off" \
+        -o "$T/nodrop.sgi" --size 257 --bytes 3000 --param-faces 12000 --drop-margin 1000
+    lacks "no pass:" "--drop-margin 1000 drops none"
 fi
 expect 2 "too many passes" "$BIN/sgi-encode" "$MESHES/cow.off" -o "$T/cow1.sgi" --reproject 5
 says "reproject takes 0 to 4 passes" "pass count range named"

@@ -78,6 +78,10 @@ static void usage(FILE *f)
             "                      (those of 1200 bytes or more) in turn, along the\n"
             "                      surface, its stream kept within 0.1 dB of the closest\n"
             "                      (default on; off: the file's own size alone)\n"
+            "  --drop-margin D     of the parametrizations coded in parallel, one whose\n"
+            "                      first coding measures more than D dB under the closest\n"
+            "                      codes no reprojection pass, and the closest takes both\n"
+            "                      cores (default 2; a large D: every one goes on)\n"
             "  --param-faces F     parametrize and remesh a mesh of more than F faces\n"
             "                      simplified to F (quadric edge collapses), then move the\n"
             "                      samples onto the whole mesh in the reprojection passes\n"
@@ -195,6 +199,8 @@ static void print_passes(const sgi_reprojection *r)
         for (int k = s ? 1 : 0; k <= r->passes[s]; k++)
             fprintf(stderr, "%s%.2f", k ? " -> " : " ", r->pass_psnr[s][k]);
     }
+    if (r->dropped)
+        fprintf(stderr, " (no pass: too far under the closest first coding)");
     if (r->passes[SGI_START_WHOLE])
         fprintf(stderr, " (pass %d%s%s kept)", r->passes_kept,
                 r->start_kept ? " from the " : "", r->start_kept ? start_names[r->start_kept] : "");
@@ -508,6 +514,10 @@ static int parse_args(int argc, char **argv, options *o)
             if ((c = choice(a, argv[++i], "on", "off")) < 0)
                 return CLI_USAGE;
             o->gim.serve_cuts = !c;
+        } else if (!strcmp(a, "--drop-margin") && v) {
+            if (number(a, argv[++i], 0, 1e9, &x) < 0)
+                return CLI_USAGE;
+            o->gim.drop_margin = x;
         } else if (!strcmp(a, "--rd-threshold") && v) {
             if ((c = choice(a, argv[++i], "on", "off")) < 0)
                 return CLI_USAGE;
