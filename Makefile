@@ -246,7 +246,8 @@ fuzz-replay: $(FUZZ_BIN) $(FUZZ_FW_BIN)
 	$(FUZZ_FW_BIN) -max_total_time=15 -max_len=8192 -timeout=10 $(BUILD)/fuzz/corpus_fw tests/fuzz/corpus_fw
 
 # The decoder in a web browser: its C source, unmodified, built for
-# WebAssembly with clang alone (it calls no C library function), beside
+# WebAssembly with clang alone (it calls no C library function; with
+# SIMD128, for which its lifting has a path as for AVX2 on the host), beside
 # web/sgi_web.c (its structs' layout for JavaScript) and the ES module that
 # calls it on memory it lends (web/sgi.mjs).
 WEB := $(BUILD)/web
@@ -255,7 +256,7 @@ WASM_EXPORTS := sgi_decoder_init sgi_decoder_feed sgi_decoder_feed_part sgi_deco
                 sgi_web_layout sgi_web_positions sgi_web_triangles sgi_web_normals __heap_base
 $(WEB)/sgi.wasm: $(DEC_SRC) web/sgi_web.c $(wildcard include/*.h include/*.inc decoder/*.h decoder/shared/*.h) | need-web
 	@mkdir -p $(@D)
-	$(CLANG) --target=wasm32 -O2 -std=c99 -ffreestanding -nostdlib -mbulk-memory $(WARN) $(INC_DEC) \
+	$(CLANG) --target=wasm32 -O2 -std=c99 -ffreestanding -nostdlib -mbulk-memory -msimd128 $(WARN) $(INC_DEC) \
 	  -Wl,--no-entry $(WASM_EXPORTS:%=-Wl,--export=%) $(DEC_SRC) web/sgi_web.c -o $@
 WEB_FILES := sgi.mjs SGILoader.mjs viewer.html
 $(WEB)/%: web/%

@@ -176,6 +176,66 @@ __attribute__((target("avx2"))) static uint32_t run24_avx2(int32_t *p, const int
 }
 #endif
 
+/* The same steps four values at a time in WebAssembly's SIMD128 (built
+ * with -msimd128: `make web`): the products as two extended multiplies,
+ * their rounded high words picked by one shuffle (no 64-bit shift, which
+ * SIMD128 engines emulate); contiguous runs four values a vector, strided
+ * samples one a vector (three lanes kept).  The same bits as lift() and
+ * scaled_lift() (the browser tests compare the decode with the native
+ * one's checksum). */
+#ifdef __wasm_simd128__
+#include <wasm_simd128.h>
+
+static inline v128_t step4(v128_t x, v128_t a, v128_t b, int32_t scale, int32_t c)
+{
+    const v128_t half = wasm_i64x2_splat(0x80000000ll);
+    v128_t s4 = wasm_i32x4_shl(wasm_i32x4_add(a, b), 2), lo, hi, r;
+    if (scale) {
+        v128_t x4 = wasm_i32x4_shl(x, 2), vs = wasm_i32x4_splat(scale), vn = wasm_i32x4_splat(-c);
+        lo = wasm_i64x2_add(wasm_i64x2_extmul_low_i32x4(x4, vs), wasm_i64x2_extmul_low_i32x4(s4, vn));
+        hi = wasm_i64x2_add(wasm_i64x2_extmul_high_i32x4(x4, vs), wasm_i64x2_extmul_high_i32x4(s4, vn));
+        r = wasm_i32x4_shuffle(wasm_i64x2_add(lo, half), wasm_i64x2_add(hi, half), 1, 3, 5, 7);
+    } else {
+        v128_t vc = wasm_i32x4_splat(c);
+        lo = wasm_i64x2_add(wasm_i64x2_extmul_low_i32x4(s4, vc), half);
+        hi = wasm_i64x2_add(wasm_i64x2_extmul_high_i32x4(s4, vc), half);
+        r = wasm_i32x4_sub(x, wasm_i32x4_shuffle(lo, hi, 1, 3, 5, 7));
+    }
+    return wasm_i32x4_min(wasm_i32x4_max(r, wasm_i32x4_splat(SGI_SAMPLE_MIN)),
+                          wasm_i32x4_splat(SGI_SAMPLE_MAX));
+}
+
+/* n contiguous values; returns how many it did (a multiple of 4) */
+static uint32_t run_simd128(int32_t *p, const int32_t *a, const int32_t *b, uint32_t n,
+                            int32_t scale, int32_t c)
+{
+    uint32_t j = 0;
+    for (; j + 4 <= n; j += 4)
+        wasm_v128_store(p + j, step4(wasm_v128_load(p + j), wasm_v128_load(a + j),
+                                     wasm_v128_load(b + j), scale, c));
+    return j;
+}
+
+/* n samples `pitch` values apart (6 or more), one a vector: each reads one
+ * value past its sample (and stores it back unchanged), so the caller
+ * leaves the line's last sample out */
+static void strided_simd128(int32_t *p, const int32_t *a, const int32_t *b, int32_t pitch,
+                            uint32_t n, int32_t scale, int32_t c)
+{
+    /* the next sample loaded before this one is stored: a load that
+     * overlaps the store before it waits for it */
+    const v128_t keep = wasm_i32x4_make(-1, -1, -1, 0);
+    v128_t x = wasm_v128_load(p), va = wasm_v128_load(a), vb = wasm_v128_load(b);
+    for (uint32_t i = 0; i < n; i++, p += pitch, a += pitch, b += pitch) {
+        v128_t xn = x, an = va, bn = vb;
+        if (i + 1 < n)
+            xn = wasm_v128_load(p + pitch), an = wasm_v128_load(a + pitch), bn = wasm_v128_load(b + pitch);
+        wasm_v128_store(p, wasm_v128_bitselect(step4(x, va, vb, scale, c), x, keep));
+        x = xn, va = an, vb = bn;
+    }
+}
+#endif
+
 /* One lifting step on n samples (xyz triples): p_i from a_i and b_i, each
  * walking by its own stride in ints (negative for a mirrored partner line),
  * none of them written by the others; scale != 0 folds in the band
@@ -196,6 +256,16 @@ static void samples_step(int32_t *p, const int32_t *a, const int32_t *b, int32_t
     }
     if (ps >= 6 && as == ps && bs == ps && n > 1 && vec) { /* one sample a group */
         strided_avx2(p, a, b, ps, n - 1, scale, c);
+        p += (n - 1) * ps, a += (n - 1) * ps, b += (n - 1) * ps, n = 1;
+    }
+#elif defined(__wasm_simd128__)
+    if (ps == 3 && as == 3 && bs == 3) { /* contiguous: 3 n values */
+        for (uint32_t j = run_simd128(p, a, b, 3 * n, scale, c); j < 3 * n; j++)
+            p[j] = scale ? scaled_lift(p[j], scale, a[j], b[j], c) : lift(p[j], a[j], b[j], c);
+        return;
+    }
+    if (ps >= 6 && as == ps && bs == ps && n > 1) { /* one sample a vector */
+        strided_simd128(p, a, b, ps, n - 1, scale, c);
         p += (n - 1) * ps, a += (n - 1) * ps, b += (n - 1) * ps, n = 1;
     }
 #endif

@@ -1,6 +1,8 @@
 // sgi.mjs - the sgi decoder in a web page or in Node: the C decoder of
 // decoder/, unmodified, built for WebAssembly (`make web`), called on
 // memory this module owns and lends it, as a device's firmware does.
+// The .wasm uses WebAssembly SIMD (Chrome 91, Firefox 89, Safari 16.4,
+// Node 16.4 and later).
 //
 //   import { loadDecoder } from './sgi.mjs';
 //   const sgi = await loadDecoder(new URL('./sgi.wasm', import.meta.url));
