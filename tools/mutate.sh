@@ -37,6 +37,9 @@ copy() {
     mkdir -p "$1"
     git ls-files -co --exclude-standard -z | grep -zv '^meshes/' | tar --null -T - -cf - | tar -xf - -C "$1"
     ln -s "$(pwd)/meshes" "$1/meshes"
+    # the browser tests' npm packages (installed by make, not tracked)
+    [ -d tests/web/node_modules ] && ln -s "$(pwd)/tests/web/node_modules" "$1/tests/web/node_modules"
+    return 0
 }
 build() { # in a scratch copy
     make -s all $(for t in $TESTS; do echo build/bin/tests/$t; done) >build.log 2>&1
@@ -61,6 +64,7 @@ suite() { # SUITE: 0 if it passes
     usb-qemu) USB_MODE=qemu timeout $((TMO * 2)) sh tests/usb_tests.sh build/bin ;;
     qemu) timeout $((TMO * 3 / 2)) sh tests/qemu_tests.sh build/bin ;;
     arm) timeout "$TMO" sh tests/check_arm.sh ;;
+    web) make -s web web-three >/dev/null 2>&1 && timeout "$TMO" sh tests/web_tests.sh build/web build/bin ;;
     asan:unit:*) asan_build && ASAN_OPTIONS=verify_asan_link_order=0 timeout "$TMO" "build/asan/bin/tests/${1#asan:unit:}" ;;
     asan:usb) asan_build && ASAN_OPTIONS=verify_asan_link_order=0 timeout "$TMO" sh tests/usb_tests.sh build/asan/bin ;;
     asan:robust) asan_build && SANITIZED=1 ASAN_OPTIONS=verify_asan_link_order=0 BIN=build/asan/bin timeout "$TMO" sh tests/robust_tests.sh ;;

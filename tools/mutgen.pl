@@ -24,7 +24,7 @@ use warnings;
 # part => [files (globs), suites]
 my @PARTS = (
     [decoder  => 'decoder/*.c decoder/*.h decoder/shared/*.c decoder/shared/*.h',
-                 'unit:test_rc unit:test_wavelet unit:test_decoder unit:test_parts pinned unit:test_codec'],
+                 'unit:test_rc unit:test_wavelet unit:test_decoder unit:test_parts pinned unit:test_codec web'],
     [encoder  => 'encoder/*.c encoder/param/*.c encoder/remesh/*.c encoder/mesh/*.cc',
                  'unit:test_mesh_input unit:test_mesh unit:test_parts unit:test_wavelet robust unit:test_codec unit:test_param cli'],
     [host     => 'host/*.c',
