@@ -20,11 +20,11 @@
 #define SGI_PARAM_FACES 100000
 /* A parametrization whose first coding measures more than this (dB)
  * under the closest one's codes no reprojection pass, and the closest
- * takes both cores (host/mesh_encode.c).  The passes can turn the order round:
- * on 12 meshes at 1.5 / 3 / 12 KB and the 1.2M-face bunny at 3 KB, a
- * first coding ahead by up to 1.15 dB ended up to 1.0 dB behind (the
- * largest swing 1.51 dB: the 1.2M bunny, 1.15 ahead, 0.36 behind), so
- * the margin stands a third above that (BENCHMARKS.md). */
+ * takes both cores (host/mesh_encode.c).  The passes can turn the order
+ * round: on 12 meshes at 1.5 / 3 / 12 KB and the 1.2M-face bunny at 3 KB,
+ * the one behind at first was kept in 4 of 37 cases, at most 1.59 dB
+ * behind (diplodocus at 12 KB, 0.37 ahead at the end: a swing of 1.96 dB,
+ * the largest), so the margin stands just past that (BENCHMARKS.md). */
 #define SGI_DROP_MARGIN 2.0
 
 typedef struct {
