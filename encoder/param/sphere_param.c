@@ -77,7 +77,13 @@ static double face_surface(const embed *e, int ia, int ib, int ic, sgi_tri_surfa
 static double face_energy(const embed *e, const double *a, const double *b, const double *c,
                           double w, const sgi_tri_surface *S)
 {
-    return positive(a, b, c) ? w * sgi_tri_energy_of(&e->barrier, a, b, c, S) : INFINITY;
+    /* positive()'s test, its cross product also the chord area's */
+    double n[3];
+    sg_tri_normal(a, b, c, n);
+    double o = sg_dot(n, a), l = sg_dot(n, n);
+    if (!(o > 0 && o * o > 1e-24 * l))
+        return INFINITY;
+    return w * sgi_tri_energy_chord(&e->barrier, a, b, c, S, 0.5 * sqrt(l));
 }
 
 /* v's ring, or 0 if it has fewer than three vertices */

@@ -127,7 +127,12 @@ static double split(const sgi_barrier *B, const double *a, const double *b, cons
 }
 
 static double tri(const sgi_barrier *B, const double *a, const double *b, const double *c,
-                  const sgi_tri_surface *S, int depth)
+                  const sgi_tri_surface *S, int depth);
+
+/* tri() given the chord triangle's area when the caller has it (its
+ * orientation test made the same cross product), else chord < 0 */
+static double tri_chord(const sgi_barrier *B, const double *a, const double *b, const double *c,
+                        const sgi_tri_surface *S, int depth, double known)
 {
     const double *P[3] = {a, b, c};
     double l[3] = {dist2(b, c), dist2(c, a), dist2(a, b)}; /* opposite each corner */
@@ -152,17 +157,23 @@ static double tri(const sgi_barrier *B, const double *a, const double *b, const 
     /* fat and small: the chord triangle is the spherical one when the
      * longest arc's sagitta l^2 / 8 is small against the height 2 A / l,
      * i.e. l^6 < (16 F A)^2 */
-    double chord = sg_tri_area(a, b, c), fa = 16 * FLAT_SAGITTA * chord;
+    double chord = known >= 0 ? known : sg_tri_area(a, b, c), fa = 16 * FLAT_SAGITTA * chord;
     if (l[k] * l[k] * l[k] < fa * fa)
         return piece(B, a, b, c, S, chord, l);
     sgi_tri_surface r = turned(S, k);
     return split(B, P[k], P[(k + 1) % 3], P[(k + 2) % 3], &r);
 }
 
-double sgi_tri_energy_of(const sgi_barrier *B, const double *a, const double *b, const double *c,
-                         const sgi_tri_surface *S)
+static double tri(const sgi_barrier *B, const double *a, const double *b, const double *c,
+                  const sgi_tri_surface *S, int depth)
 {
-    return tri(B, a, b, c, S, MAX_DEPTH);
+    return tri_chord(B, a, b, c, S, depth, -1);
+}
+
+double sgi_tri_energy_chord(const sgi_barrier *B, const double *a, const double *b, const double *c,
+                            const sgi_tri_surface *S, double chord)
+{
+    return tri_chord(B, a, b, c, S, MAX_DEPTH, chord);
 }
 
 double sgi_tri_stretch(const double *a, const double *b, const double *c, const double *qa,

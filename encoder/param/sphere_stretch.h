@@ -70,9 +70,11 @@ typedef struct {
 void sgi_tri_surface_of(const double *qa, const double *qb, const double *qc, const double *na,
                         const double *nb, const double *nc, sgi_tri_surface *S);
 
-/* sgi_tri_energy against a precomputed surface side */
-double sgi_tri_energy_of(const sgi_barrier *B, const double *a, const double *b, const double *c,
-                         const sgi_tri_surface *S);
+/* sgi_tri_energy against a precomputed surface side, given the chord
+ * triangle's area sg_tri_area(a, b, c) (a caller that tested the face's
+ * orientation has its cross product) */
+double sgi_tri_energy_chord(const sgi_barrier *B, const double *a, const double *b, const double *c,
+                            const sgi_tri_surface *S, double chord);
 
 /* The same measured on a k x k subdivision of the chord triangle, each
  * piece by sgi_tri_stretch: a slower reference that converges to the
