@@ -132,9 +132,8 @@ static int code_rotation(job *j, sgi_remesher *r, const sgi_gim_stats *front, in
     return 0;
 }
 
-static void *run(void *arg)
+static void run_job(job *j)
 {
-    job *j = arg;
     int n = j->go.size;
     sgi_gim_stats front;
     sgi_remesher r;
@@ -151,11 +150,11 @@ static void *run(void *arg)
     j->count = 1;
     if (!j->xyz || !j->trial || !j->sphere || (j->side && (!j->face || !j->face_trial || !j->hole))) {
         snprintf(j->c[0].err, sizeof j->c[0].err, "out of memory");
-        return NULL;
+        return;
     }
     if (sgi_mesh_to_remesher(j->pm, &j->go, j->rotations, j->sphere, &r, &front, j->c[0].err,
                              sizeof j->c[0].err) < 0)
-        return NULL;
+        return;
     j->count = r.rotations;
     for (int i = 0; i < r.rotations; i++) {
         uint8_t *s = NULL;
@@ -174,6 +173,15 @@ static void *run(void *arg)
         j->stream = s, j->len = len, j->kept = i;
     }
     sgi_remesher_free(&r);
+}
+
+/* a job, in its thread or this one: however it ends (a parametrization
+ * that fails returns early), its figure is given, so that no other job
+ * waits for it */
+static void *run(void *arg)
+{
+    job *j = arg;
+    run_job(j);
     if (j->decider && !j->posted)
         post(j->decider, j, -INFINITY);
     return NULL;

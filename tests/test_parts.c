@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <cmocka.h>
 
@@ -21,6 +22,7 @@
 #include "helpers.h"
 #include "hole_mask.h"
 #include "mask_coder.h"
+#include "mesh_encode.h"
 #include "mesh_to_gim.h"
 #include "reproject.h"
 #include "sgi_decoder.h"
@@ -756,6 +758,40 @@ static void mask_applied_at_every_level(void **state)
     }
 }
 
+
+/* The parallel parametrizations wait for each other's first coding: one
+ * that fails before it (here its options are refused) must not hold the
+ * other back, which codes its passes alone (before the fix the encode
+ * waited for ever: the alarm fails it) */
+static void failed_parametrization_holds_none_back(void **state)
+{
+    (void)state;
+    sgi_trimesh m;
+    const double c[3] = {0, 0, 0};
+    sphere(&m, 12, 24, c, 1, 0, 0);
+    sgi_gim_options go;
+    sgi_gim_defaults(&go);
+    go.size = 65;
+    sgi_encode_params cp;
+    sgi_encode_defaults(&cp);
+    cp.max_bytes = 1500;
+    sgi_param_options params[2];
+    sgi_default_params(&go.param, cp.max_bytes, params);
+    params[1].barrier = -1; /* refused at once */
+    sgi_mesh_stream out;
+    char err[256] = "";
+    alarm(60);
+    int rc = sgi_encode_mesh(&m, &go, &cp, params, 2, NULL, 1, 1, NULL, &out, err, sizeof err);
+    alarm(0);
+    assert_int_equal(rc, 0);
+    assert_int_equal(out.count, 2);
+    assert_true(out.cand[0].ok && !out.cand[1].ok);
+    assert_non_null(strstr(out.cand[1].err, "barrier -1"));
+    assert_int_equal(out.kept, 0);
+    assert_true(out.cand[0].rp.passes[SGI_START_WHOLE] > 0 && !out.cand[0].rp.dropped);
+    sgi_mesh_stream_free(&out);
+    sgi_trimesh_free(&m);
+}
 static void two_parts_fed_as_one(void **state)
 {
     (void)state;
@@ -929,6 +965,7 @@ int main(void)
     const struct CMUnitTest streams[] = {
         cmocka_unit_test(plain_part_decodes_as_v3),
         cmocka_unit_test(mask_applied_at_every_level),
+        cmocka_unit_test(failed_parametrization_holds_none_back),
         cmocka_unit_test(two_parts_fed_as_one),
         cmocka_unit_test(cut_anywhere),
         cmocka_unit_test(part_fields_bounds),

@@ -146,7 +146,8 @@ static void on_progress(void *ctx, const char *stage, long done, long total)
             sp->started = 1;
         }
         progress_show(&sp->bar, (uint64_t)done, (uint64_t)total);
-    } else {
+    } else { /* the parametrization is over: the next part's starts its own bar */
+        sp->started = 0;
         fprintf(stderr, "sgi-encode: %s onto %dx%d (%s octahedron)\n", stage, sp->gim->size,
                 sp->gim->size, sp->gim->octa.domain == SGI_DOMAIN_FLAT ? "flat" : "regular");
     }
@@ -318,7 +319,12 @@ static int from_parts(const options *o, const sgi_mesh_part *parts, int np, uint
         holes += parts[i].holes;
     fprintf(stderr, "sgi-encode: %s: %d part%s, %d hole%s (closed for the parametrization, "
             "kept in a mask)\n", o->in, np, np == 1 ? "" : "s", holes, holes == 1 ? "" : "s");
-    sgi_mesh_settings ms = {o->gim, o->code, o->params, o->nparams,
+    /* each part's parametrization shows its progress, as a closed shape's does */
+    sgi_gim_options go = o->gim;
+    stage_progress sp = {.gim = &o->gim};
+    go.param.progress = on_progress;
+    go.param.progress_ctx = &sp;
+    sgi_mesh_settings ms = {go, o->code, o->params, o->nparams,
                             o->use_limb ? &o->limb : NULL, o->rotations, o->passes};
     sgi_part_report *rep = calloc((size_t)np, sizeof *rep);
     if (!rep) {

@@ -412,6 +412,12 @@ int sgi_sphere_parametrize(const sgi_trimesh *m, const sgi_param_options *o, dou
     if (!stats)
         stats = &dummy;
     memset(stats, 0, sizeof *stats);
+    if (!(o->barrier >= 0 && o->barrier < INFINITY && o->density >= 0 && o->density < INFINITY &&
+          o->normals >= 0 && o->normals < INFINITY)) {
+        snprintf(err, errlen, "parametrization options: barrier %g, density %g, normals %g (each "
+                 "finite, 0 or more)", o->barrier, o->density, o->normals);
+        return -1;
+    }
     double t0 = sgi_seconds();
     sgi_pm *pm = sgi_pm_build(m, err, errlen);
     if (!pm)
