@@ -42,12 +42,19 @@ void sgi_param_defaults(sgi_param_options *o)
 
 /* a face is usable while it is positively oriented, relative to its size
  * (the orientation determinant is twice the chord triangle's area) */
-static int positive(const double *a, const double *b, const double *c)
+static int oriented(const double *a, const double *b, const double *c, double *l2)
 {
     double n[3];
     sg_tri_normal(a, b, c, n);
     double o = sg_dot(n, a), l = sg_dot(n, n);
+    *l2 = l; /* (twice the chord triangle's area)^2 */
     return o > 0 && o * o > 1e-24 * l;
+}
+
+static int positive(const double *a, const double *b, const double *c)
+{
+    double l2;
+    return oriented(a, b, c, &l2);
 }
 
 /* a vertex's 1-ring, with the surface side of each face around it
@@ -77,13 +84,9 @@ static double face_surface(const embed *e, int ia, int ib, int ic, sgi_tri_surfa
 static double face_energy(const embed *e, const double *a, const double *b, const double *c,
                           double w, const sgi_tri_surface *S)
 {
-    /* positive()'s test, its cross product also the chord area's */
-    double n[3];
-    sg_tri_normal(a, b, c, n);
-    double o = sg_dot(n, a), l = sg_dot(n, n);
-    if (!(o > 0 && o * o > 1e-24 * l))
-        return INFINITY;
-    return w * sgi_tri_energy_chord(&e->barrier, a, b, c, S, 0.5 * sqrt(l));
+    double l2; /* the orientation test's cross product gives the chord area too */
+    return oriented(a, b, c, &l2) ? w * sgi_tri_energy_chord(&e->barrier, a, b, c, S, 0.5 * sqrt(l2))
+                                  : INFINITY;
 }
 
 /* v's ring, or 0 if it has fewer than three vertices */
