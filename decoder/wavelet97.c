@@ -174,6 +174,9 @@ __attribute__((target("avx2"))) static uint32_t run24_avx2(int32_t *p, const int
     }
     return 4 * runs;
 }
+#define VEC_ON() sgi_simd() /* the processor is asked */
+#define RUN_VEC run_avx2
+#define STRIDED_VEC strided_avx2
 #endif
 
 /* The same steps four values at a time in WebAssembly's SIMD128 (built
@@ -234,6 +237,9 @@ static void strided_simd128(int32_t *p, const int32_t *a, const int32_t *b, int3
         x = xn, va = an, vb = bn;
     }
 }
+#define VEC_ON() 1 /* built in */
+#define RUN_VEC run_simd128
+#define STRIDED_VEC strided_simd128
 #endif
 
 /* One lifting step on n samples (xyz triples): p_i from a_i and b_i, each
@@ -243,29 +249,21 @@ static void strided_simd128(int32_t *p, const int32_t *a, const int32_t *b, int3
 static void samples_step(int32_t *p, const int32_t *a, const int32_t *b, int32_t ps, int32_t as,
                          int32_t bs, uint32_t n, int32_t scale, int32_t c)
 {
-#ifdef SGI_HAVE_AVX2
-    int vec = sgi_simd();
+#if defined(SGI_HAVE_AVX2) || defined(__wasm_simd128__)
+    int vec = VEC_ON();
     if (ps == 3 && as == 3 && bs == 3 && vec) { /* contiguous: 3 n values */
-        for (uint32_t j = run_avx2(p, a, b, 3 * n, scale, c); j < 3 * n; j++) /* the last few */
+        for (uint32_t j = RUN_VEC(p, a, b, 3 * n, scale, c); j < 3 * n; j++) /* the last few */
             p[j] = scale ? scaled_lift(p[j], scale, a[j], b[j], c) : lift(p[j], a[j], b[j], c);
         return;
     }
+#ifdef SGI_HAVE_AVX2
     if (ps == 6 && as == 6 && bs == 6 && vec) { /* four samples in three groups */
         uint32_t done = run24_avx2(p, a, b, n, scale, c);
         p += 6 * done, a += 6 * done, b += 6 * done, n -= done;
     }
+#endif
     if (ps >= 6 && as == ps && bs == ps && n > 1 && vec) { /* one sample a group */
-        strided_avx2(p, a, b, ps, n - 1, scale, c);
-        p += (n - 1) * ps, a += (n - 1) * ps, b += (n - 1) * ps, n = 1;
-    }
-#elif defined(__wasm_simd128__)
-    if (ps == 3 && as == 3 && bs == 3) { /* contiguous: 3 n values */
-        for (uint32_t j = run_simd128(p, a, b, 3 * n, scale, c); j < 3 * n; j++)
-            p[j] = scale ? scaled_lift(p[j], scale, a[j], b[j], c) : lift(p[j], a[j], b[j], c);
-        return;
-    }
-    if (ps >= 6 && as == ps && bs == ps && n > 1) { /* one sample a vector */
-        strided_simd128(p, a, b, ps, n - 1, scale, c);
+        STRIDED_VEC(p, a, b, ps, n - 1, scale, c);
         p += (n - 1) * ps, a += (n - 1) * ps, b += (n - 1) * ps, n = 1;
     }
 #endif
