@@ -354,9 +354,10 @@ static int in_patches(const sgi_mesh_part *p, const float *xyz, const int *face,
 }
 
 /* hole[] over canonical samples: in the patches (in_patches, or without
- * faces far_from_own), and the sample nearest each patch's centre */
+ * faces far_from_own), and the sample nearest each patch's centre, whose
+ * canonical index goes into centre[h] */
 static int hole_samples(const sgi_mesh_part *p, const float *xyz, const int *face, int n, double keep,
-                        uint8_t *hole)
+                        uint8_t *hole, int *centre)
 {
     double spacing = sqrt(closed_area(p)) / (n - 1);
     int rc = face ? in_patches(p, xyz, face, n, keep * spacing, hole)
@@ -375,9 +376,46 @@ static int hole_samples(const sgi_mesh_part *p, const float *xyz, const int *fac
                 at = i;
             }
         }
-        hole[canonical(n, (int)(at % (size_t)n), (int)(at / (size_t)n))] = 1;
+        centre[h] = canonical(n, (int)(at % (size_t)n), (int)(at / (size_t)n));
+        hole[centre[h]] = 1;
     }
     return rc;
+}
+
+/* Unmark every piece of hole samples (joined by the grid's edges) that
+ * holds no patch centre: samples of a patch face apart from their patch
+ * (a wall thinner than a spacing puts some of the far side's there), each
+ * of which would open a hole the mesh does not have.  p: n * n ints. */
+static void drop_islands(const grid_mesh *g, uint8_t *hole, const int *centre, int holes, int *p)
+{
+    size_t nn = (size_t)g->n * g->n;
+    for (size_t v = 0; v < nn; v++)
+        p[v] = (int)v;
+    for (int t = 0; t < g->nt; t++)
+        for (int e = 0; e < 3; e++) {
+            int a = g->tri[3 * t + e], b = g->tri[3 * t + (e + 1) % 3];
+            if (hole[a] && hole[b])
+                p[root(p, a)] = root(p, b);
+        }
+    uint8_t *keep = hole; /* hole[v] = 2: v's piece holds a centre */
+    for (int h = 0; h < holes; h++)
+        keep[root(p, centre[h])] = 2;
+    for (size_t v = 0; v < nn; v++)
+        if (hole[v] && hole[root(p, (int)v)] != 2)
+            hole[v] = 0;
+    for (size_t v = 0; v < nn; v++)
+        hole[v] = hole[v] != 0;
+}
+
+/* grow until the grid is a surface; its boundary loops, or -1 when out of
+ * memory */
+static int grown_loops(const grid_mesh *g, uint8_t *hole, int *label, int *stack)
+{
+    long changed = 1;
+    while (changed > 0)
+        if ((changed = grow(g, hole, label, stack)) < 0)
+            return -1;
+    return loops_of(g, hole, label); /* label: n * n ints fit in 2 (n-1)^2 */
 }
 
 int sgi_hole_mask(const sgi_mesh_part *p, const float *xyz, const int *face, int n, double keep,
@@ -389,15 +427,33 @@ int sgi_hole_mask(const sgi_mesh_part *p, const float *xyz, const int *face, int
     if (grid_mesh_init(&g, n) < 0)
         return -1;
     int *label = malloc(sizeof(int) * (size_t)g.nt), *stack = malloc(sizeof(int) * (size_t)g.nt);
-    int rc = label && stack ? hole_samples(p, xyz, face, n, keep, hole) : -1;
-    long changed = 1;
-    while (rc == 0 && changed > 0)
-        if ((changed = grow(&g, hole, label, stack)) < 0)
-            rc = -1;
+    int *centre = malloc(sizeof(int) * (size_t)(p->holes + 1));
+    uint8_t *first = malloc(nn), *grown = malloc(nn);
+    int rc = label && stack && centre && first && grown
+                 ? hole_samples(p, xyz, face, n, keep, hole, centre) : -1;
     if (rc == 0)
-        st->holes = loops_of(&g, hole, label); /* label: n * n ints fit in 2 (n-1)^2 */
+        memcpy(first, hole, nn);
+    if (rc == 0 && (st->holes = grown_loops(&g, hole, label, stack)) < 0)
+        rc = -1;
+    /* more loops than holes: again from the first marks without the
+     * samples apart from every patch centre, kept when that comes closer */
+    if (rc == 0 && st->holes > p->holes) {
+        memcpy(grown, hole, nn);
+        memcpy(hole, first, nn);
+        drop_islands(&g, hole, centre, p->holes, label);
+        int loops = grown_loops(&g, hole, label, stack);
+        if (loops < 0)
+            rc = -1;
+        else if (abs(loops - p->holes) < abs(st->holes - p->holes))
+            st->holes = loops;
+        else
+            memcpy(hole, grown, nn);
+    }
     free(label);
     free(stack);
+    free(centre);
+    free(first);
+    free(grown);
     grid_mesh_free(&g);
     /* every twin as its canonical sample */
     st->masked = 0;

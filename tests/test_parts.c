@@ -589,6 +589,40 @@ static void mask_leaves_no_pinch(void **state)
     sgi_trimesh_free(&m);
 }
 
+/* Samples of a patch face apart from their patch (a wall thinner than a
+ * spacing puts some of the far side there: blade) would open a hole the
+ * mesh lacks: the mask leaves out a piece that holds no patch centre, and
+ * the decode has the mesh's one hole. */
+static void mask_opens_no_extra_hole(void **state)
+{
+    (void)state;
+    sgi_trimesh m;
+    sphere(&m, 16, 24, origin, 1, 3, 0);
+    part_grid_t g;
+    part_grid_init(&m, 65, &g);
+    /* a 3 x 3 block of samples in the southern half, far from the hole */
+    int at = (g.n / 2) * g.n + g.n / 2;
+    for (int y = 8; y < g.n - 8; y++)
+        for (int x = 8; x < g.n - 8; x++)
+            if (fabs(g.xyz[3 * (y * g.n + x) + 2] + 0.6) < fabs(g.xyz[3 * at + 2] + 0.6))
+                at = y * g.n + x;
+    int cx = at % g.n, cy = at / g.n;
+    for (int y = cy - 1; y <= cy + 1; y++)
+        for (int x = cx - 1; x <= cx + 1; x++)
+            g.face[y * g.n + x] = g.p->nf_own;
+    sgi_hole_mask_stats st;
+    assert_int_equal(sgi_hole_mask(g.p, g.xyz, g.face, g.n, 1.0, g.hole, &st), 0);
+    assert_int_equal(st.holes, 1);
+    assert_int_equal(g.hole[at], 0);
+    int loops, pieces;
+    assert_int_equal(sgi_grid_surface_counts(g.hole, g.n, &loops, &pieces), 0);
+    assert_int_equal(loops, 1);
+    assert_int_equal(pieces, 1);
+    assert_true(st.masked >= 10); /* the real hole is still there */
+    part_grid_free(&g);
+    sgi_trimesh_free(&m);
+}
+
 /* Off the origin, with half of it a hole, a shape's volume has the wrong
  * sign for its orientation: a decode with holes is turned as every closed
  * one is, whatever its volume says. */
@@ -961,6 +995,7 @@ int main(void)
         cmocka_unit_test(reprojection_leaves_holes),
         cmocka_unit_test(measure_ignores_patches),
         cmocka_unit_test(mask_leaves_no_pinch),
+        cmocka_unit_test(mask_opens_no_extra_hole),
     };
     const struct CMUnitTest streams[] = {
         cmocka_unit_test(plain_part_decodes_as_v3),
