@@ -26,6 +26,7 @@ void sgi_encode_defaults(sgi_encode_params *p)
     p->search = 1;
     p->wavelet = SGI_WAVELET_CDF97_FLAT;
     p->rd_threshold = 1;
+    p->min_axes = 3;
 }
 
 /* reconstruction point in an interval, 1/16ths: above the middle measured
@@ -431,9 +432,9 @@ done:
  * every axis; far below, it is a point or a segment */
 #define MIN_EXTENT 0.5
 
-static int keeps_extent(const double r[3])
+static int keeps_extent(const double r[3], int min_axes)
 {
-    return r[0] >= MIN_EXTENT && r[1] >= MIN_EXTENT && r[2] >= MIN_EXTENT;
+    return (r[0] >= MIN_EXTENT) + (r[1] >= MIN_EXTENT) + (r[2] >= MIN_EXTENT) >= min_axes;
 }
 
 /* whether a budget codes the image to a shape, coded as plainly as the
@@ -451,7 +452,7 @@ static int budget_works(const float *xyz, int n, const sgi_encode_params *prm, s
     char e[256];
     int rc = encode_image(xyz, n, &p, &s, &len, &st, &orig, e, sizeof e);
     if (rc == 0)
-        rc = sgi_decoded_extent(orig, s, len, n, r) < 0 ? fail(err, errlen, "out of memory") : keeps_extent(r);
+        rc = sgi_decoded_extent(orig, s, len, n, r) < 0 ? fail(err, errlen, "out of memory") : keeps_extent(r, prm->min_axes);
     else
         rc = 0; /* below the header: does not work */
     free(s);
@@ -492,7 +493,7 @@ int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint
     free(orig);
     if (rc < 0)
         return fail(err, errlen, "out of memory");
-    if (keeps_extent(r))
+    if (keeps_extent(r, prm->min_axes))
         return 0;
     free(*out);
     *out = NULL;
@@ -500,7 +501,7 @@ int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint
     int axes = (r[0] >= MIN_EXTENT) + (r[1] >= MIN_EXTENT) + (r[2] >= MIN_EXTENT);
     return fail(err, errlen,
                 "a budget of %zu bytes decodes this shape to %s (%.2f, %.2f and %.2f of its extent along x, "
-                "y and z); the smallest budget that keeps half its extent along every axis is %zu bytes",
+                "y and z); the smallest budget that keeps half its extent along %s is %zu bytes",
                 prm->max_bytes, axes == 0 ? "a point" : axes == 1 ? "a segment" : "a flat patch", r[0], r[1], r[2],
-                need);
+                prm->min_axes >= 3 ? "every axis" : prm->min_axes == 2 ? "two axes" : "one axis", need);
 }

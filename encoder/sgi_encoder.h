@@ -40,6 +40,11 @@ typedef struct {
                            * Butterfly spherical wavelets, for images of the
                            * regular octahedron), or 0: code with both and
                            * keep the stream whose estimated error is least */
+    int min_axes;         /* a budget that decodes the image to less than half
+                           * its extent along more than 3 - min_axes axes is
+                           * refused (default 3: a point, a segment or a flat
+                           * patch is refused; a part of several, small
+                           * against the shape, may flatten: 1) */
 } sgi_encode_params;
 
 typedef struct {

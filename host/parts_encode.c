@@ -211,6 +211,10 @@ static uint8_t *encode_part(const sgi_mesh_part *p, int i, int np, const sgi_mes
      * no cut of a part's own stream is what a viewer shows */
     go.serve_cuts = go.serve_cuts && np == 1;
     cp.max_bytes = r->share;
+    /* a part of several may flatten (a thin plate of a CAD assembly), not
+     * shrink to a point: what it loses is small against the shape */
+    if (np > 1)
+        cp.min_axes = 1;
     side_ctx sc = {p, r->share};
     sgi_trimesh own = sgi_part_own(p);
     sgi_side_data side = {side_bytes, &sc, &own};
@@ -250,29 +254,44 @@ static uint8_t *encode_part(const sgi_mesh_part *p, int i, int np, const sgi_mes
     return out;
 }
 
+/* the least share of part p */
+static size_t part_floor(const sgi_mesh_part *p)
+{
+    return SGI_PART_MIN_BYTES + (p->holes ? SGI_PART_MASK_MIN_BYTES : 0);
+}
+
+/* the floors of parts[from .. np) */
+static size_t floors_from(const sgi_mesh_part *parts, int from, int np)
+{
+    size_t sum = 0;
+    for (int i = from; i < np; i++)
+        sum += part_floor(&parts[i]);
+    return sum;
+}
+
 /* The np parts one after another, part i given the floor and the share
  * w[i] / sum(w) of the rest of the budget (with what the parts before it
  * left); *file, *used and rep[] what came out.  0, or -1 with err. */
 static int encode_split(const sgi_mesh_part *parts, int np, const sgi_mesh_settings *s, const double *w,
                         uint8_t **out, size_t *len, sgi_part_report *rep, char *err, size_t errlen)
 {
-    size_t budget = s->code.max_bytes, floor = SGI_PART_MIN_BYTES;
+    size_t budget = s->code.max_bytes;
     double total = 0;
     for (int i = 0; i < np; i++)
         total += w[i];
     uint8_t *file = NULL;
-    size_t used = 0, given = 0, spare = budget - (size_t)np * floor;
+    size_t used = 0, given = 0, spare = budget - floors_from(parts, 0, np);
     int rc = 0;
     for (int i = 0; i < np && rc == 0; i++) {
         sgi_part_report *r = &rep[i];
         memset(r, 0, sizeof *r);
         r->faces = parts[i].nf_own;
         r->holes = parts[i].holes;
-        given += floor + (size_t)((double)spare * w[i] / total);
+        given += part_floor(&parts[i]) + (size_t)((double)spare * w[i] / total);
         if (i == np - 1)
             given = budget;
         r->share = given - used; /* with what the parts before left */
-        size_t room = budget - used - (size_t)(np - 1 - i) * floor; /* the floors of those after */
+        size_t after = floors_from(parts, i + 1, np), room = budget - used - after;
         if (r->share > room)
             r->share = room;
         r->grid = part_grid(r->faces, r->share, s->gim.size);
@@ -282,7 +301,7 @@ static int encode_split(const sgi_mesh_part *parts, int np, const sgi_mesh_setti
         uint8_t *ps = encode_part(&parts[i], i, np, s, r, &plen, &need, err, errlen);
         /* a part whose mask its share cannot hold takes what it needs from
          * the parts after it, while they keep their floor */
-        if (!ps && need && used + need + (size_t)(np - 1 - i) * floor <= budget) {
+        if (!ps && need && used + need + after <= budget) {
             r->share = need;
             given = used + need;
             ps = encode_part(&parts[i], i, np, s, r, &plen, &need, err, errlen);
@@ -348,7 +367,7 @@ static int equal_slope(int np, const sgi_part_report *rep, const double *area, s
     for (int i = 0; i < np; i++) {
         double want = over[i] + ((double)budget - fixed) * t[i] / sum; /* its bytes at equal slope */
         change = fmax(change, fabs(want - (double)rep[i].share) / (double)rep[i].share);
-        w[i] = fmax(want - SGI_PART_MIN_BYTES, 1);
+        w[i] = fmax(want - SGI_PART_MIN_BYTES - (rep[i].holes ? SGI_PART_MASK_MIN_BYTES : 0), 1);
     }
     free(t);
     return change >= SPLIT_CHANGE;
@@ -373,10 +392,14 @@ static double total_error(int np, const sgi_part_report *rep, const double *area
 int sgi_encode_parts(const sgi_mesh_part *parts, int np, const sgi_mesh_settings *s,
                      uint8_t **out, size_t *len, sgi_part_report *rep, char *err, size_t errlen)
 {
-    size_t budget = s->code.max_bytes, floor = SGI_PART_MIN_BYTES;
-    if (budget < (size_t)np * floor) {
-        snprintf(err, errlen, "%d parts need at least %zu bytes (--bytes), %zu a part", np,
-                 (size_t)np * floor, floor);
+    if (np < 1) {
+        snprintf(err, errlen, "no part to code");
+        return -1;
+    }
+    size_t budget = s->code.max_bytes, floor = floors_from(parts, 0, np);
+    if (budget < floor) {
+        snprintf(err, errlen, "%d parts need at least %zu bytes (--bytes): %d a part, %d more with holes",
+                 np, floor, SGI_PART_MIN_BYTES, SGI_PART_MASK_MIN_BYTES);
         return -1;
     }
     double *area = malloc(sizeof(double) * (size_t)np), *w = malloc(sizeof(double) * (size_t)np);

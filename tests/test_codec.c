@@ -743,6 +743,57 @@ static void bad_images_refused(void **state)
     gim_free(&g);
 }
 
+/* A thin plate (the blob flattened to a fiftieth along z) at a budget
+ * that decodes it flat: refused as a flat patch by default, taken from a
+ * part of several (min_axes 1), and still refused where it decodes to a
+ * point, with the budget that keeps one axis. */
+static void flat_decode_refused_unless_a_part(void **state)
+{
+    (void)state;
+    gim g = th_shape(GIM_BLOB, 65);
+    for (int i = 0; i < 65 * 65; i++)
+        g.xyz[3 * i + 2] *= 0.02f;
+    sgi_encode_params p;
+    sgi_encode_defaults(&p);
+    p.search = 0;
+    uint8_t *out = NULL;
+    size_t len, flat = 0;
+    char err[256];
+    for (size_t b = 40; b <= 400 && !flat; b += 4) {
+        p.max_bytes = b;
+        if (sgi_encode_image(g.xyz, 65, &p, &out, &len, NULL, err, sizeof err) < 0 &&
+            strstr(err, "a flat patch"))
+            flat = b;
+        free(out);
+        out = NULL;
+    }
+    print_message("the plate decodes flat at %zu bytes\n", flat);
+    assert_true(flat > 0);
+    p.max_bytes = flat;
+    p.min_axes = 1;
+    assert_int_equal(sgi_encode_image(g.xyz, 65, &p, &out, &len, NULL, err, sizeof err), 0);
+    assert_true(len <= flat);
+    free(out);
+    out = NULL;
+    /* below the flat budget, one that decodes it to a point: still refused */
+    size_t point = 0;
+    p.min_axes = 3;
+    for (size_t b = flat; b > 20 && !point; b--) {
+        p.max_bytes = b;
+        if (sgi_encode_image(g.xyz, 65, &p, &out, &len, NULL, err, sizeof err) < 0 && strstr(err, "a point"))
+            point = b;
+        free(out);
+        out = NULL;
+    }
+    print_message("and to a point at %zu bytes\n", point);
+    assert_true(point > 0);
+    p.max_bytes = point;
+    p.min_axes = 1;
+    assert_int_equal(sgi_encode_image(g.xyz, 65, &p, &out, &len, NULL, err, sizeof err), -1);
+    assert_non_null(strstr(err, "along one axis"));
+    gim_free(&g);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -761,6 +812,7 @@ int main(void)
         cmocka_unit_test(search_at_one_weight),
         cmocka_unit_test(auto_keeps_the_better_wavelet),
         cmocka_unit_test(bad_images_refused),
+        cmocka_unit_test(flat_decode_refused_unless_a_part),
     };
     return cmocka_run_group_tests_name("codec", tests, NULL, NULL);
 }
