@@ -25,7 +25,7 @@ int sgi_mesh_to_remesher(const sgi_trimesh *m, const sgi_gim_options *o, int rot
         sgi_sphere_parametrize(m, &o->param, sphere, &stats->param, err, errlen) < 0)
         return -1;
     if (o->param.progress)
-        o->param.progress(o->param.progress_ctx, "remeshing", 0, 1);
+        o->param.progress(o->param.progress_ctx, "remeshing", 0, o->size);
     double t0 = sgi_seconds();
     int rc = sgi_remesher_init(r, m, sphere, o->size, &o->octa, rotations, err, errlen);
     stats->seconds_remesh = sgi_seconds() - t0;

@@ -188,7 +188,7 @@ static double own_rms(const sgi_mesh_part *p, const uint8_t *s, size_t len, int 
     sgi_surface_error e;
     double rms = -1;
     if (gim_decode(s, len, n, &g) == 0 && gim_to_trimesh(&g, &dm) == 0 &&
-        sgi_surface_distance(&own, &dm, SGI_CHOICE_SAMPLES, SGI_CHOICE_SEED, &e) == 0)
+        sgi_surface_distance(&own, &dm, sgi_choice_samples(n), SGI_CHOICE_SEED, &e) == 0)
         rms = e.rms;
     gim_free(&g);
     sgi_trimesh_free(&dm);

@@ -26,8 +26,8 @@ double sgi_target_psnr(const sgi_target *t, const gim *g)
             holed.xyz[3 * i + c] = t->hole[i] ? NAN : g->xyz[3 * i + c];
     const sgi_surface *ready = t->own ? t->own_ready : t->surface_ready;
     if (gim_to_trimesh(&holed, &dm) == 0 &&
-        (ready ? sgi_surface_distance_from(ready, &dm, SGI_CHOICE_SAMPLES, SGI_CHOICE_SEED, &e)
-               : sgi_surface_distance(t->own ? t->own : t->surface, &dm, SGI_CHOICE_SAMPLES,
+        (ready ? sgi_surface_distance_from(ready, &dm, sgi_choice_samples(g->n), SGI_CHOICE_SEED, &e)
+               : sgi_surface_distance(t->own ? t->own : t->surface, &dm, sgi_choice_samples(g->n),
                                       SGI_CHOICE_SEED, &e)) == 0)
         psnr = e.psnr;
     sgi_trimesh_free(&dm);

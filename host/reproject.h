@@ -31,6 +31,15 @@
  * whole way more measured worse (BENCHMARKS.md, "Reprojection") */
 #define SGI_REPROJECT_OVERSHOOT 0.25
 #define SGI_CHOICE_SAMPLES 100000 /* per direction: enough that seeds agree on the choice */
+/* An n x n image's choices take 6.25 (n-1)^2 samples each way when that
+ * is fewer (a small part's 65 x 65 image: 25,600; from 129 x 129 up, all
+ * of them): its decode has 2 (n-1)^2 triangles, and 100,000 points on a
+ * part of a dozen faces took a part of boeing most of its encode time. */
+static inline long sgi_choice_samples(int n)
+{
+    long few = (long)(n - 1) * (n - 1) * 25 / 4;
+    return few < SGI_CHOICE_SAMPLES ? few : SGI_CHOICE_SAMPLES;
+}
 /* the choice's own samples, apart from sgi-metric's default seed (1), so a
  * benchmark measuring the kept stream does not reuse the points that chose it */
 #define SGI_CHOICE_SEED 1000
@@ -109,7 +118,7 @@ typedef struct {
 int sgi_reproject(const sgi_target *t, const gim *g, float *xyz);
 
 /* Decoded image g (no NaN) with t's holes dropped, against t's own
- * surface: the symmetric surface distance as PSNR, SGI_CHOICE_SAMPLES
+ * surface: the symmetric surface distance as PSNR, sgi_choice_samples(g->n)
  * each way; -1 when out of memory. */
 double sgi_target_psnr(const sgi_target *t, const gim *g);
 

@@ -414,6 +414,20 @@ static void mask_keeps_a_tiny_hole(void **state)
     sgi_trimesh_free(&m);
 }
 
+/* The choices' samples each way: a small part's 65 x 65 decode gets a
+ * quarter of them (its 8,192 triangles), from 129 x 129 up every image
+ * the full 100,000, as before; never more as the grid shrinks. */
+static void choice_samples_by_grid(void **state)
+{
+    (void)state;
+    assert_int_equal(sgi_choice_samples(65), 25600);
+    assert_int_equal(sgi_choice_samples(129), SGI_CHOICE_SAMPLES);
+    assert_int_equal(sgi_choice_samples(513), SGI_CHOICE_SAMPLES);
+    assert_int_equal(sgi_choice_samples(1025), SGI_CHOICE_SAMPLES);
+    for (int n = 9; n < 1025; n = 2 * n - 1)
+        assert_true(sgi_choice_samples(n) <= sgi_choice_samples(2 * n - 1));
+}
+
 /* ---- what the reprojection works against ------------------------------ */
 
 /* a sphere cut open at a pole, remeshed 65 x 65, its mask with a whole
@@ -996,6 +1010,7 @@ int main(void)
         cmocka_unit_test(measure_ignores_patches),
         cmocka_unit_test(mask_leaves_no_pinch),
         cmocka_unit_test(mask_opens_no_extra_hole),
+        cmocka_unit_test(choice_samples_by_grid),
     };
     const struct CMUnitTest streams[] = {
         cmocka_unit_test(plain_part_decodes_as_v3),

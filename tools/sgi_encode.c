@@ -148,8 +148,8 @@ static void on_progress(void *ctx, const char *stage, long done, long total)
         progress_show(&sp->bar, (uint64_t)done, (uint64_t)total);
     } else { /* the parametrization is over: the next part's starts its own bar */
         sp->started = 0;
-        fprintf(stderr, "sgi-encode: %s onto %dx%d (%s octahedron)\n", stage, sp->gim->size,
-                sp->gim->size, sp->gim->octa.domain == SGI_DOMAIN_FLAT ? "flat" : "regular");
+        fprintf(stderr, "sgi-encode: %s onto %ldx%ld (%s octahedron)\n", stage, total, total,
+                sp->gim->octa.domain == SGI_DOMAIN_FLAT ? "flat" : "regular");
     }
 }
 

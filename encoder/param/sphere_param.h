@@ -23,7 +23,7 @@
 
 /* Progress of a long stage: `done` of `total` units of `stage` (the
  * parametrization counts the vertices on the sphere; the remesher calls
- * once, with 0 of 1, as it starts). */
+ * once, with 0 of n as it starts, n its grid's samples a side). */
 typedef void (*sgi_progress_fn)(void *ctx, const char *stage, long done, long total);
 
 typedef struct {
