@@ -342,8 +342,9 @@ static int from_parts(const options *o, const sgi_mesh_part *parts, int np, uint
                 r->holes ? ", its holes dropped" : "");
         if (r->holes && r->loops != r->holes)
             fprintf(stderr, "sgi-encode: part %d: note: its decode has %d boundary loops where "
-                    "the mesh has %d (holes closer than a sample merge)\n", i + 1, r->loops,
-                    r->holes);
+                    "the mesh has %d (%s)\n", i + 1, r->loops, r->holes,
+                    r->loops < r->holes ? "holes closer than a sample merge"
+                                        : "the mask opens one apart from the holes");
     }
     free(rep);
     return rc;
