@@ -398,8 +398,11 @@ int sgi_encode_parts(const sgi_mesh_part *parts, int np, const sgi_mesh_settings
     }
     size_t budget = s->code.max_bytes, floor = floors_from(parts, 0, np);
     if (budget < floor) {
-        snprintf(err, errlen, "%d parts need at least %zu bytes (--bytes): %d a part, %d more with holes",
-                 np, floor, SGI_PART_MIN_BYTES, SGI_PART_MASK_MIN_BYTES);
+        if (np == 1)
+            snprintf(err, errlen, "a shape with holes needs at least %zu bytes (--bytes)", floor);
+        else
+            snprintf(err, errlen, "%d parts need at least %zu bytes (--bytes): %d a part, %d more with holes",
+                     np, floor, SGI_PART_MIN_BYTES, SGI_PART_MASK_MIN_BYTES);
         return -1;
     }
     double *area = malloc(sizeof(double) * (size_t)np), *w = malloc(sizeof(double) * (size_t)np);

@@ -10,7 +10,7 @@ trap 'rm -rf "$T"' EXIT
 # Under the sanitizers (SANITIZED=1, make sanitize) two encodes that check
 # what the encoder chooses, whose code the other mesh encodes run as well,
 # are left to the default tree: they cost a minute there.
-PLANNED=$([ -n "${SANITIZED:-}" ] && echo 228 || echo 246)
+PLANNED=$([ -n "${SANITIZED:-}" ] && echo 232 || echo 250)
 chooses() { [ -z "${SANITIZED:-}" ]; }
 pass=0
 fail=0
@@ -445,8 +445,13 @@ expect 1 "a mesh sgi refuses, described" "$BIN/sgi-info" "$MESHES/elephant.off"
 says "refuses it: the mesh has genus 3" "refused, and why"
 expect 1 "more parts than the budget holds" "$BIN/sgi-encode" "$MESHES/boeing.off" -o "$T/x.sgi" --bytes 3000
 says "122 parts need at least" "the least budget named"
+expect 1 "a shape with holes under its floor" "$BIN/sgi-encode" "$MESHES/head.off" -o "$T/x.sgi" --bytes 100
+says "a shape with holes needs at least 112 bytes" "its floor named"
 # a damaged byte in the second part is caught there
 len0=$("$BIN/sgi-info" "$T/b.sgi" | sed -n 's/^part *1 of 3, bytes 0\.\.\([0-9]*\)$/\1/p')
+# a cut inside the second part's header gives the first part
+expect 0 "a cut inside a part's header decodes" "$BIN/sgi-decode" "$T/b.sgi" -o "$T/b3.ply" --bytes $((len0 + 10))
+says "1 of 3 parts" "the part before the cut"
 cp "$T/b.sgi" "$T/bad.sgi"
 printf '\377' | dd of="$T/bad.sgi" bs=1 seek=$((len0 + 60)) conv=notrunc 2>/dev/null
 expect 1 "a damaged part found" "$BIN/sgi-info" "$T/bad.sgi"

@@ -97,6 +97,11 @@ static int decode(const uint8_t *s, size_t len, unsigned level, gim **g, int *np
         size_t used;
         sgi_info in;
         char why[256];
+        /* a cut inside the header of a part after the first: the parts before it */
+        if (*np && sgi_read_header(s + off, len - off, &in) == SGI_NEED_MORE) {
+            *partial = 1;
+            return 0;
+        }
         if (decode_part(s + off, len - off, level, &(*g)[*np], &used, partial, &in, why,
                         sizeof why) < 0) {
             if (*np)
