@@ -743,6 +743,24 @@ static void bad_images_refused(void **state)
     gim_free(&g);
 }
 
+/* The first budget from `from` by `step` (down to 20 or up to 400) whose
+ * encode is refused with `why` in its message; 0 if none. */
+static size_t refused_at(const gim *g, sgi_encode_params *p, size_t from, int step, const char *why)
+{
+    uint8_t *out = NULL;
+    size_t len;
+    char err[256];
+    for (size_t b = from; b > 20 && b <= 400; b = (size_t)((long)b + step)) {
+        p->max_bytes = b;
+        int rc = sgi_encode_image(g->xyz, g->n, p, &out, &len, NULL, err, sizeof err);
+        free(out);
+        out = NULL;
+        if (rc < 0 && strstr(err, why))
+            return b;
+    }
+    return 0;
+}
+
 /* A thin plate (the blob flattened to a fiftieth along z) at a budget
  * that decodes it flat: refused as a flat patch by default, taken from a
  * part of several (min_axes 1), and still refused where it decodes to a
@@ -757,16 +775,9 @@ static void flat_decode_refused_unless_a_part(void **state)
     sgi_encode_defaults(&p);
     p.search = 0;
     uint8_t *out = NULL;
-    size_t len, flat = 0;
+    size_t len;
     char err[256];
-    for (size_t b = 40; b <= 400 && !flat; b += 4) {
-        p.max_bytes = b;
-        if (sgi_encode_image(g.xyz, 65, &p, &out, &len, NULL, err, sizeof err) < 0 &&
-            strstr(err, "a flat patch"))
-            flat = b;
-        free(out);
-        out = NULL;
-    }
+    size_t flat = refused_at(&g, &p, 40, 4, "a flat patch");
     print_message("the plate decodes flat at %zu bytes\n", flat);
     assert_true(flat > 0);
     p.max_bytes = flat;
@@ -776,15 +787,8 @@ static void flat_decode_refused_unless_a_part(void **state)
     free(out);
     out = NULL;
     /* below the flat budget, one that decodes it to a point: still refused */
-    size_t point = 0;
     p.min_axes = 3;
-    for (size_t b = flat; b > 20 && !point; b--) {
-        p.max_bytes = b;
-        if (sgi_encode_image(g.xyz, 65, &p, &out, &len, NULL, err, sizeof err) < 0 && strstr(err, "a point"))
-            point = b;
-        free(out);
-        out = NULL;
-    }
+    size_t point = refused_at(&g, &p, flat, -1, "a point");
     print_message("and to a point at %zu bytes\n", point);
     assert_true(point > 0);
     p.max_bytes = point;

@@ -567,25 +567,33 @@ static void mask_of_a_flat_sheet(void **state)
     sgi_trimesh_free(&m);
 }
 
+/* A sphere cut open at its north pole, remeshed 65 x 65 into g; returns
+ * a sample of its southern half (z nearest -0.6), away from the image's
+ * edges: far from the hole. */
+static int cut_sphere_grid(sgi_trimesh *m, part_grid_t *g)
+{
+    sphere(m, 16, 24, origin, 1, 3, 0);
+    part_grid_init(m, 65, g);
+    int at = (g->n / 2) * g->n + g->n / 2;
+    for (int y = 8; y < g->n - 8; y++)
+        for (int x = 8; x < g->n - 8; x++)
+            if (fabs(g->xyz[3 * (y * g->n + x) + 2] + 0.6) < fabs(g->xyz[3 * at + 2] + 0.6))
+                at = y * g->n + x;
+    return at;
+}
+
 /* Holes that meet at a corner would leave a vertex where two fans of
  * triangles meet: the mask grows until the decoded grid is a surface. */
 static void mask_leaves_no_pinch(void **state)
 {
     (void)state;
     sgi_trimesh m;
-    sphere(&m, 16, 24, origin, 1, 3, 0);
     part_grid_t g;
-    part_grid_init(&m, 65, &g);
     /* pairs of patch samples two apart on a row, far from the hole: the
      * triangles around each touch only at the sample between them, which
      * two fans of kept triangles then meet at (wherever the grid's
-     * diagonals run); around a sample of the southern half away from the
-     * image's edges */
-    int at = (g.n / 2) * g.n + g.n / 2;
-    for (int y = 8; y < g.n - 8; y++)
-        for (int x = 8; x < g.n - 8; x++)
-            if (fabs(g.xyz[3 * (y * g.n + x) + 2] + 0.6) < fabs(g.xyz[3 * at + 2] + 0.6))
-                at = y * g.n + x;
+     * diagonals run); around a sample of the southern half */
+    int at = cut_sphere_grid(&m, &g);
     int cx = at % g.n, cy = at / g.n, marked = 0;
     for (int k = -1; k <= 1; k++)
         for (int d = 0; d <= 2; d += 2) {
@@ -611,15 +619,9 @@ static void mask_opens_no_extra_hole(void **state)
 {
     (void)state;
     sgi_trimesh m;
-    sphere(&m, 16, 24, origin, 1, 3, 0);
     part_grid_t g;
-    part_grid_init(&m, 65, &g);
     /* a 3 x 3 block of samples in the southern half, far from the hole */
-    int at = (g.n / 2) * g.n + g.n / 2;
-    for (int y = 8; y < g.n - 8; y++)
-        for (int x = 8; x < g.n - 8; x++)
-            if (fabs(g.xyz[3 * (y * g.n + x) + 2] + 0.6) < fabs(g.xyz[3 * at + 2] + 0.6))
-                at = y * g.n + x;
+    int at = cut_sphere_grid(&m, &g);
     int cx = at % g.n, cy = at / g.n;
     for (int y = cy - 1; y <= cy + 1; y++)
         for (int x = cx - 1; x <= cx + 1; x++)
