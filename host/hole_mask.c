@@ -397,9 +397,8 @@ static void drop_islands(const grid_mesh *g, uint8_t *hole, const int *centre, i
             if (hole[a] && hole[b])
                 p[root(p, a)] = root(p, b);
         }
-    uint8_t *keep = hole; /* hole[v] = 2: v's piece holds a centre */
-    for (int h = 0; h < holes; h++)
-        keep[root(p, centre[h])] = 2;
+    for (int h = 0; h < holes; h++) /* 2 at the root of a piece with a centre */
+        hole[root(p, centre[h])] = 2;
     for (size_t v = 0; v < nn; v++)
         if (hole[v] && hole[root(p, (int)v)] != 2)
             hole[v] = 0;

@@ -254,10 +254,10 @@ static uint8_t *encode_part(const sgi_mesh_part *p, int i, int np, const sgi_mes
     return out;
 }
 
-/* the least share of part p */
-static size_t part_floor(const sgi_mesh_part *p)
+/* the least share of a part with `holes` holes */
+static size_t floor_of(int holes)
 {
-    return SGI_PART_MIN_BYTES + (p->holes ? SGI_PART_MASK_MIN_BYTES : 0);
+    return SGI_PART_MIN_BYTES + (holes ? SGI_PART_MASK_MIN_BYTES : 0);
 }
 
 /* the floors of parts[from .. np) */
@@ -265,7 +265,7 @@ static size_t floors_from(const sgi_mesh_part *parts, int from, int np)
 {
     size_t sum = 0;
     for (int i = from; i < np; i++)
-        sum += part_floor(&parts[i]);
+        sum += floor_of(parts[i].holes);
     return sum;
 }
 
@@ -287,7 +287,7 @@ static int encode_split(const sgi_mesh_part *parts, int np, const sgi_mesh_setti
         memset(r, 0, sizeof *r);
         r->faces = parts[i].nf_own;
         r->holes = parts[i].holes;
-        given += part_floor(&parts[i]) + (size_t)((double)spare * w[i] / total);
+        given += floor_of(parts[i].holes) + (size_t)((double)spare * w[i] / total);
         if (i == np - 1)
             given = budget;
         r->share = given - used; /* with what the parts before left */
@@ -367,7 +367,7 @@ static int equal_slope(int np, const sgi_part_report *rep, const double *area, s
     for (int i = 0; i < np; i++) {
         double want = over[i] + ((double)budget - fixed) * t[i] / sum; /* its bytes at equal slope */
         change = fmax(change, fabs(want - (double)rep[i].share) / (double)rep[i].share);
-        w[i] = fmax(want - SGI_PART_MIN_BYTES - (rep[i].holes ? SGI_PART_MASK_MIN_BYTES : 0), 1);
+        w[i] = fmax(want - (double)floor_of(rep[i].holes), 1);
     }
     free(t);
     return change >= SPLIT_CHANGE;
