@@ -432,9 +432,15 @@ done:
  * every axis; far below, it is a point or a segment */
 #define MIN_EXTENT 0.5
 
+/* the axes along which a decode keeps MIN_EXTENT of the extent, of ratios r */
+static int axes_kept(const double r[3])
+{
+    return (r[0] >= MIN_EXTENT) + (r[1] >= MIN_EXTENT) + (r[2] >= MIN_EXTENT);
+}
+
 static int keeps_extent(const double r[3], int min_axes)
 {
-    return (r[0] >= MIN_EXTENT) + (r[1] >= MIN_EXTENT) + (r[2] >= MIN_EXTENT) >= min_axes;
+    return axes_kept(r) >= min_axes;
 }
 
 /* whether a budget codes the image to a shape, coded as plainly as the
@@ -498,7 +504,7 @@ int sgi_encode_image(const float *xyz, int n, const sgi_encode_params *prm, uint
     free(*out);
     *out = NULL;
     size_t need = smallest_budget(xyz, n, prm, prm->max_bytes);
-    int axes = (r[0] >= MIN_EXTENT) + (r[1] >= MIN_EXTENT) + (r[2] >= MIN_EXTENT);
+    int axes = axes_kept(r);
     return fail(err, errlen,
                 "a budget of %zu bytes decodes this shape to %s (%.2f, %.2f and %.2f of its extent along x, "
                 "y and z); the smallest budget that keeps half its extent along %s is %zu bytes",
