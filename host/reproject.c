@@ -287,6 +287,16 @@ static int race_starts(const sgi_target *tg, int n, const sgi_encode_params *cp,
     return 0;
 }
 
+/* The half start only when the half holds the header and the coarsest
+ * level whole: a smaller cut (a small part's stream of a hundred bytes)
+ * decodes to about a point, the start measures tens of dB under the
+ * others, and measuring a decode of coincident triangles tests each
+ * against every sample (bones: 4.5 s a part of 46 faces). */
+static int half_decodes(const sgi_encode_stats *code, size_t cut)
+{
+    return cut >= code->header_bytes + code->packet_bytes[0];
+}
+
 /* the start whose kept stream is closest (the whole start's is never
  * farther than zero), or the cuts start within SGI_CUT_TOLERANCE of it */
 static int closer_start(const sgi_reprojection *c, const start_state *st)
@@ -313,6 +323,7 @@ int sgi_reproject_passes(const sgi_target *target, int n, const sgi_encode_param
     memset(c, 0, sizeof *c);
     st[SGI_START_HALF].ncuts = 1;
     st[SGI_START_HALF].cut[0] = (size_t)(*len * SGI_REPROJECT_HALF);
+    st[SGI_START_HALF].done = !half_decodes(code, st[SGI_START_HALF].cut[0]);
     if (target->cuts)
         st[SGI_START_CUTS].ncuts = cut_sizes(*len, st[SGI_START_CUTS].cut);
     /* the surfaces made ready once for every pass's queries */

@@ -49,7 +49,8 @@ static inline long sgi_choice_samples(int n)
  * moves the samples where a coarser decode puts them; it often measures
  * worse by itself, and the next pass then often gains much more than a
  * second pass from the whole decode does.  Both starts are coded and the
- * closer kept. */
+ * closer kept; the half start only when the half holds the stream's header
+ * and its coarsest level whole (a smaller cut decodes to about a point). */
 #define SGI_REPROJECT_HALF 0.5
 /* A stream large enough that an eighth, a quarter and a half of it are
  * streams a viewer shows (at least SGI_CUT_MIN_BYTES, two of them or

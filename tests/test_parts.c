@@ -842,6 +842,43 @@ static void failed_parametrization_holds_none_back(void **state)
     sgi_mesh_stream_free(&out);
     sgi_trimesh_free(&m);
 }
+/* The half start runs only when half the stream holds its header and
+ * coarsest level: below that its cut decodes to about a point, and
+ * measuring such a decode tested every triangle for every sample (a small
+ * part of bones took 4.5 s for 0.5) */
+static void half_start_needs_the_coarsest_level(void **state)
+{
+    (void)state;
+    sgi_trimesh m;
+    const double c[3] = {0, 0, 0};
+    sphere(&m, 12, 24, c, 1, 0, 0);
+    sgi_gim_options go;
+    sgi_gim_defaults(&go);
+    go.size = 65;
+    const size_t budgets[2] = {90, 1500};
+    for (int b = 0; b < 2; b++) {
+        sgi_encode_params cp;
+        sgi_encode_defaults(&cp);
+        cp.max_bytes = budgets[b];
+        sgi_param_options params[2];
+        sgi_default_params(&go.param, cp.max_bytes, params);
+        sgi_mesh_stream out;
+        char err[256] = "";
+        assert_int_equal(sgi_encode_mesh(&m, &go, &cp, params, 1, NULL, 1, 1, NULL, &out, err, sizeof err), 0);
+        const sgi_candidate *k = &out.cand[out.kept];
+        size_t whole = k->code.header_bytes + k->code.packet_bytes[0];
+        assert_true(k->rp.passes[SGI_START_WHOLE] > 0);
+        if (b == 0) {
+            assert_true(out.len / 2 < whole);
+            assert_int_equal(k->rp.passes[SGI_START_HALF], 0);
+        } else {
+            assert_true(out.len / 2 >= whole);
+            assert_true(k->rp.passes[SGI_START_HALF] > 0);
+        }
+        sgi_mesh_stream_free(&out);
+    }
+    sgi_trimesh_free(&m);
+}
 static void two_parts_fed_as_one(void **state)
 {
     (void)state;
@@ -1009,6 +1046,7 @@ int main(void)
         cmocka_unit_test(mask_keeps_a_tiny_hole),
         cmocka_unit_test(mask_of_a_flat_sheet),
         cmocka_unit_test(reprojection_leaves_holes),
+        cmocka_unit_test(half_start_needs_the_coarsest_level),
         cmocka_unit_test(measure_ignores_patches),
         cmocka_unit_test(mask_leaves_no_pinch),
         cmocka_unit_test(mask_opens_no_extra_hole),
