@@ -10,6 +10,7 @@
 #include "bitstream.h"
 #include "hole_mask.h"
 #include "mask_coder.h"
+#include "remesh.h"
 #include "reproject.h"
 #include "surface_distance.h"
 
@@ -29,12 +30,18 @@ static double own_area(const sgi_mesh_part *p)
     return area;
 }
 
-/* the grid of a part: some 32 of the image's triangles a face, fewer for
- * a small share, at most the largest */
-static int part_grid(int faces, size_t share, int largest)
+/* A part of a few faces measured closer on a grid under 65 x 65 (13 of
+ * boeing's quads at 112 bytes each: 57.95 dB on 17 x 17 against 50.09 on
+ * 65 x 65, in a twentieth of the time), but its parts of 12 faces and up
+ * lost there, hence four times the triangles a face below 65. */
+#define FEW_FACES_TRIANGLES 128.0
+#define TRIANGLES_A_FACE 32.0
+
+int sgi_part_grid(int faces, size_t share, int largest)
 {
-    int n = 65;
-    while (n < largest && 2.0 * (n - 1) * (n - 1) < 32.0 * faces)
+    int n = SGI_REMESH_MIN_SIZE;
+    while (n < largest &&
+           2.0 * (n - 1) * (n - 1) < (n < 65 ? FEW_FACES_TRIANGLES : TRIANGLES_A_FACE) * faces)
         n = 2 * n - 1;
     int cap = share < 600 ? 129 : share < 2000 ? 257 : largest;
     return n < cap ? n : cap;
@@ -294,7 +301,7 @@ static int encode_split(const sgi_mesh_part *parts, int np, const sgi_mesh_setti
         size_t after = floors_from(parts, i + 1, np), room = budget - used - after;
         if (r->share > room)
             r->share = room;
-        r->grid = part_grid(r->faces, r->share, s->gim.size);
+        r->grid = sgi_part_grid(r->faces, r->share, s->gim.size);
         fprintf(stderr, "sgi-encode: part %d of %d: %d faces, %d hole%s; %zu bytes, %dx%d\n",
                 i + 1, np, r->faces, r->holes, r->holes == 1 ? "" : "s", r->share, r->grid, r->grid);
         size_t plen, need;

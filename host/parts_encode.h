@@ -45,6 +45,13 @@ typedef struct {
                           of several parts; -1 unmeasured */
 } sgi_part_report;
 
+/* The grid of a part of `faces` faces and a share of `share` bytes, at
+ * most `largest` samples a side: some 32 of the image's triangles a face
+ * from 65 x 65 up; a part of at most 16 faces (boeing's quads and boxes)
+ * 17 x 17 or 33 x 33, with 128 a face; 129 at most for a share under 600
+ * bytes, 257 under 2000. */
+int sgi_part_grid(int faces, size_t share, int largest);
+
 /* Encode the np parts into one file (*out, malloc'd, *len bytes) of at
  * most s->code.max_bytes; rep[np] says how.  Returns 0, or -1 with err. */
 int sgi_encode_parts(const sgi_mesh_part *parts, int np, const sgi_mesh_settings *s,

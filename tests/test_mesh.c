@@ -258,17 +258,17 @@ static void render_frames_the_shape(void **state)
     gim_free(&g);
 }
 
-/* The remesher's grid sizes: 2^k+1 from 65 to 1025, nothing else. */
+/* The remesher's grid sizes: 2^k+1 from 17 to 1025, nothing else. */
 static void grid_sizes(void **state)
 {
     (void)state;
     char err[256];
     for (int n = -1; n <= 2100; n++) {
-        int want = n == 65 || n == 129 || n == 257 || n == 513 || n == 1025 ? 0 : -1;
+        int want = n == 17 || n == 33 || n == 65 || n == 129 || n == 257 || n == 513 || n == 1025 ? 0 : -1;
         if (sgi_remesh_check_size(n, err, sizeof err) != want)
             fail_msg("size %d: %s, want %s", n, want ? "accepted" : "refused", want ? "refused" : "accepted");
     }
-    assert_non_null(strstr(err, "2^k+1 from 65 to 1025"));
+    assert_non_null(strstr(err, "2^k+1 from 17 to 1025"));
 }
 
 int main(void)

@@ -24,6 +24,7 @@
 #include "mask_coder.h"
 #include "mesh_encode.h"
 #include "mesh_to_gim.h"
+#include "parts_encode.h"
 #include "reproject.h"
 #include "sgi_decoder.h"
 #include "sgi_mesh.h"
@@ -215,6 +216,65 @@ static void refused_precisely(void **state)
     assert_non_null(strstr(err, want));
     sgi_trimesh_free(&b);
     sgi_trimesh_free(&s);
+}
+
+/* the grid a part gets: 128 triangles a face under 65 x 65, 32 from it up,
+ * capped by its share */
+static void part_grid_by_faces(void **state)
+{
+    (void)state;
+    assert_int_equal(sgi_part_grid(2, 112, 513), 17);
+    assert_int_equal(sgi_part_grid(4, 112, 513), 17);
+    assert_int_equal(sgi_part_grid(5, 112, 513), 33);
+    assert_int_equal(sgi_part_grid(16, 112, 513), 33);
+    assert_int_equal(sgi_part_grid(17, 112, 513), 65);
+    assert_int_equal(sgi_part_grid(256, 400, 513), 65);
+    assert_int_equal(sgi_part_grid(257, 400, 513), 129);
+    assert_int_equal(sgi_part_grid(5000, 400, 513), 129);  /* a share under 600 */
+    assert_int_equal(sgi_part_grid(5000, 1000, 513), 257); /* under 2000 */
+    assert_int_equal(sgi_part_grid(5000, 3000, 513), 513);
+    assert_int_equal(sgi_part_grid(5000, 3000, 65), 65);   /* the largest */
+}
+
+/* A quad beside a sphere: the quad, closed by its patch, is coded on a
+ * 17 x 17 grid, and the file decodes to both parts with the quad's one
+ * boundary loop */
+static void quad_part_on_a_small_grid(void **state)
+{
+    (void)state;
+    sgi_trimesh a, q = {4, 2, malloc(sizeof(double) * 12), malloc(sizeof(int) * 6)};
+    sphere(&a, 6, 8, origin, 1, 0, 0);
+    const double v[12] = {3, 0, 0, 5, 0, 0, 5, 0.5, 0, 3, 0.5, 0.2};
+    const int f[6] = {0, 1, 2, 0, 2, 3};
+    memcpy(q.v, v, sizeof v);
+    memcpy(q.f, f, sizeof f);
+    sgi_trimesh m = join(&a, &q);
+    sgi_mesh_part *p;
+    char err[512] = "";
+    assert_int_equal(sgi_mesh_parts(&m, &p, err, sizeof err), 2);
+    assert_int_equal(p[1].nf_own, 2);
+    sgi_mesh_settings ms;
+    sgi_gim_defaults(&ms.gim);
+    sgi_encode_defaults(&ms.code);
+    ms.code.max_bytes = 600;
+    sgi_param_options params[2];
+    sgi_default_params(&ms.gim.param, ms.code.max_bytes, params);
+    ms.params = params, ms.nparams = 1, ms.limb = NULL, ms.rotations = 1, ms.passes = 1;
+    sgi_part_report rep[2];
+    uint8_t *file;
+    size_t len;
+    assert_int_equal(sgi_encode_parts(p, 2, &ms, &file, &len, rep, err, sizeof err), 0);
+    assert_int_equal(rep[1].grid, 17);
+    assert_int_equal(rep[1].loops, 1);
+    sgi_info in;
+    assert_int_equal(sgi_read_header(file + rep[0].bytes, len - rep[0].bytes, &in), SGI_OK);
+    assert_int_equal(in.part, 1);
+    assert_int_equal(in.grid_log2, 4);
+    free(file);
+    sgi_mesh_parts_free(p, 2);
+    sgi_trimesh_free(&m);
+    sgi_trimesh_free(&a);
+    sgi_trimesh_free(&q);
 }
 
 /* ---- the mask on the image ------------------------------------------ */
@@ -1047,6 +1107,8 @@ int main(void)
         cmocka_unit_test(mask_of_a_flat_sheet),
         cmocka_unit_test(reprojection_leaves_holes),
         cmocka_unit_test(half_start_needs_the_coarsest_level),
+        cmocka_unit_test(part_grid_by_faces),
+        cmocka_unit_test(quad_part_on_a_small_grid),
         cmocka_unit_test(measure_ignores_patches),
         cmocka_unit_test(mask_leaves_no_pinch),
         cmocka_unit_test(mask_opens_no_extra_hole),

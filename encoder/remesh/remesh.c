@@ -10,9 +10,9 @@
 
 int sgi_remesh_check_size(int n, char *err, size_t errlen)
 {
-    if (n >= 65 && n <= 1025 && !((n - 1) & (n - 2)))
+    if (n >= SGI_REMESH_MIN_SIZE && n <= 1025 && !((n - 1) & (n - 2)))
         return 0;
-    snprintf(err, errlen, "size %d: the geometry image is 2^k+1 from 65 to 1025", n);
+    snprintf(err, errlen, "size %d: the geometry image is 2^k+1 from %d to 1025", n, SGI_REMESH_MIN_SIZE);
     return -1;
 }
 

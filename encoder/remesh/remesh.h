@@ -36,11 +36,14 @@ typedef struct {
     sgi_remesh_stats stats; /* of the search; rotation and walk of the last image */
 } sgi_remesher;
 
-/* 0 if n x n is a size of geometry image (2^k+1, 65..1025), else -1 with
+/* the least image the remesher makes: a part of a few faces (parts_encode.h) */
+#define SGI_REMESH_MIN_SIZE 17
+
+/* 0 if n x n is a size of geometry image (2^k+1, 17..1025), else -1 with
  * err */
 int sgi_remesh_check_size(int n, char *err, size_t errlen);
 
-/* Prepare n x n images (2^k+1, 65..1025) of mesh m whose vertices sit at
+/* Prepare n x n images (2^k+1, 17..1025) of mesh m whose vertices sit at
  * sphere[] on the unit sphere, with the `rotations` best rotations
  * (1..SGI_ORIENT_MAX; fewer may be distinct) when o->orient is set.  m and
  * sphere must outlive r.  Returns 0, or -1 with err (r then needs no free). */
