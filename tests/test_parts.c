@@ -869,6 +869,19 @@ static void mask_applied_at_every_level(void **state)
 }
 
 
+/* a 12 x 24 sphere coded on a 65 x 65 grid at `bytes`, with the two
+ * default parametrizations' settings */
+static void sphere_coding(sgi_trimesh *m, sgi_gim_options *go, sgi_encode_params *cp,
+                          sgi_param_options params[2], size_t bytes)
+{
+    sphere(m, 12, 24, origin, 1, 0, 0);
+    sgi_gim_defaults(go);
+    go->size = 65;
+    sgi_encode_defaults(cp);
+    cp->max_bytes = bytes;
+    sgi_default_params(&go->param, bytes, params);
+}
+
 /* The parallel parametrizations wait for each other's first coding: one
  * that fails before it (here its options are refused) must not hold the
  * other back, which codes its passes alone (before the fix the encode
@@ -877,16 +890,10 @@ static void failed_parametrization_holds_none_back(void **state)
 {
     (void)state;
     sgi_trimesh m;
-    const double c[3] = {0, 0, 0};
-    sphere(&m, 12, 24, c, 1, 0, 0);
     sgi_gim_options go;
-    sgi_gim_defaults(&go);
-    go.size = 65;
     sgi_encode_params cp;
-    sgi_encode_defaults(&cp);
-    cp.max_bytes = 1500;
     sgi_param_options params[2];
-    sgi_default_params(&go.param, cp.max_bytes, params);
+    sphere_coding(&m, &go, &cp, params, 1500);
     params[1].barrier = -1; /* refused at once */
     sgi_mesh_stream out;
     char err[256] = "";
@@ -909,19 +916,13 @@ static void failed_parametrization_holds_none_back(void **state)
 static void half_start_needs_the_coarsest_level(void **state)
 {
     (void)state;
-    sgi_trimesh m;
-    const double c[3] = {0, 0, 0};
-    sphere(&m, 12, 24, c, 1, 0, 0);
-    sgi_gim_options go;
-    sgi_gim_defaults(&go);
-    go.size = 65;
     const size_t budgets[2] = {90, 1500};
     for (int b = 0; b < 2; b++) {
+        sgi_trimesh m;
+        sgi_gim_options go;
         sgi_encode_params cp;
-        sgi_encode_defaults(&cp);
-        cp.max_bytes = budgets[b];
         sgi_param_options params[2];
-        sgi_default_params(&go.param, cp.max_bytes, params);
+        sphere_coding(&m, &go, &cp, params, budgets[b]);
         sgi_mesh_stream out;
         char err[256] = "";
         assert_int_equal(sgi_encode_mesh(&m, &go, &cp, params, 1, NULL, 1, 1, NULL, &out, err, sizeof err), 0);
@@ -936,8 +937,8 @@ static void half_start_needs_the_coarsest_level(void **state)
             assert_true(k->rp.passes[SGI_START_HALF] > 0);
         }
         sgi_mesh_stream_free(&out);
+        sgi_trimesh_free(&m);
     }
-    sgi_trimesh_free(&m);
 }
 static void two_parts_fed_as_one(void **state)
 {
