@@ -261,18 +261,20 @@ static uint8_t *encode_part(const sgi_mesh_part *p, int i, int np, const sgi_mes
     return out;
 }
 
-/* the least share of a part with `holes` holes */
-static size_t floor_of(int holes)
+/* the least share of a part of `faces` faces with `holes` holes: less on
+ * a grid under 65 x 65, whose header and coarsest levels are smaller */
+static size_t floor_of(int faces, int holes, int largest)
 {
-    return SGI_PART_MIN_BYTES + (holes ? SGI_PART_MASK_MIN_BYTES : 0);
+    size_t base = sgi_part_grid(faces, 0, largest) < 65 ? SGI_SMALL_PART_MIN_BYTES : SGI_PART_MIN_BYTES;
+    return base + (holes ? SGI_PART_MASK_MIN_BYTES : 0);
 }
 
 /* the floors of parts[from .. np) */
-static size_t floors_from(const sgi_mesh_part *parts, int from, int np)
+static size_t floors_from(const sgi_mesh_part *parts, int from, int np, int largest)
 {
     size_t sum = 0;
     for (int i = from; i < np; i++)
-        sum += floor_of(parts[i].holes);
+        sum += floor_of(parts[i].nf_own, parts[i].holes, largest);
     return sum;
 }
 
@@ -287,18 +289,19 @@ static int encode_split(const sgi_mesh_part *parts, int np, const sgi_mesh_setti
     for (int i = 0; i < np; i++)
         total += w[i];
     uint8_t *file = NULL;
-    size_t used = 0, given = 0, spare = budget - floors_from(parts, 0, np);
+    int largest = s->gim.size;
+    size_t used = 0, given = 0, spare = budget - floors_from(parts, 0, np, largest);
     int rc = 0;
     for (int i = 0; i < np && rc == 0; i++) {
         sgi_part_report *r = &rep[i];
         memset(r, 0, sizeof *r);
         r->faces = parts[i].nf_own;
         r->holes = parts[i].holes;
-        given += floor_of(parts[i].holes) + (size_t)((double)spare * w[i] / total);
+        given += floor_of(parts[i].nf_own, parts[i].holes, largest) + (size_t)((double)spare * w[i] / total);
         if (i == np - 1)
             given = budget;
         r->share = given - used; /* with what the parts before left */
-        size_t after = floors_from(parts, i + 1, np), room = budget - used - after;
+        size_t after = floors_from(parts, i + 1, np, largest), room = budget - used - after;
         if (r->share > room)
             r->share = room;
         r->grid = sgi_part_grid(r->faces, r->share, s->gim.size);
@@ -355,7 +358,8 @@ static double part_error(const sgi_part_report *r, double area)
  * SPLIT_CHANGE, or a part's error was not measured. */
 #define SLOPE_GAMMA 2.3  /* bunny00 at 1.5 / 3 / 6 / 12 KB: 6.8, 8.7, 6.9 dB a doubling */
 #define SPLIT_CHANGE 0.1
-static int equal_slope(int np, const sgi_part_report *rep, const double *area, size_t budget, double *w)
+static int equal_slope(int np, const sgi_part_report *rep, const double *area, size_t budget, int largest,
+                       double *w)
 {
     double sum = 0, fixed = 0, change = 0, *t = malloc(sizeof(double) * 2 * (size_t)np), *over = t + np;
     if (!t)
@@ -374,7 +378,7 @@ static int equal_slope(int np, const sgi_part_report *rep, const double *area, s
     for (int i = 0; i < np; i++) {
         double want = over[i] + ((double)budget - fixed) * t[i] / sum; /* its bytes at equal slope */
         change = fmax(change, fabs(want - (double)rep[i].share) / (double)rep[i].share);
-        w[i] = fmax(want - (double)floor_of(rep[i].holes), 1);
+        w[i] = fmax(want - (double)floor_of(rep[i].faces, rep[i].holes, largest), 1);
     }
     free(t);
     return change >= SPLIT_CHANGE;
@@ -403,13 +407,14 @@ int sgi_encode_parts(const sgi_mesh_part *parts, int np, const sgi_mesh_settings
         snprintf(err, errlen, "no part to code");
         return -1;
     }
-    size_t budget = s->code.max_bytes, floor = floors_from(parts, 0, np);
+    size_t budget = s->code.max_bytes, floor = floors_from(parts, 0, np, s->gim.size);
     if (budget < floor) {
         if (np == 1)
             snprintf(err, errlen, "a shape with holes needs at least %zu bytes (--bytes)", floor);
         else
-            snprintf(err, errlen, "%d parts need at least %zu bytes (--bytes): %d a part, %d more with holes",
-                     np, floor, SGI_PART_MIN_BYTES, SGI_PART_MASK_MIN_BYTES);
+            snprintf(err, errlen, "%d parts need at least %zu bytes (--bytes): %d a part, %d one of "
+                     "%d faces or fewer, %d more with holes", np, floor, SGI_PART_MIN_BYTES,
+                     SGI_SMALL_PART_MIN_BYTES, SGI_FEW_FACES, SGI_PART_MASK_MIN_BYTES);
         return -1;
     }
     double *area = malloc(sizeof(double) * (size_t)np), *w = malloc(sizeof(double) * (size_t)np);
@@ -423,7 +428,7 @@ int sgi_encode_parts(const sgi_mesh_part *parts, int np, const sgi_mesh_settings
         area[i] = own_area(&parts[i]);
     if ((rc = encode_split(parts, np, s, area, out, len, rep, err, errlen)) < 0)
         goto done;
-    if (np > 1 && equal_slope(np, rep, area, budget, w)) {
+    if (np > 1 && equal_slope(np, rep, area, budget, s->gim.size, w)) {
         uint8_t *file;
         size_t used;
         char why[256];

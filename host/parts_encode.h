@@ -21,6 +21,11 @@
  * faces with a hole or two asked 104 to 109 bytes) */
 #define SGI_PART_MIN_BYTES 96
 #define SGI_PART_MASK_MIN_BYTES 16
+/* a part of SGI_FEW_FACES faces or fewer is coded under 65 x 65
+ * (sgi_part_grid), its header and coarsest levels in less: 13 of boeing's
+ * quads coded at 80 bytes each with their holes, not at 60 */
+#define SGI_FEW_FACES 16
+#define SGI_SMALL_PART_MIN_BYTES 64
 
 /* how each part is coded: sgi_encode_mesh's arguments */
 typedef struct {
