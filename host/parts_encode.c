@@ -33,15 +33,18 @@ static double own_area(const sgi_mesh_part *p)
 /* A part of a few faces measured closer on a grid under 65 x 65 (13 of
  * boeing's quads at 112 bytes each: 57.95 dB on 17 x 17 against 50.09 on
  * 65 x 65, in a twentieth of the time), but its parts of 12 faces and up
- * lost there, hence four times the triangles a face below 65. */
+ * lost on 17 x 17, hence four times the triangles a face there: at most
+ * SGI_FEW_FACES faces fit 33 x 33. */
 #define FEW_FACES_TRIANGLES 128.0
 #define TRIANGLES_A_FACE 32.0
+#define PART_GRID 65 /* the least grid of a part of more faces */
 
 int sgi_part_grid(int faces, size_t share, int largest)
 {
-    int n = SGI_REMESH_MIN_SIZE;
-    while (n < largest &&
-           2.0 * (n - 1) * (n - 1) < (n < 65 ? FEW_FACES_TRIANGLES : TRIANGLES_A_FACE) * faces)
+    int few = faces <= SGI_FEW_FACES;
+    int n = few ? SGI_REMESH_MIN_SIZE : PART_GRID;
+    double per_face = few ? FEW_FACES_TRIANGLES : TRIANGLES_A_FACE;
+    while (n < largest && 2.0 * (n - 1) * (n - 1) < per_face * faces)
         n = 2 * n - 1;
     int cap = share < 600 ? 129 : share < 2000 ? 257 : largest;
     return n < cap ? n : cap;
@@ -261,20 +264,20 @@ static uint8_t *encode_part(const sgi_mesh_part *p, int i, int np, const sgi_mes
     return out;
 }
 
-/* the least share of a part of `faces` faces with `holes` holes: less on
- * a grid under 65 x 65, whose header and coarsest levels are smaller */
-static size_t floor_of(int faces, int holes, int largest)
+/* the least share of a part of `faces` faces with `holes` holes: less for
+ * one of a few faces, whose grid's header and coarsest levels are smaller */
+static size_t floor_of(int faces, int holes)
 {
-    size_t base = sgi_part_grid(faces, 0, largest) < 65 ? SGI_SMALL_PART_MIN_BYTES : SGI_PART_MIN_BYTES;
+    size_t base = faces <= SGI_FEW_FACES ? SGI_SMALL_PART_MIN_BYTES : SGI_PART_MIN_BYTES;
     return base + (holes ? SGI_PART_MASK_MIN_BYTES : 0);
 }
 
 /* the floors of parts[from .. np) */
-static size_t floors_from(const sgi_mesh_part *parts, int from, int np, int largest)
+static size_t floors_from(const sgi_mesh_part *parts, int from, int np)
 {
     size_t sum = 0;
     for (int i = from; i < np; i++)
-        sum += floor_of(parts[i].nf_own, parts[i].holes, largest);
+        sum += floor_of(parts[i].nf_own, parts[i].holes);
     return sum;
 }
 
@@ -289,19 +292,18 @@ static int encode_split(const sgi_mesh_part *parts, int np, const sgi_mesh_setti
     for (int i = 0; i < np; i++)
         total += w[i];
     uint8_t *file = NULL;
-    int largest = s->gim.size;
-    size_t used = 0, given = 0, spare = budget - floors_from(parts, 0, np, largest);
+    size_t used = 0, given = 0, spare = budget - floors_from(parts, 0, np);
     int rc = 0;
     for (int i = 0; i < np && rc == 0; i++) {
         sgi_part_report *r = &rep[i];
         memset(r, 0, sizeof *r);
         r->faces = parts[i].nf_own;
         r->holes = parts[i].holes;
-        given += floor_of(parts[i].nf_own, parts[i].holes, largest) + (size_t)((double)spare * w[i] / total);
+        given += floor_of(parts[i].nf_own, parts[i].holes) + (size_t)((double)spare * w[i] / total);
         if (i == np - 1)
             given = budget;
         r->share = given - used; /* with what the parts before left */
-        size_t after = floors_from(parts, i + 1, np, largest), room = budget - used - after;
+        size_t after = floors_from(parts, i + 1, np), room = budget - used - after;
         if (r->share > room)
             r->share = room;
         r->grid = sgi_part_grid(r->faces, r->share, s->gim.size);
@@ -358,8 +360,7 @@ static double part_error(const sgi_part_report *r, double area)
  * SPLIT_CHANGE, or a part's error was not measured. */
 #define SLOPE_GAMMA 2.3  /* bunny00 at 1.5 / 3 / 6 / 12 KB: 6.8, 8.7, 6.9 dB a doubling */
 #define SPLIT_CHANGE 0.1
-static int equal_slope(int np, const sgi_part_report *rep, const double *area, size_t budget, int largest,
-                       double *w)
+static int equal_slope(int np, const sgi_part_report *rep, const double *area, size_t budget, double *w)
 {
     double sum = 0, fixed = 0, change = 0, *t = malloc(sizeof(double) * 2 * (size_t)np), *over = t + np;
     if (!t)
@@ -378,7 +379,7 @@ static int equal_slope(int np, const sgi_part_report *rep, const double *area, s
     for (int i = 0; i < np; i++) {
         double want = over[i] + ((double)budget - fixed) * t[i] / sum; /* its bytes at equal slope */
         change = fmax(change, fabs(want - (double)rep[i].share) / (double)rep[i].share);
-        w[i] = fmax(want - (double)floor_of(rep[i].faces, rep[i].holes, largest), 1);
+        w[i] = fmax(want - (double)floor_of(rep[i].faces, rep[i].holes), 1);
     }
     free(t);
     return change >= SPLIT_CHANGE;
@@ -407,7 +408,7 @@ int sgi_encode_parts(const sgi_mesh_part *parts, int np, const sgi_mesh_settings
         snprintf(err, errlen, "no part to code");
         return -1;
     }
-    size_t budget = s->code.max_bytes, floor = floors_from(parts, 0, np, s->gim.size);
+    size_t budget = s->code.max_bytes, floor = floors_from(parts, 0, np);
     if (budget < floor) {
         if (np == 1)
             snprintf(err, errlen, "a shape with holes needs at least %zu bytes (--bytes)", floor);
@@ -428,7 +429,7 @@ int sgi_encode_parts(const sgi_mesh_part *parts, int np, const sgi_mesh_settings
         area[i] = own_area(&parts[i]);
     if ((rc = encode_split(parts, np, s, area, out, len, rep, err, errlen)) < 0)
         goto done;
-    if (np > 1 && equal_slope(np, rep, area, budget, s->gim.size, w)) {
+    if (np > 1 && equal_slope(np, rep, area, budget, w)) {
         uint8_t *file;
         size_t used;
         char why[256];

@@ -23,7 +23,8 @@
 #define SGI_PART_MASK_MIN_BYTES 16
 /* a part of SGI_FEW_FACES faces or fewer is coded under 65 x 65
  * (sgi_part_grid), its header and coarsest levels in less: 13 of boeing's
- * quads coded at 80 bytes each with their holes, not at 60 */
+ * quads coded at 80 bytes each with their holes, not at 60 (its floor
+ * assumes the file's largest grid is 65 or more, as sgi-encode's is) */
 #define SGI_FEW_FACES 16
 #define SGI_SMALL_PART_MIN_BYTES 64
 
@@ -52,9 +53,9 @@ typedef struct {
 
 /* The grid of a part of `faces` faces and a share of `share` bytes, at
  * most `largest` samples a side: some 32 of the image's triangles a face
- * from 65 x 65 up; a part of at most 16 faces (boeing's quads and boxes)
- * 17 x 17 or 33 x 33, with 128 a face; 129 at most for a share under 600
- * bytes, 257 under 2000. */
+ * from 65 x 65 up; a part of SGI_FEW_FACES faces or fewer (boeing's quads
+ * and boxes) 17 x 17 or 33 x 33, with 128 a face; 129 at most for a share
+ * under 600 bytes, 257 under 2000. */
 int sgi_part_grid(int faces, size_t share, int largest);
 
 /* Encode the np parts into one file (*out, malloc'd, *len bytes) of at
