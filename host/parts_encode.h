@@ -17,8 +17,8 @@
 #include "mesh_encode.h"
 
 /* the least a part's share may be: its header, a layer table and the
- * coarsest levels; and with holes, its mask (boeing's parts of 12 to 55
- * faces with a hole or two asked 104 to 109 bytes) */
+ * coarsest levels; and with holes, its mask (on 65 x 65, boeing's parts of
+ * 12 to 55 faces with a hole or two asked 104 to 109 bytes) */
 #define SGI_PART_MIN_BYTES 96
 #define SGI_PART_MASK_MIN_BYTES 16
 /* a part of SGI_FEW_FACES faces or fewer is coded under 65 x 65

@@ -218,8 +218,8 @@ static void refused_precisely(void **state)
     sgi_trimesh_free(&s);
 }
 
-/* the grid a part gets: 128 triangles a face under 65 x 65, 32 from it up,
- * capped by its share */
+/* the grid a part gets: 128 triangles a face under 65 x 65 for a part of
+ * SGI_FEW_FACES faces or fewer, 32 from 65 up, capped by its share */
 static void part_grid_by_faces(void **state)
 {
     (void)state;
@@ -256,9 +256,8 @@ static void quad_part_on_a_small_grid(void **state)
     sgi_mesh_settings ms;
     sgi_gim_defaults(&ms.gim);
     sgi_encode_defaults(&ms.code);
-    ms.code.max_bytes = 600;
     sgi_param_options params[2];
-    sgi_default_params(&ms.gim.param, ms.code.max_bytes, params);
+    sgi_default_params(&ms.gim.param, 600, params);
     ms.params = params, ms.nparams = 1, ms.limb = NULL, ms.rotations = 1, ms.passes = 1;
     sgi_part_report rep[2];
     uint8_t *file;
@@ -914,6 +913,7 @@ static void failed_parametrization_holds_none_back(void **state)
     sgi_mesh_stream_free(&out);
     sgi_trimesh_free(&m);
 }
+
 /* The half start runs only when half the stream holds its header and
  * coarsest level: below that its cut decodes to about a point, and
  * measuring such a decode tested every triangle for every sample (a small
@@ -945,6 +945,7 @@ static void half_start_needs_the_coarsest_level(void **state)
         sgi_trimesh_free(&m);
     }
 }
+
 static void two_parts_fed_as_one(void **state)
 {
     (void)state;
