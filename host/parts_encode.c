@@ -268,8 +268,9 @@ static uint8_t *encode_part(const sgi_mesh_part *p, int i, int np, const sgi_mes
  * one of a few faces, whose grid's header and coarsest levels are smaller */
 static size_t floor_of(int faces, int holes)
 {
-    size_t base = faces <= SGI_FEW_FACES ? SGI_SMALL_PART_MIN_BYTES : SGI_PART_MIN_BYTES;
-    return base + (holes ? SGI_PART_MASK_MIN_BYTES : 0);
+    if (faces <= SGI_FEW_FACES)
+        return SGI_SMALL_PART_MIN_BYTES + (holes ? SGI_SMALL_PART_MASK_MIN_BYTES : 0);
+    return holes ? SGI_PART_HOLES_MIN_BYTES : SGI_PART_MIN_BYTES;
 }
 
 /* the floors of parts[from .. np) */
@@ -413,9 +414,10 @@ int sgi_encode_parts(const sgi_mesh_part *parts, int np, const sgi_mesh_settings
         if (np == 1)
             snprintf(err, errlen, "a shape with holes needs at least %zu bytes (--bytes)", floor);
         else
-            snprintf(err, errlen, "%d parts need at least %zu bytes (--bytes): %d a part, %d one of "
-                     "%d faces or fewer, %d more with holes", np, floor, SGI_PART_MIN_BYTES,
-                     SGI_SMALL_PART_MIN_BYTES, SGI_FEW_FACES, SGI_PART_MASK_MIN_BYTES);
+            snprintf(err, errlen, "%d parts need at least %zu bytes (--bytes): %d a part (%d with "
+                     "holes), %d one of %d faces or fewer (%d with holes)", np, floor,
+                     SGI_PART_MIN_BYTES, SGI_PART_HOLES_MIN_BYTES, SGI_SMALL_PART_MIN_BYTES,
+                     SGI_FEW_FACES, SGI_SMALL_PART_MIN_BYTES + SGI_SMALL_PART_MASK_MIN_BYTES);
         return -1;
     }
     double *area = malloc(sizeof(double) * (size_t)np), *w = malloc(sizeof(double) * (size_t)np);

@@ -17,16 +17,19 @@
 #include "mesh_encode.h"
 
 /* the least a part's share may be: its header, a layer table and the
- * coarsest levels; and with holes, its mask (on 65 x 65, boeing's parts of
- * 12 to 55 faces with a hole or two asked 104 to 109 bytes) */
-#define SGI_PART_MIN_BYTES 96
-#define SGI_PART_MASK_MIN_BYTES 16
+ * coarsest levels (bones' 26 closed parts at 3 KB measured 56.62 dB with
+ * this floor, 55.50 with 96, where 12 of them sat); with holes, its mask
+ * too (on 65 x 65, boeing's parts of 12 to 55 faces with a hole or two
+ * asked 104 to 109 bytes) */
+#define SGI_PART_MIN_BYTES 72
+#define SGI_PART_HOLES_MIN_BYTES 112
 /* a part of SGI_FEW_FACES faces or fewer is coded under 65 x 65
  * (sgi_part_grid), its header and coarsest levels in less: 13 of boeing's
  * quads coded at 80 bytes each with their holes, not at 60 (its floor
  * assumes the file's largest grid is 65 or more, as sgi-encode's is) */
 #define SGI_FEW_FACES 16
 #define SGI_SMALL_PART_MIN_BYTES 64
+#define SGI_SMALL_PART_MASK_MIN_BYTES 16 /* more for its mask */
 
 /* how each part is coded: sgi_encode_mesh's arguments */
 typedef struct {

@@ -262,10 +262,11 @@ static void quad_part_on_a_small_grid(void **state)
     sgi_part_report rep[2];
     uint8_t *file;
     size_t len;
-    /* the floor: 96 for the sphere, 64 and 16 for its mask for the quad */
-    ms.code.max_bytes = 175;
+    /* the floor: 72 for the sphere (closed), 64 and 16 for its mask for
+     * the quad */
+    ms.code.max_bytes = 151;
     assert_int_equal(sgi_encode_parts(p, 2, &ms, &file, &len, rep, err, sizeof err), -1);
-    assert_non_null(strstr(err, "2 parts need at least 176 bytes"));
+    assert_non_null(strstr(err, "2 parts need at least 152 bytes"));
     ms.code.max_bytes = 600;
     assert_int_equal(sgi_encode_parts(p, 2, &ms, &file, &len, rep, err, sizeof err), 0);
     assert_int_equal(rep[1].grid, 17);
