@@ -41,12 +41,14 @@ static double own_area(const sgi_mesh_part *p)
 
 int sgi_part_grid(int faces, size_t share, int largest)
 {
+    if (share >= SGI_FULL_GRID_BYTES)
+        return largest;
     int few = faces <= SGI_FEW_FACES;
     int n = few ? SGI_REMESH_MIN_SIZE : PART_GRID;
     double per_face = few ? FEW_FACES_TRIANGLES : TRIANGLES_A_FACE;
     while (n < largest && 2.0 * (n - 1) * (n - 1) < per_face * faces)
         n = 2 * n - 1;
-    int cap = share < 600 ? 129 : share < 2000 ? 257 : largest;
+    int cap = share < 600 ? 129 : 257;
     return n < cap ? n : cap;
 }
 

@@ -30,6 +30,13 @@
 #define SGI_FEW_FACES 16
 #define SGI_SMALL_PART_MIN_BYTES 64
 #define SGI_SMALL_PART_MASK_MIN_BYTES 16 /* more for its mask */
+/* a part's share from which it gets the file's whole grid: a part of few
+ * faces sampled by its faces alone stays near the remesh's own error on its
+ * facets (nefertiti, 562 faces, one hole: 129 x 129 at 12 KB 75.41 dB, 513
+ * x 513 81.74; patch-20 73.51 -> 84.45); from 1000 bytes the shapes of 1.5
+ * KB moved both ways (mannequin-devil -0.43 dB, blobby_3cc's parts at 3 KB
+ * +0.66) */
+#define SGI_FULL_GRID_BYTES 2000
 
 /* how each part is coded: sgi_encode_mesh's arguments */
 typedef struct {
@@ -55,10 +62,12 @@ typedef struct {
 } sgi_part_report;
 
 /* The grid of a part of `faces` faces and a share of `share` bytes, at
- * most `largest` samples a side: some 32 of the image's triangles a face
- * from 65 x 65 up; a part of SGI_FEW_FACES faces or fewer (boeing's quads
- * and boxes) 17 x 17 or 33 x 33, with 128 a face; 129 at most for a share
- * under 600 bytes, 257 under 2000. */
+ * most `largest` samples a side: `largest` itself from a share of
+ * SGI_FULL_GRID_BYTES up, whatever the faces; under it some 32 of the
+ * image's triangles a face from 65 x 65 up, and for a part of
+ * SGI_FEW_FACES faces or fewer (boeing's quads and boxes) 17 x 17 or 33 x
+ * 33, with 128 a face; 129 at most for a share under 600 bytes, 257 under
+ * SGI_FULL_GRID_BYTES. */
 int sgi_part_grid(int faces, size_t share, int largest);
 
 /* Encode the np parts into one file (*out, malloc'd, *len bytes) of at

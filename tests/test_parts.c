@@ -231,7 +231,10 @@ static void part_grid_by_faces(void **state)
     assert_int_equal(sgi_part_grid(256, 400, 513), 65);
     assert_int_equal(sgi_part_grid(257, 400, 513), 129);
     assert_int_equal(sgi_part_grid(5000, 400, 513), 129);  /* a share under 600 */
-    assert_int_equal(sgi_part_grid(5000, 1000, 513), 257); /* under 2000 */
+    assert_int_equal(sgi_part_grid(5000, 1999, 513), 257); /* under 2000 */
+    assert_int_equal(sgi_part_grid(562, 1999, 513), 129);  /* by its faces */
+    assert_int_equal(sgi_part_grid(562, 2000, 513), 513);  /* the whole grid */
+    assert_int_equal(sgi_part_grid(2, 3000, 513), 513);
     assert_int_equal(sgi_part_grid(5000, 3000, 513), 513);
     assert_int_equal(sgi_part_grid(5000, 3000, 65), 65);   /* the largest */
 }
