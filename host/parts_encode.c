@@ -416,10 +416,10 @@ int sgi_encode_parts(const sgi_mesh_part *parts, int np, const sgi_mesh_settings
         if (np == 1)
             snprintf(err, errlen, "a shape with holes needs at least %zu bytes (--bytes)", floor);
         else
-            snprintf(err, errlen, "%d parts need at least %zu bytes (--bytes): %d a part (%d with "
-                     "holes), %d one of %d faces or fewer (%d with holes)", np, floor,
-                     SGI_PART_MIN_BYTES, SGI_PART_HOLES_MIN_BYTES, SGI_SMALL_PART_MIN_BYTES,
-                     SGI_FEW_FACES, SGI_SMALL_PART_MIN_BYTES + SGI_SMALL_PART_MASK_MIN_BYTES);
+            snprintf(err, errlen, "%d parts need at least %zu bytes (--bytes): %zu a part (%zu with "
+                     "holes), %zu one of %d faces or fewer (%zu with holes)", np, floor,
+                     floor_of(SGI_FEW_FACES + 1, 0), floor_of(SGI_FEW_FACES + 1, 1),
+                     floor_of(SGI_FEW_FACES, 0), SGI_FEW_FACES, floor_of(SGI_FEW_FACES, 1));
         return -1;
     }
     double *area = malloc(sizeof(double) * (size_t)np), *w = malloc(sizeof(double) * (size_t)np);
