@@ -10,7 +10,9 @@ BIN    := $(BUILD)/bin
 # The user's tools and flags are honoured: CC, CXX, AR, CFLAGS, CXXFLAGS,
 # CPPFLAGS, LDFLAGS (CFLAGS and CXXFLAGS hold the optimization; the
 # language standard, warnings and include paths are the project's).
-CFLAGS   ?= -O2
+# -O3 for C: the encoder takes an eighth less time than at -O2 (bunny00 at
+# 3 KB), the same streams (no flag here changes floating-point results).
+CFLAGS   ?= -O3
 CXXFLAGS ?= -O2
 CLANG    ?= clang
 PKG_CONFIG ?= pkg-config

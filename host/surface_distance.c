@@ -224,31 +224,36 @@ static double box_dist2(const tri_grid *g, const double *p, int x, int y, int z)
     return d2;
 }
 
-/* triangle f against the best squared distance so far: nearer, it becomes
- * the best, its nearest point put into closest */
 /* the nearest point found, and the triangle it lies on */
 typedef struct {
     double p[3];
     int face;
 } hit;
 
-static void try_triangle(const tri_grid *g, int f, const double *p, double *best, hit *h)
+/* the best distance so far, squared and as it is (kept beside it, so that
+ * the bounding-sphere test below needs no square root) */
+typedef struct {
+    double d2, d;
+} best_so_far;
+
+/* triangle f against the best distance so far: nearer, it becomes the
+ * best, its nearest point put into h */
+static void try_triangle(const tri_grid *g, int f, const double *p, best_so_far *best, hit *h)
 {
-    /* no nearer than its bounding sphere: most of a cell's triangles are
-     * passed over on four products */
+    /* no nearer than its bounding sphere, |p - centre| - radius >= best
+     * when |p - centre|^2 >= (radius + best)^2: most of a cell's triangles
+     * are passed over on five products */
     const float *b = g->ball + 4 * f;
     double x = p[0] - b[0], y = p[1] - b[1], z = p[2] - b[2], c2 = x * x + y * y + z * z;
-    if (c2 > (double)b[3] * b[3]) {
-        double out = sqrt(c2) - b[3];
-        if (out * out >= *best)
-            return;
-    }
+    double reach = (double)b[3] + best->d;
+    if (c2 >= reach * reach)
+        return;
     const sgi_trimesh *m = g->m;
     const int *t = m->f + 3 * f;
     double near[3];
     double d = closest_point_triangle(p, m->v + 3 * t[0], m->v + 3 * t[1], m->v + 3 * t[2], near);
-    if (d < *best) {
-        *best = d;
+    if (d < best->d2) {
+        best->d2 = d, best->d = sqrt(d);
         memcpy(h->p, near, sizeof near);
         h->face = f;
     }
@@ -369,10 +374,9 @@ static int tree_ready(tri_grid *g)
     return t->built > 0 ? 0 : -1;
 }
 
-/* the nearest triangle closer than best (a squared distance), its
- * squared distance returned and its nearest point put into closest;
- * nearer child first, boxes farther than the best skipped */
-static double tree_nearest(const tri_grid *g, const double *p, double best, hit *closest)
+/* the nearest triangle closer than best, into best and closest; nearer
+ * child first, boxes farther than the best skipped */
+static void tree_nearest(const tri_grid *g, const double *p, best_so_far *best, hit *closest)
 {
     const tri_tree *t = &g->tree;
     const sgi_trimesh *m = g->m;
@@ -380,12 +384,12 @@ static double tree_nearest(const tri_grid *g, const double *p, double best, hit 
     stack[sp++] = 0;
     while (sp) {
         int i = stack[--sp];
-        if (point_box2(&t->node[i], p) > best)
+        if (point_box2(&t->node[i], p) > best->d2)
             continue;
         int leaf = i - (t->nodes - t->leaves);
         if (leaf >= 0) {
             for (long f = leaf_first(t, m->nf, leaf); f < leaf_first(t, m->nf, leaf + 1); f++)
-                try_triangle(g, t->tri[f], p, &best, closest);
+                try_triangle(g, t->tri[f], p, best, closest);
             continue;
         }
         int l = 2 * i + 1, r = 2 * i + 2;
@@ -393,7 +397,6 @@ static double tree_nearest(const tri_grid *g, const double *p, double best, hit 
         stack[sp++] = nearer == l ? r : l;
         stack[sp++] = nearer;
     }
-    return best;
 }
 
 static void grid_free(tri_grid *g)
@@ -410,7 +413,7 @@ static double nearest(tri_grid *g, const double *p, hit *closest)
 {
     int c[3];
     cell_of(g, p, c);
-    double best = INFINITY;
+    best_so_far best = {INFINITY, INFINITY};
     int maxr = g->g[0] + g->g[1] + g->g[2];
     for (int r = 0; r <= maxr; r++) {
         /* each cell of shell r lies r cells from p's along some axis k, on
@@ -437,10 +440,12 @@ static double nearest(tri_grid *g, const double *p, hit *closest)
                     reach2 = fmin(reach2, rest + d * d);
                 }
             }
-            if (reach2 > best)
+            if (reach2 > best.d2)
                 break; /* no cell left (INFINITY), or none closer */
-            if (r > GRID_SHELLS && tree_ready(g) == 0)
-                return sqrt(tree_nearest(g, p, best, closest));
+            if (r > GRID_SHELLS && tree_ready(g) == 0) {
+                tree_nearest(g, p, &best, closest);
+                return best.d;
+            }
         }
         for (int z = c[2] - r; z <= c[2] + r; z++)
             for (int y = c[1] - r; y <= c[1] + r; y++)
@@ -449,14 +454,14 @@ static double nearest(tri_grid *g, const double *p, hit *closest)
                         continue;
                     if (x < 0 || y < 0 || z < 0 || x >= g->g[0] || y >= g->g[1] || z >= g->g[2])
                         continue;
-                    if (box_dist2(g, p, x, y, z) > best)
+                    if (box_dist2(g, p, x, y, z) > best.d2)
                         continue;
                     int ci = cell_index(g, x, y, z);
                     for (int i = g->start[ci]; i < g->start[ci + 1]; i++)
                         try_triangle(g, g->items[i], p, &best, closest);
                 }
     }
-    return sqrt(best);
+    return best.d;
 }
 
 /* twice triangle f's area times its unit normal */
