@@ -33,6 +33,7 @@ typedef struct {
     sgi_candidate c[SGI_ORIENT_MAX];
     struct decider *decider;   /* the parallel jobs' choice after their first coding, or NULL */
     int index, posted;         /* this job's place in it; its figure given */
+    int slot;                  /* its slot of side->cache */
 } job;
 
 /* The parallel parametrizations, each coded once and measured, wait for
@@ -132,6 +133,76 @@ static int code_rotation(job *j, sgi_remesher *r, const sgi_gim_stats *front, in
     return 0;
 }
 
+/* the options a remeshing depends on, as sgi_remesh_slot keeps them:
+ * every field of sgi_param_options but its progress report, and of
+ * sgi_octa_options (the sizes below catch a field added to either) */
+_Static_assert(sizeof(sgi_param_options) == 5 * sizeof(double) + 2 * sizeof(int) + 2 * sizeof(void *),
+               "sgi_param_options changed: compare its new field in same_remeshing");
+_Static_assert(sizeof(sgi_octa_options) == sizeof(sgi_domain) + 4 * sizeof(int),
+               "sgi_octa_options changed: compare its new field in same_remeshing");
+static int same_remeshing(const sgi_remesh_slot *s, const job *j, const sgi_param_options *p)
+{
+    const sgi_param_options *q = &s->param;
+    const sgi_octa_options *a = &s->octa, *b = &j->go.octa;
+    return s->used && s->pm == j->pm && s->size == j->go.size && s->rotations == j->rotations &&
+           q->growth == p->growth && q->tolerance == p->tolerance &&
+           q->max_sweeps == p->max_sweeps && q->final_sweeps == p->final_sweeps &&
+           q->barrier == p->barrier && q->density == p->density && q->normals == p->normals &&
+           a->domain == b->domain && a->optimize == b->optimize && a->coarse == b->coarse &&
+           a->sweeps == b->sweeps && a->orient == b->orient;
+}
+
+static void slot_clear(sgi_remesh_slot *s)
+{
+    if (s->used)
+        sgi_remesher_free(&s->r);
+    free(s->sphere);
+    memset(s, 0, sizeof *s);
+}
+
+void sgi_remesh_cache_free(sgi_remesh_cache *c)
+{
+    for (int i = 0; c && i < SGI_MAX_PARAMS + 1; i++)
+        slot_clear(&c->slot[i]);
+}
+
+/* Job j's remesher: its slot's when that matches (the seconds then 0:
+ * none spent), else made; 0, or -1 with j->c[0].err */
+static int remesher_for(job *j, sgi_remesh_slot *slot, sgi_remesher *r, sgi_gim_stats *front,
+                        int *cached)
+{
+    sgi_param_options p = settings(j);
+    *cached = slot && same_remeshing(slot, j, &p);
+    if (*cached) {
+        *r = slot->r, *front = slot->front;
+        front->param.seconds_simplify = front->param.seconds_embed = front->seconds_remesh = 0;
+        memcpy(j->sphere, slot->sphere, sizeof(double) * 3 * (size_t)j->pm->nv);
+        return 0;
+    }
+    return sgi_mesh_to_remesher(j->pm, &j->go, j->rotations, j->sphere, r, front, j->c[0].err,
+                                sizeof j->c[0].err);
+}
+
+/* the remesher made for job j, as sgi_remesher_init left it, into its
+ * slot with a sphere of its own; freed instead when the copy cannot be had */
+static void slot_keep(sgi_remesh_slot *slot, const job *j, const sgi_remesher *fresh,
+                      const sgi_gim_stats *front)
+{
+    slot_clear(slot);
+    size_t bytes = sizeof(double) * 3 * (size_t)j->pm->nv;
+    slot->sphere = malloc(bytes);
+    if (!slot->sphere) {
+        sgi_remesher r = *fresh;
+        sgi_remesher_free(&r);
+        return;
+    }
+    memcpy(slot->sphere, j->sphere, bytes);
+    slot->used = 1, slot->pm = j->pm, slot->size = j->go.size, slot->rotations = j->rotations;
+    slot->octa = j->go.octa, slot->param = settings(j);
+    slot->r = *fresh, slot->front = *front;
+    slot->r.L.p = slot->sphere;
+}
+
 static void run_job(job *j)
 {
     int n = j->go.size;
@@ -152,9 +223,11 @@ static void run_job(job *j)
         snprintf(j->c[0].err, sizeof j->c[0].err, "out of memory");
         return;
     }
-    if (sgi_mesh_to_remesher(j->pm, &j->go, j->rotations, j->sphere, &r, &front, j->c[0].err,
-                             sizeof j->c[0].err) < 0)
+    sgi_remesh_slot *slot = j->side && j->side->cache ? &j->side->cache->slot[j->slot] : NULL;
+    int cached;
+    if (remesher_for(j, slot, &r, &front, &cached) < 0)
         return;
+    const sgi_remesher fresh = r; /* before any image moves its locator's walk on */
     j->count = r.rotations;
     for (int i = 0; i < r.rotations; i++) {
         uint8_t *s = NULL;
@@ -172,7 +245,10 @@ static void run_job(job *j)
         free(j->stream);
         j->stream = s, j->len = len, j->kept = i;
     }
-    sgi_remesher_free(&r);
+    if (slot && !cached)
+        slot_keep(slot, j, &fresh, &front);
+    else if (!slot)
+        sgi_remesher_free(&r);
 }
 
 /* a job, in its thread or this one: however it ends (a parametrization
@@ -298,7 +374,7 @@ int sgi_encode_mesh(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_e
         job_setup(&jobs[i], m, pm, go, cp, side, &params[i], rotations, passes,
                   nb > 1 || limb != NULL, i == 0, nb > 1 ? 1 : 2);
     for (int i = 0; i <= nb; i++) /* the limb job's too */
-        jobs[i].ready = whole, jobs[i].own_ready = own;
+        jobs[i].ready = whole, jobs[i].own_ready = own, jobs[i].slot = i;
     /* one coding each, then only those near the closest go on (one turn
      * of the sphere each: with more, a job's later turns could still win) */
     decider d = {.count = nb, .margin = go->drop_margin};

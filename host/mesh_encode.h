@@ -60,6 +60,30 @@
 #define SGI_ROTATIONS 1 /* rotations coded per parametrization, by default: more
                         * gain too little for their encode time */
 
+/* The remeshings of one mesh kept between its codings: sgi_encode_parts
+ * codes every part twice (its share by area, then at equal slope), and
+ * each coding parametrized and remeshed the part again, for the same
+ * images whenever its options were the same.  Slot i holds what job i's
+ * sgi_mesh_to_remesher made, the remesher as sgi_remesher_init left it
+ * and its sphere; a job whose mesh, grid and options match its slot
+ * starts from them, so its images and streams are the same bits. */
+typedef struct {
+    int used;
+    const sgi_trimesh *pm;     /* the mesh remeshed */
+    int size, rotations;
+    sgi_octa_options octa;
+    sgi_param_options param;   /* progress unset */
+    sgi_remesher r;            /* its locator's sphere: `sphere` */
+    sgi_gim_stats front;
+    double *sphere;
+} sgi_remesh_slot;
+
+typedef struct {
+    sgi_remesh_slot slot[SGI_MAX_PARAMS + 1]; /* the parallel jobs', then the limb job's */
+} sgi_remesh_cache;
+
+void sgi_remesh_cache_free(sgi_remesh_cache *c);
+
 /* What a file holds beside a candidate's stream, at a cost of its budget
  * (a part's hole mask, parts_encode.h): asked of each candidate's image,
  * as remeshed (xyz, and face: the mesh face each sample lies in), before
@@ -72,6 +96,7 @@ typedef struct {
     long (*bytes)(void *ctx, const float *xyz, const int *face, int n, uint8_t *hole);
     void *ctx;
     const sgi_trimesh *own;
+    sgi_remesh_cache *cache; /* the mesh's remeshings from a coding before, or NULL */
 } sgi_side_data;
 
 typedef struct {

@@ -212,8 +212,8 @@ static double own_rms(const sgi_mesh_part *p, const uint8_t *s, size_t len, int 
  * the share cannot hold a candidate's mask and coarsest levels, *need says
  * how much would. */
 static uint8_t *encode_part(const sgi_mesh_part *p, int i, int np, const sgi_mesh_settings *s,
-                            sgi_part_report *r, size_t *len, size_t *need, char *err,
-                            size_t errlen)
+                            sgi_remesh_cache *cache, sgi_part_report *r, size_t *len, size_t *need,
+                            char *err, size_t errlen)
 {
     *need = 0;
     sgi_gim_options go = s->gim;
@@ -229,7 +229,7 @@ static uint8_t *encode_part(const sgi_mesh_part *p, int i, int np, const sgi_mes
         cp.min_axes = 1;
     side_ctx sc = {p, r->share};
     sgi_trimesh own = sgi_part_own(p);
-    sgi_side_data side = {side_bytes, &sc, &own};
+    sgi_side_data side = {side_bytes, &sc, &own, cache};
     sgi_mesh_stream ms;
     char why[256];
     if (sgi_encode_mesh(&p->mesh, &go, &cp, s->params, s->nparams, s->limb, s->rotations,
@@ -286,9 +286,11 @@ static size_t floors_from(const sgi_mesh_part *parts, int from, int np)
 
 /* The np parts one after another, part i given the floor and the share
  * w[i] / sum(w) of the rest of the budget (with what the parts before it
- * left); *file, *used and rep[] what came out.  0, or -1 with err. */
+ * left), its remeshings kept in cache[i] for the next split; *file, *used
+ * and rep[] what came out.  0, or -1 with err. */
 static int encode_split(const sgi_mesh_part *parts, int np, const sgi_mesh_settings *s, const double *w,
-                        uint8_t **out, size_t *len, sgi_part_report *rep, char *err, size_t errlen)
+                        sgi_remesh_cache *cache, uint8_t **out, size_t *len, sgi_part_report *rep,
+                        char *err, size_t errlen)
 {
     size_t budget = s->code.max_bytes;
     double total = 0;
@@ -313,13 +315,13 @@ static int encode_split(const sgi_mesh_part *parts, int np, const sgi_mesh_setti
         fprintf(stderr, "sgi-encode: part %d of %d: %d faces, %d hole%s; %zu bytes, %dx%d\n",
                 i + 1, np, r->faces, r->holes, r->holes == 1 ? "" : "s", r->share, r->grid, r->grid);
         size_t plen, need;
-        uint8_t *ps = encode_part(&parts[i], i, np, s, r, &plen, &need, err, errlen);
+        uint8_t *ps = encode_part(&parts[i], i, np, s, &cache[i], r, &plen, &need, err, errlen);
         /* a part whose mask its share cannot hold takes what it needs from
          * the parts after it, while they keep their floor */
         if (!ps && need && used + need + after <= budget) {
             r->share = need;
             given = used + need;
-            ps = encode_part(&parts[i], i, np, s, r, &plen, &need, err, errlen);
+            ps = encode_part(&parts[i], i, np, s, &cache[i], r, &plen, &need, err, errlen);
         }
         uint8_t *grown = ps ? realloc(file, used + plen) : NULL;
         if (!grown) {
@@ -424,14 +426,18 @@ int sgi_encode_parts(const sgi_mesh_part *parts, int np, const sgi_mesh_settings
     }
     double *area = malloc(sizeof(double) * (size_t)np), *w = malloc(sizeof(double) * (size_t)np);
     sgi_part_report *again = malloc(sizeof *again * (size_t)np);
+    /* the parts' remeshings, kept from the split by area for the one at
+     * equal slope (a part's grid and parametrization change only with a
+     * share that crosses SGI_FULL_GRID_BYTES, 600 or 3000 bytes) */
+    sgi_remesh_cache *cache = calloc((size_t)np, sizeof *cache);
     int rc = -1;
-    if (!area || !w || !again) {
+    if (!area || !w || !again || !cache) {
         snprintf(err, errlen, "out of memory");
         goto done;
     }
     for (int i = 0; i < np; i++)
         area[i] = own_area(&parts[i]);
-    if ((rc = encode_split(parts, np, s, area, out, len, rep, err, errlen)) < 0)
+    if ((rc = encode_split(parts, np, s, area, cache, out, len, rep, err, errlen)) < 0)
         goto done;
     if (np > 1 && equal_slope(np, rep, area, budget, w)) {
         uint8_t *file;
@@ -439,7 +445,7 @@ int sgi_encode_parts(const sgi_mesh_part *parts, int np, const sgi_mesh_settings
         char why[256];
         fprintf(stderr, "sgi-encode: the parts again, at equal rate-distortion slope\n");
         double before = total_error(np, rep, area);
-        if (encode_split(parts, np, s, w, &file, &used, again, why, sizeof why) == 0) {
+        if (encode_split(parts, np, s, w, cache, &file, &used, again, why, sizeof why) == 0) {
             double after = total_error(np, again, area);
             int better = after >= 0 && after < before;
             fprintf(stderr, "sgi-encode: the parts' estimated error: by area %.4g, at equal slope %.4g: "
@@ -454,6 +460,9 @@ int sgi_encode_parts(const sgi_mesh_part *parts, int np, const sgi_mesh_settings
         }
     }
 done:
+    for (int i = 0; cache && i < np; i++)
+        sgi_remesh_cache_free(&cache[i]);
+    free(cache);
     free(area);
     free(w);
     free(again);

@@ -950,6 +950,70 @@ static void half_start_needs_the_coarsest_level(void **state)
     }
 }
 
+/* a side hook that adds nothing: the stream alone, no sample in a hole */
+static long nothing_beside(void *ctx, const float *xyz, const int *face, int n, uint8_t *hole)
+{
+    (void)ctx, (void)xyz, (void)face;
+    memset(hole, 0, (size_t)n * (size_t)n);
+    return 0;
+}
+
+/* mesh m coded with params (2), go and cp, the remeshings kept in cache
+ * (or not: NULL); the stream into *s, *len, and whether the first job
+ * took its remesher from the cache (no seconds spent parametrizing) */
+static int code_with_cache(const sgi_trimesh *m, const sgi_gim_options *go, const sgi_encode_params *cp,
+                           const sgi_param_options *params, sgi_remesh_cache *cache, uint8_t **s,
+                           size_t *len)
+{
+    sgi_side_data side = {nothing_beside, NULL, NULL, cache};
+    sgi_mesh_stream out;
+    char err[256] = "";
+    assert_int_equal(sgi_encode_mesh(m, go, cp, params, 2, NULL, 1, 1, &side, &out, err, sizeof err), 0);
+    *s = malloc(out.len);
+    memcpy(*s, out.stream, out.len);
+    *len = out.len;
+    int taken = out.cand[0].gim.param.seconds_embed == 0;
+    sgi_mesh_stream_free(&out);
+    return taken;
+}
+
+/* A coding of the same mesh with the same grid and options takes the
+ * remeshing the coding before kept, and codes the same bytes; one with
+ * other options or another grid remeshes again, as it would with no cache */
+static void remeshings_kept_between_codings(void **state)
+{
+    (void)state;
+    sgi_trimesh m;
+    sgi_gim_options go;
+    sgi_encode_params cp;
+    sgi_param_options params[2];
+    sphere_coding(&m, &go, &cp, params, 600);
+    sgi_remesh_cache cache;
+    memset(&cache, 0, sizeof cache);
+    uint8_t *a, *b, *c, *d;
+    size_t la, lb, lc, ld;
+    assert_false(code_with_cache(&m, &go, &cp, params, &cache, &a, &la));
+    assert_true(cache.slot[0].used && cache.slot[1].used);
+    assert_true(code_with_cache(&m, &go, &cp, params, &cache, &b, &lb));
+    assert_int_equal(la, lb);
+    assert_memory_equal(a, b, la);
+    /* other normals, then another grid: each as coded without the cache */
+    for (int k = 0; k < 2; k++) {
+        if (k == 0)
+            params[0].normals *= 2, params[1].normals *= 2;
+        else
+            go.size = 33;
+        assert_false(code_with_cache(&m, &go, &cp, params, &cache, &c, &lc));
+        assert_false(code_with_cache(&m, &go, &cp, params, NULL, &d, &ld));
+        assert_int_equal(lc, ld);
+        assert_memory_equal(c, d, lc);
+        free(c), free(d);
+    }
+    sgi_remesh_cache_free(&cache);
+    free(a), free(b);
+    sgi_trimesh_free(&m);
+}
+
 static void two_parts_fed_as_one(void **state)
 {
     (void)state;
@@ -1129,6 +1193,7 @@ int main(void)
         cmocka_unit_test(plain_part_decodes_as_v3),
         cmocka_unit_test(mask_applied_at_every_level),
         cmocka_unit_test(failed_parametrization_holds_none_back),
+        cmocka_unit_test(remeshings_kept_between_codings),
         cmocka_unit_test(two_parts_fed_as_one),
         cmocka_unit_test(cut_anywhere),
         cmocka_unit_test(part_fields_bounds),
