@@ -427,8 +427,9 @@ int sgi_encode_parts(const sgi_mesh_part *parts, int np, const sgi_mesh_settings
     double *area = malloc(sizeof(double) * (size_t)np), *w = malloc(sizeof(double) * (size_t)np);
     sgi_part_report *again = malloc(sizeof *again * (size_t)np);
     /* the parts' remeshings, kept from the split by area for the one at
-     * equal slope (a part's grid and parametrization change only with a
-     * share that crosses SGI_FULL_GRID_BYTES, 600 or 3000 bytes) */
+     * equal slope: a part's grid changes only where its share crosses 600
+     * bytes or SGI_FULL_GRID_BYTES, its parametrization only with a share
+     * between SGI_NORMALS_LOW_BYTES and SGI_NORMALS_FULL_BYTES */
     sgi_remesh_cache *cache = calloc((size_t)np, sizeof *cache);
     int rc = -1;
     if (!area || !w || !again || !cache) {

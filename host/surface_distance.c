@@ -242,7 +242,7 @@ static void try_triangle(const tri_grid *g, int f, const double *p, best_so_far 
 {
     /* no nearer than its bounding sphere, |p - centre| - radius >= best
      * when |p - centre|^2 >= (radius + best)^2: most of a cell's triangles
-     * are passed over on five products */
+     * are passed over on four products, with no square root */
     const float *b = g->ball + 4 * f;
     double x = p[0] - b[0], y = p[1] - b[1], z = p[2] - b[2], c2 = x * x + y * y + z * z;
     double reach = (double)b[3] + best->d;
