@@ -144,7 +144,7 @@ static int same_remeshing(const sgi_remesh_slot *s, const job *j, const sgi_para
 {
     const sgi_param_options *q = &s->param;
     const sgi_octa_options *a = &s->octa, *b = &j->go.octa;
-    return s->used && s->pm == j->pm && s->size == j->go.size && s->rotations == j->rotations &&
+    return s->sphere && s->pm == j->pm && s->size == j->go.size && s->rotations == j->rotations &&
            q->growth == p->growth && q->tolerance == p->tolerance &&
            q->max_sweeps == p->max_sweeps && q->final_sweeps == p->final_sweeps &&
            q->barrier == p->barrier && q->density == p->density && q->normals == p->normals &&
@@ -154,10 +154,16 @@ static int same_remeshing(const sgi_remesh_slot *s, const job *j, const sgi_para
 
 static void slot_clear(sgi_remesh_slot *s)
 {
-    if (s->used)
+    if (s->sphere)
         sgi_remesher_free(&s->r);
     free(s->sphere);
     memset(s, 0, sizeof *s);
+}
+
+/* the size of job j's sphere positions */
+static size_t sphere_bytes(const job *j)
+{
+    return sizeof(double) * 3 * (size_t)j->pm->nv;
 }
 
 void sgi_remesh_cache_free(sgi_remesh_cache *c)
@@ -176,7 +182,7 @@ static int remesher_for(job *j, sgi_remesh_slot *slot, sgi_remesher *r, sgi_gim_
     if (*cached) {
         *r = slot->r, *front = slot->front;
         front->param.seconds_simplify = front->param.seconds_embed = front->seconds_remesh = 0;
-        memcpy(j->sphere, slot->sphere, sizeof(double) * 3 * (size_t)j->pm->nv);
+        memcpy(j->sphere, slot->sphere, sphere_bytes(j));
         return 0;
     }
     return sgi_mesh_to_remesher(j->pm, &j->go, j->rotations, j->sphere, r, front, j->c[0].err,
@@ -189,15 +195,14 @@ static void slot_keep(sgi_remesh_slot *slot, const job *j, const sgi_remesher *f
                       const sgi_gim_stats *front)
 {
     slot_clear(slot);
-    size_t bytes = sizeof(double) * 3 * (size_t)j->pm->nv;
-    slot->sphere = malloc(bytes);
+    slot->sphere = malloc(sphere_bytes(j));
     if (!slot->sphere) {
         sgi_remesher r = *fresh;
         sgi_remesher_free(&r);
         return;
     }
-    memcpy(slot->sphere, j->sphere, bytes);
-    slot->used = 1, slot->pm = j->pm, slot->size = j->go.size, slot->rotations = j->rotations;
+    memcpy(slot->sphere, j->sphere, sphere_bytes(j));
+    slot->pm = j->pm, slot->size = j->go.size, slot->rotations = j->rotations;
     slot->octa = j->go.octa, slot->param = settings(j);
     slot->r = *fresh, slot->front = *front;
     slot->r.L.p = slot->sphere;

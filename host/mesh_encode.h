@@ -68,14 +68,13 @@
  * and its sphere; a job whose mesh, grid and options match its slot
  * starts from them, so its images and streams are the same bits. */
 typedef struct {
-    int used;
+    double *sphere;            /* r's sphere positions, owned; NULL: an empty slot */
     const sgi_trimesh *pm;     /* the mesh remeshed */
     int size, rotations;
     sgi_octa_options octa;
     sgi_param_options param;   /* progress unset */
     sgi_remesher r;            /* its locator's sphere: `sphere` */
     sgi_gim_stats front;
-    double *sphere;
 } sgi_remesh_slot;
 
 typedef struct {

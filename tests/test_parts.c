@@ -993,7 +993,7 @@ static void remeshings_kept_between_codings(void **state)
     uint8_t *a, *b, *c, *d;
     size_t la, lb, lc, ld;
     assert_false(code_with_cache(&m, &go, &cp, params, &cache, &a, &la));
-    assert_true(cache.slot[0].used && cache.slot[1].used);
+    assert_true(cache.slot[0].sphere && cache.slot[1].sphere);
     assert_true(code_with_cache(&m, &go, &cp, params, &cache, &b, &lb));
     assert_int_equal(la, lb);
     assert_memory_equal(a, b, la);
